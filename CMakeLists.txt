@@ -1,0 +1,65 @@
+# SPOT kernels: observation-aware planning kernels for a UAV with a steerable
+# depth camera. See README.md for the two commands and docs/ for the model.
+cmake_minimum_required(VERSION 3.25)
+project(spot VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SPOT_WERROR "Treat warnings as errors" ON)
+option(SPOT_BUILD_TESTS "Build the tests" ON)
+option(SPOT_BUILD_BENCH "Build spot_bench" ON)
+option(SPOT_SANITIZE "Build with ASan and UBSan" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+# No -march=native anywhere: Highway 1.0.3 refuses it on this CPU, and runtime
+# dispatch is what keeps one binary portable (SPEC, pitfalls).
+set(SPOT_WARNINGS -Wall -Wextra -Wpedantic)
+if(SPOT_WERROR)
+  list(APPEND SPOT_WARNINGS -Werror)
+endif()
+if(SPOT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(hwy REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(SUNDIALS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(PNG REQUIRED)
+find_package(LBFGSpp QUIET)   # header-only; see cmake/FindLBFGSpp.cmake
+find_package(OpenCVImgproc QUIET)  # benchmark peer only
+if(OpenCVImgproc_FOUND)
+  message(STATUS "spot: OpenCV imgproc found, BM_Diffuse/opencv is built")
+else()
+  message(STATUS "spot: OpenCV imgproc not found, BM_Diffuse/opencv is skipped "
+                 "(install libopencv-imgproc-dev to compare against it)")
+endif()
+
+add_subdirectory(kernels)
+add_subdirectory(tools)
+
+if(SPOT_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+if(SPOT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+include(cmake/install.cmake)

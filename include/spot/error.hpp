@@ -1,0 +1,28 @@
+// spot/error.hpp — the one exception type the library throws at its boundary.
+//
+// Every public function that takes parameters validates them first and throws
+// spot::InvalidArgument with a one-line message naming the field and the
+// allowed range, e.g. "BeliefParams.sigma_v: must be finite and >= 0 (got -1)".
+// Nothing past validation throws; kernels never see NaN from bad parameters.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace spot {
+
+class InvalidArgument : public std::invalid_argument {
+ public:
+  explicit InvalidArgument(const std::string& what) : std::invalid_argument(what) {}
+};
+
+namespace detail {
+// Helpers for validate(): throw InvalidArgument naming `field` unless the
+// condition holds. `owner` is the struct name, e.g. "BeliefParams".
+void require_finite(const char* owner, const char* field, double value);
+void require_range(const char* owner, const char* field, double value, double lo, double hi);
+void require_positive(const char* owner, const char* field, double value);
+void require_non_negative(const char* owner, const char* field, double value);
+}  // namespace detail
+
+}  // namespace spot

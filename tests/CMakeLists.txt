@@ -1,0 +1,17 @@
+# One GoogleTest executable per tests/<domain>/<kernel>_test.cpp, registered
+# with CTest test by test.
+include(GoogleTest)
+file(GLOB_RECURSE SPOT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src IN LISTS SPOT_TEST_SOURCES)
+  get_filename_component(stem ${src} NAME_WE)
+  get_filename_component(dir ${src} DIRECTORY)
+  get_filename_component(domain ${dir} NAME)
+  set(name test_${domain}_${stem})
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${SPOT_WARNINGS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE spot::spot GTest::gtest GTest::gtest_main
+                        SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial embree)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+                       PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+endforeach()

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs the build and test dependencies of SPOT kernels from Debian's
+# packages. Idempotent: packages already present are left alone, and apt is
+# not touched at all when everything is installed.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev          # Eigen 3.4
+  libembree-dev          # Embree 3 (ray casting: visibility, simulator)
+  libsundials-dev        # SUNDIALS 6 (CVODES/ARKODE quadrature)
+  libhwy-dev             # Google Highway (SIMD, runtime dispatch)
+  libgtest-dev libgmock-dev
+  libbenchmark-dev       # Google Benchmark
+  libyaml-cpp-dev        # scenario and parameter files
+  liblbfgspp-dev         # L-BFGS (header-only)
+  libpng-dev             # pictures
+  libopencv-imgproc-dev  # benchmark peer only (GaussianBlur); optional for the build
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"
