@@ -64,7 +64,9 @@ class GaussianDiffusion {
   void apply(GridView field, double sigma_cells, float border, double truncation_sigmas = 4.0);
 
  private:
-  std::vector<float> taps_;    // 2R+1 taps
+  std::vector<float> taps_;    // 2R+1 taps, for taps_sigma_
+  double taps_sigma_ = -1.0;
+  double taps_truncation_ = -1.0;
   std::vector<float> scratch_; // intermediate rows (padded stride)
   std::vector<float> row_pad_; // per-thread padded row buffers
 };

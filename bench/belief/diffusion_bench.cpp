@@ -1,0 +1,111 @@
+// Benchmarks of the belief predict (Gaussian diffusion, docs/model.md B2):
+// the double-precision reference, the fast kernel and OpenCV's GaussianBlur
+// (same σ, float32, same kernel size, same thread count) side by side.
+//   BM_Diffuse/{ref,simd,opencv}/{200,400,1000}/threads:{1,2}
+// σ = 4.47 cells (σ_v·Δt = 0.2 m² at 0.1 m). Counter: cells/s.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "bench/common/bench_util.hpp"
+#include "spot/belief.hpp"
+
+#ifdef SPOT_HAVE_OPENCV
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#endif
+
+namespace {
+
+constexpr double kSigmaCells = 4.4721359549995796;  // √0.2 m / 0.1 m
+constexpr float kPrior = 0.2f;
+
+spot::Grid make_field(int n) {
+  spot::GridGeometry g;
+  g.nx = n;
+  g.ny = n;
+  g.resolution = 0.1;
+  spot::Grid grid(g, kPrior);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) grid(i, j) = u(rng) < 0.3f ? 0.0f : kPrior;
+  return grid;
+}
+
+void set_rate(benchmark::State& state, int n) {
+  state.counters["cells/s"] = benchmark::Counter(static_cast<double>(n) * n * state.iterations(),
+                                                 benchmark::Counter::kIsRate);
+}
+
+void BM_DiffuseRef(benchmark::State& state, int n, int threads) {
+  omp_set_num_threads(threads);
+  const spot::Grid in = make_field(n);
+  spot::Grid out(in.geometry());
+  for (auto _ : state) {
+    spot::diffuse_reference(in.view(), out.view(), kSigmaCells, kPrior);
+    benchmark::DoNotOptimize(out.data());
+  }
+  set_rate(state, n);
+}
+
+void BM_DiffuseSimd(benchmark::State& state, int n, int threads) {
+  omp_set_num_threads(threads);
+  spot::Grid field = make_field(n);
+  const spot::Grid original = field;
+  spot::GaussianDiffusion diffusion(n, n, kSigmaCells);
+  diffusion.apply(field.view(), kSigmaCells, kPrior);  // warm-up: buffers, threads
+  for (auto _ : state) {
+    diffusion.apply(field.view(), kSigmaCells, kPrior);
+    benchmark::DoNotOptimize(field.data());
+    benchmark::ClobberMemory();
+  }
+  set_rate(state, n);
+}
+
+#ifdef SPOT_HAVE_OPENCV
+// OpenCV's border constant is 0: the same problem as ours after subtracting
+// P_prior (not charged to OpenCV here).
+void BM_DiffuseOpenCV(benchmark::State& state, int n, int threads) {
+  cv::setNumThreads(threads);
+  const spot::Grid in = make_field(n);
+  cv::Mat src(n, n, CV_32F), dst(n, n, CV_32F);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) src.at<float>(j, i) = in(i, j) - kPrior;
+  const int ksize = 2 * static_cast<int>(std::ceil(4.0 * kSigmaCells)) + 1;
+  for (auto _ : state) {
+    cv::GaussianBlur(src, dst, cv::Size(ksize, ksize), kSigmaCells, kSigmaCells,
+                     cv::BORDER_CONSTANT);
+    benchmark::DoNotOptimize(dst.data);
+  }
+  set_rate(state, n);
+  cv::setNumThreads(-1);
+}
+#endif
+
+int register_all() {
+  for (int n : {200, 400, 1000}) {
+    for (int threads : {1, 2}) {
+      benchmark::RegisterBenchmark(spot::bench::name("Diffuse", "ref", n, threads).c_str(), BM_DiffuseRef, n, threads)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+      benchmark::RegisterBenchmark(spot::bench::name("Diffuse", "simd", n, threads).c_str(), BM_DiffuseSimd, n,
+                                   threads)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+#ifdef SPOT_HAVE_OPENCV
+      benchmark::RegisterBenchmark(spot::bench::name("Diffuse", "opencv", n, threads).c_str(), BM_DiffuseOpenCV, n,
+                                   threads)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+#endif
+    }
+  }
+  return 0;
+}
+const int registered = register_all();
+
+}  // namespace

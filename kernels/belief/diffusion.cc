@@ -1,0 +1,488 @@
+// Gaussian diffusion of the potential belief M_p (docs/model.md B1, B2):
+// the double-precision reference, and the fast separable kernel
+//   horizontal pass  T[j][i] = Σ_m w_m · F[j][i+m−R]   (SIMD over i)
+//   vertical pass    F[j][i] = Σ_m w_m · T[j+m−R][i]   (SIMD over i, tiled)
+// with F = border outside the grid. The maths is those two lines; the rest of
+// this file is the schedule: symmetric taps (w_m = w_{2R−m}, one FMA per tap
+// pair), four independent accumulators to hide FMA latency, column strips so
+// that the 2R+1 rows a strip reads stay in L1, one OpenMP region for both
+// passes. Every output cell is computed by the same instruction sequence
+// whatever the thread count, so results are bit-identical across threads.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernels/belief/diffusion.cc"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+HWY_BEFORE_NAMESPACE();
+namespace spot {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Scalar tail of one output value at position p of a padded row: the same
+// pairing of taps as the vector body.
+inline float HorizontalTap(const float* pad, const float* w, int r, int p) {
+  float acc = w[r] * pad[p + r];
+  for (int m = 0; m < r; ++m) acc = std::fma(w[m], pad[p + m] + pad[p + 2 * r - m], acc);
+  return acc;
+}
+
+// out[i] = Σ_m w_m pad[i+m], i < n; `pad` has n + 2r floats plus slack of one
+// vector; `out` may be written up to n rounded up to the vector length.
+void HorizontalRow(const float* HWY_RESTRICT pad, float* HWY_RESTRICT out, int n,
+                   const float* HWY_RESTRICT w, int r) {
+  const hn::ScalableTag<float> d;
+  const int N = static_cast<int>(hn::Lanes(d));
+  const auto wc = hn::Set(d, w[r]);
+  int i = 0;
+  for (; i + 4 * N <= n; i += 4 * N) {
+    auto a0 = hn::Mul(wc, hn::LoadU(d, pad + i + r));
+    auto a1 = hn::Mul(wc, hn::LoadU(d, pad + i + N + r));
+    auto a2 = hn::Mul(wc, hn::LoadU(d, pad + i + 2 * N + r));
+    auto a3 = hn::Mul(wc, hn::LoadU(d, pad + i + 3 * N + r));
+    for (int m = 0; m < r; ++m) {
+      const auto wm = hn::Set(d, w[m]);
+      const float* lo = pad + i + m;
+      const float* hi = pad + i + 2 * r - m;
+      a0 = hn::MulAdd(wm, hn::Add(hn::LoadU(d, lo), hn::LoadU(d, hi)), a0);
+      a1 = hn::MulAdd(wm, hn::Add(hn::LoadU(d, lo + N), hn::LoadU(d, hi + N)), a1);
+      a2 = hn::MulAdd(wm, hn::Add(hn::LoadU(d, lo + 2 * N), hn::LoadU(d, hi + 2 * N)), a2);
+      a3 = hn::MulAdd(wm, hn::Add(hn::LoadU(d, lo + 3 * N), hn::LoadU(d, hi + 3 * N)), a3);
+    }
+    hn::StoreU(a0, d, out + i);
+    hn::StoreU(a1, d, out + i + N);
+    hn::StoreU(a2, d, out + i + 2 * N);
+    hn::StoreU(a3, d, out + i + 3 * N);
+  }
+  // Remaining whole and partial vectors: `out` is a padded scratch row and
+  // `pad` has a vector of slack, so full-vector loads and stores are safe.
+  for (; i < n; i += N) {
+    auto a = hn::Mul(wc, hn::LoadU(d, pad + i + r));
+    for (int m = 0; m < r; ++m) {
+      a = hn::MulAdd(hn::Set(d, w[m]),
+                     hn::Add(hn::LoadU(d, pad + i + m), hn::LoadU(d, pad + i + 2 * r - m)), a);
+    }
+    hn::StoreU(a, d, out + i);
+  }
+}
+
+// Scalar value of the vertical pass at column i for the output row whose
+// taps are rows[0..2R] (same pairing of taps as the vector code).
+inline float VerticalTap(const float* const* rows, const float* w, int r, int i) {
+  float acc = w[r] * rows[r][i];
+  for (int m = 0; m < r; ++m) acc = std::fma(w[m], rows[m][i] + rows[2 * r - m][i], acc);
+  return acc;
+}
+
+// One output row of the vertical pass over columns [0, nx): rows[m] points
+// at the source row for tap m (a border row where j+m−R is outside).
+// Columns past the last whole vector (i >= vec_end) are done in scalar code,
+// so the caller's row padding is never written.
+void VerticalRow(const float* const* HWY_RESTRICT rows, float* HWY_RESTRICT out, int nx,
+                 int vec_end, const float* HWY_RESTRICT w, int r) {
+  const hn::ScalableTag<float> d;
+  const int N = static_cast<int>(hn::Lanes(d));
+  const auto wc = hn::Set(d, w[r]);
+  int i = 0;
+  for (; i < vec_end; i += N) {
+    auto a = hn::Mul(wc, hn::Load(d, rows[r] + i));
+    for (int m = 0; m < r; ++m) {
+      a = hn::MulAdd(hn::Set(d, w[m]),
+                     hn::Add(hn::Load(d, rows[m] + i), hn::Load(d, rows[2 * r - m] + i)), a);
+    }
+    hn::StoreU(a, d, out + i);
+  }
+  for (; i < nx; ++i) out[i] = VerticalTap(rows, w, r, i);
+}
+
+// kBlock consecutive output rows of the vertical pass. src[s], s = 0 ..
+// 2R + kBlock − 1, are the source rows j0 − R .. j0 + kBlock − 1 + R; out[k]
+// is output row j0 + k. For each column vector the taps slide over two
+// register windows (one moving down for the low partner of each tap pair,
+// one moving up for the high partner), so each source vector is loaded once
+// per block instead of once per tap: ~(2R + kBlock)/kBlock loads per output
+// vector instead of 2R + 1. Same pairing and order of operations as
+// VerticalRow, hence bit-identical results.
+template <int kBlock>
+void VerticalBlock(const float* const* HWY_RESTRICT src, float* const* HWY_RESTRICT out, int nx,
+                   int vec_end, const float* HWY_RESTRICT w, int r) {
+  const hn::ScalableTag<float> d;
+  using V = hn::Vec<decltype(d)>;
+  const int N = static_cast<int>(hn::Lanes(d));
+  const auto wc = hn::Set(d, w[r]);
+  for (int i = 0; i < vec_end; i += N) {
+    V acc[kBlock], lo[kBlock], hi[kBlock];
+#pragma GCC unroll 16
+    for (int k = 0; k < kBlock; ++k) {
+      acc[k] = hn::Mul(wc, hn::Load(d, src[r + k] + i));
+      lo[k] = hn::Load(d, src[k] + i);            // x[j0 + k − R + m], m = 0
+      hi[k] = hn::Load(d, src[2 * r + k] + i);    // x[j0 + k + R − m], m = 0
+    }
+    for (int m = 0; m < r; ++m) {
+      const auto wm = hn::Set(d, w[m]);
+#pragma GCC unroll 16
+      for (int k = 0; k < kBlock; ++k) acc[k] = hn::MulAdd(wm, hn::Add(lo[k], hi[k]), acc[k]);
+      if (m + 1 == r) break;
+      // Slide: lo moves one row down, hi one row up.
+#pragma GCC unroll 16
+      for (int k = 0; k + 1 < kBlock; ++k) lo[k] = lo[k + 1];
+      lo[kBlock - 1] = hn::Load(d, src[kBlock + m] + i);
+#pragma GCC unroll 16
+      for (int k = kBlock - 1; k > 0; --k) hi[k] = hi[k - 1];
+      hi[0] = hn::Load(d, src[2 * r - m - 1] + i);
+    }
+#pragma GCC unroll 16
+    for (int k = 0; k < kBlock; ++k) hn::StoreU(acc[k], d, out[k] + i);
+  }
+  for (int k = 0; k < kBlock; ++k) {
+    for (int i = vec_end; i < nx; ++i) out[k][i] = VerticalTap(src + k, w, r, i);
+  }
+}
+
+// (Re-evaluated for every target that foreach_target.h compiles.)
+#undef SPOT_DIFFUSION_TRANSPOSED_HORIZONTAL
+// VerticalBlock with the kernel radius known at compile time: the tap loop
+// unrolls completely, so the sliding windows become plain register renaming
+// (no moves). Same pairing and order of operations as VerticalBlock.
+template <int kBlock, int R>
+void VerticalBlockFixed(const float* const* HWY_RESTRICT src, float* const* HWY_RESTRICT out,
+                        int nx, int vec_end, const float* HWY_RESTRICT w) {
+  const hn::ScalableTag<float> d;
+  using V = hn::Vec<decltype(d)>;
+  const int N = static_cast<int>(hn::Lanes(d));
+  const auto wc = hn::Set(d, w[R]);
+  for (int i = 0; i < vec_end; i += N) {
+    V acc[kBlock];
+#pragma GCC unroll 16
+    for (int k = 0; k < kBlock; ++k) acc[k] = hn::Mul(wc, hn::Load(d, src[R + k] + i));
+#pragma GCC unroll 64
+    for (int m = 0; m < R; ++m) {
+      const auto wm = hn::Set(d, w[m]);
+#pragma GCC unroll 16
+      for (int k = 0; k < kBlock; ++k) {
+        acc[k] = hn::MulAdd(wm, hn::Add(hn::Load(d, src[k + m] + i), hn::Load(d, src[k + 2 * R - m] + i)),
+                            acc[k]);
+      }
+    }
+#pragma GCC unroll 16
+    for (int k = 0; k < kBlock; ++k) hn::StoreU(acc[k], d, out[k] + i);
+  }
+  for (int k = 0; k < kBlock; ++k) {
+    for (int i = vec_end; i < nx; ++i) out[k][i] = VerticalTap(src + k, w, R, i);
+  }
+}
+
+// Picks the unrolled instantiation for the common radii (R = 18 is the
+// default σ = 4.47 cells at 4σ), the generic loop otherwise.
+template <int kBlock>
+void VerticalBlockAny(const float* const* src, float* const* out, int nx, int vec_end,
+                      const float* w, int r) {
+  switch (r) {
+#define SPOT_RADIUS_CASE(R) \
+  case R:                   \
+    return VerticalBlockFixed<kBlock, R>(src, out, nx, vec_end, w);
+    SPOT_RADIUS_CASE(8) SPOT_RADIUS_CASE(12) SPOT_RADIUS_CASE(16) SPOT_RADIUS_CASE(17)
+    SPOT_RADIUS_CASE(18) SPOT_RADIUS_CASE(19) SPOT_RADIUS_CASE(20) SPOT_RADIUS_CASE(24)
+#undef SPOT_RADIUS_CASE
+    default:
+      return VerticalBlock<kBlock>(src, out, nx, vec_end, w, r);
+  }
+}
+
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+#define SPOT_DIFFUSION_TRANSPOSED_HORIZONTAL 1
+// In-register transpose of a 16×16 float block (AVX-512): r[k] is row k on
+// entry and column k on exit.
+inline void Transpose16(__m512 r[16]) {
+  __m512 t[16];
+  for (int k = 0; k < 16; k += 2) {
+    t[k] = _mm512_unpacklo_ps(r[k], r[k + 1]);
+    t[k + 1] = _mm512_unpackhi_ps(r[k], r[k + 1]);
+  }
+  for (int k = 0; k < 16; k += 4) {
+    r[k] = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(t[k]), _mm512_castps_pd(t[k + 2])));
+    r[k + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(t[k]), _mm512_castps_pd(t[k + 2])));
+    r[k + 2] = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(t[k + 1]), _mm512_castps_pd(t[k + 3])));
+    r[k + 3] = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(t[k + 1]), _mm512_castps_pd(t[k + 3])));
+  }
+  for (int h = 0; h < 16; h += 8) {
+    for (int k = 0; k < 4; ++k) {
+      t[h + k] = _mm512_shuffle_f32x4(r[h + k], r[h + k + 4], 0x88);
+      t[h + k + 4] = _mm512_shuffle_f32x4(r[h + k], r[h + k + 4], 0xdd);
+    }
+  }
+  for (int k = 0; k < 8; ++k) {
+    r[k] = _mm512_shuffle_f32x4(t[k], t[k + 8], 0x88);
+    r[k + 8] = _mm512_shuffle_f32x4(t[k], t[k + 8], 0xdd);
+  }
+}
+
+// Horizontal pass of 16 rows at once: the rows are transposed 16×16 at a
+// time into a tile of column vectors (one vector = one column of the 16
+// rows, border columns = border), the 1-D convolution then runs along the
+// tile exactly as the vertical pass runs along rows (VerticalBlock: aligned
+// loads, sliding register windows), and the result is transposed back into
+// the scratch rows. `tile` holds (nx + 2R + 16) + nx + 16 vectors.
+void HorizontalBlock16(const float* field, std::ptrdiff_t stride, int j0, int nx, float border,
+                       const float* HWY_RESTRICT w, int r, float* HWY_RESTRICT scratch,
+                       std::ptrdiff_t sstride, float* HWY_RESTRICT tile) {
+  constexpr int kLanes = 16;
+  const int chunks = (nx + kLanes - 1) / kLanes;
+  float* in = tile;                                       // column c at in + 16·(c + R)
+  float* outc = tile + kLanes * (chunks * kLanes + 2 * r + kLanes);  // column c at outc + 16·c
+  const __m512 b = _mm512_set1_ps(border);
+  for (int c = 0; c < r; ++c) _mm512_store_ps(in + kLanes * c, b);
+  for (int c = r + nx; c < chunks * kLanes + 2 * r + kLanes; ++c) _mm512_store_ps(in + kLanes * c, b);
+  __m512 v[16];
+  for (int q = 0; q < chunks; ++q) {
+    const int c0 = q * kLanes, width = std::min(kLanes, nx - c0);
+    for (int k = 0; k < kLanes; ++k) {
+      const float* row = field + (j0 + k) * stride + c0;
+      v[k] = width == kLanes ? _mm512_loadu_ps(row)
+                             : _mm512_mask_loadu_ps(b, static_cast<__mmask16>((1u << width) - 1), row);
+    }
+    Transpose16(v);
+    for (int k = 0; k < width; ++k) _mm512_store_ps(in + kLanes * (c0 + r + k), v[k]);
+  }
+  // Convolution along the tile: output column c uses input columns c..c+2R.
+  constexpr int kBlock = 8;
+  const float* src[2 * 1024 + kBlock];
+  float* out[kBlock];
+  for (int c0 = 0; c0 < chunks * kLanes; c0 += kBlock) {
+    for (int s = 0; s < 2 * r + kBlock; ++s) src[s] = in + kLanes * (c0 + s);
+    for (int k = 0; k < kBlock; ++k) out[k] = outc + kLanes * (c0 + k);
+    VerticalBlockAny<kBlock>(src, out, kLanes, kLanes, w, r);
+  }
+  for (int q = 0; q < chunks; ++q) {
+    for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(outc + kLanes * (q * kLanes + k));
+    Transpose16(v);
+    // Scratch rows are padded to 16 floats: whole-vector stores are safe.
+    for (int k = 0; k < kLanes; ++k) _mm512_store_ps(scratch + (j0 + k) * sstride + q * kLanes, v[k]);
+  }
+}
+#endif
+
+// Both passes in one OpenMP region. scratch: ny rows of `sstride` floats;
+// pads: one padded row buffer of `pad_len` floats per thread; border_row:
+// sstride floats equal to `border`.
+void DiffuseImpl(float* field, std::ptrdiff_t stride, int nx, int ny, const float* w, int r,
+                 float border, float* scratch, std::ptrdiff_t sstride, float* pads,
+                 std::ptrdiff_t pad_len, const float* border_row, int max_threads) {
+  const hn::ScalableTag<float> d;
+  const int N = static_cast<int>(hn::Lanes(d));
+  const int vec_end = nx / N * N;
+  constexpr int kBlock = 8;  // output rows per vertical block
+  const int blocks = (ny + kBlock - 1) / kBlock;
+  const bool parallel = static_cast<long>(nx) * ny * (2 * r + 1) > 200000 && max_threads > 1;
+#pragma omp parallel num_threads(max_threads) if (parallel)
+  {
+    const int thread = omp_get_thread_num();
+    float* pad = pads + thread * pad_len;
+#if SPOT_DIFFUSION_TRANSPOSED_HORIZONTAL
+    // Whole blocks of 16 rows through the transposed path, the rest by rows.
+    const int hblocks = ny / 16;
+#pragma omp for schedule(static)
+    for (int b = 0; b < hblocks; ++b) {
+      HorizontalBlock16(field, stride, 16 * b, nx, border, w, r, scratch, sstride, pad);
+    }
+    const int first_row = 16 * hblocks;
+#else
+    const int first_row = 0;
+#endif
+#pragma omp for schedule(static)
+    for (int j = first_row; j < ny; ++j) {
+      std::fill(pad, pad + r, border);
+      std::copy(field + j * stride, field + j * stride + nx, pad + r);
+      std::fill(pad + r + nx, pad + pad_len, border);
+      HorizontalRow(pad, scratch + j * sstride, nx, w, r);
+    }
+    // (implicit barrier: the vertical pass reads rows written by others)
+    const float* src[2 * 1024 + kBlock];
+    float* out[kBlock];
+#pragma omp for schedule(static)
+    for (int b = 0; b < blocks; ++b) {
+      const int j0 = b * kBlock;
+      for (int s = 0; s < 2 * r + kBlock; ++s) {
+        const int row = j0 - r + s;
+        src[s] = (row < 0 || row >= ny) ? border_row : scratch + row * sstride;
+      }
+      if (j0 + kBlock <= ny) {
+        for (int k = 0; k < kBlock; ++k) out[k] = field + (j0 + k) * stride;
+        VerticalBlockAny<kBlock>(src, out, nx, vec_end, w, r);
+      } else {
+        for (int j = j0; j < ny; ++j) VerticalRow(src + (j - j0), field + j * stride, nx, vec_end, w, r);
+      }
+    }
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace spot
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include <cstdint>
+#include <string>
+
+#include "kernels/common/dispatch_internal.hpp"
+#include "spot/belief.hpp"
+#include "spot/error.hpp"
+
+namespace spot {
+
+HWY_EXPORT(DiffuseImpl);
+
+namespace {
+// Largest kernel radius the fixed-size row table in DiffuseImpl holds.
+constexpr int kMaxRadius = 1024;
+
+float* align_to_line(float* p) {
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  return reinterpret_cast<float*>((a + kGridAlignment - 1) / kGridAlignment * kGridAlignment);
+}
+
+// Per-thread row buffer: a padded row with a vector of slack, or, for the
+// transposed 16-row path, an input and an output tile of 16-float columns;
+// rounded to whole cache lines so that every thread's buffer is aligned.
+std::ptrdiff_t row_buffer_floats(int nx, int r) {
+  const std::ptrdiff_t cols = (nx + 15) / 16 * 16;
+  const std::ptrdiff_t tile = 16 * (cols + 2 * r + 16) + 16 * cols;
+  return (std::max<std::ptrdiff_t>(nx + 2 * r + 32, tile) + 15) / 16 * 16;
+}
+
+int kernel_radius(double sigma_cells, double truncation_sigmas) {
+  return sigma_cells == 0.0 ? 0 : static_cast<int>(std::ceil(truncation_sigmas * sigma_cells));
+}
+
+void check_sigma(const char* where, double sigma_cells, double truncation_sigmas, float border) {
+  detail::require_range(where, "sigma_cells", sigma_cells, 0.0, kMaxDiffusionSigmaCells);
+  detail::require_range(where, "truncation_sigmas", truncation_sigmas, 1.0, 12.0);
+  detail::require_finite(where, "border", border);
+  if (kernel_radius(sigma_cells, truncation_sigmas) > kMaxRadius) {
+    throw InvalidArgument(std::string(where) +
+                          ".sigma_cells: kernel radius ceil(truncation_sigmas*sigma) exceeds 1024 cells");
+  }
+}
+}  // namespace
+
+std::vector<double> gaussian_taps(double sigma_cells, double truncation_sigmas) {
+  check_sigma("gaussian_taps", sigma_cells, truncation_sigmas, 0.0f);
+  const int r = kernel_radius(sigma_cells, truncation_sigmas);
+  std::vector<double> w(2 * r + 1, 0.0);
+  if (r == 0) {
+    w[0] = 1.0;
+    return w;
+  }
+  double sum = 0.0;
+  for (int m = -r; m <= r; ++m) {
+    w[m + r] = std::exp(-0.5 * (m * m) / (sigma_cells * sigma_cells));
+    sum += w[m + r];
+  }
+  for (double& x : w) x /= sum;
+  return w;
+}
+
+void diffuse_reference(ConstGridView in, GridView out, double sigma_cells, float border,
+                       double truncation_sigmas) {
+  check_sigma("diffuse_reference", sigma_cells, truncation_sigmas, border);
+  if (in.nx() != out.nx() || in.ny() != out.ny()) {
+    throw InvalidArgument("diffuse_reference.out: size differs from the input");
+  }
+  const int nx = in.nx(), ny = in.ny();
+  const std::vector<double> w = gaussian_taps(sigma_cells, truncation_sigmas);
+  const int r = static_cast<int>(w.size() / 2);
+  auto at = [&](int i, int j) -> double {
+    return (i < 0 || j < 0 || i >= nx || j >= ny) ? double(border) : double(in(i, j));
+  };
+  // Horizontal pass into a double buffer covering rows −r..ny+r−1, so the
+  // vertical pass sees the (already horizontally filtered) constant border.
+  std::vector<double> tmp(static_cast<std::size_t>(nx) * (ny + 2 * r));
+  for (int j = -r; j < ny + r; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      double acc = 0.0;
+      for (int m = -r; m <= r; ++m) acc += w[m + r] * at(i + m, j);
+      tmp[static_cast<std::size_t>(j + r) * nx + i] = acc;
+    }
+  }
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      double acc = 0.0;
+      for (int m = -r; m <= r; ++m) acc += w[m + r] * tmp[static_cast<std::size_t>(j + m + r) * nx + i];
+      out(i, j) = static_cast<float>(acc);
+    }
+  }
+}
+
+GaussianDiffusion::GaussianDiffusion(int max_nx, int max_ny, double max_sigma_cells,
+                                     double truncation_sigmas) {
+  check_sigma("GaussianDiffusion", max_sigma_cells, truncation_sigmas, 0.0f);
+  const int r = kernel_radius(max_sigma_cells, truncation_sigmas);
+  taps_.reserve(2 * r + 1);
+  scratch_.reserve(static_cast<std::size_t>(padded_stride(max_nx)) * (max_ny + 1) + 16);
+  row_pad_.reserve(static_cast<std::size_t>(omp_get_max_threads()) * row_buffer_floats(max_nx, r) +
+                   16);
+}
+
+void GaussianDiffusion::apply(GridView field, double sigma_cells, float border,
+                              double truncation_sigmas) {
+  check_sigma("GaussianDiffusion.apply", sigma_cells, truncation_sigmas, border);
+  const int nx = field.nx(), ny = field.ny();
+  if (nx == 0 || ny == 0) return;
+  const int r = kernel_radius(sigma_cells, truncation_sigmas);
+  if (r == 0) return;  // σ = 0: the identity (B2)
+  // Taps in double, then rounded to float once (cached for repeated σ).
+  if (taps_.size() != static_cast<std::size_t>(2 * r + 1) || taps_sigma_ != sigma_cells ||
+      taps_truncation_ != truncation_sigmas) {
+    const std::vector<double> w = gaussian_taps(sigma_cells, truncation_sigmas);
+    taps_.assign(w.begin(), w.end());
+    taps_sigma_ = sigma_cells;
+    taps_truncation_ = truncation_sigmas;
+  }
+  const std::ptrdiff_t sstride = padded_stride(nx);
+  const int threads = std::max(1, omp_get_max_threads());
+  const std::ptrdiff_t pad_len = row_buffer_floats(nx, r);
+  // Grow-only buffers: after the first call on a grid no allocation happens.
+  // 16 floats of slack so that the scratch rows can start on a 64-byte line:
+  // the vertical pass then loads whole cache lines.
+  const std::size_t scratch_need = static_cast<std::size_t>(sstride) * (ny + 1) + 16;
+  if (scratch_.size() < scratch_need) scratch_.resize(scratch_need);
+  if (row_pad_.size() < static_cast<std::size_t>(threads * pad_len + 16)) {
+    row_pad_.resize(threads * pad_len + 16);
+  }
+  float* scratch = align_to_line(scratch_.data());
+  float* border_row = scratch + sstride * ny;
+  std::fill(border_row, border_row + sstride, border);
+  detail::apply_target_from_env();
+  HWY_DYNAMIC_DISPATCH(DiffuseImpl)(field.data(), field.stride(), nx, ny, taps_.data(), r, border,
+                                    scratch, sstride, align_to_line(row_pad_.data()), pad_len,
+                                    border_row,
+                                    threads);
+}
+
+void predict_potential_belief(GridView potential_belief, const BeliefParams& params,
+                              double elapsed_s, GaussianDiffusion& diffusion) {
+  const double sigma = diffusion_sigma_cells(params, elapsed_s, potential_belief.resolution());
+  diffusion.apply(potential_belief, sigma, params.prior, params.truncation_sigmas);
+}
+
+void clear_occupied(GridView potential_belief, ConstGridView occupancy, const BeliefParams& params) {
+  params.validate();
+  if (occupancy.nx() != potential_belief.nx() || occupancy.ny() != potential_belief.ny()) {
+    throw InvalidArgument("clear_occupied.occupancy: size differs from potential_belief");
+  }
+  if (!params.zero_occupied) return;
+  const float threshold = params.occupied_threshold;
+  for (int j = 0; j < potential_belief.ny(); ++j) {
+    float* m = potential_belief.row(j);
+    const float* o = occupancy.row(j);
+    for (int i = 0; i < potential_belief.nx(); ++i) m[i] = o[i] >= threshold ? 0.0f : m[i];
+  }
+}
+
+}  // namespace spot
+#endif  // HWY_ONCE
