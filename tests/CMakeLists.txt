@@ -10,8 +10,11 @@ foreach(src IN LISTS SPOT_TEST_SOURCES)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${SPOT_WARNINGS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE spot::spot GTest::gtest GTest::gtest_main
+  target_link_libraries(${name} PRIVATE spot::spot spot_tools GTest::gtest GTest::gtest_main
                         SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial embree)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
                        PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endforeach()
+
+# End-to-end checks of the spot CLI (exit codes, outputs, error messages).
+add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:spot_cli>)

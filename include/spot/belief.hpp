@@ -89,18 +89,37 @@ struct RecognizedObstacle {
   double radius = 0.3;        // m, footprint radius (used by the optimizer)
 };
 
-// Throws spot::InvalidArgument naming obstacles[k].field for non-finite
-// values, negative age, or a covariance that is not positive semidefinite.
+// Throws spot::InvalidArgument naming obstacles[k].field, e.g.
+// "obstacles[3].cov_xx: must be finite and in [0, 1e+12] (got -1)", unless:
+// |x|, |y| <= 1e9 m; vx, vy finite; cov_xx, cov_yy in [0, 1e12] m²; cov_xy
+// finite with cov_xy² <= cov_xx·cov_yy (positive semidefinite, up to a
+// relative slack of 1e-9·max(cov_xx, cov_yy)²); age_s in [0, 1e6] s;
+// radius finite >= 0.
 void validate_obstacles(std::span<const RecognizedObstacle> obstacles);
 
-// B4: M_r(x) = Σ_o N(x; p̂_o, Σ_o), Σ_o = P_o + ½σ_a t_o² I, each Gaussian cut
-// where its Mahalanobis distance exceeds truncation_sigmas (evaluated at cell
-// centres, summed in the order given). Overwrites `recognized_belief`.
+// B4: M_r(x) = Σ_o N(x; p̂_o, Σ_o), Σ_o = P_o + ½σ_a t_o² I, with N the
+// normalised 2-D density 1/(2π·sqrt(det Σ_o))·exp(−½ dᵀΣ_o⁻¹d), each
+// Gaussian cut (0) where dᵀΣ_o⁻¹d > truncation_sigmas², evaluated at cell
+// centres, summed in the order given. Overwrites `recognized_belief` (0 away
+// from every obstacle; the padding between rows is not touched).
+// Covariance floor: the eigenvalues of Σ_o are raised to at least (res/2)²
+// (same eigenvectors), so that a Dirac (P_o = 0, t_o = 0) or a rank-1 Σ_o
+// gives a finite blob of about one cell instead of NaN/inf: a point mass
+// cannot be rasterised on the grid. Σ_o with both eigenvalues >= (res/2)²
+// is used as is.
+// Preconditions (spot::InvalidArgument otherwise): params.validate(), a
+// valid geometry with resolution in [1e-6, 1e6] m, non-null data and
+// stride >= nx for a non-empty grid, validate_obstacles(obstacles).
+// Reference: double precision, every cell × every obstacle, O(nx·ny·n_o).
 void rasterize_recognized_reference(GridView recognized_belief,
                                     std::span<const RecognizedObstacle> obstacles,
                                     const BeliefParams& params);
-// Fast version: per-obstacle bounding box, SIMD exp over row spans, OpenMP
-// over rows. Tolerance: |fast − reference| ≤ 1e-5·(peak density) + 1e-7.
+// Fast version, same preconditions: per obstacle and row, only the chord of
+// its truncation ellipse; SIMD exp in float with row offsets taken in double
+// (accurate for any grid origin); OpenMP over rows; no heap allocation.
+// Cost O(nx·ny + Σ_o cells inside its ellipse). Bit-identical for any thread
+// count. Tolerance: |fast − reference| <= 1e-5·peak + 1e-7 per cell, peak =
+// max of the reference raster; the truncation decision is the reference's.
 void rasterize_recognized(GridView recognized_belief,
                           std::span<const RecognizedObstacle> obstacles,
                           const BeliefParams& params);

@@ -11,7 +11,7 @@
 namespace spot {
 
 // Largest number of azimuth bins a call accepts (ranges.size()).
-inline constexpr int kMaxAzimuthBins = 4096;
+inline constexpr int kMaxAzimuthBins = 2048;
 // Smallest bin width hfov / ranges.size() accepted, in rad. It keeps the bin
 // edge directions strictly ordered after rounding, which is what makes the bin
 // of a cell unique and the reference and fast kernels agree exactly.
@@ -84,7 +84,8 @@ void depth_to_azimuth_returns(const float* depth, int row_stride, const DepthInt
 
 // V2: visibility of a cell centre c, with d = c − camera (double precision),
 // n = ranges.size(), edge directions e_k = (cos a_k, sin a_k),
-// a_k = yaw − hfov/2 + k·hfov/n (k = 0..n), and cross(e, d) = e_x·d_y − e_y·d_x:
+// a_k = yaw' − hfov/2 + k·hfov/n (k = 0..n, yaw' = yaw reduced to [−π, π]),
+// and cross(e, d) = e_x·d_y − e_y·d_x:
 //   r_min² <= |d|² <= r_max²,  d·(cos yaw, sin yaw) > 0,
 //   cross(e_0, d) >= 0,  cross(e_n, d) < 0,
 //   |d|² < ranges[b]²  for the bin b with cross(e_b, d) >= 0 > cross(e_{b+1}, d).
@@ -94,9 +95,13 @@ void depth_to_azimuth_returns(const float* depth, int row_stride, const DepthInt
 // (counter-clockwise side); the camera's own position is never visible.
 //
 // mask ← 1 on visible cells, unchanged elsewhere. The reference tests every
-// cell (cost O(nx·ny)); the fast version visits only the rows and, per row,
-// the span the wedge can reach, tracking the bin incrementally along the row
-// (cost O(visible-wedge cells + rows)), and does not allocate.
+// cell (cost O(nx·ny)). The fast version visits only the rows the sector can
+// reach and, per row, the exact span of columns inside the disc and the wedge;
+// it classifies that span with SIMD (bin from a polynomial atan guess, settled
+// by the two cross products) and sets the visible cells with masked stores
+// (cost O(sector cells + rows), ~15 µs for 6 m / 87° / 128 bins at 0.1 m on
+// one core). It does not allocate (~50 KB of stack) and goes parallel over
+// rows only for sectors of more than ~16k cells.
 // Preconditions (else spot::InvalidArgument naming the field): valid fov and
 // grid geometry, finite pose, 1 <= ranges.size() <= kMaxAzimuthBins,
 // hfov/ranges.size() >= kMinAzimuthBinWidth, every ranges[k] >= 0 or +inf.

@@ -177,21 +177,17 @@ void VerticalBlockFixed(const float* const* HWY_RESTRICT src, float* const* HWY_
   }
 }
 
-// Picks the unrolled instantiation for the common radii (R = 18 is the
-// default σ = 4.47 cells at 4σ), the generic loop otherwise.
+// Picks the unrolled instantiation for the default radius (R = 18: σ = 4.47
+// cells cut at 4σ), the generic loop otherwise.
+// Only the default radius is unrolled (each instantiation is large; under
+// the sanitizers none is, to keep the asan build's compile time sane).
 template <int kBlock>
 void VerticalBlockAny(const float* const* src, float* const* out, int nx, int vec_end,
                       const float* w, int r) {
-  switch (r) {
-#define SPOT_RADIUS_CASE(R) \
-  case R:                   \
-    return VerticalBlockFixed<kBlock, R>(src, out, nx, vec_end, w);
-    SPOT_RADIUS_CASE(8) SPOT_RADIUS_CASE(12) SPOT_RADIUS_CASE(16) SPOT_RADIUS_CASE(17)
-    SPOT_RADIUS_CASE(18) SPOT_RADIUS_CASE(19) SPOT_RADIUS_CASE(20) SPOT_RADIUS_CASE(24)
-#undef SPOT_RADIUS_CASE
-    default:
-      return VerticalBlock<kBlock>(src, out, nx, vec_end, w, r);
-  }
+#if !defined(__SANITIZE_ADDRESS__)
+  if (r == 18) return VerticalBlockFixed<kBlock, 18>(src, out, nx, vec_end, w);
+#endif
+  VerticalBlock<kBlock>(src, out, nx, vec_end, w, r);
 }
 
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
@@ -438,8 +434,14 @@ void GaussianDiffusion::apply(GridView field, double sigma_cells, float border,
   // Taps in double, then rounded to float once (cached for repeated σ).
   if (taps_.size() != static_cast<std::size_t>(2 * r + 1) || taps_sigma_ != sigma_cells ||
       taps_truncation_ != truncation_sigmas) {
-    const std::vector<double> w = gaussian_taps(sigma_cells, truncation_sigmas);
-    taps_.assign(w.begin(), w.end());
+    // Same arithmetic as gaussian_taps(), without its vector: the taps
+    // change whenever the elapsed time does, and must not allocate.
+    taps_.resize(2 * r + 1);
+    double sum = 0.0;
+    for (int m = -r; m <= r; ++m) sum += std::exp(-0.5 * (m * m) / (sigma_cells * sigma_cells));
+    for (int m = -r; m <= r; ++m) {
+      taps_[m + r] = static_cast<float>(std::exp(-0.5 * (m * m) / (sigma_cells * sigma_cells)) / sum);
+    }
     taps_sigma_ = sigma_cells;
     taps_truncation_ = truncation_sigmas;
   }

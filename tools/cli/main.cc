@@ -1,3 +1,32 @@
-// The `spot` command line tool (placeholder until the subcommands land).
+// The `spot` command line tool: subcommand dispatch and the exit-status
+// convention (0 ok, 2 bad input, 1 internal failure).
 #include <cstdio>
-int main() { std::puts("spot"); return 0; }
+#include <exception>
+
+#include "spot/error.hpp"
+#include "tools/cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"spot — observation-aware planning kernels for a UAV with a steerable depth camera"};
+  app.require_subcommand(1);
+  spot::cli::Action action;
+  spot::cli::register_info(app, action);
+  spot::cli::register_demo(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    return action ? action() : 0;
+  } catch (const spot::InvalidArgument& e) {
+    std::fprintf(stderr, "spot: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "spot: internal error: %s\n", e.what());
+    return 1;
+  }
+}

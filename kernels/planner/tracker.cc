@@ -1,0 +1,327 @@
+// Tracker of recognized dynamic obstacles (include/spot/tracker.hpp,
+// docs/model.md K1–K7): constant-velocity Kalman filter per track, gated
+// greedy global-nearest-neighbour association, the replace rule with a
+// visibility margin, track creation and age-based dropping.
+#include "spot/tracker.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "spot/error.hpp"
+
+namespace spot {
+namespace {
+
+using Vec4 = Eigen::Matrix<double, 4, 1>;
+using Mat4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
+using Mat2 = Eigen::Matrix2d;
+using Mat42 = Eigen::Matrix<double, 4, 2>;
+
+Eigen::Map<Vec4> as_vec(std::array<double, 4>& a) { return Eigen::Map<Vec4>(a.data()); }
+Eigen::Map<const Vec4> as_vec(const std::array<double, 4>& a) {
+  return Eigen::Map<const Vec4>(a.data());
+}
+Eigen::Map<Mat4> as_mat(std::array<double, 16>& a) { return Eigen::Map<Mat4>(a.data()); }
+Eigen::Map<const Mat4> as_mat(const std::array<double, 16>& a) {
+  return Eigen::Map<const Mat4>(a.data());
+}
+
+// K1: F(Δt) = [[I, Δt·I], [0, I]] for the state (x, y, vx, vy).
+Mat4 transition(double dt) {
+  Mat4 f = Mat4::Identity();
+  f(0, 2) = dt;
+  f(1, 3) = dt;
+  return f;
+}
+
+// K2: continuous white-acceleration noise of density q integrated over Δt:
+// Q = q·[[Δt³/3·I, Δt²/2·I], [Δt²/2·I, Δt·I]]. Q(a) + F(a)Q(b)F(a)ᵀ = Q(a+b),
+// so predicting in one step or several gives the same covariance.
+Mat4 process_noise(double q, double dt) {
+  Mat4 m = Mat4::Zero();
+  const double a = q * dt * dt * dt / 3.0, b = q * dt * dt / 2.0, c = q * dt;
+  m(0, 0) = m(1, 1) = a;
+  m(0, 2) = m(2, 0) = m(1, 3) = m(3, 1) = b;
+  m(2, 2) = m(3, 3) = c;
+  return m;
+}
+
+Mat2 measurement_cov(const Detection& d) {
+  Mat2 r;
+  r << d.cov_xx, d.cov_xy, d.cov_xy, d.cov_yy;
+  return r;
+}
+
+[[noreturn]] void bad_detection(std::size_t k, const char* field, const char* rule, double v) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "detections[%zu].%s: %s (got %g)", k, field, rule, v);
+  throw InvalidArgument(buf);
+}
+
+void check_detections(std::span<const Detection> detections) {
+  for (std::size_t k = 0; k < detections.size(); ++k) {
+    const Detection& d = detections[k];
+    const char* coord = "must be finite and in [-1e+09, 1e+09]";
+    if (!std::isfinite(d.x) || std::abs(d.x) > 1e9) bad_detection(k, "x", coord, d.x);
+    if (!std::isfinite(d.y) || std::abs(d.y) > 1e9) bad_detection(k, "y", coord, d.y);
+    const char* var = "must be finite and in (0, 1e+12]";
+    if (!std::isfinite(d.cov_xx) || !(d.cov_xx > 0) || d.cov_xx > 1e12) {
+      bad_detection(k, "cov_xx", var, d.cov_xx);
+    }
+    if (!std::isfinite(d.cov_yy) || !(d.cov_yy > 0) || d.cov_yy > 1e12) {
+      bad_detection(k, "cov_yy", var, d.cov_yy);
+    }
+    if (!std::isfinite(d.cov_xy) || !(d.cov_xy * d.cov_xy < d.cov_xx * d.cov_yy)) {
+      bad_detection(k, "cov_xy", "must be finite with cov_xy^2 < cov_xx*cov_yy", d.cov_xy);
+    }
+    if (!std::isfinite(d.radius) || d.radius < 0 || d.radius > 1e3) {
+      bad_detection(k, "radius", "must be finite and in [0, 1000]", d.radius);
+    }
+  }
+}
+
+// Largest eigenvalue of the symmetric 2×2 [[a, b], [b, c]].
+double max_eigenvalue(double a, double b, double c) {
+  const double mean = 0.5 * (a + c), half = 0.5 * (a - c);
+  return mean + std::sqrt(half * half + b * b);
+}
+
+}  // namespace
+
+void TrackerParams::validate() const {
+  detail::require_range("TrackerParams", "accel_noise", accel_noise, 0.0, 1e3);
+  detail::require_range("TrackerParams", "initial_velocity_sigma", initial_velocity_sigma, 0.0,
+                        1e3);
+  detail::require_positive("TrackerParams", "initial_velocity_sigma", initial_velocity_sigma);
+  detail::require_non_negative("TrackerParams", "gate_distance", gate_distance);
+  detail::require_non_negative("TrackerParams", "gate_sigmas", gate_sigmas);
+  detail::require_range("TrackerParams", "missed_frames_to_remove", missed_frames_to_remove, 1.0,
+                        1000.0);
+  detail::require_positive("TrackerParams", "max_age", max_age);
+  detail::require_non_negative("TrackerParams", "min_separation", min_separation);
+  detail::require_non_negative("TrackerParams", "visibility_margin_sigmas",
+                               visibility_margin_sigmas);
+  detail::require_non_negative("TrackerParams", "max_visibility_margin", max_visibility_margin);
+}
+
+Tracker::Tracker(const TrackerParams& params, std::size_t capacity)
+    : params_(params), time_(-std::numeric_limits<double>::infinity()) {
+  params_.validate();
+  capacity = std::max<std::size_t>(capacity, 1);
+  tracks_.reserve(capacity);
+  predictions_.reserve(capacity);
+  pairs_.reserve(capacity * capacity);
+  track_taken_.reserve(capacity);
+  detection_taken_.reserve(capacity);
+  detection_ids_.reserve(capacity);
+  remove_.reserve(capacity);
+  obstacles_.reserve(capacity);
+  obstacle_ids_.reserve(capacity);
+}
+
+void Tracker::reset() {
+  tracks_.clear();
+  obstacles_.clear();
+  obstacle_ids_.clear();
+  detection_ids_.clear();
+  time_ = -std::numeric_limits<double>::infinity();
+}
+
+void Tracker::predict_to(double time) {
+  if (!std::isfinite(time) || time < time_) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "Tracker.time: must be finite and >= the tracker's time %g (got %g)", time_,
+                  time);
+    throw InvalidArgument(buf);
+  }
+  time_ = time;
+  const double max_age = params_.max_age;
+  std::erase_if(tracks_, [time, max_age](const TrackState& t) {
+    return time - t.last_detection_time > max_age;
+  });
+}
+
+void Tracker::update(double time, std::span<const Detection> detections,
+                     const VisibilityPredicate& is_visible) {
+  check_detections(detections);
+  predict_to(time);
+  const double q = params_.accel_noise * params_.accel_noise;
+  const std::size_t n_tracks = tracks_.size(), n_det = detections.size();
+
+  // K1, K2: prediction of every track to `time` from its posterior.
+  predictions_.resize(n_tracks);
+  for (std::size_t t = 0; t < n_tracks; ++t) {
+    const double dt = time - tracks_[t].last_detection_time;
+    const Mat4 f = transition(dt);
+    as_vec(predictions_[t].state) = f * as_vec(tracks_[t].state);
+    as_mat(predictions_[t].cov) = f * as_mat(tracks_[t].cov) * f.transpose() + process_noise(q, dt);
+  }
+
+  // K3: gated candidate pairs, sorted by distance (ties: track, detection).
+  pairs_.clear();
+  const double gate2 = params_.gate_distance * params_.gate_distance;
+  const double sigmas2 = params_.gate_sigmas * params_.gate_sigmas;
+  for (std::size_t t = 0; t < n_tracks; ++t) {
+    const Prediction& p = predictions_[t];
+    for (std::size_t d = 0; d < n_det; ++d) {
+      const double ex = detections[d].x - p.state[0], ey = detections[d].y - p.state[1];
+      const double d2 = ex * ex + ey * ey;
+      bool gated = d2 <= gate2;
+      if (!gated) {
+        const Mat2 s = as_mat(p.cov).topLeftCorner<2, 2>() + measurement_cov(detections[d]);
+        const Eigen::Vector2d e(ex, ey);
+        gated = e.dot(s.inverse() * e) <= sigmas2;
+      }
+      if (gated) {
+        pairs_.push_back({d2, static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(d)});
+      }
+    }
+  }
+  std::sort(pairs_.begin(), pairs_.end(), [](const Pair& a, const Pair& b) {
+    if (a.distance2 != b.distance2) return a.distance2 < b.distance2;
+    if (a.track != b.track) return a.track < b.track;
+    return a.detection < b.detection;
+  });
+  track_taken_.assign(n_tracks, 0);
+  detection_taken_.assign(n_det, -1);
+  for (const Pair& pair : pairs_) {
+    if (track_taken_[pair.track] || detection_taken_[pair.detection] >= 0) continue;
+    track_taken_[pair.track] = 1;
+    detection_taken_[pair.detection] = static_cast<std::int32_t>(pair.track);
+  }
+
+  // K4: Kalman update (Joseph form) of the associated tracks.
+  for (std::size_t d = 0; d < n_det; ++d) {
+    if (detection_taken_[d] < 0) continue;
+    TrackState& track = tracks_[static_cast<std::size_t>(detection_taken_[d])];
+    const Prediction& p = predictions_[static_cast<std::size_t>(detection_taken_[d])];
+    const Mat2 r = measurement_cov(detections[d]);
+    const Mat4 pm = as_mat(p.cov);
+    const Mat2 s = pm.topLeftCorner<2, 2>() + r;
+    const Mat42 k = pm.leftCols<2>() * s.inverse();
+    const Eigen::Vector2d innovation(detections[d].x - p.state[0], detections[d].y - p.state[1]);
+    as_vec(track.state) = as_vec(p.state) + k * innovation;
+    Mat4 ikh = Mat4::Identity();
+    ikh.leftCols<2>() -= k;
+    Mat4 post = ikh * pm * ikh.transpose() + k * r * k.transpose();
+    as_mat(track.cov) = 0.5 * (post + post.transpose());
+    track.last_detection_time = time;
+    track.radius = detections[d].radius;
+    track.missed_frames = 0;
+    ++track.detections;
+  }
+
+  // K5: replace rule for the tracks no detection updated.
+  remove_.assign(n_tracks, 0);
+  for (std::size_t t = 0; t < n_tracks; ++t) {
+    if (track_taken_[t]) continue;
+    TrackState& track = tracks_[t];
+    bool visible = static_cast<bool>(is_visible);
+    if (visible) {
+      const Prediction& p = predictions_[t];
+      const double px = p.state[0], py = p.state[1];
+      const double sigma = std::sqrt(std::max(0.0, max_eigenvalue(p.cov[0], p.cov[1], p.cov[5])));
+      const double margin = std::min(track.radius + params_.visibility_margin_sigmas * sigma,
+                                     params_.max_visibility_margin);
+      visible = is_visible(px, py);
+      constexpr double kDiag = 0.70710678118654752;
+      constexpr double kDirX[8] = {1, kDiag, 0, -kDiag, -1, -kDiag, 0, kDiag};
+      constexpr double kDirY[8] = {0, kDiag, 1, kDiag, 0, -kDiag, -1, -kDiag};
+      for (int k = 0; k < 8 && visible && margin > 0; ++k) {
+        visible = is_visible(px + margin * kDirX[k], py + margin * kDirY[k]);
+      }
+    }
+    if (visible) {
+      if (++track.missed_frames >= params_.missed_frames_to_remove) remove_[t] = 1;
+    } else {
+      track.missed_frames = 0;  // no evidence this frame: the count restarts
+    }
+  }
+
+  // K6: new tracks for detections no track took, unless one is near.
+  detection_ids_.assign(n_det, kNoTrack);
+  for (std::size_t d = 0; d < n_det; ++d) {
+    if (detection_taken_[d] >= 0) {
+      detection_ids_[d] = tracks_[static_cast<std::size_t>(detection_taken_[d])].id;
+    }
+  }
+  const double sep2 = params_.min_separation * params_.min_separation;
+  const std::size_t existing = n_tracks;
+  for (std::size_t d = 0; d < n_det; ++d) {
+    if (detection_taken_[d] >= 0) continue;
+    const Detection& det = detections[d];
+    bool near = false;
+    for (std::size_t t = 0; t < tracks_.size() && !near; ++t) {
+      if (t < existing && remove_[t]) continue;  // replaced: the detection takes its place
+      // Current position: posterior if updated now, else the prediction.
+      const bool fresh = t >= existing || track_taken_[t];
+      const double tx = fresh ? tracks_[t].state[0] : predictions_[t].state[0];
+      const double ty = fresh ? tracks_[t].state[1] : predictions_[t].state[1];
+      near = (det.x - tx) * (det.x - tx) + (det.y - ty) * (det.y - ty) <= sep2;
+    }
+    if (near) continue;
+    TrackState track;
+    track.id = next_id_++;
+    track.state = {det.x, det.y, 0.0, 0.0};
+    track.cov.fill(0.0);
+    const double v2 = params_.initial_velocity_sigma * params_.initial_velocity_sigma;
+    track.cov[0] = det.cov_xx;
+    track.cov[1] = track.cov[4] = det.cov_xy;
+    track.cov[5] = det.cov_yy;
+    track.cov[10] = track.cov[15] = v2;
+    track.last_detection_time = time;
+    track.radius = det.radius;
+    track.detections = 1;
+    tracks_.push_back(track);
+    remove_.push_back(0);
+    detection_ids_[d] = track.id;
+  }
+
+  // Stable removal keeps the tracks in id order.
+  std::size_t w = 0;
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    if (!remove_[t]) tracks_[w++] = tracks_[t];
+  }
+  tracks_.resize(w);
+}
+
+std::span<const RecognizedObstacle> Tracker::obstacles(double now) {
+  if (!std::isfinite(now) || now < time_) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "Tracker.now: must be finite and >= the tracker's time %g (got %g)", time_, now);
+    throw InvalidArgument(buf);
+  }
+  const double q = params_.accel_noise * params_.accel_noise;
+  obstacles_.clear();
+  obstacle_ids_.clear();
+  for (const TrackState& track : tracks_) {
+    const double age = now - track.last_detection_time;
+    if (age > params_.max_age) continue;
+    // K7: p̂ = F(t_o)·x⁺, P_o = [F(t_o) P⁺ F(t_o)ᵀ (+ Q(t_o))]_pos.
+    const Mat4 f = transition(age);
+    const Vec4 x = f * as_vec(track.state);
+    Mat4 p = f * as_mat(track.cov) * f.transpose();
+    if (params_.report_process_noise) p += process_noise(q, age);
+    RecognizedObstacle o;
+    o.x = x(0);
+    o.y = x(1);
+    o.vx = x(2);
+    o.vy = x(3);
+    o.cov_xx = p(0, 0);
+    o.cov_xy = 0.5 * (p(0, 1) + p(1, 0));
+    o.cov_yy = p(1, 1);
+    o.age_s = age;
+    o.radius = track.radius;
+    obstacles_.push_back(o);
+    obstacle_ids_.push_back(track.id);
+  }
+  return obstacles_;
+}
+
+}  // namespace spot

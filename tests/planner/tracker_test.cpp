@@ -1,0 +1,466 @@
+// Tests for the recognized-obstacle tracker (K1–K7) on synthetic detection
+// streams at 30 Hz with σ 0.05 m centroid noise (SPEC 4): convergence,
+// crossing identities, occlusion gaps, the replace rule and its FoV margin,
+// age dropping, bad inputs, determinism, allocation-free steady state.
+#include "spot/tracker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "common/allocation_counter.hpp"
+#include "spot/error.hpp"
+
+namespace spot {
+namespace {
+
+constexpr double kFrame = 1.0 / 30.0;
+constexpr double kSigma = 0.05;
+
+struct Walker {
+  double x0, y0, vx, vy;
+  double x(double t) const { return x0 + vx * t; }
+  double y(double t) const { return y0 + vy * t; }
+};
+
+Detection detect(double x, double y, std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, kSigma);
+  Detection d;
+  d.x = x + n(rng);
+  d.y = y + n(rng);
+  d.cov_xx = d.cov_yy = kSigma * kSigma;
+  return d;
+}
+
+const VisibilityPredicate kAllVisible = [](double, double) { return true; };
+const VisibilityPredicate kNothingVisible = [](double, double) { return false; };
+
+// A camera at the origin looking along +x: 87° HFOV, range [0.2, 6] m.
+bool in_fov(double x, double y) {
+  const double r = std::hypot(x, y);
+  const double half = 87.0 / 2.0 * std::numbers::pi / 180.0;
+  return r >= 0.2 && r <= 6.0 && std::abs(std::atan2(y, x)) <= half;
+}
+
+template <typename F>
+void expect_throws_naming(F&& fn, const std::string& field) {
+  try {
+    fn();
+    ADD_FAILURE() << "no exception; expected one naming " << field;
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
+TEST(Tracker, SinglePedestrianVelocityConvergesAndCovarianceShrinks) {
+  const Walker w{-1.0, 2.0, 1.2 * std::cos(0.3), 1.2 * std::sin(0.3)};
+  double sum_err2 = 0.0;
+  const int seeds = 40;
+  for (int seed = 0; seed < seeds; ++seed) {
+    std::mt19937 rng(seed);
+    Tracker tracker;
+    double first_cov = 0.0, prev_cov = std::numeric_limits<double>::infinity();
+    int shrinking = 0;
+    for (int k = 0; k <= 30; ++k) {
+      const double t = k * kFrame;
+      const Detection d = detect(w.x(t), w.y(t), rng);
+      tracker.update(t, std::span<const Detection>(&d, 1), kAllVisible);
+      const auto obs = tracker.obstacles(t);
+      ASSERT_EQ(obs.size(), 1u);
+      EXPECT_EQ(tracker.obstacle_ids()[0], 0u);
+      EXPECT_EQ(obs[0].age_s, 0.0);
+      if (k == 0) first_cov = obs[0].cov_xx;
+      shrinking += obs[0].cov_xx < prev_cov;
+      prev_cov = obs[0].cov_xx;
+    }
+    const auto o = tracker.obstacles(1.0)[0];
+    const double err = std::hypot(o.vx - w.vx, o.vy - w.vy);
+    sum_err2 += err * err;
+    EXPECT_LT(err, 0.2) << "seed " << seed;
+    // The position covariance shrinks below the measurement noise.
+    EXPECT_NEAR(first_cov, kSigma * kSigma, 1e-15);
+    EXPECT_LT(o.cov_xx, 0.5 * first_cov);
+    EXPECT_LT(o.cov_yy, 0.5 * first_cov);
+    EXPECT_GE(shrinking, 28);
+    EXPECT_LT(std::hypot(o.x - w.x(1.0), o.y - w.y(1.0)), 0.1);
+  }
+  // RMS velocity error after 1 s: within 0.1 m/s.
+  EXPECT_LT(std::sqrt(sum_err2 / seeds), 0.1);
+}
+
+TEST(Tracker, CrossingPedestriansKeepTheirIdentities) {
+  // A walks +x at 1.2 m/s, B walks +y at 0.7 m/s; their paths cross at the
+  // origin `lag` s apart: closest approach 0.605·lag m (0.6 m: two 0.3 m
+  // bodies touching; 0.3 m: overlapping). Detections come in either order.
+  for (const double lag : {1.0, 0.5}) {
+    for (int seed = 0; seed < 20; ++seed) {
+      SCOPED_TRACE("lag " + std::to_string(lag) + " seed " + std::to_string(seed));
+      std::mt19937 rng(100 + seed);
+      const Walker a{-3.6, 0.0, 1.2, 0.0};
+      const Walker b{0.0, -0.7 * (3.0 + lag), 0.0, 0.7};
+      Tracker tracker;
+      std::uint32_t id_a = kNoTrack, id_b = kNoTrack;
+      for (int k = 0; k <= 180; ++k) {
+        const double t = k * kFrame;
+        Detection d[2] = {detect(a.x(t), a.y(t), rng), detect(b.x(t), b.y(t), rng)};
+        const bool swap = k % 2 == 1;
+        if (swap) std::swap(d[0], d[1]);
+        tracker.update(t, d, kAllVisible);
+        ASSERT_EQ(tracker.size(), 2u) << "t=" << t;
+        const auto ids = tracker.detection_track_ids();
+        const std::uint32_t got_a = ids[swap ? 1 : 0], got_b = ids[swap ? 0 : 1];
+        if (k == 0) {
+          id_a = got_a;
+          id_b = got_b;
+          ASSERT_NE(id_a, id_b);
+        }
+        ASSERT_EQ(got_a, id_a) << "t=" << t;
+        ASSERT_EQ(got_b, id_b) << "t=" << t;
+      }
+      // Velocities are still the right ones after the crossing.
+      const auto obs = tracker.obstacles(6.0);
+      const auto ids = tracker.obstacle_ids();
+      for (std::size_t k = 0; k < obs.size(); ++k) {
+        const Walker& w = ids[k] == id_a ? a : b;
+        EXPECT_LT(std::hypot(obs[k].vx - w.vx, obs[k].vy - w.vy), 0.25);
+      }
+    }
+  }
+}
+
+TEST(Tracker, OcclusionGapTrackSurvivesAndIsReassociated) {
+  const Walker w{0.0, 0.0, 1.2, 0.0};
+  std::mt19937 rng(7);
+  Tracker tracker;
+  double t = 0.0;
+  for (int k = 0; k <= 60; ++k) {  // 2 s of detections
+    t = k * kFrame;
+    const Detection d = detect(w.x(t), w.y(t), rng);
+    tracker.update(t, std::span<const Detection>(&d, 1), kAllVisible);
+  }
+  const double last_seen = t;
+  const std::uint32_t id = tracker.tracks()[0].id;
+  double prev_cov = tracker.obstacles(t)[0].cov_xx, prev_age = 0.0;
+  for (int k = 61; k <= 90; ++k) {  // 1 s occluded: no detections, not visible
+    t = k * kFrame;
+    tracker.update(t, {}, kNothingVisible);
+    const auto obs = tracker.obstacles(t);
+    ASSERT_EQ(obs.size(), 1u);
+    EXPECT_NEAR(obs[0].age_s, t - last_seen, 1e-12);
+    EXPECT_GT(obs[0].age_s, prev_age);
+    EXPECT_GT(obs[0].cov_xx, prev_cov);
+    prev_age = obs[0].age_s;
+    prev_cov = obs[0].cov_xx;
+    // Predicted along the velocity.
+    EXPECT_LT(std::abs(obs[0].x - w.x(t)), 0.15);
+  }
+  for (int k = 91; k <= 120; ++k) {
+    t = k * kFrame;
+    const Detection d = detect(w.x(t), w.y(t), rng);
+    tracker.update(t, std::span<const Detection>(&d, 1), kAllVisible);
+    ASSERT_EQ(tracker.size(), 1u);
+    EXPECT_EQ(tracker.detection_track_ids()[0], id);
+  }
+  EXPECT_EQ(tracker.obstacles(t)[0].age_s, 0.0);
+  EXPECT_LT(tracker.obstacles(t)[0].cov_xx, prev_cov);
+}
+
+TEST(Tracker, IntermediateFramesDoNotChangeThePrediction) {
+  // Predictions are taken from the last posterior in one step (K1, K2), so
+  // empty, invisible frames in between leave the result unchanged.
+  std::mt19937 rng(2);
+  Tracker a, b;
+  for (int k = 0; k <= 20; ++k) {
+    const Detection d = detect(0.9 * k * kFrame, 0.3 * k * kFrame, rng);
+    a.update(k * kFrame, std::span<const Detection>(&d, 1), kAllVisible);
+    b.update(k * kFrame, std::span<const Detection>(&d, 1), kAllVisible);
+  }
+  for (int k = 21; k < 50; ++k) a.update(k * kFrame, {}, kNothingVisible);
+  const Detection d = detect(0.9 * 50 * kFrame, 0.3 * 50 * kFrame, rng);
+  a.update(50 * kFrame, std::span<const Detection>(&d, 1), kAllVisible);
+  b.update(50 * kFrame, std::span<const Detection>(&d, 1), kAllVisible);
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(a.tracks()[0].state, b.tracks()[0].state);
+  EXPECT_EQ(a.tracks()[0].cov, b.tracks()[0].cov);
+}
+
+TEST(Tracker, MahalanobisGateWidensForLongUnobservedTracks) {
+  for (const double sigmas : {3.0, 0.0}) {
+    TrackerParams p;
+    p.gate_sigmas = sigmas;
+    Tracker tracker(p);
+    std::mt19937 rng(5);
+    for (int k = 0; k <= 60; ++k) {
+      const Detection d = detect(1.2 * k * kFrame, 0.0, rng);
+      tracker.update(k * kFrame, std::span<const Detection>(&d, 1), kAllVisible);
+    }
+    tracker.predict_to(6.0);  // 4 s unobserved
+    const auto predicted = tracker.obstacles(6.0)[0];
+    ASSERT_GT(std::sqrt(predicted.cov_yy), 0.3);
+    // Re-detected 1.5 m off the prediction: outside gate_distance.
+    const Detection d{predicted.x, predicted.y + 1.5};
+    tracker.update(6.0, std::span<const Detection>(&d, 1), kNothingVisible);
+    if (sigmas > 0) {
+      EXPECT_EQ(tracker.size(), 1u);
+      EXPECT_EQ(tracker.detection_track_ids()[0], 0u);
+    } else {
+      EXPECT_EQ(tracker.size(), 2u);
+      EXPECT_EQ(tracker.detection_track_ids()[0], 1u);
+    }
+  }
+}
+
+TEST(Tracker, ReportedCovarianceWithAndWithoutProcessNoise) {
+  TrackerParams with;
+  with.report_process_noise = true;
+  Tracker a, b(with);
+  std::mt19937 rng(1);
+  for (int k = 0; k <= 30; ++k) {
+    const Detection d = detect(1.0 + 0.5 * k * kFrame, 2.0, rng);
+    a.update(k * kFrame, std::span<const Detection>(&d, 1), kAllVisible);
+    b.update(k * kFrame, std::span<const Detection>(&d, 1), kAllVisible);
+  }
+  const auto oa = a.obstacles(2.0)[0], ob = b.obstacles(2.0)[0];
+  EXPECT_EQ(oa.x, ob.x);
+  EXPECT_EQ(oa.vx, ob.vx);
+  // Q(t_o) adds q·t_o³/3 to each position variance (K2).
+  const double q = with.accel_noise * with.accel_noise, to = 1.0;
+  EXPECT_NEAR(ob.cov_xx - oa.cov_xx, q * to * to * to / 3.0, 1e-12);
+  EXPECT_NEAR(ob.cov_yy - oa.cov_yy, q * to * to * to / 3.0, 1e-12);
+  EXPECT_NEAR(ob.cov_xy, oa.cov_xy, 1e-15);
+  // Both satisfy the obstacle contract of M_r.
+  validate_obstacles(a.obstacles(2.0));
+  validate_obstacles(b.obstacles(2.0));
+}
+
+TEST(Tracker, ReplaceRuleRemovesUndetectedVisibleTrack) {
+  Tracker tracker;
+  const Detection d{2.0, 0.0};
+  tracker.update(0.0, std::span<const Detection>(&d, 1), in_fov);
+  ASSERT_EQ(tracker.size(), 1u);
+  tracker.update(kFrame, {}, in_fov);  // 1st missed frame
+  EXPECT_EQ(tracker.size(), 1u);
+  EXPECT_EQ(tracker.tracks()[0].missed_frames, 1);
+  tracker.update(2 * kFrame, {}, in_fov);  // 2nd: removed
+  EXPECT_EQ(tracker.size(), 0u);
+  EXPECT_TRUE(tracker.obstacles(2 * kFrame).empty());
+}
+
+TEST(Tracker, ReplaceRuleNeedsConsecutiveFrames) {
+  Tracker tracker;
+  const Detection d{2.0, 0.0};
+  tracker.update(0.0, std::span<const Detection>(&d, 1), in_fov);
+  tracker.update(kFrame, {}, in_fov);               // missed, visible
+  tracker.update(2 * kFrame, {}, kNothingVisible);  // occluded: count restarts
+  tracker.update(3 * kFrame, {}, in_fov);           // missed, visible
+  EXPECT_EQ(tracker.size(), 1u);
+  tracker.update(4 * kFrame, {}, in_fov);
+  EXPECT_EQ(tracker.size(), 0u);
+  // A detection in between also restarts the count.
+  tracker.update(5 * kFrame, std::span<const Detection>(&d, 1), in_fov);
+  tracker.update(6 * kFrame, {}, in_fov);
+  tracker.update(7 * kFrame, std::span<const Detection>(&d, 1), in_fov);
+  tracker.update(8 * kFrame, {}, in_fov);
+  EXPECT_EQ(tracker.size(), 1u);
+}
+
+TEST(Tracker, TrackAtFovEdgeIsNotRemoved) {
+  const double half = 87.0 / 2.0 * std::numbers::pi / 180.0;
+  // Positions at 3 m range: on the edge, just inside (0.1 m < radius 0.3 m),
+  // just outside, and well inside (0.8 m from the edge).
+  struct Case {
+    double inside_m;
+    bool removed;
+  };
+  for (const Case c : {Case{0.0, false}, Case{0.1, false}, Case{-0.1, false}, Case{0.8, true}}) {
+    SCOPED_TRACE("inside by " + std::to_string(c.inside_m) + " m");
+    // Point at range 3 m whose distance to the edge ray is inside_m.
+    const double angle = half - std::asin(c.inside_m / 3.0);
+    const Detection d{3.0 * std::cos(angle), 3.0 * std::sin(angle)};
+    Tracker tracker;
+    tracker.update(0.0, std::span<const Detection>(&d, 1), in_fov);
+    for (int k = 1; k <= 10; ++k) tracker.update(k * kFrame, {}, in_fov);
+    EXPECT_EQ(tracker.size(), c.removed ? 0u : 1u);
+  }
+  // With no margin at all the point just inside is removed.
+  TrackerParams p;
+  p.max_visibility_margin = 0.0;
+  Tracker tracker(p);
+  const double angle = half - std::asin(0.1 / 3.0);
+  const Detection d{3.0 * std::cos(angle), 3.0 * std::sin(angle)};
+  tracker.update(0.0, std::span<const Detection>(&d, 1), in_fov);
+  tracker.update(kFrame, {}, in_fov);
+  tracker.update(2 * kFrame, {}, in_fov);
+  EXPECT_EQ(tracker.size(), 0u);
+}
+
+TEST(Tracker, EmptyPredicateNeverRemoves) {
+  Tracker tracker;
+  const Detection d{2.0, 0.0};
+  tracker.update(0.0, std::span<const Detection>(&d, 1), nullptr);
+  for (int k = 1; k <= 20; ++k) tracker.update(k * kFrame, {}, VisibilityPredicate{});
+  EXPECT_EQ(tracker.size(), 1u);
+}
+
+TEST(Tracker, TracksOlderThanMaxAgeAreDropped) {
+  Tracker tracker;
+  const Detection d{10.0, 0.0};
+  tracker.update(1.0, std::span<const Detection>(&d, 1), kNothingVisible);
+  tracker.predict_to(5.9);
+  EXPECT_EQ(tracker.size(), 1u);
+  EXPECT_EQ(tracker.obstacles(6.0).size(), 1u);   // age exactly max_age: kept
+  EXPECT_EQ(tracker.obstacles(6.01).size(), 0u);  // left out of the report
+  EXPECT_EQ(tracker.size(), 1u);
+  tracker.update(6.05, {}, kNothingVisible);
+  EXPECT_EQ(tracker.size(), 0u);
+}
+
+TEST(Tracker, NewPedestrianStartsNewTrackAndSplitDetectionsDoNot) {
+  Tracker tracker;
+  const Detection d1[1] = {{1.0, 1.0}};
+  tracker.update(0.0, d1, kAllVisible);
+  // A second body 3 m away, and a split detection 0.2 m from the new one.
+  const Detection d2[3] = {{1.0, 1.0}, {4.0, 1.0}, {4.2, 1.0}};
+  tracker.update(kFrame, d2, kAllVisible);
+  ASSERT_EQ(tracker.size(), 2u);
+  EXPECT_EQ(tracker.tracks()[0].id, 0u);
+  EXPECT_EQ(tracker.tracks()[1].id, 1u);
+  const auto ids = tracker.detection_track_ids();
+  EXPECT_EQ(ids[0], 0u);
+  EXPECT_EQ(ids[1], 1u);
+  EXPECT_EQ(ids[2], kNoTrack);
+  // A detection far outside the gate replaces the track in view: new id.
+  const Detection d3[2] = {{1.0, 1.0}, {5.5, 1.0}};
+  tracker.update(2 * kFrame, d3, kAllVisible);
+  tracker.update(3 * kFrame, d3, kAllVisible);
+  EXPECT_EQ(tracker.size(), 2u);
+  EXPECT_EQ(tracker.tracks()[0].id, 0u);
+  EXPECT_EQ(tracker.tracks()[1].id, 2u);
+}
+
+TEST(Tracker, ReversingPedestrianKeepsIdAndFollows) {
+  std::mt19937 rng(3);
+  Tracker tracker;
+  for (int k = 0; k <= 180; ++k) {
+    const double t = k * kFrame;
+    const double x = t < 3.0 ? 1.2 * t : 3.6 - 1.2 * (t - 3.0);
+    const Detection d = detect(x, 0.0, rng);
+    tracker.update(t, std::span<const Detection>(&d, 1), kAllVisible);
+    ASSERT_EQ(tracker.size(), 1u);
+    ASSERT_EQ(tracker.detection_track_ids()[0], 0u) << t;
+  }
+  EXPECT_NEAR(tracker.obstacles(6.0)[0].vx, -1.2, 0.2);
+}
+
+TEST(Tracker, DeterministicOnTheSameStream) {
+  auto run = [] {
+    std::mt19937 rng(9);
+    Tracker tracker;
+    std::vector<RecognizedObstacle> out;
+    for (int k = 0; k < 120; ++k) {
+      const double t = k * kFrame;
+      std::vector<Detection> d;
+      for (int p = 0; p < 5; ++p) {
+        if ((k + p) % 7 == 0) continue;
+        d.push_back(detect(p * 1.5 + 0.8 * t, std::sin(p + t), rng));
+      }
+      tracker.update(t, d, in_fov);
+      for (const auto& o : tracker.obstacles(t)) out.push_back(o);
+    }
+    return out;
+  };
+  const auto a = run(), b = run();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].x, b[k].x);
+    EXPECT_EQ(a[k].vy, b[k].vy);
+    EXPECT_EQ(a[k].cov_xy, b[k].cov_xy);
+  }
+}
+
+TEST(Tracker, SteadyStateDoesNotAllocate) {
+  Tracker tracker;
+  std::mt19937 rng(4);
+  const VisibilityPredicate visible = in_fov;
+  std::vector<Detection> d(8);
+  auto fill = [&](double t) {
+    for (int p = 0; p < 8; ++p) d[p] = detect(1.0 + 0.5 * p, -2.0 + 0.6 * p + 0.3 * t, rng);
+  };
+  for (int k = 0; k < 10; ++k) {
+    fill(k * kFrame);
+    tracker.update(k * kFrame, d, visible);
+  }
+  ASSERT_EQ(tracker.size(), 8u);
+  const long before = test::allocation_count();
+  for (int k = 10; k < 40; ++k) {
+    fill(k * kFrame);
+    tracker.update(k * kFrame, d, visible);
+    ASSERT_EQ(tracker.obstacles(k * kFrame).size(), 8u);
+  }
+  EXPECT_EQ(test::allocation_count() - before, 0);
+}
+
+TEST(Tracker, BadInputsThrowNamingTheField) {
+  Tracker tracker;
+  Detection d[2] = {{1.0, 1.0}, {2.0, 2.0}};
+  d[1].x = std::nan("");
+  expect_throws_naming([&] { tracker.update(0.0, d, kAllVisible); }, "detections[1].x");
+  EXPECT_EQ(tracker.size(), 0u);  // nothing changed
+  d[1] = {2.0, 2.0};
+  d[0].cov_xx = -1.0;
+  expect_throws_naming([&] { tracker.update(0.0, d, kAllVisible); }, "detections[0].cov_xx");
+  d[0] = {1.0, 1.0};
+  d[0].cov_yy = 0.0;
+  expect_throws_naming([&] { tracker.update(0.0, d, kAllVisible); }, "detections[0].cov_yy");
+  d[0] = {1.0, 1.0};
+  d[0].cov_xy = 0.0025;  // = sqrt(cov_xx·cov_yy): singular
+  expect_throws_naming([&] { tracker.update(0.0, d, kAllVisible); }, "detections[0].cov_xy");
+  d[0] = {1.0, 1.0};
+  d[0].radius = -0.1;
+  expect_throws_naming([&] { tracker.update(0.0, d, kAllVisible); }, "detections[0].radius");
+  d[0] = {1.0, INFINITY};
+  expect_throws_naming([&] { tracker.update(0.0, d, kAllVisible); }, "detections[0].y");
+
+  d[0] = {1.0, 1.0};
+  tracker.update(1.0, d, kAllVisible);
+  expect_throws_naming([&] { tracker.update(0.5, d, kAllVisible); }, "Tracker.time");
+  expect_throws_naming([&] { tracker.predict_to(std::nan("")); }, "Tracker.time");
+  expect_throws_naming([&] { tracker.obstacles(0.9); }, "Tracker.now");
+
+  TrackerParams p;
+  p.accel_noise = -1.0;
+  expect_throws_naming([&] { Tracker t(p); }, "TrackerParams.accel_noise");
+  p = {};
+  p.initial_velocity_sigma = 0.0;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.initial_velocity_sigma");
+  p = {};
+  p.gate_distance = std::nan("");
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.gate_distance");
+  p = {};
+  p.gate_sigmas = -3.0;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.gate_sigmas");
+  p = {};
+  p.missed_frames_to_remove = 0;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.missed_frames_to_remove");
+  p = {};
+  p.max_age = 0.0;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.max_age");
+  p = {};
+  p.min_separation = -1.0;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.min_separation");
+  p = {};
+  p.visibility_margin_sigmas = INFINITY;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.visibility_margin_sigmas");
+  p = {};
+  p.max_visibility_margin = -0.5;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.max_visibility_margin");
+}
+
+}  // namespace
+}  // namespace spot

@@ -1,0 +1,18 @@
+// Subcommands of the `spot` CLI. Each registers itself on the CLI11 app and
+// returns the process exit status: 0 success, 2 bad input (one-line reason
+// on stderr naming the file and key), 1 internal failure (SPEC 7).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace spot::cli {
+
+// Set by a subcommand's callback; main() returns it.
+using Action = std::function<int()>;
+
+void register_info(CLI::App& app, Action& action);
+void register_demo(CLI::App& app, Action& action);
+
+}  // namespace spot::cli
