@@ -1,0 +1,359 @@
+// The static occupancy grid as an Embree scene (include/spot/camera_yaw.hpp,
+// OcclusionScene): a SIMD scan turns the grid into one bitmask per row, the
+// bitmask is compared with the previous one (no change: no rebuild), runs of
+// occupied cells are merged with identical runs of the next rows into boxes,
+// each box becomes four vertical quads (z ∈ [−1, 1]) in coordinates relative
+// to the grid origin, and the BVH is rebuilt. Rays are cast in the plane z = 0
+// in 16-ray packets.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernels/visibility/occlusion_scene.cc"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+HWY_BEFORE_NAMESPACE();
+namespace spot {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// bits[j·words + q] bit b is set iff cell (64q + b, j) holds a value >=
+// threshold. Lanes (1, 4, 8 or 16) divide 64, so a vector's mask never
+// straddles two words.
+void OccupancyBitsImpl(const float* HWY_RESTRICT data, std::ptrdiff_t stride, int nx, int ny,
+                       float threshold, std::uint64_t* HWY_RESTRICT bits, int words) {
+  const hn::ScalableTag<float> d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const auto thr = hn::Set(d, threshold);
+  for (int j = 0; j < ny; ++j) {
+    const float* row = data + static_cast<std::ptrdiff_t>(j) * stride;
+    std::uint64_t* w = bits + static_cast<std::ptrdiff_t>(j) * words;
+    std::memset(w, 0, sizeof(std::uint64_t) * static_cast<std::size_t>(words));
+    int i = 0;
+    for (; i + lanes <= nx; i += lanes) {
+      const auto occupied = hn::LoadU(d, row + i) >= thr;
+      std::uint64_t b = 0;
+      hn::StoreMaskBits(d, occupied, reinterpret_cast<std::uint8_t*>(&b));
+      w[i >> 6] |= b << (i & 63);
+    }
+    for (; i < nx; ++i) {
+      if (row[i] >= threshold) w[i >> 6] |= std::uint64_t{1} << (i & 63);
+    }
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace spot
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "kernels/common/dispatch_internal.hpp"
+#include "spot/camera_yaw.hpp"
+#include "spot/error.hpp"
+
+namespace spot {
+
+HWY_EXPORT(OccupancyBitsImpl);
+
+namespace {
+
+// Calls f(i0, i1) for every maximal run [i0, i1) of set bits of one row.
+template <typename F>
+void for_each_run(const std::uint64_t* w, int words, int nx, F&& f) {
+  bool inside = false;
+  int start = 0;
+  for (int q = 0; q < words; ++q) {
+    const std::uint64_t word = w[q];
+    std::uint64_t flips = inside ? ~word : word;  // bits where the state changes
+    while (flips != 0) {
+      const int b = std::countr_zero(flips);
+      if (inside) {
+        f(start, q * 64 + b);
+      } else {
+        start = q * 64 + b;
+      }
+      inside = !inside;
+      const std::uint64_t above = b == 63 ? 0 : ~std::uint64_t{0} << (b + 1);
+      flips = (inside ? ~word : word) & above;
+    }
+  }
+  if (inside) f(start, nx);
+}
+
+[[noreturn]] void embree_failure(RTCDevice device, const char* where) {
+  throw std::runtime_error(std::string("OcclusionScene: Embree error ") +
+                           std::to_string(static_cast<int>(rtcGetDeviceError(device))) + " in " +
+                           where);
+}
+
+}  // namespace
+
+struct OcclusionScene::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  unsigned geometry_id = RTC_INVALID_GEOMETRY_ID;
+
+  GridGeometry geometry{};
+  float threshold = 0.0f;
+  bool built = false;
+  bool has_version = false;
+  std::uint64_t version = 0;
+  std::int64_t rebuilds = 0;
+
+  int words = 0;                     // 64-bit words per bitmask row
+  std::vector<std::uint64_t> bits;   // occupied cells of the scene, ny·words
+  std::vector<std::uint64_t> fresh;  // scan of the grid being updated to
+  std::vector<OccupancyBox> boxes;
+  std::vector<OccupancyBox> open, next_open;  // boxes still growing upwards
+  std::vector<float> vertices;                // 8 per box (x, y, z), +1 float of padding
+  std::vector<std::uint32_t> indices;         // 4 quads per box
+
+  Impl() {
+    device = rtcNewDevice("threads=1");
+    if (device == nullptr) throw std::runtime_error("OcclusionScene: rtcNewDevice failed");
+    scene = rtcNewScene(device);
+    if (scene == nullptr) {
+      rtcReleaseDevice(device);
+      throw std::runtime_error("OcclusionScene: rtcNewScene failed");
+    }
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
+    rtcCommitScene(scene);
+  }
+  ~Impl() {
+    rtcReleaseScene(scene);
+    rtcReleaseDevice(device);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  bool is_occupied(int i, int j) const {
+    if (!built || !geometry.contains(i, j)) return false;
+    return (bits[static_cast<std::size_t>(j) * words + (i >> 6)] >> (i & 63)) & 1u;
+  }
+
+  // Runs → boxes: a run continues the box above-left of it when both cover
+  // exactly the same columns; boxes come out in a fixed order.
+  void merge_boxes() {
+    boxes.clear();
+    open.clear();
+    for (int j = 0; j < geometry.ny; ++j) {
+      next_open.clear();
+      std::size_t p = 0;
+      for_each_run(bits.data() + static_cast<std::size_t>(j) * words, words, geometry.nx,
+                   [&](int a, int b) {
+                     while (p < open.size() && open[p].i0 < a) boxes.push_back(open[p++]);
+                     if (p < open.size() && open[p].i0 == a && open[p].i1 == b) {
+                       OccupancyBox box = open[p++];
+                       box.j1 = j + 1;
+                       next_open.push_back(box);
+                       return;
+                     }
+                     if (p < open.size() && open[p].i0 == a) boxes.push_back(open[p++]);
+                     next_open.push_back({a, j, b, j + 1});
+                   });
+      while (p < open.size()) boxes.push_back(open[p++]);
+      std::swap(open, next_open);
+    }
+    boxes.insert(boxes.end(), open.begin(), open.end());
+  }
+
+  // Four vertical quads per box, in metres relative to the grid origin.
+  void make_mesh() {
+    const double res = geometry.resolution;
+    vertices.resize(boxes.size() * 24 + 1);
+    indices.resize(boxes.size() * 16);
+    for (std::size_t b = 0; b < boxes.size(); ++b) {
+      const OccupancyBox& box = boxes[b];
+      const float x[2] = {static_cast<float>(box.i0 * res), static_cast<float>(box.i1 * res)};
+      const float y[2] = {static_cast<float>(box.j0 * res), static_cast<float>(box.j1 * res)};
+      // Corners counter-clockwise: (x0,y0), (x1,y0), (x1,y1), (x0,y1); z = −1 then +1.
+      const int cx[4] = {0, 1, 1, 0};
+      const int cy[4] = {0, 0, 1, 1};
+      float* v = vertices.data() + b * 24;
+      for (int level = 0; level < 2; ++level) {
+        for (int c = 0; c < 4; ++c) {
+          float* p = v + (level * 4 + c) * 3;
+          p[0] = x[cx[c]];
+          p[1] = y[cy[c]];
+          p[2] = level == 0 ? -1.0f : 1.0f;
+        }
+      }
+      const auto base = static_cast<std::uint32_t>(b * 8);
+      std::uint32_t* q = indices.data() + b * 16;
+      for (std::uint32_t side = 0; side < 4; ++side) {
+        const std::uint32_t next = (side + 1) % 4;
+        q[side * 4 + 0] = base + side;
+        q[side * 4 + 1] = base + next;
+        q[side * 4 + 2] = base + 4 + next;
+        q[side * 4 + 3] = base + 4 + side;
+      }
+    }
+    vertices.back() = 0.0f;
+  }
+
+  void rebuild() {
+    if (geometry_id != RTC_INVALID_GEOMETRY_ID) {
+      rtcDetachGeometry(scene, geometry_id);
+      geometry_id = RTC_INVALID_GEOMETRY_ID;
+    }
+    merge_boxes();
+    make_mesh();
+    if (!boxes.empty()) {
+      RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
+      if (geom == nullptr) embree_failure(device, "rtcNewGeometry");
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                 vertices.data(), 0, 3 * sizeof(float), boxes.size() * 8);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, indices.data(),
+                                 0, 4 * sizeof(std::uint32_t), boxes.size() * 4);
+      rtcCommitGeometry(geom);
+      geometry_id = rtcAttachGeometry(scene, geom);
+      rtcReleaseGeometry(geom);
+    }
+    rtcCommitScene(scene);
+    if (rtcGetDeviceError(device) != RTC_ERROR_NONE) embree_failure(device, "rtcCommitScene");
+    ++rebuilds;
+  }
+};
+
+OcclusionScene::OcclusionScene() : impl_(std::make_unique<Impl>()) {}
+OcclusionScene::~OcclusionScene() = default;
+OcclusionScene::OcclusionScene(OcclusionScene&&) noexcept = default;
+OcclusionScene& OcclusionScene::operator=(OcclusionScene&&) noexcept = default;
+
+bool OcclusionScene::update(ConstGridView occupancy, float occupied_threshold) {
+  const GridGeometry& g = occupancy.geometry();
+  g.validate();
+  if (!occupancy.empty() && (occupancy.data() == nullptr || occupancy.stride() < g.nx)) {
+    throw InvalidArgument("OcclusionScene.update: occupancy must have data and stride >= nx (got " +
+                          std::to_string(occupancy.stride()) + ")");
+  }
+  detail::require_finite("OcclusionScene.update", "occupied_threshold", occupied_threshold);
+  Impl& s = *impl_;
+  s.has_version = false;
+
+  const int words = (g.nx + 63) / 64;
+  const std::size_t size = static_cast<std::size_t>(words) * g.ny;
+  s.fresh.resize(size);
+  if (size > 0) {
+    detail::apply_target_from_env();
+    HWY_DYNAMIC_DISPATCH(OccupancyBitsImpl)(occupancy.data(), occupancy.stride(), g.nx, g.ny,
+                                            occupied_threshold, s.fresh.data(), words);
+  }
+  const bool same_shape = s.built && s.geometry.nx == g.nx && s.geometry.ny == g.ny &&
+                          s.geometry.resolution == g.resolution;
+  s.threshold = occupied_threshold;
+  if (same_shape && std::equal(s.fresh.begin(), s.fresh.end(), s.bits.begin())) {
+    s.geometry = g;  // the scene is relative to the origin: moving an unchanged map is free
+    return false;
+  }
+  std::swap(s.bits, s.fresh);
+  s.fresh.resize(size);  // so that the next, unchanged, update does not allocate
+  s.words = words;
+  s.geometry = g;
+  s.built = true;
+  s.rebuild();
+  return true;
+}
+
+bool OcclusionScene::update(ConstGridView occupancy, float occupied_threshold,
+                            std::uint64_t version) {
+  Impl& s = *impl_;
+  const GridGeometry& g = occupancy.geometry();
+  if (s.built && s.has_version && s.version == version && s.threshold == occupied_threshold &&
+      s.geometry.nx == g.nx && s.geometry.ny == g.ny && s.geometry.resolution == g.resolution &&
+      s.geometry.origin_x == g.origin_x && s.geometry.origin_y == g.origin_y) {
+    return false;
+  }
+  const bool rebuilt = update(occupancy, occupied_threshold);
+  s.has_version = true;
+  s.version = version;
+  return rebuilt;
+}
+
+void OcclusionScene::cast_rays(double x, double y, std::span<const double> dir_x,
+                               std::span<const double> dir_y, double max_distance,
+                               std::span<double> distance) const {
+  if (dir_x.size() != distance.size() || dir_y.size() != distance.size()) {
+    throw InvalidArgument("OcclusionScene.cast_rays: dir_x, dir_y and distance must have equal "
+                          "sizes (got " + std::to_string(dir_x.size()) + ", " +
+                          std::to_string(dir_y.size()) + ", " + std::to_string(distance.size()) +
+                          ")");
+  }
+  detail::require_finite("OcclusionScene.cast_rays", "x", x);
+  detail::require_finite("OcclusionScene.cast_rays", "y", y);
+  detail::require_non_negative("OcclusionScene.cast_rays", "max_distance", max_distance);
+  const Impl& s = *impl_;
+  const std::size_t n = distance.size();
+  const GridGeometry& g = s.geometry;
+  if (s.built && g.nx > 0 && g.ny > 0) {
+    const double fi = (x - g.origin_x) / g.resolution;
+    const double fj = (y - g.origin_y) / g.resolution;
+    if (fi >= 0.0 && fj >= 0.0 && fi < g.nx && fj < g.ny &&
+        s.is_occupied(static_cast<int>(fi), static_cast<int>(fj))) {
+      std::fill(distance.begin(), distance.end(), 0.0);  // a camera inside a wall sees nothing
+      return;
+    }
+  }
+  if (s.boxes.empty()) {
+    std::fill(distance.begin(), distance.end(), max_distance);
+    return;
+  }
+  const float ox = static_cast<float>(x - g.origin_x);
+  const float oy = static_cast<float>(y - g.origin_y);
+  const float tfar = static_cast<float>(max_distance);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  // One origin, neighbouring directions: coherent traversal is 2x faster here.
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[16];
+  for (std::size_t first = 0; first < n; first += 16) {
+    for (int l = 0; l < 16; ++l) {
+      const std::size_t k = first + l;
+      const bool live = k < n;
+      valid[l] = live ? -1 : 0;
+      packet.ray.org_x[l] = ox;
+      packet.ray.org_y[l] = oy;
+      packet.ray.org_z[l] = 0.0f;
+      packet.ray.tnear[l] = 0.0f;
+      packet.ray.dir_x[l] = live ? static_cast<float>(dir_x[k]) : 1.0f;
+      packet.ray.dir_y[l] = live ? static_cast<float>(dir_y[k]) : 0.0f;
+      packet.ray.dir_z[l] = 0.0f;
+      packet.ray.time[l] = 0.0f;
+      packet.ray.tfar[l] = tfar;
+      packet.ray.mask[l] = 0xFFFFFFFFu;
+      packet.ray.id[l] = static_cast<unsigned>(l);
+      packet.ray.flags[l] = 0;
+      packet.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+      packet.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, s.scene, &context, &packet);
+    const std::size_t count = std::min<std::size_t>(16, n - first);
+    for (std::size_t l = 0; l < count; ++l) {
+      distance[first + l] = packet.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID
+                                ? max_distance
+                                : std::min(max_distance, static_cast<double>(packet.ray.tfar[l]));
+    }
+  }
+}
+
+const GridGeometry& OcclusionScene::geometry() const { return impl_->geometry; }
+std::span<const OccupancyBox> OcclusionScene::boxes() const { return impl_->boxes; }
+bool OcclusionScene::occupied(int i, int j) const { return impl_->is_occupied(i, j); }
+std::int64_t OcclusionScene::rebuild_count() const { return impl_->rebuilds; }
+
+}  // namespace spot
+#endif  // HWY_ONCE
