@@ -16,3 +16,7 @@ set_target_properties(spot_cli PROPERTIES OUTPUT_NAME spot)
 target_compile_options(spot_cli PRIVATE ${SPOT_WARNINGS})
 target_link_libraries(spot_cli PRIVATE spot_tools CLI11::CLI11)
 
+# The planner example of docs/planner.md: the planner in a user's own loop.
+add_executable(spot_planner_example ${CMAKE_CURRENT_SOURCE_DIR}/examples/planner_example.cc)
+target_compile_options(spot_planner_example PRIVATE ${SPOT_WARNINGS})
+target_link_libraries(spot_planner_example PRIVATE spot_tools)

@@ -41,6 +41,7 @@ python_free_npy() {
 }
 python_free_npy "$work/mp.npy"
 cat >"$work/traj.yaml" <<YAML
+knot_span: 0.24
 control_points: [[0.5,1,1.2],[0.7,1,1.2],[0.9,1,1.2],[1.1,1,1.2],[1.3,1.1,1.2],[1.5,1.2,1.2],[1.7,1.3,1.2],[1.9,1.4,1.2],[2.1,1.5,1.2],[2.3,1.6,1.2],[2.5,1.7,1.2],[2.7,1.8,1.2],[2.9,1.9,1.2],[3.1,2.0,1.2],[3.3,2.1,1.2]]
 YAML
 cat >"$work/obs.yaml" <<YAML
@@ -51,9 +52,22 @@ YAML
 check info 0 "simd target" -- "$spot" info
 check demo 0 "picture" -- "$spot" demo belief --steps 5 --size 64 --out "$work/demo"
 [ -s "$work/demo/belief_demo.png" ] || { echo "FAIL demo: no picture"; fails=$((fails + 1)); }
+check urgency 0 "U_r\[0\]" -- "$spot" kernels urgency --grid "$work/mp.npy" --origin 0 0 --resolution 0.2 \
   --trajectory "$work/traj.yaml" --obstacles "$work/obs.yaml" --out "$work/k"
+[ -s "$work/k/urgency_potential.npy" ] && [ -s "$work/k/urgency.json" ] || { echo "FAIL urgency: outputs missing"; fails=$((fails + 1)); }
+check diffuse 0 "diffused" -- "$spot" kernels diffuse --grid "$work/mp.npy" --resolution 0.2 --out "$work/d"
 
 # Bad inputs: exit 2, one line naming the file and the key.
+check missing_grid 2 "nope.npy" -- "$spot" kernels diffuse --grid "$work/nope.npy"
+printf 'not numpy' >"$work/bad.npy"
+check bad_grid 2 "bad.npy: not a .npy" -- "$spot" kernels diffuse --grid "$work/bad.npy"
+printf 'knot_span: -1\ncontrol_points: [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]\n' >"$work/t1.yaml"
+check bad_knot_span 2 "t1.yaml: knot_span" -- "$spot" kernels urgency --grid "$work/mp.npy" --trajectory "$work/t1.yaml"
+printf 'knot_span: 0.2\ncontrol_points: [[0,0,0],[1,0,.nan],[2,0,0],[3,0,0]]\n' >"$work/t2.yaml"
+check nan_control_point 2 "t2.yaml: control_points\[1\]\[2\]" -- "$spot" kernels urgency --grid "$work/mp.npy" --trajectory "$work/t2.yaml"
+printf 'knot_span: 0.2\ncontrol_points: [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]\nspeed: 3\n' >"$work/t3.yaml"
+check unknown_key 2 "t3.yaml: speed: unknown key" -- "$spot" kernels urgency --grid "$work/mp.npy" --trajectory "$work/t3.yaml"
+check horizon 2 "horizon|t_min" -- "$spot" kernels urgency --grid "$work/mp.npy" --trajectory "$work/traj.yaml" --horizon 0.05
 check bad_steps 2 "steps" -- "$spot" demo belief --steps 0
 
 echo "$pass passed, $fails failed"

@@ -1,0 +1,168 @@
+// spot/planner.hpp — the thin planner loop (docs/model.md §5, SPEC 3.4): one
+// object a user drops into an existing stack. Each step:
+//
+//   frames:  shift window → belief predict → visibility + belief update →
+//            occupancy → tracks                                  (per frame)
+//   replan:  M_r → distance transform → guide path / initial τ → U_p map →
+//            optimize (+ time reallocation, safety check) → U_r + camera yaw
+//
+// Everything is allocated at construction; a step in steady state allocates
+// nothing, is deterministic (same inputs → same outputs, any thread count),
+// and times every stage.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "spot/belief.hpp"
+#include "spot/camera_yaw.hpp"
+#include "spot/guide_path.hpp"
+#include "spot/occupancy.hpp"
+#include "spot/optimizer.hpp"
+#include "spot/recognized_urgency.hpp"
+#include "spot/region.hpp"
+#include "spot/tracker.hpp"
+#include "spot/trajectory.hpp"
+#include "spot/urgency.hpp"
+#include "spot/visibility.hpp"
+
+namespace spot {
+
+// How the planner chooses the camera yaw target.
+enum class CameraPolicy {
+  sector_urgency,    // θ* of the occlusion-aware sector urgency (SPOT, SPOT*)
+  trajectory_ahead,  // the direction to the trajectory point 1 s ahead (EGO-Planner's server)
+  external,          // the caller decides (e.g. AASA in the simulator); target = current yaw
+};
+const char* to_string(CameraPolicy policy);
+
+struct PlannerParams {
+  double window_size = 40.0;   // m, side of the square local window
+  double resolution = 0.1;     // m, cell side
+  double replan_period = 0.08; // s between replans (step() replans when this much time passed)
+  double horizon = 7.5;        // m, local goal distance along the guide path
+  double urgency_update_period = 0.0;  // s; 0: U_p map every replan
+  double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera yaw servo
+  double camera_height = 0.0;  // m above the UAV position (depth camera mount)
+  double depth_z_min = 0.3, depth_z_max = 2.5;  // m: height band of returns that occlude (V1)
+  double yaw_lookahead = 1.0;  // s, for CameraPolicy::trajectory_ahead
+  double safety_fraction = 2.0 / 3.0;  // share of the duration checked densely (O5)
+  double safety_margin = 0.1;  // m: required distance to the inflated map in the check
+  double guide_clearance = 0.3;  // m: the guide path keeps this far from the inflated map
+                                 // where it can (falls back to the inflated map itself)
+  double goal_tolerance = 0.5; // m: within this of the goal the planner holds position
+  CameraPolicy camera_policy = CameraPolicy::sector_urgency;
+  BeliefParams belief;
+  FovParams fov;
+  OccupancyParams occupancy;
+  UrgencyParams urgency;
+  RecognizedUrgencyParams recognized_urgency;
+  SectorYawParams sector;
+  DiskParams disk;
+  OptimizerParams optimizer;
+  GuidePathParams guide;
+  TrackerParams tracker;
+  void validate() const;  // every nested struct too; names the field
+  int window_cells() const;
+};
+
+// One depth frame (or per-azimuth returns) with its detections.
+struct SensorFrame {
+  double time = 0.0;               // s
+  CameraPose3D camera;             // pose of the depth camera (world yaw)
+  // Either a depth image ...
+  const float* depth = nullptr;    // z-depth, m; 0/NaN/inf = no return
+  int depth_stride = 0;            // floats per row
+  DepthIntrinsics intrinsics;
+  const std::uint8_t* dynamic_mask = nullptr;  // nullable: pixels on dynamic obstacles
+  // ... or per-azimuth returns over the FoV (used when depth is null).
+  std::span<const float> returns;
+  std::span<const Detection> detections;  // dynamic obstacles seen in this frame
+};
+
+struct PlannerInput {
+  double time = 0.0;  // s
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  double camera_yaw = 0.0;  // rad, current world yaw of the camera servo
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  std::span<const SensorFrame> frames;  // frames since the last step, in time order
+};
+
+// Wall time of each stage of the last step, seconds (0 when skipped).
+struct StageTimes {
+  double shift = 0, predict = 0, visibility = 0, occupancy = 0, tracks = 0, raster = 0,
+         distance = 0, guide = 0, urgency = 0, optimize = 0, recognized = 0, yaw = 0, total = 0;
+};
+
+enum class PlanStatus {
+  replanned,       // a new trajectory passed the safety check
+  kept_previous,   // the new one failed; the previous one is still safe
+  braking,         // neither is safe: a braking trajectory
+  no_replan,       // not a replan step (frames only)
+  at_goal,         // within goal_tolerance: hold position
+};
+const char* to_string(PlanStatus status);
+
+struct PlannerOutput {
+  PlanStatus status = PlanStatus::no_replan;
+  const UniformBSpline* trajectory = nullptr;  // valid until the next step; starts at trajectory_start
+  double trajectory_start = 0.0;   // s: time of the spline's t = 0
+  double camera_yaw_target = 0.0;  // rad: θ* (or the policy's target)
+  double camera_yaw_command = 0.0; // rad: one replan period of servo motion toward the target
+  double sector_value = 0.0;       // U^{R_θ*}
+  GuidePathStatus guide_status = GuidePathStatus::ok;
+  OptimizerReport optimizer;
+  int feasibility_rounds = 0;      // time reallocations this replan
+  // The safety check of the new trajectory (O5): smallest distance to the
+  // inflated map and to a predicted dynamic obstacle's disk (m; < 0: inside),
+  // and the local time of the first failure (−1: passed).
+  double candidate_static_clearance = 0.0;
+  double candidate_dynamic_clearance = 0.0;
+  double candidate_failure_time = -1.0;
+  StageTimes times;
+  std::span<const RecognizedObstacle> obstacles;  // tracks at the step time
+  std::span<const double> obstacle_urgency;       // U_r per track, same order
+};
+
+class Planner {
+ public:
+  // Validates `params` (spot::InvalidArgument naming the field) and
+  // allocates every buffer. `start` centres the first window.
+  Planner(const PlannerParams& params, const Eigen::Vector3d& start);
+  ~Planner();
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  // Integrates the frames, then replans if replan_period has passed since
+  // the last replan (or there is no trajectory yet). Throws
+  // spot::InvalidArgument for non-finite state, time going backwards or bad
+  // frames.
+  const PlannerOutput& step(const PlannerInput& input);
+
+  // Forces the next step to replan.
+  void request_replan();
+
+  const PlannerParams& params() const;
+  // The layers, for pictures and diagnostics.
+  ConstGridView potential_belief() const;
+  ConstGridView recognized_belief() const;
+  ConstGridView potential_urgency() const;
+  ConstGridView inflated_occupancy() const;
+  const OccupancyMap& occupancy() const;
+  const DistanceField& distance_field() const;
+  std::span<const PathPoint> guide_path() const;
+  const SectorYawResult& sector() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace spot

@@ -1,0 +1,427 @@
+// The sensing-augmented B-spline optimizer (include/spot/optimizer.hpp,
+// docs/model.md O1–O7): cost terms with analytic gradients and the L-BFGS
+// driver (LBFGSpp with its strong-Wolfe line search of Nocedal & Wright,
+// "Numerical Optimization", 2nd ed., Algorithms 3.5–3.6; Debian's LBFGSpp
+// offers More–Thuente only for the bound-constrained L-BFGS-B).
+#include "spot/optimizer.hpp"
+
+#include <LBFGS.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <Eigen/Cholesky>
+
+#include "spot/distance_field.hpp"
+#include "spot/error.hpp"
+#include "spot/region.hpp"
+
+namespace spot {
+
+namespace {
+
+constexpr int kFixed = 3;  // control points fixed at each end (O6)
+
+// (O2) h(c): 0 for c <= 0, c³ up to d, then the quadratic that continues it
+// with matching value and slope: 3d·c² − 3d²·c + d³.
+inline double penalty(double c, double d, double* slope) {
+  if (c <= 0.0) {
+    *slope = 0.0;
+    return 0.0;
+  }
+  if (c <= d) {
+    *slope = 3.0 * c * c;
+    return c * c * c;
+  }
+  *slope = 6.0 * d * c - 3.0 * d * d;
+  return 3.0 * d * c * c - 3.0 * d * d * c + d * d * d;
+}
+
+// (O4) F(x) = Σ_axes max(0, |x_k| − limit)², with its gradient.
+inline double excess(const Eigen::Vector3d& x, double limit, Eigen::Vector3d* grad) {
+  double f = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double e = std::abs(x[k]) - limit;
+    if (e > 0.0) {
+      f += e * e;
+      (*grad)[k] = 2.0 * e * (x[k] > 0 ? 1.0 : -1.0);
+    } else {
+      (*grad)[k] = 0.0;
+    }
+  }
+  return f;
+}
+
+struct BudgetExceeded {};
+
+}  // namespace
+
+const char* to_string(OptimizerStatus status) {
+  switch (status) {
+    case OptimizerStatus::converged: return "converged";
+    case OptimizerStatus::iteration_limit: return "iteration_limit";
+    case OptimizerStatus::time_budget: return "time_budget";
+    case OptimizerStatus::line_search_failed: return "line_search_failed";
+    case OptimizerStatus::too_few_points: return "too_few_points";
+  }
+  return "unknown";
+}
+
+void OptimizerParams::validate() const {
+  const char* o = "OptimizerParams";
+  detail::require_range(o, "lambda_v", lambda_v, 0.0, 1e6);
+  detail::require_range(o, "lambda_c", lambda_c, 0.0, 1e6);
+  detail::require_range(o, "lambda_s", lambda_s, 0.0, 1e6);
+  detail::require_range(o, "lambda_d", lambda_d, 0.0, 1e6);
+  detail::require_positive(o, "safe_distance", safe_distance);
+  detail::require_non_negative(o, "uav_radius", uav_radius);
+  detail::require_positive(o, "v_max", v_max);
+  detail::require_positive(o, "a_max", a_max);
+  detail::require_positive(o, "j_max", j_max);
+  detail::require_non_negative(o, "weight_v", weight_v);
+  detail::require_non_negative(o, "weight_a", weight_a);
+  detail::require_non_negative(o, "weight_j", weight_j);
+  detail::require_positive(o, "ctrl_pt_dist", ctrl_pt_dist);
+  detail::require_range(o, "max_iterations", max_iterations, 1, 100000);
+  detail::require_range(o, "memory", memory, 3, 32);
+  detail::require_positive(o, "time_budget_s", time_budget_s);
+  detail::require_positive(o, "gradient_tolerance", gradient_tolerance);
+}
+
+void start_control_points(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                          const Eigen::Vector3d& a, double ts, Eigen::Vector3d out[3]) {
+  out[1] = p - a * (ts * ts / 6.0);
+  out[0] = out[1] - v * ts + a * (ts * ts / 2.0);
+  out[2] = out[1] + v * ts + a * (ts * ts / 2.0);
+}
+
+void fit_control_points(std::span<const std::array<double, 2>> path, const Eigen::Vector3d& p,
+                        const Eigen::Vector3d& v, const Eigen::Vector3d& a, double ts,
+                        std::span<Eigen::Vector3d> out) {
+  const int n = static_cast<int>(out.size());
+  constexpr int kMax = 64;
+  if (n < 2 * kFixed + 1 || n > kMax) {
+    throw InvalidArgument("fit_control_points.out: need 7 to 64 control points (got " +
+                          std::to_string(n) + ")");
+  }
+  if (path.size() < 2) throw InvalidArgument("fit_control_points.path: need at least 2 points");
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    if (!std::isfinite(path[k][0]) || !std::isfinite(path[k][1])) {
+      throw InvalidArgument("fit_control_points.path[" + std::to_string(k) + "]: must be finite");
+    }
+  }
+  if (!p.allFinite() || !v.allFinite() || !a.allFinite()) {
+    throw InvalidArgument("fit_control_points.start: position, velocity and acceleration must be finite");
+  }
+  detail::require_positive("fit_control_points", "knot_span", ts);
+  // Samples s_k, k = 0..n−3, equally spaced in arc length along the path.
+  double length = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    length += std::hypot(path[k][0] - path[k - 1][0], path[k][1] - path[k - 1][1]);
+  }
+  const int knots = n - 2;  // knot k at t = k·ts, k = 0..n−3
+  double sx[kMax], sy[kMax];
+  std::size_t seg = 1;
+  double walked = 0.0;
+  // Arc length per knot interval: constant, except over the last kEase
+  // intervals, where it falls linearly towards 0 so that the spline can come
+  // to rest at the goal (the last three control points) without overshoot,
+  // and over the first kEase, where it rises from the start speed's share of
+  // the cruise speed (so that a start from rest does not demand a jump).
+  constexpr int kEase = 4;
+  const int intervals = knots - 1;
+  const double cruise = length / std::max(1, intervals - kEase) / ts;  // m/s, about
+  const double start_share = cruise > 0.0 ? std::clamp(v.head<2>().norm() / cruise, 0.25, 1.0) : 1.0;
+  double cumulative[kMax];
+  cumulative[0] = 0.0;
+  for (int k = 1; k <= intervals; ++k) {
+    const int from_end = intervals - k;  // 0 for the last interval
+    double weight = from_end >= kEase ? 1.0 : (from_end + 0.5) / kEase;
+    if (k <= kEase) weight = std::min(weight, start_share + (1.0 - start_share) * (k - 0.5) / kEase);
+    cumulative[k] = cumulative[k - 1] + weight;
+  }
+  for (int k = 0; k < knots; ++k) {
+    const double target = length * cumulative[k] / cumulative[intervals];
+    while (seg + 1 < path.size()) {
+      const double l = std::hypot(path[seg][0] - path[seg - 1][0], path[seg][1] - path[seg - 1][1]);
+      if (walked + l >= target) break;
+      walked += l;
+      ++seg;
+    }
+    const double l = std::hypot(path[seg][0] - path[seg - 1][0], path[seg][1] - path[seg - 1][1]);
+    const double f = l > 0.0 ? std::clamp((target - walked) / l, 0.0, 1.0) : 1.0;
+    sx[k] = path[seg - 1][0] + f * (path[seg][0] - path[seg - 1][0]);
+    sy[k] = path[seg - 1][1] + f * (path[seg][1] - path[seg - 1][1]);
+  }
+  start_control_points(p, v, a, ts, out.data());
+  const Eigen::Vector3d goal(sx[knots - 1], sy[knots - 1], p.z());
+  for (int i = n - kFixed; i < n; ++i) out[i] = goal;
+  // Normal equations of Σ_k ‖(Q_k + 4Q_{k+1} + Q_{k+2})/6 − s_k‖², k = 1..n−4,
+  // in the free points Q_3..Q_{n−4} (fixed stencil entries go to the right).
+  const int m = n - 2 * kFixed;
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
+  using Rhs = Eigen::Matrix<double, Eigen::Dynamic, 2, 0, kMax, 2>;
+  Mat normal = Mat::Zero(m, m);
+  Rhs rhs = Rhs::Zero(m, 2);
+  const double stencil[3] = {1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0};
+  for (int k = 1; k <= n - 4; ++k) {
+    double bx = sx[k], by = sy[k];
+    for (int s = 0; s < 3; ++s) {
+      const int i = k + s;
+      if (i < kFixed || i >= n - kFixed) {
+        bx -= stencil[s] * out[i].x();
+        by -= stencil[s] * out[i].y();
+      }
+    }
+    for (int s = 0; s < 3; ++s) {
+      const int i = k + s - kFixed;
+      if (i < 0 || i >= m) continue;
+      rhs(i, 0) += stencil[s] * bx;
+      rhs(i, 1) += stencil[s] * by;
+      for (int u = 0; u < 3; ++u) {
+        const int jj = k + u - kFixed;
+        if (jj >= 0 && jj < m) normal(i, jj) += stencil[s] * stencil[u];
+      }
+    }
+  }
+  const Eigen::LDLT<Mat> ldlt(normal);
+  const Rhs solution = ldlt.solve(rhs);
+  for (int i = 0; i < m; ++i) out[kFixed + i] = Eigen::Vector3d(solution(i, 0), solution(i, 1), p.z());
+}
+
+double feasibility_ratio(std::span<const Eigen::Vector3d> q, double ts, const OptimizerParams& p) {
+  const int n = static_cast<int>(q.size());
+  double ratio = 0.0;
+  for (int i = 0; i + 1 < n; ++i) {
+    const double v = ((q[i + 1] - q[i]) / ts).lpNorm<Eigen::Infinity>();
+    ratio = std::max(ratio, v / p.v_max);
+  }
+  for (int i = 0; i + 2 < n; ++i) {
+    const double a = ((q[i] - 2.0 * q[i + 1] + q[i + 2]) / (ts * ts)).lpNorm<Eigen::Infinity>();
+    ratio = std::max(ratio, std::sqrt(a / p.a_max));
+  }
+  for (int i = 0; i + 3 < n; ++i) {
+    const double j =
+        ((q[i + 3] - 3.0 * q[i + 2] + 3.0 * q[i + 1] - q[i]) / (ts * ts * ts)).lpNorm<Eigen::Infinity>();
+    ratio = std::max(ratio, std::cbrt(j / p.j_max));
+  }
+  return ratio;
+}
+
+struct TrajectoryOptimizer::Impl {
+  LBFGSpp::LBFGSParam<double> lbfgs_params;
+  LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver{lbfgs_params};
+};
+
+TrajectoryOptimizer::TrajectoryOptimizer(const OptimizerParams& params, int max_control_points)
+    : impl_(std::make_unique<Impl>()) {
+  set_params(params);
+  const std::size_t n = static_cast<std::size_t>(std::max(max_control_points, 8));
+  gradient_.resize(n);
+  trial_.resize(n);
+  centres_.resize(n);
+  disk_gradients_.resize(n);
+  disk_values_.resize(n);
+  best_.resize(3 * n);
+}
+
+TrajectoryOptimizer::~TrajectoryOptimizer() = default;
+TrajectoryOptimizer::TrajectoryOptimizer(TrajectoryOptimizer&&) noexcept = default;
+TrajectoryOptimizer& TrajectoryOptimizer::operator=(TrajectoryOptimizer&&) noexcept = default;
+
+void TrajectoryOptimizer::set_params(const OptimizerParams& params) {
+  params.validate();
+  params_ = params;
+  auto& lp = impl_->lbfgs_params;
+  lp.m = params.memory;
+  lp.epsilon = params.gradient_tolerance;
+  lp.epsilon_rel = params.gradient_tolerance;
+  lp.max_iterations = params.max_iterations;
+  lp.max_linesearch = 40;
+  lp.past = 3;      // also stop when J fell by < 1e-4 (relative) over 3 iterations
+  lp.delta = 1e-4;
+  lp.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
+}
+
+double TrajectoryOptimizer::evaluate(std::span<const Eigen::Vector3d> q,
+                                     const OptimizationContext& ctx,
+                                     std::span<Eigen::Vector3d> gradient, CostTerms* terms) const {
+  const int n = static_cast<int>(q.size());
+  const bool want_grad = !gradient.empty();
+  if (want_grad && gradient.size() != q.size()) {
+    throw InvalidArgument("TrajectoryOptimizer.evaluate.gradient: must have one entry per control point");
+  }
+  if (n > static_cast<int>(gradient_.size())) {
+    throw InvalidArgument("TrajectoryOptimizer.evaluate.control_points: more than reserved (" +
+                          std::to_string(gradient_.size()) + ")");
+  }
+  detail::require_positive("OptimizationContext", "knot_span", ctx.knot_span);
+  const OptimizerParams& p = params_;
+  const double ts = ctx.knot_span;
+  Eigen::Vector3d* g = gradient_.data();
+  for (int i = 0; i < n; ++i) g[i].setZero();
+  CostTerms t;
+  const int first = kFixed, last = n - kFixed;  // free points [first, last)
+
+  // (O3) smoothness: Σ‖Δ²Q_i‖² + Σ‖Δ³Q_i‖², the control points' second and
+  // third differences, i.e. acceleration·ts² and jerk·ts³ (EGO-Planner's
+  // convention, the one the paper's weights were tuned with).
+  // (O4) feasibility on the physical V_i = ΔQ/ts, A_i = Δ²Q/ts², J_i = Δ³Q/ts³.
+  {
+    const double ts2 = ts * ts, ts3 = ts2 * ts;
+    Eigen::Vector3d e;
+    for (int i = 0; i + 1 < n; ++i) {
+      const Eigen::Vector3d v = (q[i + 1] - q[i]) / ts;
+      t.feasibility += p.weight_v * excess(v, p.v_max, &e);
+      e *= p.weight_v * p.lambda_d / ts;
+      g[i] -= e;
+      g[i + 1] += e;
+    }
+    for (int i = 0; i + 2 < n; ++i) {
+      const Eigen::Vector3d d2 = q[i] - 2.0 * q[i + 1] + q[i + 2];  // = A·ts²
+      const Eigen::Vector3d a = d2 / ts2;
+      t.smoothness += d2.squaredNorm();
+      t.feasibility += p.weight_a * excess(a, p.a_max, &e);
+      const Eigen::Vector3d ga = 2.0 * p.lambda_s * d2 + p.lambda_d * p.weight_a * e / ts2;
+      g[i] += ga;
+      g[i + 1] -= 2.0 * ga;
+      g[i + 2] += ga;
+    }
+    for (int i = 0; i + 3 < n; ++i) {
+      const Eigen::Vector3d d3 = q[i + 3] - 3.0 * q[i + 2] + 3.0 * q[i + 1] - q[i];  // = J·ts³
+      const Eigen::Vector3d j = d3 / ts3;
+      t.smoothness += d3.squaredNorm();
+      t.feasibility += p.weight_j * excess(j, p.j_max, &e);
+      const Eigen::Vector3d gj = 2.0 * p.lambda_s * d3 + p.lambda_d * p.weight_j * e / ts3;
+      g[i] -= gj;
+      g[i + 1] += 3.0 * gj;
+      g[i + 2] -= 3.0 * gj;
+      g[i + 3] += gj;
+    }
+  }
+
+  // (O2) collision: static distance field and predicted dynamic obstacles.
+  for (int i = first; i < last; ++i) {
+    double slope = 0.0;
+    if (ctx.distance != nullptr && !ctx.distance->empty() && p.lambda_c > 0.0) {
+      double gx = 0.0, gy = 0.0;
+      const double d = ctx.distance->distance_gradient(q[i].x(), q[i].y(), &gx, &gy);
+      t.collision += penalty(p.safe_distance - d, p.safe_distance, &slope);
+      g[i].x() -= p.lambda_c * slope * gx;
+      g[i].y() -= p.lambda_c * slope * gy;
+    }
+    const double time = ctx.time_offset + std::max(0.0, (i - 1) * ts);  // Q_i ~ t = (i−1)·ts
+    for (const RecognizedObstacle& o : ctx.obstacles) {
+      const double dx = q[i].x() - (o.x + o.vx * time), dy = q[i].y() - (o.y + o.vy * time);
+      const double dist = std::sqrt(dx * dx + dy * dy);
+      const double reach = o.radius + p.uav_radius + p.safe_distance;
+      t.collision += penalty(reach - dist, p.safe_distance, &slope);
+      if (slope > 0.0 && dist > 1e-9) {
+        g[i].x() -= p.lambda_c * slope * dx / dist;
+        g[i].y() -= p.lambda_c * slope * dy / dist;
+      }
+    }
+  }
+
+  // (O1) urgency: J_v = −Σ_i U^disk(Q_i), gradient −∮U n ds (R2).
+  if (ctx.urgency != nullptr && ctx.urgency->has_field() && p.lambda_v > 0.0 && last > first) {
+    const int m = last - first;
+    for (int k = 0; k < m; ++k) centres_[k] = {q[first + k].x(), q[first + k].y()};
+    ctx.urgency->evaluate(std::span(centres_.data(), m), std::span(disk_values_.data(), m),
+                          want_grad ? std::span(disk_gradients_.data(), m)
+                                    : std::span<std::array<double, 2>>());
+    for (int k = 0; k < m; ++k) {
+      t.urgency -= disk_values_[k];
+      if (want_grad) {
+        g[first + k].x() -= p.lambda_v * disk_gradients_[k][0];
+        g[first + k].y() -= p.lambda_v * disk_gradients_[k][1];
+      }
+    }
+  }
+
+  t.total = p.lambda_v * t.urgency + p.lambda_c * t.collision + p.lambda_s * t.smoothness +
+            p.lambda_d * t.feasibility;
+  if (want_grad) {
+    for (int i = 0; i < n; ++i) gradient[i] = (i >= first && i < last) ? g[i] : Eigen::Vector3d::Zero();
+  }
+  if (terms != nullptr) *terms = t;
+  return t.total;
+}
+
+OptimizerReport TrajectoryOptimizer::optimize(std::span<Eigen::Vector3d> q,
+                                              const OptimizationContext& ctx) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  OptimizerReport report;
+  const int n = static_cast<int>(q.size());
+  for (int i = 0; i < n; ++i) {
+    if (!q[i].allFinite()) {
+      throw InvalidArgument("TrajectoryOptimizer.optimize.control_points[" + std::to_string(i) +
+                            "]: must be finite");
+    }
+  }
+  if (n > static_cast<int>(trial_.size())) {
+    throw InvalidArgument("TrajectoryOptimizer.optimize.control_points: more than reserved (" +
+                          std::to_string(trial_.size()) + ")");
+  }
+  std::span<Eigen::Vector3d> trial(trial_.data(), n);
+  std::copy(q.begin(), q.end(), trial.begin());
+  report.final = report.initial = CostTerms{};
+  evaluate(q, ctx, {}, &report.initial);
+  if (n < 2 * kFixed + 1) {
+    report.status = OptimizerStatus::too_few_points;
+    report.final = report.initial;
+    return report;
+  }
+  const int free_points = n - 2 * kFixed;
+  const int dim = 3 * free_points;
+  // LBFGSpp works on Eigen vectors of the problem's size: they (and the
+  // solver's own) are reallocated only when the number of control points
+  // changes, so a planner with a fixed N allocates nothing here.
+  Eigen::VectorXd& x = x_;
+  if (x.size() != dim) x.resize(dim);
+  for (int k = 0; k < free_points; ++k) x.segment<3>(3 * k) = q[kFixed + k];
+  double best_f = std::numeric_limits<double>::infinity();
+  const double budget = params_.time_budget_s;
+  int evaluations = 0;
+  auto objective = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& grad) -> double {
+    if (evaluations > 0 &&
+        std::chrono::duration<double>(clock::now() - start).count() > budget) {
+      throw BudgetExceeded{};
+    }
+    ++evaluations;
+    for (int k = 0; k < free_points; ++k) trial[kFixed + k] = xv.segment<3>(3 * k);
+    const double f = evaluate(trial, ctx, std::span(gradient_.data(), n), nullptr);
+    // evaluate() wrote the gradient into gradient_[0..n) via its output span.
+    for (int k = 0; k < free_points; ++k) grad.segment<3>(3 * k) = gradient_[kFixed + k];
+    if (std::isfinite(f) && f < best_f) {
+      best_f = f;
+      for (int k = 0; k < dim; ++k) best_[k] = xv[k];
+    }
+    return f;
+  };
+  double fx = 0.0;
+  report.status = OptimizerStatus::converged;
+  try {
+    report.iterations = impl_->solver.minimize(objective, x, fx);
+    if (report.iterations >= params_.max_iterations) report.status = OptimizerStatus::iteration_limit;
+  } catch (const BudgetExceeded&) {
+    report.status = OptimizerStatus::time_budget;
+  } catch (const std::exception&) {
+    report.status = OptimizerStatus::line_search_failed;
+  }
+  if (std::isfinite(best_f)) {
+    for (int k = 0; k < free_points; ++k) {
+      q[kFixed + k] = Eigen::Vector3d(best_[3 * k], best_[3 * k + 1], best_[3 * k + 2]);
+    }
+  }
+  report.evaluations = evaluations;
+  evaluate(q, ctx, {}, &report.final);
+  report.solve_time_s = std::chrono::duration<double>(clock::now() - start).count();
+  return report;
+}
+
+}  // namespace spot

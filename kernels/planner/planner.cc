@@ -1,0 +1,485 @@
+// The planner loop (include/spot/planner.hpp, docs/model.md §5): glue
+// between the kernels, every buffer allocated at construction.
+#include "spot/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "spot/distance_field.hpp"
+#include "spot/error.hpp"
+
+namespace spot {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double wrap_angle(double a) {
+  a = std::fmod(a + M_PI, 2.0 * M_PI);
+  if (a < 0) a += 2.0 * M_PI;
+  return a - M_PI;
+}
+
+constexpr int kMaxControlPoints = 64;
+constexpr int kWindowHysteresisCells = 10;  // re-centre only after 1 m of drift
+
+}  // namespace
+
+const char* to_string(CameraPolicy policy) {
+  switch (policy) {
+    case CameraPolicy::sector_urgency: return "sector_urgency";
+    case CameraPolicy::trajectory_ahead: return "trajectory_ahead";
+    case CameraPolicy::external: return "external";
+  }
+  return "unknown";
+}
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::replanned: return "replanned";
+    case PlanStatus::kept_previous: return "kept_previous";
+    case PlanStatus::braking: return "braking";
+    case PlanStatus::no_replan: return "no_replan";
+    case PlanStatus::at_goal: return "at_goal";
+  }
+  return "unknown";
+}
+
+int PlannerParams::window_cells() const {
+  return static_cast<int>(std::lround(window_size / resolution));
+}
+
+void PlannerParams::validate() const {
+  const char* o = "PlannerParams";
+  detail::require_positive(o, "resolution", resolution);
+  detail::require_range(o, "window_size", window_size, 4.0 * resolution, kMaxGridSide * resolution);
+  detail::require_positive(o, "replan_period", replan_period);
+  detail::require_positive(o, "horizon", horizon);
+  detail::require_non_negative(o, "urgency_update_period", urgency_update_period);
+  detail::require_positive(o, "servo_rate", servo_rate);
+  detail::require_finite(o, "camera_height", camera_height);
+  detail::require_finite(o, "depth_z_min", depth_z_min);
+  detail::require_finite(o, "depth_z_max", depth_z_max);
+  if (!(depth_z_max > depth_z_min)) {
+    throw InvalidArgument("PlannerParams.depth_z_max: must be > depth_z_min");
+  }
+  detail::require_non_negative(o, "yaw_lookahead", yaw_lookahead);
+  detail::require_range(o, "safety_fraction", safety_fraction, 0.0, 1.0);
+  detail::require_non_negative(o, "safety_margin", safety_margin);
+  detail::require_non_negative(o, "guide_clearance", guide_clearance);
+  detail::require_non_negative(o, "goal_tolerance", goal_tolerance);
+  belief.validate();
+  fov.validate();
+  occupancy.validate();
+  urgency.validate();
+  recognized_urgency.validate();
+  sector.validate();
+  disk.validate();
+  optimizer.validate();
+  guide.validate();
+  tracker.validate();
+}
+
+struct Planner::Impl {
+  PlannerParams params;
+  GridGeometry geometry;
+  Grid potential, recognized, urgency, inflated, occupied, guide_grid;
+  GaussianDiffusion diffusion;
+  OccupancyMap occupancy;
+  DistanceField distance;
+  Tracker tracker;
+  GuidePlanner guide;
+  std::vector<PathPoint> path, local_path;
+  PotentialUrgency urgency_workspace;
+  DiskIntegrator disks;
+  TrajectoryOptimizer optimizer;
+  RecognizedUrgency recognized_urgency;
+  OcclusionScene scene;
+  SectorYawResult sector;
+  UniformBSpline trajectory, candidate;
+  double trajectory_start = 0.0;
+  bool has_trajectory = false;
+  std::vector<Eigen::Vector3d> q;
+  std::vector<float> returns;
+  std::vector<RecognizedObstacle> obstacles;
+  std::vector<double> obstacle_urgency;
+  std::vector<ObstacleUrgency> obstacle_points;
+  double last_predict = -std::numeric_limits<double>::infinity();
+  double last_replan = -std::numeric_limits<double>::infinity();
+  double last_urgency = -std::numeric_limits<double>::infinity();
+  double last_time = -std::numeric_limits<double>::infinity();
+  bool force_replan = true;
+  PlannerOutput out;
+
+  Impl(const PlannerParams& p, const Eigen::Vector3d& start)
+      : params(p), tracker(p.tracker), guide(p.guide), optimizer(p.optimizer, kMaxControlPoints) {
+    const int n = p.window_cells();
+    geometry.resolution = p.resolution;
+    geometry.nx = geometry.ny = n;
+    geometry.origin_x = start.x() - 0.5 * n * p.resolution;
+    geometry.origin_y = start.y() - 0.5 * n * p.resolution;
+    potential = Grid(geometry, p.belief.prior);
+    recognized = Grid(geometry, 0.0f);
+    urgency = Grid(geometry, 0.0f);
+    inflated = Grid(geometry, 0.0f);
+    occupied = Grid(geometry, 0.0f);
+    guide_grid = Grid(geometry, 0.0f);
+    diffusion = GaussianDiffusion(n, n, 16.0, p.belief.truncation_sigmas);
+    occupancy = OccupancyMap(geometry, p.occupancy);
+    distance = DistanceField(n, n);
+    guide.reserve(n, n);
+    path.reserve(4 * n);
+    local_path.reserve(4 * n);
+    q.resize(kMaxControlPoints);
+    returns.resize(static_cast<std::size_t>(std::ceil(p.fov.hfov_deg)));
+    obstacles.reserve(64);
+    obstacle_urgency.reserve(64);
+    obstacle_points.reserve(64);
+    // Reserve both splines' storage for the largest N, then start with a
+    // hover trajectory so that outputs are always valid.
+    for (int i = 0; i < kMaxControlPoints; ++i) q[i] = start;
+    trajectory.set_control_points(q, p.optimizer.knot_span());
+    candidate.set_control_points(q, p.optimizer.knot_span());
+    trajectory.set_control_points(std::span(q.data(), 8), p.optimizer.knot_span());
+  }
+
+  CameraPose2D camera2d(const CameraPose3D& c) const { return {c.x, c.y, c.yaw}; }
+
+  // (V2) for one point, with the frame's returns: used by the tracker's
+  // replace rule.
+  bool visible(const CameraPose2D& cam, double x, double y) const {
+    const double dx = x - cam.x, dy = y - cam.y, r = std::hypot(dx, dy);
+    if (r < params.fov.range_min || r > params.fov.range_max) return false;
+    const double hfov = params.fov.hfov_deg * M_PI / 180.0;
+    const double off = wrap_angle(std::atan2(dy, dx) - cam.yaw) + 0.5 * hfov;
+    if (off < 0.0 || off >= hfov) return false;
+    const std::size_t bin = std::min(returns.size() - 1, static_cast<std::size_t>(off / hfov * returns.size()));
+    return r < returns[bin];
+  }
+
+  void shift_window(const Eigen::Vector3d& position) {
+    const WindowShift s =
+        window_shift_to_centre(potential.geometry(), position.x(), position.y(), kWindowHysteresisCells);
+    if (s.none()) return;
+    potential.shift(s, params.belief.prior);
+    recognized.shift(s, 0.0f);
+    urgency.shift(s, 0.0f);
+    inflated.shift(s, 0.0f);
+    occupied.shift(s, 0.0f);
+    guide_grid.shift(s, 0.0f);
+    occupancy.shift(s);
+    geometry = potential.geometry();
+  }
+
+  void integrate(const SensorFrame& f) {
+    auto t0 = Clock::now();
+    if (!std::isfinite(f.time)) throw InvalidArgument("SensorFrame.time: must be finite");
+    if (f.time - last_predict >= params.belief.dt || !std::isfinite(last_predict)) {
+      if (std::isfinite(last_predict)) {
+        predict_potential_belief(potential.view(), params.belief, f.time - last_predict, diffusion);
+      }
+      last_predict = f.time;
+    }
+    out.times.predict += seconds_since(t0);
+    t0 = Clock::now();
+    const CameraPose2D cam = camera2d(f.camera);
+    std::span<const float> r = f.returns;
+    if (f.depth != nullptr) {
+      depth_to_azimuth_returns(f.depth, f.depth_stride, f.intrinsics, f.camera, params.depth_z_min,
+                               params.depth_z_max, params.fov, returns);
+    } else {
+      if (r.empty()) throw InvalidArgument("SensorFrame: needs a depth image or per-azimuth returns");
+      if (r.size() != returns.size()) {
+        throw InvalidArgument("SensorFrame.returns: expected " + std::to_string(returns.size()) +
+                              " bins (one per degree of the FoV)");
+      }
+      std::copy(r.begin(), r.end(), returns.begin());
+    }
+    clear_visible(potential.view(), cam, params.fov, returns);
+    out.times.visibility += seconds_since(t0);
+    t0 = Clock::now();
+    if (f.depth != nullptr) {
+      occupancy.integrate_depth(f.depth, f.depth_stride, f.intrinsics, f.camera, f.dynamic_mask);
+    }
+    out.times.occupancy += seconds_since(t0);
+    t0 = Clock::now();
+    tracker.update(f.time, f.detections, [this, &cam](double x, double y) { return visible(cam, x, y); });
+    out.times.tracks += seconds_since(t0);
+  }
+
+  // Dense safety check of `traj` from local time t_from over safety_fraction
+  // of its remaining duration (O5). Records the clearances when `record`.
+  bool safe(const UniformBSpline& traj, double t_from, bool record) {
+    const double t_end = t_from + params.safety_fraction * std::max(0.0, traj.duration() - t_from);
+    double static_clearance = std::numeric_limits<double>::infinity();
+    double dynamic_clearance = std::numeric_limits<double>::infinity();
+    double failure = -1.0;
+    for (double t = t_from; t <= t_end + 1e-9; t += 0.05) {
+      const Eigen::Vector3d p = traj.position(t);
+      const double d = distance.distance(p.x(), p.y()) - params.safety_margin;
+      static_clearance = std::min(static_clearance, d);
+      const double dt = t - t_from;  // obstacles are predicted from now
+      for (const RecognizedObstacle& o : obstacles) {
+        const double dx = p.x() - (o.x + o.vx * dt), dy = p.y() - (o.y + o.vy * dt);
+        dynamic_clearance =
+            std::min(dynamic_clearance, std::hypot(dx, dy) - o.radius - params.optimizer.uav_radius);
+      }
+      if (failure < 0.0 && (static_clearance < 0.0 || dynamic_clearance < 0.0)) failure = t;
+    }
+    if (record) {
+      out.candidate_static_clearance = static_clearance;
+      out.candidate_dynamic_clearance = dynamic_clearance;
+      out.candidate_failure_time = failure;
+    }
+    return failure < 0.0;
+  }
+
+  // Local guide path from `start` to the point `horizon` along the path.
+  double make_local_path(const PathPoint& start) {
+    local_path.clear();
+    local_path.push_back(start);
+    double walked = 0.0;
+    for (std::size_t k = 1; k < path.size(); ++k) {
+      const PathPoint& a = local_path.back();
+      const double l = std::hypot(path[k][0] - a[0], path[k][1] - a[1]);
+      if (walked + l >= params.horizon) {
+        const double f = l > 0 ? (params.horizon - walked) / l : 0.0;
+        local_path.push_back({a[0] + f * (path[k][0] - a[0]), a[1] + f * (path[k][1] - a[1])});
+        return params.horizon;
+      }
+      walked += l;
+      local_path.push_back(path[k]);
+    }
+    return walked;
+  }
+
+  void hold(const Eigen::Vector3d& p, double now) {
+    for (int i = 0; i < 8; ++i) q[i] = p;
+    trajectory.set_control_points(std::span(q.data(), 8), params.optimizer.knot_span());
+    trajectory_start = now;
+    has_trajectory = true;
+  }
+
+  void brake(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double now) {
+    const double ts = params.optimizer.knot_span();
+    const int n = 12;
+    start_control_points(p, v, Eigen::Vector3d::Zero(), ts, q.data());
+    const double speed = v.head<2>().norm();
+    const Eigen::Vector3d dir = speed > 1e-6 ? Eigen::Vector3d(v.x() / speed, v.y() / speed, 0.0)
+                                             : Eigen::Vector3d::Zero();
+    const double stop_time = speed / params.optimizer.a_max;
+    for (int i = 3; i < n; ++i) {
+      const double t = std::min((i - 1) * ts, stop_time);
+      q[i] = q[1] + dir * (speed * t - 0.5 * params.optimizer.a_max * t * t);
+    }
+    trajectory.set_control_points(std::span(q.data(), n), ts);
+    trajectory_start = now;
+    has_trajectory = true;
+  }
+
+  void replan(const PlannerInput& in) {
+    const double now = in.time;
+    auto t0 = Clock::now();
+    const auto tracks = tracker.obstacles(now);
+    obstacles.assign(tracks.begin(), tracks.end());
+    rasterize_recognized(recognized.view(), obstacles, params.belief);
+    out.times.raster = seconds_since(t0);
+
+    t0 = Clock::now();
+    occupancy.occupied_mask(occupied.view());
+    clear_occupied(potential.view(), occupied.view(), params.belief);
+    occupancy.inflate(inflated.view());
+    distance.compute(inflated.view(), true);
+    scene.update(occupied.view(), 0.5f);
+    out.times.distance = seconds_since(t0);
+
+    // Start state: the previous trajectory at `now` when the UAV follows it.
+    Eigen::Vector3d p = in.position, v = in.velocity, a = in.acceleration;
+    if (has_trajectory) {
+      const double tl = now - trajectory_start;
+      if (tl <= trajectory.duration() && (trajectory.position(tl) - in.position).norm() < 0.5) {
+        p = trajectory.position(tl);
+        v = trajectory.velocity(tl);
+        a = trajectory.acceleration(tl);
+      }
+    }
+    const double goal_distance = (in.goal.head<2>() - in.position.head<2>()).norm();
+    if (goal_distance < params.goal_tolerance) {
+      hold(in.position, now);
+      out.status = PlanStatus::at_goal;
+      finish_yaw(in, now);
+      return;
+    }
+
+    t0 = Clock::now();
+    // The guide path keeps guide_clearance from the inflated map where it
+    // can: the fit of the control points cuts corners, and a path hugging
+    // the inflated walls would start the optimizer inside them.
+    const ConstGridView dist = distance.view();
+    const float clearance = static_cast<float>(params.guide_clearance);
+    for (int j = 0; j < geometry.ny; ++j) {
+      const float* d = dist.row(j);
+      float* g = guide_grid.row(j);
+      for (int i = 0; i < geometry.nx; ++i) g[i] = d[i] < clearance ? 1.0f : 0.0f;
+    }
+    out.guide_status = guide.plan_reusing(guide_grid.view(), {p.x(), p.y()}, {in.goal.x(), in.goal.y()}, path);
+    if (!has_path(out.guide_status) || out.guide_status == GuidePathStatus::start_blocked) {
+      out.guide_status = guide.plan_reusing(inflated.view(), {p.x(), p.y()}, {in.goal.x(), in.goal.y()}, path);
+    }
+    out.times.guide = seconds_since(t0);
+    const double ts0 = params.optimizer.knot_span();
+    bool have_candidate = false;
+    if (has_path(out.guide_status) && path.size() >= 2) {
+      const double length = make_local_path({p.x(), p.y()});
+      const int n = std::clamp(static_cast<int>(std::ceil(length / params.optimizer.ctrl_pt_dist)) + 3, 7,
+                               kMaxControlPoints);
+      std::span<Eigen::Vector3d> qs(q.data(), n);
+      fit_control_points(local_path, p, v, a, ts0, qs);
+      candidate.set_control_points(qs, ts0);
+
+      // U_p on the initial trajectory (held fixed during the solve).
+      const bool need_urgency = params.optimizer.lambda_v > 0.0 ||
+                                params.camera_policy == CameraPolicy::sector_urgency;
+      t0 = Clock::now();
+      if (need_urgency && now - last_urgency >= params.urgency_update_period) {
+        ::spot::potential_urgency(potential.view(), candidate, params.urgency, urgency.view(), urgency_workspace);
+        disks.set_field(urgency.view(), params.disk);
+        last_urgency = now;
+      }
+      out.times.urgency = seconds_since(t0);
+
+      t0 = Clock::now();
+      OptimizationContext ctx;
+      ctx.knot_span = ts0;
+      ctx.distance = &distance;
+      ctx.urgency = params.optimizer.lambda_v > 0.0 ? &disks : nullptr;
+      ctx.obstacles = obstacles;
+      ctx.time_offset = 0.0;
+      out.optimizer = optimizer.optimize(qs, ctx);
+      out.feasibility_rounds = 0;
+      // (O5) time reallocation when the limits are exceeded by > 5 %.
+      for (int round = 0; round < 2; ++round) {
+        const double ratio = feasibility_ratio(qs, ctx.knot_span, params.optimizer);
+        if (ratio <= 1.05) break;
+        ctx.knot_span *= ratio;
+        start_control_points(p, v, a, ctx.knot_span, qs.data());
+        out.optimizer = optimizer.optimize(qs, ctx);
+        ++out.feasibility_rounds;
+      }
+      candidate.set_control_points(qs, ctx.knot_span);
+      out.times.optimize = seconds_since(t0);
+      have_candidate = true;
+    }
+
+    if (have_candidate && safe(candidate, 0.0, true)) {
+      std::swap(trajectory, candidate);
+      trajectory_start = now;
+      has_trajectory = true;
+      out.status = PlanStatus::replanned;
+    } else if (has_trajectory && now - trajectory_start < trajectory.duration() &&
+               safe(trajectory, now - trajectory_start, false)) {
+      out.status = PlanStatus::kept_previous;
+    } else {
+      brake(in.position, in.velocity, now);
+      out.status = PlanStatus::braking;
+    }
+    finish_yaw(in, now);
+  }
+
+  // U_r on the chosen trajectory and the camera yaw target.
+  void finish_yaw(const PlannerInput& in, double now) {
+    auto t0 = Clock::now();
+    obstacle_urgency.resize(obstacles.size());
+    obstacle_points.resize(obstacles.size());
+    if (!obstacles.empty()) {
+      recognized_urgency.evaluate(trajectory, obstacles, params.recognized_urgency, obstacle_urgency);
+    }
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      obstacle_points[k] = {obstacles[k].x, obstacles[k].y, obstacle_urgency[k]};
+    }
+    out.times.recognized = seconds_since(t0);
+    t0 = Clock::now();
+    double target = in.camera_yaw;
+    out.sector_value = 0.0;
+    switch (params.camera_policy) {
+      case CameraPolicy::sector_urgency: {
+        const CameraPose2D cam{in.position.x(), in.position.y(), in.camera_yaw};
+        sector_yaw(scene, urgency.view(), obstacle_points, cam, params.sector, sector);
+        target = sector.best_yaw;
+        out.sector_value = sector.best_value;
+        break;
+      }
+      case CameraPolicy::trajectory_ahead: {
+        const double tl = now - trajectory_start;
+        const Eigen::Vector3d ahead = trajectory.position(tl + params.yaw_lookahead);
+        const Eigen::Vector2d d = ahead.head<2>() - in.position.head<2>();
+        if (d.norm() > 0.1) target = std::atan2(d.y(), d.x());
+        break;
+      }
+      case CameraPolicy::external:
+        break;
+    }
+    out.camera_yaw_target = wrap_angle(target);
+    const double step = params.servo_rate * params.replan_period;
+    out.camera_yaw_command =
+        wrap_angle(in.camera_yaw + std::clamp(wrap_angle(target - in.camera_yaw), -step, step));
+    out.times.yaw = seconds_since(t0);
+  }
+};
+
+Planner::Planner(const PlannerParams& params, const Eigen::Vector3d& start) {
+  params.validate();
+  if (!start.allFinite()) throw InvalidArgument("Planner.start: must be finite");
+  impl_ = std::make_unique<Impl>(params, start);
+}
+
+Planner::~Planner() = default;
+
+void Planner::request_replan() { impl_->force_replan = true; }
+
+const PlannerOutput& Planner::step(const PlannerInput& in) {
+  Impl& m = *impl_;
+  const auto start = Clock::now();
+  if (!std::isfinite(in.time) || !in.position.allFinite() || !in.velocity.allFinite() ||
+      !in.acceleration.allFinite() || !in.goal.allFinite() || !std::isfinite(in.camera_yaw)) {
+    throw InvalidArgument("PlannerInput: time, position, velocity, acceleration, goal and camera_yaw must be finite");
+  }
+  if (in.time < m.last_time) throw InvalidArgument("PlannerInput.time: went backwards");
+  m.last_time = in.time;
+  m.out.times = StageTimes{};
+  m.out.status = PlanStatus::no_replan;
+  auto t0 = Clock::now();
+  m.shift_window(in.position);
+  m.out.times.shift = seconds_since(t0);
+  for (const SensorFrame& f : in.frames) m.integrate(f);
+  if (m.force_replan || in.time - m.last_replan >= m.params.replan_period - 1e-9) {
+    m.replan(in);
+    m.last_replan = in.time;
+    m.force_replan = false;
+  }
+  m.out.trajectory = &m.trajectory;
+  m.out.trajectory_start = m.trajectory_start;
+  m.out.obstacles = m.obstacles;
+  m.out.obstacle_urgency = m.obstacle_urgency;
+  m.out.times.total = seconds_since(start);
+  return m.out;
+}
+
+const PlannerParams& Planner::params() const { return impl_->params; }
+ConstGridView Planner::potential_belief() const { return impl_->potential.view(); }
+ConstGridView Planner::recognized_belief() const { return impl_->recognized.view(); }
+ConstGridView Planner::potential_urgency() const { return impl_->urgency.view(); }
+ConstGridView Planner::inflated_occupancy() const { return impl_->inflated.view(); }
+const OccupancyMap& Planner::occupancy() const { return impl_->occupancy; }
+const DistanceField& Planner::distance_field() const { return impl_->distance; }
+std::span<const PathPoint> Planner::guide_path() const { return impl_->path; }
+const SectorYawResult& Planner::sector() const { return impl_->sector; }
+
+}  // namespace spot
