@@ -24,8 +24,11 @@ NAME = re.compile(r"^BM_(?P<kernel>[^/]+)/(?P<impl>[^/]+)(?:/(?P<size>[^/]+))?(?
 def run(bench, flt, reps):
     cmd = [bench, f"--benchmark_filter={flt}", f"--benchmark_repetitions={reps}",
            "--benchmark_report_aggregates_only=true", "--benchmark_format=json"]
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True,
-                         env={**os.environ, "OMP_WAIT_POLICY": os.environ.get("OMP_WAIT_POLICY", "passive")})
+    # OpenMP's wait policy is inherited: the default (spinning briefly) is what
+    # a planner process gets; OMP_WAIT_POLICY=passive makes every parallel
+    # region pay a futex wake-up (tens of µs here) and helps only when the
+    # machine is oversubscribed.
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True)
     return cmd, json.loads(out.stdout)
 
 
@@ -80,7 +83,7 @@ def main():
              f"- run: {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}, commit `{commit or 'unknown'}`",
              f"- machine: {ctx.get('host_name', '?')}, {ctx.get('num_cpus', '?')} CPUs at {ctx.get('mhz_per_cpu', '?')} MHz, "
              f"SIMD target `{ctx.get('spot_simd_target', '?')}` (available: {ctx.get('spot_available_targets', '?')})",
-             f"- medians of {args.repetitions} repetitions, real time; the machine is shared and noisy, so compare "
+             f"- OMP_WAIT_POLICY={os.environ.get('OMP_WAIT_POLICY', '(default)')}; medians of {args.repetitions} repetitions, real time; the machine is shared and noisy, so compare "
              "ratios within this run rather than absolute times across runs.",
              "- speed-up columns: time of `ref` (or the peer) ÷ time of this row, same kernel, size and threads.", ""]
     kernels = []
