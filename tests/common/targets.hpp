@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include "spot/error.hpp"
+
 #include "spot/dispatch.hpp"
 
 namespace spot::test {
@@ -30,6 +32,18 @@ void with_threads(int threads, F&& fn) {
   omp_set_num_threads(threads);
   fn();
   omp_set_num_threads(saved);
+}
+
+// Expects fn() to throw spot::InvalidArgument whose message contains `field`
+// (the library's errors name the field, e.g. "FovParams.hfov_deg: ...").
+template <typename F>
+void expect_throws_naming(F&& fn, const std::string& field) {
+  try {
+    fn();
+    ADD_FAILURE() << "no exception; expected one naming " << field;
+  } catch (const spot::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace spot::test

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/targets.hpp"
+
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -103,15 +105,7 @@ void expect_valid_raw_path(const Grid& grid, const std::vector<PathPoint>& path,
   }
 }
 
-template <typename F>
-void expect_throws_naming(F&& fn, const std::string& field) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception; expected one naming " << field;
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
-}
+using test::expect_throws_naming;
 
 TEST(GuidePath, StraightLineInFreeSpaceHasEuclideanLength) {
   const Grid grid = make_grid(120, 90, 0.1, -3.0, 2.0);

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/targets.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -47,15 +49,7 @@ bool in_fov(double x, double y) {
   return r >= 0.2 && r <= 6.0 && std::abs(std::atan2(y, x)) <= half;
 }
 
-template <typename F>
-void expect_throws_naming(F&& fn, const std::string& field) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception; expected one naming " << field;
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
-}
+using test::expect_throws_naming;
 
 TEST(Tracker, SinglePedestrianVelocityConvergesAndCovarianceShrinks) {
   const Walker w{-1.0, 2.0, 1.2 * std::cos(0.3), 1.2 * std::sin(0.3)};

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/targets.hpp"
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -28,15 +30,7 @@ void expect_near(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol,
 }
 
 // Expects `fn` to throw InvalidArgument whose message contains `field`.
-template <typename F>
-void expect_throws_naming(F&& fn, const std::string& field) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception; expected one naming " << field;
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
-}
+using test::expect_throws_naming;
 
 TEST(UniformBSpline, CollinearEquallySpacedPointsMoveLinearly) {
   const Eigen::Vector3d start(1.0, -2.0, 0.5), step(0.2, 0.1, -0.05);

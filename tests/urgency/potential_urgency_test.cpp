@@ -159,15 +159,7 @@ Grid adaptive(const Grid& mp, const UniformBSpline& tr, const UrgencyParams& p =
   return out;
 }
 
-template <typename F>
-void expect_throws_naming(F&& fn, const std::string& field) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception; expected one naming " << field;
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
-}
+using test::expect_throws_naming;
 
 // ---------------------------------------------------------------- params and nodes
 TEST(UrgencyParams, ValidateNamesTheField) {

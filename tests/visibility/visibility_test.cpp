@@ -426,15 +426,7 @@ TEST(Visibility, SubViewAndLargeYaw) {
   }
 }
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& field) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected one naming " << field;
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
-}
+using test::expect_throws_naming;
 
 TEST(Visibility, BadInputsThrowNamingTheField) {
   Grid m(geometry(10, 10), 0.0f);
@@ -448,30 +440,30 @@ TEST(Visibility, BadInputsThrowNamingTheField) {
     f.range_max = rmax;
     return f;
   };
-  expect_invalid([&] { mark_visible(m.view(), c, with_fov(0.0, 0.2, 6), r); }, "FovParams.hfov_deg");
-  expect_invalid([&] { mark_visible(m.view(), c, with_fov(180.0, 0.2, 6), r); }, "FovParams.hfov_deg");
-  expect_invalid([&] { mark_visible(m.view(), c, with_fov(nan, 0.2, 6), r); }, "FovParams.hfov_deg");
-  expect_invalid([&] { mark_visible(m.view(), c, with_fov(87, -0.1, 6), r); }, "FovParams.range_min");
-  expect_invalid([&] { mark_visible(m.view(), c, with_fov(87, 2.0, 2.0), r); }, "FovParams.range_max");
-  expect_invalid([&] { mark_visible(m.view(), c, with_fov(87, 0.2, nan), r); }, "FovParams.range_max");
-  expect_invalid([&] { clear_visible(m.view(), {nan, 0, 0}, FovParams{}, r); }, "CameraPose2D.x");
-  expect_invalid([&] { clear_visible(m.view(), {0, 0, nan}, FovParams{}, r); }, "CameraPose2D.yaw");
-  expect_invalid([&] { clear_visible(m.view(), c, FovParams{}, {}); }, "clear_visible.ranges");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(0.0, 0.2, 6), r); }, "FovParams.hfov_deg");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(180.0, 0.2, 6), r); }, "FovParams.hfov_deg");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(nan, 0.2, 6), r); }, "FovParams.hfov_deg");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(87, -0.1, 6), r); }, "FovParams.range_min");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(87, 2.0, 2.0), r); }, "FovParams.range_max");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(87, 0.2, nan), r); }, "FovParams.range_max");
+  expect_throws_naming([&] { clear_visible(m.view(), {nan, 0, 0}, FovParams{}, r); }, "CameraPose2D.x");
+  expect_throws_naming([&] { clear_visible(m.view(), {0, 0, nan}, FovParams{}, r); }, "CameraPose2D.yaw");
+  expect_throws_naming([&] { clear_visible(m.view(), c, FovParams{}, {}); }, "clear_visible.ranges");
   std::vector<float> bad = r;
   bad[3] = std::numeric_limits<float>::quiet_NaN();
-  expect_invalid([&] { clear_visible(m.view(), c, FovParams{}, bad); }, "ranges[3]");
-  expect_invalid([&] { clear_visible_reference(m.view(), c, FovParams{}, bad); }, "ranges[3]");
+  expect_throws_naming([&] { clear_visible(m.view(), c, FovParams{}, bad); }, "ranges[3]");
+  expect_throws_naming([&] { clear_visible_reference(m.view(), c, FovParams{}, bad); }, "ranges[3]");
   bad[3] = -1.0f;
-  expect_invalid([&] { mark_visible(m.view(), c, FovParams{}, bad); }, "ranges[3]");
-  expect_invalid([&] { mark_visible_reference(m.view(), c, FovParams{}, bad); }, "ranges[3]");
+  expect_throws_naming([&] { mark_visible(m.view(), c, FovParams{}, bad); }, "ranges[3]");
+  expect_throws_naming([&] { mark_visible_reference(m.view(), c, FovParams{}, bad); }, "ranges[3]");
   const std::vector<float> too_many(kMaxAzimuthBins + 1, kInf);
-  expect_invalid([&] { mark_visible(m.view(), c, FovParams{}, too_many); }, "mark_visible.ranges");
+  expect_throws_naming([&] { mark_visible(m.view(), c, FovParams{}, too_many); }, "mark_visible.ranges");
   GridView null_view(nullptr, 16, m.geometry());
-  expect_invalid([&] { clear_visible(null_view, c, FovParams{}, r); }, "potential_belief");
+  expect_throws_naming([&] { clear_visible(null_view, c, FovParams{}, r); }, "potential_belief");
   GridView narrow(m.data(), 5, m.geometry());
-  expect_invalid([&] { mark_visible(narrow, c, FovParams{}, r); }, "mask.stride");
+  expect_throws_naming([&] { mark_visible(narrow, c, FovParams{}, r); }, "mask.stride");
   std::vector<VisibleSpan> spans;
-  expect_invalid([&] { visible_spans(m.geometry(), c, FovParams{}, bad, spans); }, "ranges[3]");
+  expect_throws_naming([&] { visible_spans(m.geometry(), c, FovParams{}, bad, spans); }, "ranges[3]");
   // Infinity and zero are valid returns.
   std::vector<float> ok(10, 0.0f);
   ok[0] = kInf;
@@ -669,42 +661,42 @@ TEST(DepthToReturns, BadInputsThrowNamingTheField) {
   };
   DepthIntrinsics k = good;
   k.width = 0;
-  expect_invalid(call(k), "DepthIntrinsics.width");
+  expect_throws_naming(call(k), "DepthIntrinsics.width");
   k = good;
   k.height = -1;
-  expect_invalid(call(k), "DepthIntrinsics.height");
+  expect_throws_naming(call(k), "DepthIntrinsics.height");
   k = good;
   k.fx = 0.0;
-  expect_invalid(call(k), "DepthIntrinsics.fx");
+  expect_throws_naming(call(k), "DepthIntrinsics.fx");
   k = good;
   k.fy = nan;
-  expect_invalid(call(k), "DepthIntrinsics.fy");
+  expect_throws_naming(call(k), "DepthIntrinsics.fy");
   k = good;
   k.cx = nan;
-  expect_invalid(call(k), "DepthIntrinsics.cx");
+  expect_throws_naming(call(k), "DepthIntrinsics.cx");
   k = good;
   k.cy = std::numeric_limits<double>::infinity();
-  expect_invalid(call(k), "DepthIntrinsics.cy");
-  expect_invalid([&] { depth_to_azimuth_returns(nullptr, 160, good, pose, 0, 2, f, out); },
+  expect_throws_naming(call(k), "DepthIntrinsics.cy");
+  expect_throws_naming([&] { depth_to_azimuth_returns(nullptr, 160, good, pose, 0, 2, f, out); },
                  "depth_to_azimuth_returns.depth");
-  expect_invalid([&] { depth_to_azimuth_returns(img.data(), 159, good, pose, 0, 2, f, out); },
+  expect_throws_naming([&] { depth_to_azimuth_returns(img.data(), 159, good, pose, 0, 2, f, out); },
                  "depth_to_azimuth_returns.row_stride");
-  expect_invalid([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 2, 1, f, out); },
+  expect_throws_naming([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 2, 1, f, out); },
                  "depth_to_azimuth_returns.z_max");
-  expect_invalid([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, nan, 1, f, out); },
+  expect_throws_naming([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, nan, 1, f, out); },
                  "depth_to_azimuth_returns.z_min");
-  expect_invalid(
+  expect_throws_naming(
       [&] { depth_to_azimuth_returns(img.data(), 160, good, {0, 0, nan, 0}, 0, 2, f, out); },
       "CameraPose3D.z");
   std::vector<float> none;
-  expect_invalid([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 0, 2, f, none); },
+  expect_throws_naming([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 0, 2, f, none); },
                  "depth_to_azimuth_returns.ranges");
-  expect_invalid(
+  expect_throws_naming(
       [&] { depth_to_azimuth_returns_reference(img.data(), 160, good, pose, 0, 2, f, none); },
       "depth_to_azimuth_returns_reference.ranges");
   FovParams bad_fov;
   bad_fov.hfov_deg = 200.0;
-  expect_invalid([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 0, 2, bad_fov, out); },
+  expect_throws_naming([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 0, 2, bad_fov, out); },
                  "FovParams.hfov_deg");
 }
 
