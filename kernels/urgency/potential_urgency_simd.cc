@@ -302,10 +302,21 @@ void prepare(PotentialUrgency::Impl& w, const GridGeometry& g, const UrgencyPara
   w.ys.resize(static_cast<std::size_t>(g.ny));
   for (std::ptrdiff_t i = 0; i < w.sx; ++i) w.xs[i] = static_cast<float>((i + 0.5) * res - half_w);
   for (int j = 0; j < g.ny; ++j) w.ys[j] = static_cast<float>((j + 0.5) * res - half_h);
+  // The node count changes with the trajectory's speed from replan to
+  // replan: reserve for the largest count once, so that a planner calling
+  // this every cycle does not allocate whenever the count grows.
+  constexpr std::size_t kMaxPadded = (kMaxUrgencyNodes + 15) / 16 * 16;
   for (auto* v : {&w.tx, &w.ty, &w.vx, &w.vy, &w.inv_t, &w.r2, &w.expo, &w.coef, &w.centre_i}) {
+    v->reserve(kMaxPadded);
     v->assign(padded, 0.0f);
   }
-  for (auto* v : {&w.i_lo, &w.i_hi}) v->assign(padded, 0);
+  for (auto* v : {&w.i_lo, &w.i_hi}) {
+    v->reserve(kMaxPadded);
+    v->assign(padded, 0);
+  }
+  if (w.gx.capacity() < kMaxUrgencyNodes * static_cast<std::size_t>(w.sx)) {
+    w.gx.reserve(kMaxUrgencyNodes * static_cast<std::size_t>(w.sx));  // pages touched lazily
+  }
   w.gx.resize(nodes * static_cast<std::size_t>(w.sx));
   const double k2 = params.cutoff_sigmas * params.cutoff_sigmas;
   // Cell index range [lo, hi) whose centres lie within r of c (one cell of margin).

@@ -60,11 +60,9 @@ TEST(Planner, SameFlightWithOneAndTwoThreads) {
   }
 }
 
-// DISABLED: fails today with ~1 heap allocation (384 B) per replan inside
-// spot::potential_urgency (kernels/urgency/potential_urgency*.cc); everything
-// else in the cycle is allocation-free (Embree's BVH rebuilds, through TBB,
-// excepted when the static map changes). Re-enable once that is fixed.
-TEST(Planner, DISABLED_NoHeapAllocationInSteadyState) {
+// Heap allocations counted through operator new (Embree's BVH rebuilds, via
+// TBB, happen only when the static map changes; none here after warm-up).
+TEST(Planner, NoHeapAllocationInSteadyState) {
   // A straight corridor, per-azimuth returns and depth frames from a fixed
   // pose: after warm-up, steps (replans included) must not allocate.
   tools::BoxWorld world = corner_world();
