@@ -39,6 +39,9 @@ find_package(embree 3 REQUIRED)
 find_package(SUNDIALS REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(GIF REQUIRED)
 find_package(LBFGSpp QUIET)   # header-only; see cmake/FindLBFGSpp.cmake
 find_package(OpenCVImgproc QUIET)  # benchmark peer only
 if(OpenCVImgproc_FOUND)

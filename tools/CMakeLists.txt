@@ -8,7 +8,8 @@ file(GLOB_RECURSE SPOT_TOOLS_COMMON_SOURCES CONFIGURE_DEPENDS
 add_library(spot_tools STATIC ${SPOT_TOOLS_COMMON_SOURCES})
 target_compile_options(spot_tools PRIVATE ${SPOT_WARNINGS})
 target_include_directories(spot_tools PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(spot_tools PUBLIC spot::spot yaml-cpp PNG::PNG nlohmann_json::nlohmann_json)
+target_link_libraries(spot_tools PUBLIC spot::spot yaml-cpp PNG::PNG nlohmann_json::nlohmann_json
+                      PkgConfig::CAIRO GIF::GIF embree OpenMP::OpenMP_CXX)
 
 file(GLOB_RECURSE SPOT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(spot_cli ${SPOT_CLI_SOURCES})

@@ -15,6 +15,8 @@ packages=(
   libyaml-cpp-dev        # scenario and parameter files
   liblbfgspp-dev         # L-BFGS (header-only)
   libpng-dev             # pictures
+  libcairo2-dev          # simulator pictures (maps, charts with text)
+  libgif-dev             # animations of a run (spot run --animate)
   libcli11-dev           # command line parsing (spot CLI)
   nlohmann-json3-dev     # JSON output of the tools
   libopencv-imgproc-dev  # benchmark peer only (GaussianBlur); optional for the build

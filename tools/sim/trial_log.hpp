@@ -1,0 +1,64 @@
+// What one closed-loop trial records (written by tools/sim/trial.cc, read by
+// the metrics, the reports and the pictures). Samples are at the camera
+// frame rate (30 Hz) of simulated time.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace spot::sim {
+
+enum class TrialOutcome { success, collision, timeout };
+const char* to_string(TrialOutcome outcome);
+
+struct ObstacleTrace {
+  double radius = 0.3;
+  std::vector<Eigen::Vector2d> position;  // true position per sample
+  std::vector<std::uint8_t> detected;     // 1 if detected in the frame of that sample
+};
+
+struct TrialLog {
+  std::string scenario, method;
+  std::uint64_t seed = 0;
+  double uav_radius = 0.25;
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  TrialOutcome outcome = TrialOutcome::timeout;
+  double end_time = 0.0;                  // s of simulated time when the trial ended
+  std::string collision_with;             // "static" or "dynamic <i>" when outcome == collision
+  // Per sample:
+  std::vector<double> time;               // s
+  std::vector<Eigen::Vector3d> position;  // UAV
+  std::vector<Eigen::Vector3d> velocity;
+  std::vector<double> camera_yaw;         // rad, world
+  std::vector<ObstacleTrace> obstacles;   // one per dynamic obstacle
+  // Per replan: the planner's wall time of that step, s.
+  std::vector<double> planner_time;
+};
+
+// Metrics of one trial (SPEC §4).
+struct TrialMetrics {
+  bool success = false;
+  TrialOutcome outcome = TrialOutcome::timeout;
+  // Over the obstacles that came within d_f of the UAV ("encounters"):
+  int encounters = 0;
+  // Mean over encounters of t_enter − t_first_detection (first detection at
+  // or before t_enter; 0 when it was not detected before entering d_f). NaN
+  // when there is no encounter.
+  double lead_time = 0.0;
+  // Σ time within d_f while detected / Σ time within d_f, over encounters
+  // (NaN when there is no encounter).
+  double coverage = 0.0;
+  double path_length = 0.0;            // m, xy
+  double flight_time = 0.0;            // s, end_time
+  double min_dynamic_clearance = 0.0;  // m, UAV disk to pedestrian disk (+inf if none)
+  double planner_time_median = 0.0, planner_time_p99 = 0.0, planner_time_max = 0.0;  // s
+  // Where each obstacle was first detected (UAV and obstacle positions); -1 if never.
+  std::vector<int> first_detection_sample;
+};
+
+TrialMetrics compute_metrics(const TrialLog& log, double d_f = 3.0);
+
+}  // namespace spot::sim
