@@ -50,7 +50,14 @@ struct PlannerParams {
   double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera yaw servo
   double camera_height = 0.0;  // m above the UAV position (depth camera mount)
   double depth_z_min = 0.3, depth_z_max = 2.5;  // m: height band of returns that occlude (V1)
-  double yaw_lookahead = 1.0;  // s, for CameraPolicy::trajectory_ahead
+  double yaw_lookahead = 1.0;  // s, for CameraPolicy::trajectory_ahead (and Y7)
+  // CameraPolicy::sector_urgency (docs/model.md Y6, Y7): keep the previous
+  // target while its window holds at least (1 − yaw_hysteresis) of the best
+  // window's urgency, so that near-ties do not swing the servo back and
+  // forth; with less than yaw_min_urgency in the best window (nothing to
+  // observe in range) look along the trajectory as trajectory_ahead does.
+  double yaw_hysteresis = 0.2;
+  double yaw_min_urgency = 1e-3;
   double safety_fraction = 2.0 / 3.0;  // share of the duration checked densely (O5)
   double safety_margin = 0.1;  // m: required distance to the inflated map in the check
   double guide_clearance = 0.3;  // m: the guide path keeps this far from the inflated map

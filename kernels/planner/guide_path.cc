@@ -504,6 +504,31 @@ GuidePlanner::Status GuidePlanner::plan_reusing(ConstGridView inflated, PathPoin
           best_q = q;
         }
       }
+      // Progress along the path: the UAV may have passed the closest
+      // point's vertex (the closest point is then clamped to a segment end
+      // behind it). Among the next segments within 1 m of arc length, take
+      // the last one that is about as close (within two cells), so that the
+      // reused path never starts by turning back.
+      {
+        const double slack = std::sqrt(best_d2) + 2.0 * geo.resolution;
+        double arc = 0.0;
+        for (std::size_t k = best_k + 1; k + 1 < path_inout.size() && arc <= 1.0; ++k) {
+          const PathPoint& a = path_inout[k];
+          const PathPoint& b = path_inout[k + 1];
+          const double ux = b[0] - a[0], uy = b[1] - a[1];
+          const double len2 = ux * ux + uy * uy;
+          double s = len2 > 0 ? ((start[0] - a[0]) * ux + (start[1] - a[1]) * uy) / len2 : 0.0;
+          s = std::clamp(s, 0.0, 1.0);
+          const PathPoint q{a[0] + s * ux, a[1] + s * uy};
+          const double d = std::hypot(q[0] - start[0], q[1] - start[1]);
+          if (d <= slack) {
+            best_k = k;
+            best_q = q;
+            best_d2 = std::max(best_d2, d * d);
+          }
+          arc += std::sqrt(len2);
+        }
+      }
       if (std::sqrt(best_d2) <= params_.reuse_max_deviation) {
         scratch_.clear();
         const PathPoint s0{geo.cell_centre_x(t.si), geo.cell_centre_y(t.sj)};
@@ -511,10 +536,18 @@ GuidePlanner::Status GuidePlanner::plan_reusing(ConstGridView inflated, PathPoin
         const auto differs = [tol](const PathPoint& a, const PathPoint& b) {
           return std::abs(a[0] - b[0]) > tol || std::abs(a[1] - b[1]) > tol;
         };
-        if (differs(best_q, s0) && differs(best_q, path_inout[best_k + 1])) {
-          scratch_.push_back(best_q);
+        // Continue from the first vertex after the closest point that lies
+        // ahead of the start (the step to it does not point back along its
+        // segment), so that the reused path never starts by turning back.
+        (void)best_q;
+        std::size_t first = best_k + 1;
+        while (first + 1 < path_inout.size()) {
+          const PathPoint& v = path_inout[first];
+          const PathPoint& u = path_inout[first - 1];
+          if ((v[0] - s0[0]) * (v[0] - u[0]) + (v[1] - s0[1]) * (v[1] - u[1]) > 0.0) break;
+          ++first;
         }
-        for (std::size_t k = best_k + 1; k < path_inout.size(); ++k) {
+        for (std::size_t k = first; k < path_inout.size(); ++k) {
           if (differs(path_inout[k], scratch_.back())) scratch_.push_back(path_inout[k]);
         }
         if (path_still_valid(scratch_, inflated, params_.blocked_threshold)) {

@@ -71,6 +71,8 @@ void PlannerParams::validate() const {
     throw InvalidArgument("PlannerParams.depth_z_max: must be > depth_z_min");
   }
   detail::require_non_negative(o, "yaw_lookahead", yaw_lookahead);
+  detail::require_range(o, "yaw_hysteresis", yaw_hysteresis, 0.0, 1.0);
+  detail::require_non_negative(o, "yaw_min_urgency", yaw_min_urgency);
   detail::require_range(o, "safety_fraction", safety_fraction, 0.0, 1.0);
   detail::require_non_negative(o, "safety_margin", safety_margin);
   detail::require_non_negative(o, "guide_clearance", guide_clearance);
@@ -116,6 +118,8 @@ struct Planner::Impl {
   double last_urgency = -std::numeric_limits<double>::infinity();
   double last_time = -std::numeric_limits<double>::infinity();
   bool force_replan = true;
+  double yaw_target = 0.0;     // the camera policy's last target (Y6)
+  bool has_yaw_target = false;
   PlannerOutput out;
 
   Impl(const PlannerParams& p, const Eigen::Vector3d& start)
@@ -408,24 +412,41 @@ struct Planner::Impl {
     t0 = Clock::now();
     double target = in.camera_yaw;
     out.sector_value = 0.0;
+    const auto look_ahead = [&]() {
+      const double tl = now - trajectory_start;
+      const Eigen::Vector3d ahead = trajectory.position(tl + params.yaw_lookahead);
+      const Eigen::Vector2d d = ahead.head<2>() - in.position.head<2>();
+      if (d.norm() > 0.1) target = std::atan2(d.y(), d.x());
+    };
     switch (params.camera_policy) {
       case CameraPolicy::sector_urgency: {
         const CameraPose2D cam{in.position.x(), in.position.y(), in.camera_yaw};
         sector_yaw(scene, urgency.view(), obstacle_points, cam, params.sector, sector);
         target = sector.best_yaw;
         out.sector_value = sector.best_value;
+        if (sector.best_value < params.yaw_min_urgency) {
+          look_ahead();  // (Y7)
+        } else if (has_yaw_target && !sector.curve.empty()) {
+          // (Y6) hysteresis: the window centred at the previous target.
+          const int K = static_cast<int>(sector.curve.size());
+          const int m = static_cast<int>(std::lround(wrap_angle(yaw_target) / sector.bin_width -
+                                                     0.5 * sector.window_bins));
+          const double previous = sector.curve[static_cast<std::size_t>(((m % K) + K) % K)];
+          if (previous >= (1.0 - params.yaw_hysteresis) * sector.best_value) {
+            target = yaw_target;
+            out.sector_value = previous;
+          }
+        }
         break;
       }
-      case CameraPolicy::trajectory_ahead: {
-        const double tl = now - trajectory_start;
-        const Eigen::Vector3d ahead = trajectory.position(tl + params.yaw_lookahead);
-        const Eigen::Vector2d d = ahead.head<2>() - in.position.head<2>();
-        if (d.norm() > 0.1) target = std::atan2(d.y(), d.x());
+      case CameraPolicy::trajectory_ahead:
+        look_ahead();
         break;
-      }
       case CameraPolicy::external:
         break;
     }
+    yaw_target = wrap_angle(target);
+    has_yaw_target = true;
     out.camera_yaw_target = wrap_angle(target);
     const double step = params.servo_rate * params.replan_period;
     out.camera_yaw_command =

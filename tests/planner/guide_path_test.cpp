@@ -460,6 +460,33 @@ TEST(GuidePath, PlanReusingKeepsValidPathAndReplansWhenBlocked) {
   EXPECT_FALSE(planner.last_info().reused);
 }
 
+// Regression (closed loop, corner flight): a stair-stepped path whose first
+// vertex the UAV has passed sideways. The closest point of the polyline is
+// then the clamped first vertex behind the UAV; reusing from there made the
+// path start by turning back, and every replan prepended one more step of
+// that backward trail until the UAV stalled.
+TEST(GuidePath, PlanReusingNeverStartsByTurningBack) {
+  Grid grid = make_grid(100, 60);
+  GuidePlanner planner;
+  const PathPoint goal = centre(grid, 90, 40);
+  std::vector<PathPoint> path = {centre(grid, 20, 10), centre(grid, 19, 11), centre(grid, 45, 14), goal};
+  const double before = path_length(path);
+  // Past the first vertex, a little beside the second segment.
+  const PathPoint uav{path[0][0] + 0.2, path[0][1] - 0.1};
+  for (int cycle = 0; cycle < 5; ++cycle) {
+    const PathPoint at{uav[0] + 0.1 * cycle, uav[1]};
+    ASSERT_EQ(planner.plan_reusing(grid.cview(), at, goal, path), GuidePathStatus::ok);
+    ASSERT_TRUE(planner.last_info().reused);
+    ASSERT_GE(path.size(), 2u);
+    // The first step goes toward the goal, not back.
+    const double sx = path[1][0] - path[0][0], sy = path[1][1] - path[0][1];
+    EXPECT_GT(sx * (goal[0] - path[0][0]) + sy * (goal[1] - path[0][1]), 0.0) << "cycle " << cycle;
+    // No trail accumulates: the path only gets shorter as the UAV advances.
+    EXPECT_LE(path.size(), 4u);
+    EXPECT_LT(path_length(path), before);
+  }
+}
+
 TEST(GuidePath, LocalGoalAtArcLength) {
   const std::vector<PathPoint> path = {{0.0, 0.0}, {3.0, 0.0}, {3.0, 4.0}, {3.0, 4.0}, {6.0, 8.0}};
   auto p = local_goal(path, 0.0);
