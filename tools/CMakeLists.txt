@@ -5,7 +5,33 @@ find_package(nlohmann_json 3 REQUIRED)
 
 file(GLOB_RECURSE SPOT_TOOLS_COMMON_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cc)
-add_library(spot_tools STATIC ${SPOT_TOOLS_COMMON_SOURCES})
+
+# The shipped scenarios, embedded as raw string literals in a source generated
+# at configure time (order = builtin_scenario_names(): the paper's table).
+# Each file is a configure dependency, so editing one re-runs this step.
+set(SPOT_BUILTIN_SCENARIOS street corner museum forest)
+set(SPOT_BUILTIN_SCENARIO_NAMES "")
+set(SPOT_BUILTIN_SCENARIO_TEXTS "")
+list(LENGTH SPOT_BUILTIN_SCENARIOS SPOT_BUILTIN_SCENARIO_COUNT)
+file(GLOB SPOT_SCENARIO_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/scenarios/*.yaml)
+foreach(scenario IN LISTS SPOT_BUILTIN_SCENARIOS)
+  set(yaml ${CMAKE_CURRENT_SOURCE_DIR}/sim/scenarios/${scenario}.yaml)
+  if(NOT yaml IN_LIST SPOT_SCENARIO_FILES)
+    message(FATAL_ERROR "builtin scenario file missing: ${yaml}")
+  endif()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${yaml})
+  file(READ ${yaml} text)
+  string(FIND "${text}" ")spot_yaml\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "${yaml} contains the raw-string delimiter )spot_yaml\"")
+  endif()
+  string(APPEND SPOT_BUILTIN_SCENARIO_NAMES "\n    \"${scenario}\",")
+  string(APPEND SPOT_BUILTIN_SCENARIO_TEXTS "\n    R\"spot_yaml(${text})spot_yaml\",")
+endforeach()
+set(SPOT_BUILTIN_SCENARIOS_CC ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenarios.cc)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/sim/builtin_scenarios.cc.in ${SPOT_BUILTIN_SCENARIOS_CC} @ONLY)
+
+add_library(spot_tools STATIC ${SPOT_TOOLS_COMMON_SOURCES} ${SPOT_BUILTIN_SCENARIOS_CC})
 target_compile_options(spot_tools PRIVATE ${SPOT_WARNINGS})
 target_include_directories(spot_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spot_tools PUBLIC spot::spot yaml-cpp PNG::PNG nlohmann_json::nlohmann_json

@@ -32,8 +32,17 @@ struct DynamicSpec {
   std::vector<Eigen::Vector2d> path;  // ≥ 2 waypoints
   double speed = 1.0;                 // m/s, > 0
   PathMode mode = PathMode::pingpong;
+  // Trigger (YAML `trigger: {uav_x_greater: v}` or uav_x_less, uav_y_greater,
+  // uav_y_less; a file sets at most one): the obstacle's wait (start_delay
+  // + phase jitter) begins at the first update at which the UAV's coordinate
+  // is strictly past the value; without a trigger it begins at t = 0.
+  // Several set in code must all hold.
   std::optional<double> trigger_uav_x_greater;  // starts moving when the UAV's x exceeds this
+  std::optional<double> trigger_uav_x_less, trigger_uav_y_greater, trigger_uav_y_less;
   double start_delay = 0.0;           // s after t = 0 (or after the trigger fires)
+
+  bool has_trigger() const;
+  bool trigger_holds(const Eigen::Vector3d& uav) const;  // true when there is no trigger
 };
 
 struct Randomize {
@@ -56,9 +65,13 @@ struct Scenario {
 
 // Parses YAML text; `source` names it in messages ("corner.yaml: goal: ...").
 // Validates everything SPEC §4.1 lists: unknown and missing keys, non-finite
-// numbers, negative sizes, min > max, start or goal outside the bounds or
-// inside (or within uav_radius of) a static obstacle. Throws
-// spot::InvalidArgument.
+// numbers, negative or zero sizes, min ≥ max, start or goal outside the
+// bounds (by less than uav_radius) or inside (or within uav_radius of) a
+// static footprint; also time_limit ≤ 0, paths of fewer than 2 waypoints (or
+// repeated or out-of-bounds ones), speed ≤ 0, unknown modes, triggers with
+// other than one condition, speed_jitter outside [0, 1). Required keys: name,
+// bounds, start, goal and, per dynamic obstacle, path and speed; the others
+// default as in the structs above. Throws spot::InvalidArgument.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source, double uav_radius = 0.25);
 Scenario load_scenario_file(const std::string& path, double uav_radius = 0.25);
 
@@ -75,6 +88,10 @@ Scenario resolve_scenario(const std::string& file_or_name, double uav_radius = 0
 // t = 0 or after the trigger fired. Deterministic given the seed.
 class DynamicMotion {
  public:
+  // `speed` (m/s, > 0) replaces spec.speed and `delay` (s, ≥ 0) is the whole
+  // wait after t = 0 or the trigger — make_motions passes
+  // spec.start_delay + U(0, phase_jitter); spec.start_delay is not added
+  // again. Throws spot::InvalidArgument for a bad speed, delay or path.
   DynamicMotion(const DynamicSpec& spec, double speed, double delay);
   // Advances to time t (non-decreasing) given the UAV position (for the
   // trigger); returns the position at t.
@@ -83,13 +100,21 @@ class DynamicMotion {
   Eigen::Vector2d velocity() const { return velocity_; }
   bool moving() const { return moving_; }
   const DynamicSpec& spec() const { return spec_; }
+  double speed() const { return speed_; }
+  double delay() const { return delay_; }
+  std::optional<double> start_time() const { return start_time_; }
 
  private:
+  // Position and unit direction at arc length s along the open (pingpong,
+  // once) or closed (loop) polyline, 0 ≤ s ≤ its length.
+  void place(double s, bool closed, Eigen::Vector2d& position, Eigen::Vector2d& direction) const;
+
   DynamicSpec spec_;
   double speed_, delay_;
   std::optional<double> start_time_;  // when motion starts (after trigger + delay)
   Eigen::Vector2d position_, velocity_;
   bool moving_ = false;
+  std::vector<double> cumulative_;    // arc length at each waypoint, then (loop) back at the first
 };
 
 // One DynamicMotion per dynamic obstacle with speeds and delays drawn from
