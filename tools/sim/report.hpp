@@ -21,16 +21,19 @@ struct TrialRecord {
   TrialMetrics metrics;
 };
 
-// Means and spreads over the trials of one (scenario, method).
+// Means and spreads over the trials of one (scenario, method). Spreads are
+// sample standard deviations (n − 1; 0 for one value); a mean or spread over
+// no values is NaN (null in JSON).
 struct MethodSummary {
   int trials = 0;
   double success_ratio = 0.0;              // [0, 1]
   double lead_time_s = 0.0, lead_time_sd = 0.0;    // over trials with an encounter
-  double coverage_ratio = 0.0, coverage_sd = 0.0;  // [0, 1]
+  double coverage_ratio = 0.0, coverage_sd = 0.0;  // [0, 1], over trials with an encounter
   int trials_with_encounter = 0;
   double path_length_m = 0.0, flight_time_s = 0.0;  // means over successful trials (NaN if none)
-  double min_dynamic_clearance_m = 0.0;            // min over trials
-  double planner_ms_median = 0.0, planner_ms_p99 = 0.0;  // over all cycles' medians / p99s
+  double min_dynamic_clearance_m = 0.0;            // min over trials (+inf without pedestrians)
+  // Means over the trials of each trial's median / p99 planner time (ms).
+  double planner_ms_median = 0.0, planner_ms_p99 = 0.0;
   int collisions = 0, timeouts = 0;
 };
 
@@ -39,7 +42,9 @@ struct Results {
   std::vector<std::string> scenario_order, method_order;
   std::map<std::string, std::map<std::string, MethodSummary>> scenarios;  // [scenario][method]
   std::map<std::string, MethodSummary> average;  // mean over the scenarios in `average_over`
-  std::vector<std::string> average_over;          // scenarios averaged (default: all except forest? see report.cc)
+  // The scenarios averaged: the paper's {street, corner, museum} among those
+  // present, or every present scenario when none of those is (see summarize).
+  std::vector<std::string> average_over;
   std::vector<TrialRecord> trials;
 };
 
@@ -47,17 +52,39 @@ struct Results {
 struct PaperRow {
   double success, lead_time_s, coverage;
 };
-const std::map<std::string, PaperRow>& paper_table2();
+const std::map<std::string, PaperRow>& paper_table2();  // keys spot, spot_star, ego, aasa; ratios in [0, 1]
 
+// How tables and pictures name a method: "SPOT", "SPOT*", "EGO", "AASA";
+// any other name unchanged.
+std::string method_display_name(const std::string& method);
+
+// Groups the records by (scenario, method) and summarizes them. The orders
+// list the scenarios and methods in the order tables show them; names present
+// in the records but not in an order are appended in order of appearance,
+// names without records are dropped. Records are sorted by (scenario,
+// method, trial).
 Results summarize(std::vector<TrialRecord> trials, nlohmann::json config,
                   const std::vector<std::string>& scenario_order,
                   const std::vector<std::string>& method_order);
 
-nlohmann::json to_json(const Results& results);          // SPEC §7 schema, plus "trials": [...]
-Results results_from_json(const nlohmann::json& j, const std::string& source);  // InvalidArgument naming source/key
-void write_results(const Results& results, const std::string& out_dir);  // results.json, results.csv, report.md
+// SPEC §7 schema ("config", "scenarios", "average", "average_over") plus
+// "scenario_order", "method_order" and "trials" (one record per trial with
+// its metrics, planner times in ms). JSON has no NaN or infinity: both are
+// written as null; reading back gives NaN, except +inf for the clearances
+// (their only non-finite value).
+nlohmann::json to_json(const Results& results);
+// Throws InvalidArgument "<source>: <key path>: <reason>" (e.g.
+// "a.json: trials[3].outcome: missing") on any missing or malformed field.
+Results results_from_json(const nlohmann::json& j, const std::string& source);
+// Creates out_dir and writes results.json, results.csv, report.md (which
+// links the pictures <scenario>_<method>.png and table2.png in out_dir).
+// Throws std::runtime_error naming the file it cannot write.
+void write_results(const Results& results, const std::string& out_dir);
 std::string table_text(const Results& results);  // the Table II shaped table for the terminal
-// Combines shard results (same config apart from the shard) into one.
+// Combines shard results (same config apart from the "shard" key, which the
+// merged config drops) into one by summarizing all their trial records.
+// Throws InvalidArgument naming the conflict: differing configs, or the same
+// (scenario, method, trial) in two shards.
 Results merge(const std::vector<Results>& shards);
 
 }  // namespace spot::sim

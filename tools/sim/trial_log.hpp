@@ -38,11 +38,14 @@ struct TrialLog {
   std::vector<double> planner_time;
 };
 
-// Metrics of one trial (SPEC §4).
+// Metrics of one trial (SPEC §4). Distances are in the horizontal plane,
+// between the UAV's centre and the obstacle's centre. Each sample k stands
+// for the time step to the next sample (the last one for the previous step).
 struct TrialMetrics {
   bool success = false;
   TrialOutcome outcome = TrialOutcome::timeout;
-  // Over the obstacles that came within d_f of the UAV ("encounters"):
+  // Over the obstacles that came within d_f of the UAV ("encounters"; an
+  // encounter starts at the first sample with distance ≤ d_f, t_enter):
   int encounters = 0;
   // Mean over encounters of t_enter − t_first_detection (first detection at
   // or before t_enter; 0 when it was not detected before entering d_f). NaN
@@ -54,11 +57,16 @@ struct TrialMetrics {
   double path_length = 0.0;            // m, xy
   double flight_time = 0.0;            // s, end_time
   double min_dynamic_clearance = 0.0;  // m, UAV disk to pedestrian disk (+inf if none)
+  // Nearest-rank percentiles of planner_time; NaN when the log has none.
   double planner_time_median = 0.0, planner_time_p99 = 0.0, planner_time_max = 0.0;  // s
   // Where each obstacle was first detected (UAV and obstacle positions); -1 if never.
   std::vector<int> first_detection_sample;
 };
 
 TrialMetrics compute_metrics(const TrialLog& log, double d_f = 3.0);
+
+// Nearest-rank percentile, p ∈ [0, 1]: the ⌈p·n⌉-th smallest value (the
+// smallest for p = 0); NaN for an empty vector.
+double nearest_rank_percentile(std::vector<double> values, double p);
 
 }  // namespace spot::sim
