@@ -31,7 +31,19 @@ endforeach()
 set(SPOT_BUILTIN_SCENARIOS_CC ${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_scenarios.cc)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/sim/builtin_scenarios.cc.in ${SPOT_BUILTIN_SCENARIOS_CC} @ONLY)
 
-add_library(spot_tools STATIC ${SPOT_TOOLS_COMMON_SOURCES} ${SPOT_BUILTIN_SCENARIOS_CC})
+# build_info.cc: commit and build flags, refreshed at every build.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _spot_bt)
+set(SPOT_BUILD_INFO_CC ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc)
+add_custom_target(spot_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${SPOT_BUILD_INFO_CC}
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_spot_bt}}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${SPOT_BUILD_INFO_CC}
+  COMMENT "build info")
+add_library(spot_tools STATIC ${SPOT_TOOLS_COMMON_SOURCES} ${SPOT_BUILTIN_SCENARIOS_CC} ${SPOT_BUILD_INFO_CC})
+add_dependencies(spot_tools spot_build_info)
 target_compile_options(spot_tools PRIVATE ${SPOT_WARNINGS})
 target_include_directories(spot_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spot_tools PUBLIC spot::spot yaml-cpp PNG::PNG nlohmann_json::nlohmann_json

@@ -60,9 +60,15 @@ struct PlannerParams {
   double yaw_min_urgency = 1e-3;
   double safety_fraction = 2.0 / 3.0;  // share of the duration checked densely (O5)
   double safety_margin = 0.1;  // m: required distance to the inflated map in the check
+  double dynamic_margin = 0.2; // m: required gap between the UAV disk and a predicted
+                               // obstacle's disk in the check (prediction error)
   double guide_clearance = 0.3;  // m: the guide path keeps this far from the inflated map
                                  // where it can (falls back to the inflated map itself)
   double goal_tolerance = 0.5; // m: within this of the goal the planner holds position
+  // (O8) When the candidate passes a predicted dynamic obstacle closer than
+  // this (m, surface to UAV disk) and fails the safety check, two more solves
+  // start from the initial trajectory bent to either side of the obstacle.
+  double dodge_clearance = 0.0;
   CameraPolicy camera_policy = CameraPolicy::sector_urgency;
   BeliefParams belief;
   FovParams fov;
@@ -112,6 +118,8 @@ enum class PlanStatus {
   replanned,       // a new trajectory passed the safety check
   kept_previous,   // the new one failed; the previous one is still safe
   braking,         // neither is safe: a braking trajectory
+  evasive,         // neither is safe, nor is braking in front of a moving obstacle: the
+                   // candidate, which keeps more distance from it than braking would
   no_replan,       // not a replan step (frames only)
   at_goal,         // within goal_tolerance: hold position
 };
@@ -127,8 +135,10 @@ struct PlannerOutput {
   GuidePathStatus guide_status = GuidePathStatus::ok;
   OptimizerReport optimizer;
   int feasibility_rounds = 0;      // time reallocations this replan
+  int dodge_attempts = 0;          // side solves around a dynamic obstacle (O8)
   // The safety check of the new trajectory (O5): smallest distance to the
-  // inflated map and to a predicted dynamic obstacle's disk (m; < 0: inside),
+  // inflated map less safety_margin and to a predicted dynamic obstacle's
+  // disk less dynamic_margin (m; < 0: failed),
   // and the local time of the first failure (−1: passed).
   double candidate_static_clearance = 0.0;
   double candidate_dynamic_clearance = 0.0;

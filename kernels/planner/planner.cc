@@ -46,6 +46,7 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::replanned: return "replanned";
     case PlanStatus::kept_previous: return "kept_previous";
     case PlanStatus::braking: return "braking";
+    case PlanStatus::evasive: return "evasive";
     case PlanStatus::no_replan: return "no_replan";
     case PlanStatus::at_goal: return "at_goal";
   }
@@ -75,6 +76,8 @@ void PlannerParams::validate() const {
   detail::require_non_negative(o, "yaw_min_urgency", yaw_min_urgency);
   detail::require_range(o, "safety_fraction", safety_fraction, 0.0, 1.0);
   detail::require_non_negative(o, "safety_margin", safety_margin);
+  detail::require_range(o, "dynamic_margin", dynamic_margin, 0.0, 10.0);
+  detail::require_range(o, "dodge_clearance", dodge_clearance, -10.0, 10.0);
   detail::require_non_negative(o, "guide_clearance", guide_clearance);
   detail::require_non_negative(o, "goal_tolerance", goal_tolerance);
   belief.validate();
@@ -105,10 +108,10 @@ struct Planner::Impl {
   RecognizedUrgency recognized_urgency;
   OcclusionScene scene;
   SectorYawResult sector;
-  UniformBSpline trajectory, candidate;
+  UniformBSpline trajectory, candidate, alternative;
   double trajectory_start = 0.0;
   bool has_trajectory = false;
-  std::vector<Eigen::Vector3d> q;
+  std::vector<Eigen::Vector3d> q, q_init, q_best;
   std::vector<float> returns;
   std::vector<RecognizedObstacle> obstacles;
   std::vector<double> obstacle_urgency;
@@ -142,6 +145,8 @@ struct Planner::Impl {
     path.reserve(4 * n);
     local_path.reserve(4 * n);
     q.resize(kMaxControlPoints);
+    q_init.resize(kMaxControlPoints);
+    q_best.resize(kMaxControlPoints);
     returns.resize(static_cast<std::size_t>(std::ceil(p.fov.hfov_deg)));
     obstacles.reserve(64);
     obstacle_urgency.reserve(64);
@@ -151,6 +156,7 @@ struct Planner::Impl {
     for (int i = 0; i < kMaxControlPoints; ++i) q[i] = start;
     trajectory.set_control_points(q, p.optimizer.knot_span());
     candidate.set_control_points(q, p.optimizer.knot_span());
+    alternative.set_control_points(q, p.optimizer.knot_span());
     trajectory.set_control_points(std::span(q.data(), 8), p.optimizer.knot_span());
   }
 
@@ -219,30 +225,40 @@ struct Planner::Impl {
   }
 
   // Dense safety check of `traj` from local time t_from over safety_fraction
-  // of its remaining duration (O5). Records the clearances when `record`.
-  bool safe(const UniformBSpline& traj, double t_from, bool record) {
+  // of its remaining duration (O5): the smallest distances to the inflated
+  // map (less safety_margin) and to the predicted dynamic obstacles' disks,
+  // and the local time of the first failure (−1: passed).
+  struct Safety {
+    double static_clearance, dynamic_clearance, failure;
+    bool ok() const { return failure < 0.0; }
+  };
+  Safety check(const UniformBSpline& traj, double t_from) const {
     const double t_end = t_from + params.safety_fraction * std::max(0.0, traj.duration() - t_from);
-    double static_clearance = std::numeric_limits<double>::infinity();
-    double dynamic_clearance = std::numeric_limits<double>::infinity();
-    double failure = -1.0;
+    Safety r{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), -1.0};
     for (double t = t_from; t <= t_end + 1e-9; t += 0.05) {
       const Eigen::Vector3d p = traj.position(t);
       const double d = distance.distance(p.x(), p.y()) - params.safety_margin;
-      static_clearance = std::min(static_clearance, d);
+      r.static_clearance = std::min(r.static_clearance, d);
       const double dt = t - t_from;  // obstacles are predicted from now
       for (const RecognizedObstacle& o : obstacles) {
         const double dx = p.x() - (o.x + o.vx * dt), dy = p.y() - (o.y + o.vy * dt);
-        dynamic_clearance =
-            std::min(dynamic_clearance, std::hypot(dx, dy) - o.radius - params.optimizer.uav_radius);
+        r.dynamic_clearance =
+            std::min(r.dynamic_clearance,
+                     std::hypot(dx, dy) - o.radius - params.optimizer.uav_radius - params.dynamic_margin);
       }
-      if (failure < 0.0 && (static_clearance < 0.0 || dynamic_clearance < 0.0)) failure = t;
+      if (r.failure < 0.0 && (r.static_clearance < 0.0 || r.dynamic_clearance < 0.0)) r.failure = t;
     }
+    return r;
+  }
+  // check() that records the result in the output when `record`.
+  bool safe(const UniformBSpline& traj, double t_from, bool record) {
+    const Safety r = check(traj, t_from);
     if (record) {
-      out.candidate_static_clearance = static_clearance;
-      out.candidate_dynamic_clearance = dynamic_clearance;
-      out.candidate_failure_time = failure;
+      out.candidate_static_clearance = r.static_clearance;
+      out.candidate_dynamic_clearance = r.dynamic_clearance;
+      out.candidate_failure_time = r.failure;
     }
-    return failure < 0.0;
+    return r.ok();
   }
 
   // Local guide path from `start` to the point `horizon` along the path.
@@ -271,7 +287,8 @@ struct Planner::Impl {
     has_trajectory = true;
   }
 
-  void brake(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double now) {
+  // A trajectory from (p, v) that stops along the current direction at a_max.
+  void brake_into(UniformBSpline& out_traj, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
     const double ts = params.optimizer.knot_span();
     const int n = 12;
     start_control_points(p, v, Eigen::Vector3d::Zero(), ts, q.data());
@@ -283,9 +300,7 @@ struct Planner::Impl {
       const double t = std::min((i - 1) * ts, stop_time);
       q[i] = q[1] + dir * (speed * t - 0.5 * params.optimizer.a_max * t * t);
     }
-    trajectory.set_control_points(std::span(q.data(), n), ts);
-    trajectory_start = now;
-    has_trajectory = true;
+    out_traj.set_control_points(std::span(q.data(), n), ts);
   }
 
   void replan(const PlannerInput& in) {
@@ -339,7 +354,8 @@ struct Planner::Impl {
     }
     out.times.guide = seconds_since(t0);
     const double ts0 = params.optimizer.knot_span();
-    bool have_candidate = false;
+    bool have_candidate = false, candidate_passed = false;
+    out.dodge_attempts = 0;
     if (has_path(out.guide_status) && path.size() >= 2) {
       const double length = make_local_path({p.x(), p.y()});
       const int n = std::clamp(static_cast<int>(std::ceil(length / params.optimizer.ctrl_pt_dist)) + 3, 7,
@@ -361,28 +377,99 @@ struct Planner::Impl {
 
       t0 = Clock::now();
       OptimizationContext ctx;
-      ctx.knot_span = ts0;
       ctx.distance = &distance;
       ctx.urgency = params.optimizer.lambda_v > 0.0 ? &disks : nullptr;
       ctx.obstacles = obstacles;
       ctx.time_offset = 0.0;
-      out.optimizer = optimizer.optimize(qs, ctx);
-      out.feasibility_rounds = 0;
-      // (O5) time reallocation when the limits are exceeded by > 5 %.
-      for (int round = 0; round < 2; ++round) {
-        const double ratio = feasibility_ratio(qs, ctx.knot_span, params.optimizer);
-        if (ratio <= 1.05) break;
-        ctx.knot_span *= ratio;
-        start_control_points(p, v, a, ctx.knot_span, qs.data());
+      std::copy(qs.begin(), qs.end(), q_init.begin());
+      // One solve from the initial control points in q (O5: with time
+      // reallocation when the limits are exceeded by > 5 %); leaves the
+      // result in `candidate` and returns whether it passed the safety check.
+      const auto solve = [&]() {
+        ctx.knot_span = ts0;
         out.optimizer = optimizer.optimize(qs, ctx);
-        ++out.feasibility_rounds;
+        out.feasibility_rounds = 0;
+        for (int round = 0; round < 2; ++round) {
+          const double ratio = feasibility_ratio(qs, ctx.knot_span, params.optimizer);
+          if (ratio <= 1.05) break;
+          ctx.knot_span *= ratio;
+          start_control_points(p, v, a, ctx.knot_span, qs.data());
+          out.optimizer = optimizer.optimize(qs, ctx);
+          ++out.feasibility_rounds;
+        }
+        candidate.set_control_points(qs, ctx.knot_span);
+        return safe(candidate, 0.0, true);
+      };
+      bool passed = solve();
+      // (O8) A dynamic obstacle ahead: the collision gradient pushes a
+      // head-on trajectory back along itself (it stops short in front of an
+      // oncoming pedestrian). Try the two sides: the initial control points
+      // bent sideways around the obstacle's predicted position, and keep the
+      // safe solution with the lowest cost.
+      if (!passed && !obstacles.empty() && out.candidate_dynamic_clearance < params.dodge_clearance) {
+        double best_cost = std::numeric_limits<double>::infinity();
+        double best_span = ctx.knot_span;
+        bool best_safe = false;
+        OptimizerReport best_report = out.optimizer;
+        const double first_cost = out.optimizer.final.total;
+        const double first_clearance = out.candidate_dynamic_clearance;
+        std::copy(qs.begin(), qs.end(), q_best.begin());
+        // The control point and obstacle of the closest predicted approach.
+        int i_star = 3;
+        std::size_t o_star = 0;
+        double closest = std::numeric_limits<double>::infinity();
+        for (int i = 3; i + 3 < n; ++i) {
+          const double time = (i - 1) * ts0;
+          for (std::size_t k = 0; k < obstacles.size(); ++k) {
+            const RecognizedObstacle& o = obstacles[k];
+            const double d = std::hypot(q_init[i].x() - (o.x + o.vx * time), q_init[i].y() - (o.y + o.vy * time)) -
+                             o.radius;
+            if (d < closest) {
+              closest = d;
+              i_star = i;
+              o_star = k;
+            }
+          }
+        }
+        const RecognizedObstacle& o = obstacles[o_star];
+        const Eigen::Vector3d dir = q_init[std::min(i_star + 1, n - 1)] - q_init[std::max(i_star - 1, 0)];
+        const double len = dir.head<2>().norm();
+        if (len > 1e-6) {
+          const Eigen::Vector3d normal(-dir.y() / len, dir.x() / len, 0.0);
+          const double offset = o.radius + params.optimizer.uav_radius + params.optimizer.safe_distance;
+          const double width = std::max(1.0, 2.0 * offset) / std::max(1e-3, len / 2.0);  // in control points
+          for (const double side : {1.0, -1.0}) {
+            for (int i = 0; i < n; ++i) {
+              const double w = (i < 3 || i >= n - 3) ? 0.0 : std::exp(-0.5 * std::pow((i - i_star) / width, 2));
+              qs[i] = q_init[i] + side * offset * w * normal;
+            }
+            const bool ok = solve();
+            const double cost = out.optimizer.final.total;
+            if ((ok && (!best_safe || cost < best_cost)) ||
+                (!ok && !best_safe && out.candidate_dynamic_clearance > first_clearance &&
+                 out.candidate_static_clearance >= 0.0 && cost < best_cost)) {
+              best_safe = ok;
+              best_cost = cost;
+              best_span = ctx.knot_span;
+              best_report = out.optimizer;
+              std::copy(qs.begin(), qs.end(), q_best.begin());
+            }
+          }
+        }
+        (void)first_cost;
+        std::copy(q_best.begin(), q_best.begin() + n, qs.begin());
+        ctx.knot_span = best_span;
+        out.optimizer = best_report;
+        candidate.set_control_points(qs, ctx.knot_span);
+        passed = safe(candidate, 0.0, true);
+        ++out.dodge_attempts;
       }
-      candidate.set_control_points(qs, ctx.knot_span);
       out.times.optimize = seconds_since(t0);
       have_candidate = true;
+      candidate_passed = passed;
     }
 
-    if (have_candidate && safe(candidate, 0.0, true)) {
+    if (have_candidate && candidate_passed) {
       std::swap(trajectory, candidate);
       trajectory_start = now;
       has_trajectory = true;
@@ -391,8 +478,23 @@ struct Planner::Impl {
                safe(trajectory, now - trajectory_start, false)) {
       out.status = PlanStatus::kept_previous;
     } else {
-      brake(in.position, in.velocity, now);
-      out.status = PlanStatus::braking;
+      // Neither is safe. Braking is the answer to a wall, not always to a
+      // moving obstacle (standing still in front of an oncoming pedestrian
+      // is a collision too): take the candidate instead when it is clear of
+      // the map and keeps more distance from the predicted obstacles.
+      const Eigen::Vector3d p0 = in.position, v0 = in.velocity;
+      brake_into(alternative, p0, v0);
+      const Safety b = check(alternative, 0.0);
+      if (have_candidate && out.candidate_static_clearance >= 0.0 && !obstacles.empty() &&
+          out.candidate_dynamic_clearance > b.dynamic_clearance) {
+        std::swap(trajectory, candidate);
+        out.status = PlanStatus::evasive;
+      } else {
+        std::swap(trajectory, alternative);
+        out.status = PlanStatus::braking;
+      }
+      trajectory_start = now;
+      has_trajectory = true;
     }
     finish_yaw(in, now);
   }

@@ -15,5 +15,6 @@ using Action = std::function<int()>;
 void register_info(CLI::App& app, Action& action);
 void register_demo(CLI::App& app, Action& action);
 void register_kernels(CLI::App& app, Action& action);
+void register_eval(CLI::App& app, Action& action);  // eval, run, merge
 
 }  // namespace spot::cli

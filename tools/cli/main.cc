@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   spot::cli::register_info(app, action);
   spot::cli::register_demo(app, action);
   spot::cli::register_kernels(app, action);
+  spot::cli::register_eval(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,316 @@
+// `spot eval` (the main job: scenarios × methods × trials → Table II shaped
+// results, results.json/csv, report.md, pictures), `spot run` (one trial
+// with its log and picture) and `spot merge` (combine shards).
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "spot/error.hpp"
+#include "tools/cli/commands.hpp"
+#include "tools/common/build_info.hpp"
+#include "tools/sim/animation.hpp"
+#include "tools/sim/evaluate.hpp"
+#include "tools/sim/plot.hpp"
+#include "tools/sim/report.hpp"
+#include "tools/sim/scenario.hpp"
+#include "tools/sim/trial.hpp"
+
+namespace spot::cli {
+namespace {
+
+std::vector<sim::Method> parse_methods(const std::string& list) {
+  std::vector<sim::Method> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    const sim::Method m = sim::parse_method(item, "--methods");
+    for (sim::Method e : out)
+      if (e == m) throw InvalidArgument("--methods: '" + item + "' given twice");
+    out.push_back(m);
+  }
+  if (out.empty()) throw InvalidArgument("--methods: empty list");
+  return out;
+}
+
+void parse_shard(const std::string& text, int& k, int& n) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t used = 0;
+    k = std::stoi(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("k");
+    const std::string tail = text.substr(slash + 1);
+    n = std::stoi(tail, &used);
+    if (used != tail.size()) throw std::invalid_argument("n");
+  } catch (const std::exception&) {
+    throw InvalidArgument("--shard: expected K/N (e.g. 0/4), got '" + text + "'");
+  }
+  if (n < 1 || k < 0 || k >= n) throw InvalidArgument("--shard: expected 0 <= K < N, got '" + text + "'");
+}
+
+std::string format_duration(double s) {
+  char buf[32];
+  if (s >= 60.0) {
+    std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s / 60.0), static_cast<int>(std::fmod(s, 60.0)));
+  } else {
+    std::snprintf(buf, sizeof buf, "%.0fs", s);
+  }
+  return buf;
+}
+
+nlohmann::json build_json() {
+  const tools::BuildInfo& b = tools::build_info();
+  return {{"commit", b.commit}, {"dirty", b.dirty}, {"compiler", b.compiler}, {"build_type", b.build_type}};
+}
+
+struct EvalArgs {
+  std::vector<std::string> scenarios;
+  std::string methods = "spot,spot_star,ego,aasa";
+  int trials = 10;
+  std::uint64_t seed = 1;
+  std::string out = "out/eval";
+  std::string shard;
+  int jobs = 0;
+  double d_f = 3.0;
+  bool pictures = true;
+  bool quiet = false;
+};
+
+int run_eval(const EvalArgs& a) {
+  sim::EvalOptions o;
+  if (a.scenarios.empty()) {
+    for (const std::string& n : sim::builtin_scenario_names()) o.scenarios.push_back(sim::builtin_scenario(n));
+  } else {
+    for (const std::string& s : a.scenarios) o.scenarios.push_back(sim::resolve_scenario(s));
+  }
+  o.methods = parse_methods(a.methods);
+  o.trials = a.trials;
+  o.seed = a.seed;
+  o.jobs = a.jobs;
+  o.sim.d_f = a.d_f;
+  if (!a.shard.empty()) parse_shard(a.shard, o.shard_index, o.shard_count);
+  o.keep_logs = a.pictures;
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const auto start = std::chrono::steady_clock::now();
+  int last_printed = -1;
+  o.progress = [&](int done, int total, const sim::TrialRecord& r) {
+    if (a.quiet) return;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta = done > 0 ? el / done * (total - done) : 0.0;
+    const int pct = 100 * done / total;
+    if (!tty && pct / 10 == last_printed / 10 && done != total) return;
+    last_printed = pct;
+    std::fprintf(stderr, "%s[%d/%d] %3d%%  %-8s %-9s trial %-3d %-9s  elapsed %s, ETA %s%s", tty ? "\r" : "",
+                 done, total, pct, r.scenario.c_str(), r.method.c_str(), r.trial,
+                 sim::to_string(r.metrics.outcome), format_duration(el).c_str(), format_duration(eta).c_str(),
+                 tty ? "   " : "\n");
+    if (tty && done == total) std::fprintf(stderr, "\n");
+  };
+  std::filesystem::create_directories(a.out);
+  const sim::EvalRun run = sim::evaluate(o);
+
+  nlohmann::json config;
+  config["scenarios"] = nlohmann::json::array();
+  for (const sim::Scenario& s : o.scenarios) config["scenarios"].push_back({{"name", s.name}, {"source", s.source}});
+  config["methods"] = nlohmann::json::array();
+  for (sim::Method m : o.methods) config["methods"].push_back(sim::to_string(m));
+  config["trials"] = o.trials;
+  config["seed"] = o.seed;
+  config["d_f"] = o.sim.d_f;
+  config["shard"] = a.shard.empty() ? std::string("0/1") : a.shard;
+  config["build"] = build_json();
+  std::vector<std::string> scenario_order, method_order;
+  for (const sim::Scenario& s : o.scenarios) scenario_order.push_back(s.name);
+  for (sim::Method m : o.methods) method_order.push_back(sim::to_string(m));
+  const sim::Results results = sim::summarize(run.records, config, scenario_order, method_order);
+  sim::write_results(results, a.out);
+  if (a.pictures) {
+    for (const sim::Scenario& s : o.scenarios) {
+      for (sim::Method m : o.methods) {
+        std::vector<const sim::TrialLog*> logs;
+        for (const sim::TrialLog& l : run.logs)
+          if (l.scenario == s.name && l.method == sim::to_string(m)) logs.push_back(&l);
+        if (logs.empty()) continue;
+        const std::string name = s.name + "_" + sim::to_string(m);
+        sim::plot_trials(s, logs, o.sim.d_f, s.name + " — " + sim::to_string(m), a.out + "/" + name + ".png");
+      }
+    }
+    sim::plot_table2(results, a.out + "/table2.png");
+  }
+  std::printf("%s", sim::table_text(results).c_str());
+  std::printf("%zu trials in %s (wall); results in %s/ (results.json, results.csv, report.md%s)\n", run.records.size(),
+              format_duration(run.wall_time_s).c_str(), a.out.c_str(), a.pictures ? ", pictures" : "");
+  return 0;
+}
+
+nlohmann::json log_json(const sim::TrialLog& l, const sim::TrialMetrics& m) {
+  nlohmann::json j;
+  j["scenario"] = l.scenario;
+  j["method"] = l.method;
+  j["seed"] = l.seed;
+  j["outcome"] = sim::to_string(l.outcome);
+  j["end_time"] = l.end_time;
+  j["collision_with"] = l.collision_with;
+  const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  j["metrics"] = {{"success", m.success},
+                  {"encounters", m.encounters},
+                  {"lead_time_s", num(m.lead_time)},
+                  {"coverage_ratio", num(m.coverage)},
+                  {"path_length_m", num(m.path_length)},
+                  {"flight_time_s", num(m.flight_time)},
+                  {"min_dynamic_clearance_m", num(m.min_dynamic_clearance)},
+                  {"planner_ms_median", m.planner_time_median * 1e3},
+                  {"planner_ms_p99", m.planner_time_p99 * 1e3}};
+  nlohmann::json samples = nlohmann::json::array();
+  for (std::size_t i = 0; i < l.time.size(); ++i) {
+    nlohmann::json s = {{"t", l.time[i]},
+                        {"p", {l.position[i].x(), l.position[i].y(), l.position[i].z()}},
+                        {"v", {l.velocity[i].x(), l.velocity[i].y(), l.velocity[i].z()}},
+                        {"camera_yaw", l.camera_yaw[i]}};
+    nlohmann::json obs = nlohmann::json::array();
+    for (const sim::ObstacleTrace& o : l.obstacles)
+      obs.push_back({{"p", {o.position[i].x(), o.position[i].y()}}, {"detected", o.detected[i] != 0}});
+    s["obstacles"] = obs;
+    samples.push_back(s);
+  }
+  j["samples"] = samples;
+  j["planner_time_ms"] = nlohmann::json::array();
+  for (double t : l.planner_time) j["planner_time_ms"].push_back(t * 1e3);
+  return j;
+}
+
+struct RunArgs {
+  std::string scenario = "corner";
+  std::string method = "spot";
+  std::uint64_t seed = 1;
+  std::string out = "out/run";
+  std::string animate;
+  std::string trace;
+  double d_f = 3.0;
+};
+
+int run_one(const RunArgs& a) {
+  const sim::Scenario sc = sim::resolve_scenario(a.scenario);
+  const sim::Method m = sim::parse_method(a.method, "--method");
+  sim::SimConfig cfg;
+  cfg.d_f = a.d_f;
+  std::unique_ptr<sim::Animation> animation;
+  if (!a.animate.empty()) animation = std::make_unique<sim::Animation>(sc, a.animate);
+  std::FILE* trace = nullptr;
+  if (!a.trace.empty()) {
+    trace = std::fopen(a.trace.c_str(), "w");
+    if (trace == nullptr) throw InvalidArgument("--trace: cannot write " + a.trace);
+    std::fprintf(trace,
+                 "t,x,y,speed,camera_yaw,yaw_target,sector_value,status,guide,optimizer,iterations,J_initial,J_final,"
+                 "J_collision,J_smoothness,J_feasibility,J_urgency,duration,static_clearance,dynamic_clearance,"
+                 "tracks,track0_x,track0_y,track0_vx,track0_vy,cycle_ms\n");
+  }
+  const sim::TrialLog log = sim::run_trial(sc, m, a.seed, cfg, [&](const sim::ReplanView& v) {
+    if (animation) animation->add(v);
+    if (trace != nullptr) {
+      const PlannerOutput& o = *v.output;
+      std::fprintf(trace, "%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.5g,%s,%s,%s,%d,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.3f,%.3f,%.3f,%zu,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+                   v.time, v.position.x(), v.position.y(), v.velocity.head<2>().norm(), v.camera_yaw,
+                   o.camera_yaw_target, o.sector_value, to_string(o.status), to_string(o.guide_status),
+                   to_string(o.optimizer.status), o.optimizer.iterations, o.optimizer.initial.total,
+                   o.optimizer.final.total, o.optimizer.final.collision, o.optimizer.final.smoothness,
+                   o.optimizer.final.feasibility, o.optimizer.final.urgency, o.trajectory->duration(),
+                   o.candidate_static_clearance, o.candidate_dynamic_clearance, o.obstacles.size(),
+                   o.obstacles.empty() ? NAN : o.obstacles[0].x, o.obstacles.empty() ? NAN : o.obstacles[0].y,
+                   o.obstacles.empty() ? NAN : o.obstacles[0].vx, o.obstacles.empty() ? NAN : o.obstacles[0].vy,
+                   o.times.total * 1e3);
+    }
+  });
+  if (trace != nullptr) std::fclose(trace);
+  if (animation) animation->finish();
+  const sim::TrialMetrics metrics = sim::compute_metrics(log, cfg.d_f);
+  std::filesystem::create_directories(a.out);
+  const std::string stem = a.out + "/" + sc.name + "_" + sim::to_string(m) + "_" + std::to_string(a.seed);
+  {
+    std::ofstream f(stem + ".json");
+    if (!f) throw std::runtime_error("cannot write " + stem + ".json");
+    f << log_json(log, metrics).dump() << "\n";
+  }
+  sim::plot_trials(sc, {&log}, cfg.d_f, sc.name + " — " + sim::to_string(m) + ", seed " + std::to_string(a.seed),
+                   stem + ".png");
+  std::printf("%s %s seed %llu: %s after %.2f s", sc.name.c_str(), sim::to_string(m),
+              static_cast<unsigned long long>(a.seed), sim::to_string(log.outcome), log.end_time);
+  if (!log.collision_with.empty()) std::printf(" (%s)", log.collision_with.c_str());
+  std::printf("; %d encounter(s), lead time %.2f s, coverage %.0f %%, path %.1f m, planner %.2f ms median\n",
+              metrics.encounters, metrics.lead_time, 100.0 * metrics.coverage, metrics.path_length,
+              metrics.planner_time_median * 1e3);
+  std::printf("wrote %s.json, %s.png%s%s\n", stem.c_str(), stem.c_str(), a.animate.empty() ? "" : ", ",
+              a.animate.c_str());
+  return 0;
+}
+
+int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
+  std::vector<sim::Results> shards;
+  for (const std::string& path : inputs) {
+    std::ifstream f(path);
+    if (!f) throw InvalidArgument(path + ": cannot open");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(f);
+    } catch (const nlohmann::json::exception& e) {
+      throw InvalidArgument(path + ": not valid JSON (" + std::string(e.what()) + ")");
+    }
+    shards.push_back(sim::results_from_json(j, path));
+  }
+  const sim::Results merged = sim::merge(shards);
+  std::filesystem::create_directories(out);
+  sim::write_results(merged, out);
+  sim::plot_table2(merged, out + "/table2.png");
+  std::printf("%s", sim::table_text(merged).c_str());
+  std::printf("merged %zu shard(s), %zu trials into %s/\n", shards.size(), merged.trials.size(), out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void register_eval(CLI::App& app, Action& action) {
+  auto a = std::make_shared<EvalArgs>();
+  CLI::App* e = app.add_subcommand("eval", "closed-loop evaluation: scenarios x methods x trials (Table II)");
+  e->add_option("--scenario", a->scenarios, "scenario file or builtin name (street, corner, museum, forest); repeatable; default: all builtins");
+  e->add_option("--methods", a->methods, "comma-separated methods: spot, spot_star, ego, aasa")->capture_default_str();
+  e->add_option("--trials", a->trials, "trials per scenario and method")->capture_default_str();
+  e->add_option("--seed", a->seed, "seed of trial 0 (trial k uses seed + k)")->capture_default_str();
+  e->add_option("--out", a->out, "output directory")->capture_default_str();
+  e->add_option("--shard", a->shard, "run shard K/N of the job list (0 <= K < N), e.g. $SLURM_ARRAY_TASK_ID/8");
+  e->add_option("--jobs", a->jobs, "parallel trials (0: one per hardware thread)")->capture_default_str();
+  e->add_option("--d-f", a->d_f, "distance d_f of the lead-time and coverage metrics, m")->capture_default_str();
+  e->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
+  e->add_flag("--quiet", a->quiet, "no progress lines");
+  e->callback([&action, a]() { action = [a]() { return run_eval(*a); }; });
+
+  auto r = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand("run", "one closed-loop trial with its log and picture");
+  run->add_option("--scenario", r->scenario, "scenario file or builtin name")->capture_default_str();
+  run->add_option("--method", r->method, "spot, spot_star, ego or aasa")->capture_default_str();
+  run->add_option("--seed", r->seed, "trial seed")->capture_default_str();
+  run->add_option("--out", r->out, "output directory")->capture_default_str();
+  run->add_option("--animate", r->animate, "also write an animation (.gif) of the run: camera sector, belief, urgency");
+  run->add_option("--trace", r->trace, "also write one CSV line per replan (state, camera, planner diagnostics)");
+  run->add_option("--d-f", r->d_f, "distance d_f of the metrics, m")->capture_default_str();
+  run->callback([&action, r]() { action = [r]() { return run_one(*r); }; });
+
+  auto inputs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>("out/merged");
+  CLI::App* mg = app.add_subcommand("merge", "combine the results.json of eval shards");
+  mg->add_option("inputs", *inputs, "results.json of each shard")->required();
+  mg->add_option("--out", *out, "output directory")->capture_default_str();
+  mg->callback([&action, inputs, out]() { action = [inputs, out]() { return run_merge(*inputs, *out); }; });
+}
+
+}  // namespace spot::cli

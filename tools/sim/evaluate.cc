@@ -1,0 +1,84 @@
+// Running many trials on a thread pool (tools/sim/evaluate.hpp).
+#include "tools/sim/evaluate.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "spot/error.hpp"
+
+namespace spot::sim {
+
+EvalRun evaluate(const EvalOptions& o) {
+  if (o.scenarios.empty()) throw InvalidArgument("--scenario: no scenario to run");
+  if (o.methods.empty()) throw InvalidArgument("--methods: no method to run");
+  if (o.trials < 1 || o.trials > 100000) throw InvalidArgument("--trials: must be in [1, 100000]");
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    throw InvalidArgument("--shard: expected K/N with 0 <= K < N");
+  o.sim.validate();
+  struct Job {
+    std::size_t scenario;
+    Method method;
+    int trial;
+  };
+  std::vector<Job> jobs;
+  std::size_t index = 0;
+  for (std::size_t s = 0; s < o.scenarios.size(); ++s)
+    for (Method m : o.methods)
+      for (int k = 0; k < o.trials; ++k, ++index)
+        if (static_cast<int>(index % static_cast<std::size_t>(o.shard_count)) == o.shard_index)
+          jobs.push_back({s, m, k});
+
+  EvalRun run;
+  run.records.resize(jobs.size());
+  if (o.keep_logs) run.logs.resize(jobs.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::atomic<std::size_t> next{0};
+  std::mutex lock;
+  int done = 0;
+  std::exception_ptr failure;
+  const auto worker = [&]() {
+    for (;;) {
+      const std::size_t j = next.fetch_add(1);
+      if (j >= jobs.size()) return;
+      {
+        std::lock_guard<std::mutex> g(lock);
+        if (failure) return;
+      }
+      try {
+        const Job& job = jobs[j];
+        const Scenario& sc = o.scenarios[job.scenario];
+        const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(job.trial);
+        TrialLog log = run_trial(sc, job.method, seed, o.sim);
+        TrialRecord rec;
+        rec.scenario = sc.name;
+        rec.method = to_string(job.method);
+        rec.seed = seed;
+        rec.trial = job.trial;
+        rec.metrics = compute_metrics(log, o.sim.d_f);
+        std::lock_guard<std::mutex> g(lock);
+        run.records[j] = rec;
+        if (o.keep_logs) run.logs[j] = std::move(log);
+        ++done;
+        if (o.progress) o.progress(done, static_cast<int>(jobs.size()), rec);
+      } catch (...) {
+        std::lock_guard<std::mutex> g(lock);
+        if (!failure) failure = std::current_exception();
+        return;
+      }
+    }
+  };
+  int threads = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(jobs.size())));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return run;
+}
+
+}  // namespace spot::sim

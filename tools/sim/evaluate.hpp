@@ -1,0 +1,41 @@
+// Running many trials (spot eval): the job list scenario × method × trial,
+// optionally one shard of it, executed on a pool of threads. Trial k of every
+// scenario and method uses seed base_seed + k (common random numbers across
+// methods). Results come back in job order whatever the thread count, so a
+// run is reproducible on any machine.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "tools/sim/report.hpp"
+#include "tools/sim/scenario.hpp"
+#include "tools/sim/trial.hpp"
+
+namespace spot::sim {
+
+struct EvalOptions {
+  std::vector<Scenario> scenarios;
+  std::vector<Method> methods;
+  int trials = 10;
+  std::uint64_t seed = 1;
+  int jobs = 0;             // worker threads; 0 = the hardware's
+  int shard_index = 0;      // run jobs j with j % shard_count == shard_index
+  int shard_count = 1;
+  SimConfig sim;
+  bool keep_logs = true;    // keep every trial's log (for pictures)
+  // Called after each finished trial (from the worker, under a lock).
+  std::function<void(int done, int total, const TrialRecord& last)> progress;
+};
+
+struct EvalRun {
+  std::vector<TrialRecord> records;  // job order
+  std::vector<TrialLog> logs;        // same order when keep_logs
+  double wall_time_s = 0.0;
+};
+
+// Throws spot::InvalidArgument for bad options (naming the option).
+EvalRun evaluate(const EvalOptions& options);
+
+}  // namespace spot::sim

@@ -1,0 +1,268 @@
+// One closed-loop trial (tools/sim/trial.hpp).
+#include "tools/sim/trial.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <omp.h>
+
+#include "spot/error.hpp"
+#include "tools/common/box_world.hpp"
+#include "tools/sim/aasa.hpp"
+#include "tools/sim/world.hpp"
+
+namespace spot::sim {
+namespace {
+
+double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t z = a ^ (b + 0x9e3779b97f4a7c15ULL + (a << 6) + (a >> 2));
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+std::uint64_t hash_name(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+}  // namespace
+
+std::uint64_t Rng::next() {
+  std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+double Rng::normal() {
+  const double u1 = std::max(uniform(), 1e-300), u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+const std::vector<std::string>& method_names() {
+  static const std::vector<std::string> names = {"spot", "spot_star", "ego", "aasa"};
+  return names;
+}
+
+const char* to_string(Method m) {
+  switch (m) {
+    case Method::spot: return "spot";
+    case Method::spot_star: return "spot_star";
+    case Method::ego: return "ego";
+    case Method::aasa: return "aasa";
+  }
+  return "?";
+}
+
+Method parse_method(const std::string& name, const std::string& key) {
+  if (name == "spot") return Method::spot;
+  if (name == "spot_star" || name == "spot*") return Method::spot_star;
+  if (name == "ego") return Method::ego;
+  if (name == "aasa") return Method::aasa;
+  throw InvalidArgument(key + ": unknown method '" + name + "' (expected spot, spot_star, ego or aasa)");
+}
+
+void SimConfig::validate() const {
+  const auto positive = [](const char* field, double v) {
+    if (!(std::isfinite(v) && v > 0.0)) throw InvalidArgument(std::string("SimConfig.") + field + ": must be finite and > 0");
+  };
+  positive("d_f", d_f);
+  positive("frame_rate", frame_rate);
+  positive("uav_radius", uav_radius);
+  positive("tracking_kp", tracking_kp);
+  positive("tracking_kd", tracking_kd);
+  positive("accel_limit", accel_limit);
+  positive("speed_limit", speed_limit);
+  positive("servo_rate", servo_rate);
+  positive("optimizer_time_budget_s", optimizer_time_budget_s);
+  if (!(std::isfinite(detection_noise) && detection_noise >= 0.0))
+    throw InvalidArgument("SimConfig.detection_noise: must be finite and >= 0");
+  if (substeps < 1 || substeps > 100) throw InvalidArgument("SimConfig.substeps: must be in [1, 100]");
+  if (min_hits < 1) throw InvalidArgument("SimConfig.min_hits: must be >= 1");
+  if (image_width < 8 || image_height < 8 || image_width > 4096 || image_height > 4096)
+    throw InvalidArgument("SimConfig.image_width/image_height: must be in [8, 4096]");
+  if (planner_threads < 1 || planner_threads > 256) throw InvalidArgument("SimConfig.planner_threads: must be in [1, 256]");
+}
+
+PlannerParams method_params(Method method, const SimConfig& config) {
+  PlannerParams p;  // the paper's defaults (SPOT)
+  p.servo_rate = config.servo_rate;
+  p.optimizer.uav_radius = config.uav_radius;
+  p.occupancy.inflation_radius = config.uav_radius;
+  p.optimizer.time_budget_s = config.optimizer_time_budget_s;
+  switch (method) {
+    case Method::spot:
+      break;
+    case Method::spot_star:
+      p.optimizer.lambda_v = 0.0;
+      break;
+    case Method::ego:
+      p.optimizer.lambda_v = 0.0;
+      p.camera_policy = CameraPolicy::trajectory_ahead;
+      break;
+    case Method::aasa:
+      p.optimizer.lambda_v = 0.0;
+      p.camera_policy = CameraPolicy::external;
+      break;
+  }
+  return p;
+}
+
+TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, const SimConfig& config,
+                   const std::function<void(const ReplanView&)>& on_replan) {
+  config.validate();
+  omp_set_num_threads(config.planner_threads);  // this thread's ICV only
+  const PlannerParams params = method_params(method, config);
+  SimWorld world(scenario);
+  std::vector<DynamicMotion> motions = make_motions(scenario, seed);
+  Rng rng(mix(seed, hash_name(scenario.name)));
+  AasaPolicy aasa;
+
+  TrialLog log;
+  log.scenario = scenario.name;
+  log.method = to_string(method);
+  log.seed = seed;
+  log.uav_radius = config.uav_radius;
+  log.goal = scenario.goal;
+  log.obstacles.resize(scenario.dynamics.size());
+  for (std::size_t i = 0; i < scenario.dynamics.size(); ++i) log.obstacles[i].radius = scenario.dynamics[i].radius;
+
+  Planner planner(params, scenario.start);
+  const DepthIntrinsics intrinsics =
+      tools::intrinsics_for_hfov(params.fov.hfov_deg, config.image_width, config.image_height);
+  DepthRender render;
+  std::vector<Detection> detections;
+  std::vector<Eigen::Vector2d> positions(motions.size());
+  Eigen::Vector3d p = scenario.start, v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
+  double camera_yaw = std::atan2(scenario.goal.y() - p.y(), scenario.goal.x() - p.x());
+  double yaw_target = camera_yaw;
+  const double frame_dt = 1.0 / config.frame_rate;
+  const double h = frame_dt / config.substeps;
+  const UniformBSpline* trajectory = nullptr;
+  double trajectory_start = 0.0;
+  SensorFrame frame;
+  const auto move_obstacles = [&](double t) {
+    for (std::size_t i = 0; i < motions.size(); ++i) positions[i] = motions[i].update(t, p);
+    world.set_dynamic_positions(positions);
+  };
+  move_obstacles(0.0);
+
+  const int frames = static_cast<int>(std::ceil(scenario.time_limit * config.frame_rate));
+  log.outcome = TrialOutcome::timeout;
+  log.end_time = scenario.time_limit;
+  bool done = false;
+  for (int k = 0; k <= frames && !done; ++k) {
+    const double t = k * frame_dt;
+    if (k > 0) {
+      // Integrate the UAV, the servo and the pedestrians over one frame.
+      for (int s = 1; s <= config.substeps && !done; ++s) {
+        const double ts = (k - 1) * frame_dt + s * h;
+        Eigen::Vector3d pr = p, vr = Eigen::Vector3d::Zero(), ar = Eigen::Vector3d::Zero();
+        if (trajectory != nullptr) {
+          const double tl = std::clamp(ts - trajectory_start, 0.0, trajectory->duration());
+          pr = trajectory->position(tl);
+          vr = trajectory->velocity(tl);
+          ar = trajectory->acceleration(tl);
+        }
+        Eigen::Vector3d acc = ar + config.tracking_kp * (pr - p) + config.tracking_kd * (vr - v);
+        if (acc.norm() > config.accel_limit) acc *= config.accel_limit / acc.norm();
+        const Eigen::Vector3d p0 = p;
+        v += h * acc;  // semi-implicit Euler
+        if (v.norm() > config.speed_limit) v *= config.speed_limit / v.norm();
+        p += h * v;
+        a = acc;
+        const double err = wrap(yaw_target - camera_yaw);
+        camera_yaw = wrap(camera_yaw + std::clamp(err, -config.servo_rate * h, config.servo_rate * h));
+        move_obstacles(ts);
+        const Eigen::Vector2d q0 = p0.head<2>(), q1 = p.head<2>();
+        if (world.swept_clearance(q0, q1, config.uav_radius) < 0.0) {
+          log.outcome = TrialOutcome::collision;
+          log.end_time = ts;
+          log.collision_with = "static";
+          for (std::size_t i = 0; i < motions.size(); ++i) {
+            if (world.dynamic_clearance(i, q1, config.uav_radius) < 0.0) {
+              log.collision_with = "dynamic " + std::to_string(i);
+            }
+          }
+          done = true;
+        }
+      }
+    }
+    // Render and detect.
+    frame.time = t;
+    frame.camera = {p.x(), p.y(), p.z() + params.camera_height, camera_yaw};
+    world.render(frame.camera, intrinsics, params.fov.range_min, params.fov.range_max, render);
+    detections.clear();
+    for (std::size_t o = 0; o < motions.size(); ++o) {
+      const bool seen = render.dynamic_hits[o] >= config.min_hits;
+      log.obstacles[o].position.push_back(positions[o]);
+      log.obstacles[o].detected.push_back(seen ? 1 : 0);
+      if (!seen) continue;
+      Detection d;
+      const Eigen::Vector3d c = render.hit_sum[o] / render.dynamic_hits[o];
+      d.x = c.x() + config.detection_noise * rng.normal();
+      d.y = c.y() + config.detection_noise * rng.normal();
+      const double var = std::max(config.detection_noise * config.detection_noise, 1e-6);
+      d.cov_xx = d.cov_yy = var;
+      d.radius = scenario.dynamics[o].radius;
+      detections.push_back(d);
+    }
+    log.time.push_back(t);
+    log.position.push_back(p);
+    log.velocity.push_back(v);
+    log.camera_yaw.push_back(camera_yaw);
+    if (done) break;
+    if ((p.head<2>() - scenario.goal.head<2>()).norm() < params.goal_tolerance) {
+      log.outcome = TrialOutcome::success;
+      log.end_time = t;
+      break;
+    }
+    frame.depth = render.depth.data();
+    frame.depth_stride = config.image_width;
+    frame.intrinsics = intrinsics;
+    frame.dynamic_mask = render.dynamic_mask.data();
+    frame.detections = detections;
+    PlannerInput in;
+    in.time = t;
+    in.position = p;
+    in.velocity = v;
+    in.acceleration = a;
+    in.camera_yaw = camera_yaw;
+    in.goal = scenario.goal;
+    in.frames = std::span(&frame, 1);
+    if (method == Method::aasa) aasa.observe(frame_dt, v.head<2>().norm(), camera_yaw);
+    const PlannerOutput& out = planner.step(in);
+    trajectory = out.trajectory;
+    trajectory_start = out.trajectory_start;
+    if (out.status != PlanStatus::no_replan) {
+      log.planner_time.push_back(out.times.total);
+      if (method == Method::aasa) {
+        const double tl = t - trajectory_start;
+        const Eigen::Vector3d ahead = trajectory->position(tl + params.yaw_lookahead);
+        yaw_target = aasa.decide(p.head<2>(), v.head<2>(), ahead.head<2>() - p.head<2>(), camera_yaw, out.obstacles);
+      } else {
+        yaw_target = out.camera_yaw_target;
+      }
+      if (on_replan) {
+        ReplanView view;
+        view.time = t;
+        view.planner = &planner;
+        view.output = &out;
+        view.position = p;
+        view.velocity = v;
+        view.camera_yaw = camera_yaw;
+        view.obstacles = positions;
+        on_replan(view);
+      }
+    }
+  }
+  return log;
+}
+
+}  // namespace spot::sim

@@ -1,0 +1,78 @@
+// One closed-loop trial of the simulator (SPEC §4): the true world
+// (tools/sim/world.hpp) renders a depth frame at 30 Hz from a camera on a yaw
+// servo; pedestrians are detected (≥ 3 hits, centroid + noise); spot::Planner
+// (include/spot/planner.hpp) maps, tracks and replans; the UAV tracks the
+// planned trajectory with a second-order controller at 180 Hz; collisions
+// are swept-disk tests. Simulated time is decoupled from wall time: the
+// result depends only on (scenario, method, seed, config), on any machine
+// and for any thread count.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "spot/planner.hpp"
+#include "tools/sim/scenario.hpp"
+#include "tools/sim/trial_log.hpp"
+
+namespace spot::sim {
+
+// The four methods of SPEC §4, identical except camera policy and λ_v.
+enum class Method { spot, spot_star, ego, aasa };
+const std::vector<std::string>& method_names();  // spot, spot_star, ego, aasa
+const char* to_string(Method method);
+// Throws spot::InvalidArgument naming `key` for an unknown name.
+Method parse_method(const std::string& name, const std::string& key = "--methods");
+
+struct SimConfig {
+  double d_f = 3.0;                 // m, metrics' encounter distance
+  double frame_rate = 30.0;         // Hz, depth camera
+  int substeps = 6;                 // controller steps per frame (180 Hz at 30 Hz)
+  int image_width = 160, image_height = 90;
+  double uav_radius = 0.25;         // m
+  double detection_noise = 0.05;    // m, σ of the detection centroid per axis
+  int min_hits = 3;                 // pixels on an obstacle for a detection
+  double tracking_kp = 16.0, tracking_kd = 8.0;  // 1/s², 1/s: second-order tracking
+  double accel_limit = 6.0;         // m/s², actuator limit of the tracking controller
+  double speed_limit = 3.0;         // m/s
+  double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera servo
+  int planner_threads = 1;          // OpenMP threads inside one trial's planner
+  // The planner's per-solve wall-time budget binds on a loaded machine and
+  // would make results machine-dependent: the simulator caps iterations only.
+  double optimizer_time_budget_s = 10.0;
+  void validate() const;            // InvalidArgument naming the field
+};
+
+// The planner parameters of a method (SPEC §4: SPOT λ_v 0.25 + θ*; SPOT* λ_v
+// 0 + θ*; EGO λ_v 0 + look along the trajectory 1 s ahead; AASA λ_v 0 + the
+// simulator's active-sensing camera policy, tools/sim/aasa.hpp).
+PlannerParams method_params(Method method, const SimConfig& config);
+
+// What an observer sees after each replan (for animations).
+struct ReplanView {
+  double time = 0.0;
+  const Planner* planner = nullptr;
+  const PlannerOutput* output = nullptr;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double camera_yaw = 0.0;
+  std::span<const Eigen::Vector2d> obstacles;  // true pedestrian positions
+};
+
+TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, const SimConfig& config,
+                   const std::function<void(const ReplanView&)>& on_replan = {});
+
+// Deterministic random numbers (splitmix64), the same on every platform.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next();
+  double uniform();   // [0, 1)
+  double normal();    // N(0, 1), Box–Muller
+ private:
+  std::uint64_t state_;
+};
+
+}  // namespace spot::sim
