@@ -60,6 +60,7 @@ struct PlannerParams {
   double yaw_min_urgency = 1e-3;
   double safety_fraction = 2.0 / 3.0;  // share of the duration checked densely (O5)
   double safety_margin = 0.1;  // m: required distance to the inflated map in the check
+  double min_safe_horizon = 1.0;  // s: (O10) a candidate safe this long beats standing still
   double dynamic_margin = 0.2; // m: required gap between the UAV disk and a predicted
                                // obstacle's disk in the check (prediction error)
   double guide_clearance = 0.3;  // m: the guide path keeps this far from the inflated map
@@ -116,6 +117,7 @@ struct StageTimes {
 
 enum class PlanStatus {
   replanned,       // a new trajectory passed the safety check
+  replanned_partial,  // a new trajectory safe for min_safe_horizon, taken instead of holding (O10)
   kept_previous,   // the new one failed; the previous one is still safe
   braking,         // neither is safe: a braking trajectory
   evasive,         // neither is safe, nor is braking in front of a moving obstacle: the
@@ -132,10 +134,13 @@ struct PlannerOutput {
   double camera_yaw_target = 0.0;  // rad: θ* (or the policy's target)
   double camera_yaw_command = 0.0; // rad: one replan period of servo motion toward the target
   double sector_value = 0.0;       // U^{R_θ*}
+  double ahead_yaw = 0.0;          // rad: toward the trajectory yaw_lookahead ahead (or the
+                                   // guide path when the trajectory stands still there)
   GuidePathStatus guide_status = GuidePathStatus::ok;
   OptimizerReport optimizer;
   int feasibility_rounds = 0;      // time reallocations this replan
   int dodge_attempts = 0;          // side solves around a dynamic obstacle (O8)
+  bool warm_started = false;       // the result came from the previous trajectory (O9)
   // The safety check of the new trajectory (O5): smallest distance to the
   // inflated map less safety_margin and to a predicted dynamic obstacle's
   // disk less dynamic_margin (m; < 0: failed),

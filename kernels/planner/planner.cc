@@ -47,6 +47,7 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::kept_previous: return "kept_previous";
     case PlanStatus::braking: return "braking";
     case PlanStatus::evasive: return "evasive";
+    case PlanStatus::replanned_partial: return "replanned_partial";
     case PlanStatus::no_replan: return "no_replan";
     case PlanStatus::at_goal: return "at_goal";
   }
@@ -77,6 +78,7 @@ void PlannerParams::validate() const {
   detail::require_range(o, "safety_fraction", safety_fraction, 0.0, 1.0);
   detail::require_non_negative(o, "safety_margin", safety_margin);
   detail::require_range(o, "dynamic_margin", dynamic_margin, 0.0, 10.0);
+  detail::require_range(o, "min_safe_horizon", min_safe_horizon, 0.0, 100.0);
   detail::require_range(o, "dodge_clearance", dodge_clearance, -10.0, 10.0);
   detail::require_non_negative(o, "guide_clearance", guide_clearance);
   detail::require_non_negative(o, "goal_tolerance", goal_tolerance);
@@ -101,7 +103,7 @@ struct Planner::Impl {
   DistanceField distance;
   Tracker tracker;
   GuidePlanner guide;
-  std::vector<PathPoint> path, local_path;
+  std::vector<PathPoint> path, local_path, warm_path;
   PotentialUrgency urgency_workspace;
   DiskIntegrator disks;
   TrajectoryOptimizer optimizer;
@@ -144,6 +146,7 @@ struct Planner::Impl {
     guide.reserve(n, n);
     path.reserve(4 * n);
     local_path.reserve(4 * n);
+    warm_path.reserve(4 * n);
     q.resize(kMaxControlPoints);
     q_init.resize(kMaxControlPoints);
     q_best.resize(kMaxControlPoints);
@@ -356,6 +359,7 @@ struct Planner::Impl {
     const double ts0 = params.optimizer.knot_span();
     bool have_candidate = false, candidate_passed = false;
     out.dodge_attempts = 0;
+    out.warm_started = false;
     if (has_path(out.guide_status) && path.size() >= 2) {
       const double length = make_local_path({p.x(), p.y()});
       const int n = std::clamp(static_cast<int>(std::ceil(length / params.optimizer.ctrl_pt_dist)) + 3, 7,
@@ -401,6 +405,62 @@ struct Planner::Impl {
         return safe(candidate, 0.0, true);
       };
       bool passed = solve();
+      // (O9) Warm start. With dynamic obstacles tracked, a second solve
+      // starts from the previous trajectory (its remainder, then the guide
+      // path beyond it), so that a side chosen to pass an obstacle is kept
+      // from one replan to the next instead of being re-decided from the
+      // guide path, which runs through the obstacle, every 80 ms. The safe
+      // solution with the lower cost wins.
+      if (has_trajectory && !obstacles.empty()) {
+        const double tl0 = now - trajectory_start;
+        if (tl0 >= 0.0 && tl0 < trajectory.duration() - 0.2) {
+          const bool first_safe = passed;
+          const double first_cost = out.optimizer.final.total, first_span = ctx.knot_span;
+          const OptimizerReport first_report = out.optimizer;
+          const int first_rounds = out.feasibility_rounds;
+          std::copy(qs.begin(), qs.end(), q_best.begin());
+          warm_path.clear();
+          warm_path.push_back({p.x(), p.y()});
+          double walked = 0.0;
+          for (double t = tl0 + 0.1; t <= trajectory.duration() && walked < length; t += 0.1) {
+            const Eigen::Vector3d w = trajectory.position(t);
+            const PathPoint& last = warm_path.back();
+            walked += std::hypot(w.x() - last[0], w.y() - last[1]);
+            warm_path.push_back({w.x(), w.y()});
+          }
+          std::size_t nearest = 0;
+          double nearest_d2 = std::numeric_limits<double>::infinity();
+          for (std::size_t k = 0; k < local_path.size(); ++k) {
+            const double dx = local_path[k][0] - warm_path.back()[0], dy = local_path[k][1] - warm_path.back()[1];
+            if (dx * dx + dy * dy < nearest_d2) {
+              nearest_d2 = dx * dx + dy * dy;
+              nearest = k;
+            }
+          }
+          for (std::size_t k = nearest + 1; k < local_path.size() && walked < length; ++k) {
+            const PathPoint& last = warm_path.back();
+            walked += std::hypot(local_path[k][0] - last[0], local_path[k][1] - last[1]);
+            warm_path.push_back(local_path[k]);
+          }
+          if (warm_path.size() >= 2 && walked > 0.5) {
+            fit_control_points(warm_path, p, v, a, ts0, qs);
+            const bool warm_safe = solve();
+            const double warm_cost = out.optimizer.final.total;
+            const bool take_warm = (warm_safe && !first_safe) || (warm_safe == first_safe && warm_cost < first_cost);
+            out.warm_started = take_warm;
+            if (take_warm) {
+              passed = warm_safe;
+            } else {
+              std::copy(q_best.begin(), q_best.begin() + n, qs.begin());
+              ctx.knot_span = first_span;
+              out.optimizer = first_report;
+              out.feasibility_rounds = first_rounds;
+              candidate.set_control_points(qs, ctx.knot_span);
+              passed = safe(candidate, 0.0, true);
+            }
+          }
+        }
+      }
       // (O8) A dynamic obstacle ahead: the collision gradient pushes a
       // head-on trajectory back along itself (it stops short in front of an
       // oncoming pedestrian). Try the two sides: the initial control points
@@ -469,13 +529,32 @@ struct Planner::Impl {
       candidate_passed = passed;
     }
 
+    const double previous_t = now - trajectory_start;
+    const bool previous_safe =
+        has_trajectory && previous_t < trajectory.duration() && safe(trajectory, previous_t, false);
+    // Whether keeping the previous trajectory still gets the UAV somewhere
+    // (not just holding at its end).
+    const bool previous_moving =
+        previous_safe && (trajectory.position(trajectory.duration()) - in.position).head<2>().norm() > 0.3;
     if (have_candidate && candidate_passed) {
       std::swap(trajectory, candidate);
       trajectory_start = now;
       has_trajectory = true;
       out.status = PlanStatus::replanned;
-    } else if (has_trajectory && now - trajectory_start < trajectory.duration() &&
-               safe(trajectory, now - trajectory_start, false)) {
+    } else if (previous_moving) {
+      out.status = PlanStatus::kept_previous;
+    } else if (have_candidate && out.candidate_failure_time >= params.min_safe_horizon) {
+      // (O10) The candidate is safe for min_safe_horizon (longer than it
+      // takes to stop) but not over the whole checked span, and the
+      // alternative is to stand still: fly its safe prefix and replan. A
+      // planner that only accepts fully checked trajectories deadlocks where
+      // the way ahead is unknown but passes a tight spot (the occupancy is
+      // optimistic there; the next views decide).
+      std::swap(trajectory, candidate);
+      trajectory_start = now;
+      has_trajectory = true;
+      out.status = PlanStatus::replanned_partial;
+    } else if (previous_safe) {
       out.status = PlanStatus::kept_previous;
     } else {
       // Neither is safe. Braking is the answer to a wall, not always to a
@@ -514,12 +593,25 @@ struct Planner::Impl {
     t0 = Clock::now();
     double target = in.camera_yaw;
     out.sector_value = 0.0;
-    const auto look_ahead = [&]() {
+    // The direction the UAV is going: the trajectory yaw_lookahead ahead, or,
+    // when the trajectory stands still there (holding, braking, stuck in
+    // front of a narrow passage), the guide path yaw_lookahead·v_max ahead,
+    // so that the camera observes the way the planner wants to go.
+    double ahead_yaw = in.camera_yaw;
+    {
       const double tl = now - trajectory_start;
       const Eigen::Vector3d ahead = trajectory.position(tl + params.yaw_lookahead);
       const Eigen::Vector2d d = ahead.head<2>() - in.position.head<2>();
-      if (d.norm() > 0.1) target = std::atan2(d.y(), d.x());
-    };
+      if (d.norm() > 0.1) {
+        ahead_yaw = std::atan2(d.y(), d.x());
+      } else if (out.status != PlanStatus::at_goal && path.size() >= 2) {
+        const PathPoint g = local_goal(path, params.yaw_lookahead * params.optimizer.v_max);
+        const double gx = g[0] - in.position.x(), gy = g[1] - in.position.y();
+        if (std::hypot(gx, gy) > 0.1) ahead_yaw = std::atan2(gy, gx);
+      }
+    }
+    out.ahead_yaw = ahead_yaw;
+    const auto look_ahead = [&]() { target = ahead_yaw; };
     switch (params.camera_policy) {
       case CameraPolicy::sector_urgency: {
         const CameraPose2D cam{in.position.x(), in.position.y(), in.camera_yaw};

@@ -209,6 +209,8 @@ int run_one(const RunArgs& a) {
   if (!a.animate.empty()) animation = std::make_unique<sim::Animation>(sc, a.animate);
   std::FILE* trace = nullptr;
   if (!a.trace.empty()) {
+    const std::filesystem::path parent = std::filesystem::path(a.trace).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
     trace = std::fopen(a.trace.c_str(), "w");
     if (trace == nullptr) throw InvalidArgument("--trace: cannot write " + a.trace);
     std::fprintf(trace,

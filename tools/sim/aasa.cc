@@ -44,9 +44,10 @@ double AasaPolicy::decide(const Eigen::Vector2d& position, const Eigen::Vector2d
   const double planned_yaw = planned_direction.norm() > 1e-6
                                  ? std::atan2(planned_direction.y(), planned_direction.x())
                                  : velocity_yaw;
+  // Candidate head yaws every degree (the sectors only keep the staleness).
   double best = -1e300, best_yaw = camera_yaw;
-  for (int c = 0; c < params_.sectors; ++c) {
-    const double yaw = wrap((c + 0.5) * width);
+  for (int c = 0; c < 360; ++c) {
+    const double yaw = wrap(c * std::numbers::pi / 180.0);
     double score = params_.weight_velocity * std::max(0.0, std::cos(yaw - velocity_yaw)) +
                    params_.weight_planned * std::max(0.0, std::cos(yaw - planned_yaw)) +
                    params_.weight_change * std::abs(wrap(yaw - camera_yaw)) / std::numbers::pi;

@@ -5,7 +5,9 @@
 // current velocity direction (1.0), the planned direction (0.4), the change
 // from the current head yaw (−0.6, a fluctuation penalty), tracked dynamic
 // obstacles (1.0) and sector staleness (0.15); the head turns at most 0.5
-// rad per decision.
+// rad per decision. Candidate head yaws are every degree; the staleness
+// term is the mean staleness of the sectors whose centres the candidate's FoV
+// covers.
 #pragma once
 
 #include <array>

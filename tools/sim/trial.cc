@@ -243,9 +243,8 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
     if (out.status != PlanStatus::no_replan) {
       log.planner_time.push_back(out.times.total);
       if (method == Method::aasa) {
-        const double tl = t - trajectory_start;
-        const Eigen::Vector3d ahead = trajectory->position(tl + params.yaw_lookahead);
-        yaw_target = aasa.decide(p.head<2>(), v.head<2>(), ahead.head<2>() - p.head<2>(), camera_yaw, out.obstacles);
+        const Eigen::Vector2d planned(std::cos(out.ahead_yaw), std::sin(out.ahead_yaw));
+        yaw_target = aasa.decide(p.head<2>(), v.head<2>(), planned, camera_yaw, out.obstacles);
       } else {
         yaw_target = out.camera_yaw_target;
       }

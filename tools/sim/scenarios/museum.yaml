@@ -1,17 +1,22 @@
 # museum — an indoor maze, 30 m × 20 m inside, 3 m walls (0.3 m thick).
 # Three rooms south (A: start, B, C) and three north (D, E, F: goal) of a
-# 2.7 m east–west corridor (y in [7.3, 10]); a 2.7 m north–south corridor
-# (x in [21.3, 24]) branches off it between rooms E and F. Doorways 1.4 m
-# wide; display cases 1 × 2 m, 2.6 m high, in every room. The shortest way
-# from the start (room A, south-west corner) to the goal (room F, north-east
-# corner): door A→corridor, east along the corridor, left into the side
-# corridor, right through the door into F.
-# Pedestrians (pingpong, triggered by the UAV's position) meet it at the
-# blind spots: 0 walks along the corridor past A's door as the UAV leaves A
-# (a doorway shows the corridor only straight ahead); 1 comes out of room E
-# through its door into the corridor; 2 walks down the side corridor toward
-# the junction, hidden by the corridor walls until the UAV reaches the
-# junction; 3 walks from room F through its door into the side corridor.
+# 3.5 m east–west corridor (y in [7.3, 10.8]); a 3.5 m north–south corridor
+# (x in [21.3, 24.8]) branches off it between rooms E and F. Doorways 1.4 m
+# wide; display cases 1 × 2 m, 2.6 m high, in every room. The rooms open
+# only onto the corridors, so the way from the start (room A, south-west
+# corner) to the goal (room F, north-east corner) is: door A → corridor,
+# east along the corridor, left into the side corridor, right through the
+# door into F.
+# The pedestrians (pingpong, triggered by the UAV's position) cross the
+# UAV's way through doorways, hidden by the walls until they step out: a
+# camera looking down the corridor sees a doorway's occupant only when it
+# is already in the corridor, while one looking at the doorways ahead sees
+# it in the door. 0 crosses the corridor from room B's door to room E's
+# west door; 1 comes out of room E's east door into the corridor and goes
+# back; 2 crosses the side corridor from room E's side door; 3 comes out of
+# room F's door into the side corridor. (An earlier version had pedestrians
+# walking head-on along 2.7 m corridors: no planner could pass them, so the
+# scenario measured dodging in a pipe, not observation.)
 name: museum
 bounds: [-1, -1, 31, 21]
 start: [1.5, 1.5, 1.2]
@@ -23,36 +28,37 @@ static:
   - box: {min: [-0.3, 20, 0], max: [30.3, 20.3, 3]}
   - box: {min: [-0.3, 0, 0], max: [0, 20, 3]}
   - box: {min: [30, 0, 0], max: [30.3, 20, 3]}
-  # south wall of the corridor (y in [7, 7.3]); doors at x in [5, 6.4] (A) and [24, 25.4] (C)
+  # south wall of the corridor (y in [7, 7.3]); doors at x in [5, 6.4] (A),
+  # [12, 13.4] (B) and [26, 27.4] (C)
   - box: {min: [0, 7, 0], max: [5, 7.3, 3]}
-  - box: {min: [6.4, 7, 0], max: [24, 7.3, 3]}
-  - box: {min: [25.4, 7, 0], max: [30, 7.3, 3]}
-  # north wall of the corridor (y in [10, 10.3]); doors at x in [2, 3.4] (D) and
-  # [16, 17.4] (E); open at x in [21.3, 24] into the side corridor
-  - box: {min: [0, 10, 0], max: [2, 10.3, 3]}
-  - box: {min: [3.4, 10, 0], max: [16, 10.3, 3]}
-  - box: {min: [17.4, 10, 0], max: [21.3, 10.3, 3]}
-  - box: {min: [24, 10, 0], max: [30, 10.3, 3]}
-  # A | B at x in [9, 9.3], door y in [2.5, 3.9]
-  - box: {min: [9, 0, 0], max: [9.3, 2.5, 3]}
-  - box: {min: [9, 3.9, 0], max: [9.3, 7, 3]}
-  # B | C at x in [20, 20.3], door y in [4, 5.4]
-  - box: {min: [20, 0, 0], max: [20.3, 4, 3]}
-  - box: {min: [20, 5.4, 0], max: [20.3, 7, 3]}
+  - box: {min: [6.4, 7, 0], max: [12, 7.3, 3]}
+  - box: {min: [13.4, 7, 0], max: [26, 7.3, 3]}
+  - box: {min: [27.4, 7, 0], max: [30, 7.3, 3]}
+  # north wall of the corridor (y in [10.8, 11.1]); doors at x in [2, 3.4] (D),
+  # [12, 13.4] (E west) and [16, 17.4] (E east); open at x in [21.3, 24.8]
+  # into the side corridor
+  - box: {min: [0, 10.8, 0], max: [2, 11.1, 3]}
+  - box: {min: [3.4, 10.8, 0], max: [12, 11.1, 3]}
+  - box: {min: [13.4, 10.8, 0], max: [16, 11.1, 3]}
+  - box: {min: [17.4, 10.8, 0], max: [21.3, 11.1, 3]}
+  - box: {min: [24.8, 10.8, 0], max: [30, 11.1, 3]}
+  # A | B and B | C: closed
+  - box: {min: [9, 0, 0], max: [9.3, 7, 3]}
+  - box: {min: [20, 0, 0], max: [20.3, 7, 3]}
   # D | E at x in [11, 11.3], door y in [15, 16.4]
-  - box: {min: [11, 10.3, 0], max: [11.3, 15, 3]}
+  - box: {min: [11, 11.1, 0], max: [11.3, 15, 3]}
   - box: {min: [11, 16.4, 0], max: [11.3, 20, 3]}
-  # E | side corridor at x in [21, 21.3], door y in [13, 14.4]
-  - box: {min: [21, 10.3, 0], max: [21.3, 13, 3]}
-  - box: {min: [21, 14.4, 0], max: [21.3, 20, 3]}
-  # side corridor | F at x in [24, 24.3], door y in [16, 17.4]
-  - box: {min: [24, 10.3, 0], max: [24.3, 16, 3]}
-  - box: {min: [24, 17.4, 0], max: [24.3, 20, 3]}
+  # E | side corridor at x in [21, 21.3], door y in [13.5, 14.9]
+  - box: {min: [21, 11.1, 0], max: [21.3, 13.5, 3]}
+  - box: {min: [21, 14.9, 0], max: [21.3, 20, 3]}
+  # side corridor | F at x in [24.8, 25.1], door y in [16, 17.4]
+  - box: {min: [24.8, 11.1, 0], max: [25.1, 16, 3]}
+  - box: {min: [24.8, 17.4, 0], max: [25.1, 20, 3]}
   # display cases: room A
   - box: {min: [3, 3, 0], max: [4, 5, 2.6]}
   - box: {min: [6.5, 1.5, 0], max: [7.5, 3.5, 2.6]}
   # room B
-  - box: {min: [12, 3, 0], max: [14, 4, 2.6]}
+  - box: {min: [11, 2.5, 0], max: [13, 3.5, 2.6]}
   - box: {min: [16, 3, 0], max: [18, 4, 2.6]}
   # room C
   - box: {min: [23, 3, 0], max: [25, 4, 2.6]}
@@ -61,35 +67,35 @@ static:
   - box: {min: [4, 13, 0], max: [5, 15, 2.6]}
   - box: {min: [7, 16, 0], max: [8, 18, 2.6]}
   # room E
-  - box: {min: [14, 12.5, 0], max: [15, 14.5, 2.6]}
-  - box: {min: [17, 16, 0], max: [18, 18, 2.6]}
+  - box: {min: [14.5, 13, 0], max: [15.5, 15, 2.6]}
+  - box: {min: [17.5, 16, 0], max: [18.5, 18, 2.6]}
   - box: {min: [13, 17.5, 0], max: [15, 18.5, 2.6]}
   # room F
-  - box: {min: [26, 12, 0], max: [27, 14, 2.6]}
-  - box: {min: [28, 14, 0], max: [29, 16, 2.6]}
+  - box: {min: [27, 12.5, 0], max: [28, 14.5, 2.6]}
+  - box: {min: [28.5, 14.5, 0], max: [29.5, 16, 2.6]}
 dynamic:
-  # 0: along the corridor, past room A's door
+  # 0: across the corridor, from room B's door to room E's west door
   - cylinder: {radius: 0.3, height: 1.8}
-    path: [[9.0, 8.65], [0.8, 8.65]]
-    speed: 1.2
-    mode: pingpong
-    trigger: {uav_y_greater: 2.0}
-  # 1: out of room E through its door, into the corridor
-  - cylinder: {radius: 0.3, height: 1.8}
-    path: [[16.7, 14.5], [16.7, 7.9]]
+    path: [[12.7, 5.0], [12.7, 12.8]]
     speed: 1.1
     mode: pingpong
     trigger: {uav_x_greater: 6.5}
-  # 2: down the side corridor to the junction
+  # 1: out of room E's east door into the corridor, and back
   - cylinder: {radius: 0.3, height: 1.8}
-    path: [[22.65, 15.5], [22.65, 9.0]]
-    speed: 1.2
-    mode: pingpong
-    trigger: {uav_x_greater: 10.0}
-  # 3: from room F through its door into the side corridor
-  - cylinder: {radius: 0.3, height: 1.8}
-    path: [[27.5, 16.7], [22.0, 16.7]]
+    path: [[16.7, 14.0], [16.7, 8.0]]
     speed: 1.1
     mode: pingpong
-    trigger: {uav_x_greater: 20.0}
+    trigger: {uav_x_greater: 11.0}
+  # 2: across the side corridor, out of room E's side door
+  - cylinder: {radius: 0.3, height: 1.8}
+    path: [[19.5, 14.2], [24.3, 14.2]]
+    speed: 1.1
+    mode: pingpong
+    trigger: {uav_x_greater: 18.0}
+  # 3: out of room F's door into the side corridor, and back
+  - cylinder: {radius: 0.3, height: 1.8}
+    path: [[27.5, 16.7], [21.8, 16.7]]
+    speed: 1.1
+    mode: pingpong
+    trigger: {uav_y_greater: 11.5}
 randomize: {speed_jitter: 0.2, phase_jitter: 1.0, seed_offset: 3000}
