@@ -18,3 +18,9 @@ endforeach()
 
 # End-to-end checks of the spot CLI (exit codes, outputs, error messages).
 add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:spot_cli>)
+
+# The benchmark report's logic (regression rule, exponent fit, history) on
+# canned JSON: no benchmark runs.
+add_test(NAME tools.bench_report
+         COMMAND /usr/bin/python3 -m unittest tests/tools/bench_report_test.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

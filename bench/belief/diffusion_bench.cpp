@@ -2,7 +2,12 @@
 // the double-precision reference, the fast kernel and OpenCV's GaussianBlur
 // (same σ, float32, same kernel size, same thread count) side by side.
 //   BM_Diffuse/{ref,simd,opencv}/{200,400,1000}/threads:{1,2}
-// σ = 4.47 cells (σ_v·Δt = 0.2 m² at 0.1 m). Counter: cells/s.
+// σ = 4.47 cells (σ_v·Δt = 0.2 m² at 0.1 m), R = ceil(4σ) = 18 taps a side.
+// Counters: cells/s; flop/s = cells/s × 2·(3R + 1), the flops of the
+// symmetric-tap separable formulation (per pass and cell: one multiply, then
+// R adds and R FMAs), charged to every impl alike, so it is an equivalent
+// rate for ref and opencv; bytes/s = cells/s × 8 (read F, write F: the
+// compulsory traffic of one in-place pass over the grid).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -36,9 +41,15 @@ spot::Grid make_field(int n) {
   return grid;
 }
 
+constexpr int kRadius = 18;  // ceil(4 · kSigmaCells)
+constexpr double kFlopsPerCell = 2.0 * (3 * kRadius + 1);
+constexpr double kBytesPerCell = 8.0;
+
 void set_rate(benchmark::State& state, int n) {
-  state.counters["cells/s"] = benchmark::Counter(static_cast<double>(n) * n * state.iterations(),
-                                                 benchmark::Counter::kIsRate);
+  const double cells = static_cast<double>(n) * n * static_cast<double>(state.iterations());
+  state.counters["cells/s"] = benchmark::Counter(cells, benchmark::Counter::kIsRate);
+  state.counters["flop/s"] = benchmark::Counter(cells * kFlopsPerCell, benchmark::Counter::kIsRate);
+  state.counters["bytes/s"] = benchmark::Counter(cells * kBytesPerCell, benchmark::Counter::kIsRate);
 }
 
 void BM_DiffuseRef(benchmark::State& state, int n, int threads) {

@@ -1,5 +1,7 @@
 // Benchmarks of the recognized-obstacle raster M_r (docs/model.md (B4)),
-// mirroring tests/belief/recognized_raster_test.cpp: 400×400 cells at 0.1 m,
+// mirroring tests/belief/recognized_raster_test.cpp:
+//   BM_RecognizedRaster/{ref,simd}/{200,400,1000}, .../simd/N/threads:2
+// n×n cells at 0.1 m (obstacles placed at fractions of the window),
 // two obstacles with P_o = 0.05·I aged 0.5 s and 2 s (σ ≈ 1.1 m and 4.5 m
 // with the default σ_a = 10 m²/s²). Counter: cells/s (grid cells written).
 #include <benchmark/benchmark.h>
@@ -9,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "bench/common/bench_util.hpp"
 #include "spot/belief.hpp"
 #include "spot/grid.hpp"
 
@@ -59,17 +62,16 @@ void BM_RecognizedRaster(benchmark::State& state, int n, int threads) {
 }
 
 [[maybe_unused]] const bool registered = [] {
-  for (const int n : {400}) {
-    const std::string size = std::to_string(n);
-    benchmark::RegisterBenchmark(("BM_RecognizedRaster/ref/" + size).c_str(),
+  for (const int n : {200, 400, 1000}) {
+    benchmark::RegisterBenchmark(spot::bench::name("RecognizedRaster", "ref", n).c_str(),
                                  [n](benchmark::State& s) { BM_RecognizedRaster<true>(s, n, 1); })
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
-    benchmark::RegisterBenchmark(("BM_RecognizedRaster/simd/" + size).c_str(),
+    benchmark::RegisterBenchmark(spot::bench::name("RecognizedRaster", "simd", n).c_str(),
                                  [n](benchmark::State& s) { BM_RecognizedRaster<false>(s, n, 1); })
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
-    benchmark::RegisterBenchmark(("BM_RecognizedRaster/simd/" + size + "/threads:2").c_str(),
+    benchmark::RegisterBenchmark(spot::bench::name("RecognizedRaster", "simd", n, 2).c_str(),
                                  [n](benchmark::State& s) { BM_RecognizedRaster<false>(s, n, 2); })
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();

@@ -1,9 +1,11 @@
 // Benchmarks of the Euclidean distance transform (docs/model.md (D1), (D2))
 // on an occupancy window with boxes and walls (~6% occupied):
 //   BM_DistanceTransform/{ref,simd}/{200,400,1000}[/threads:2]
-//   BM_SignedDistanceTransform/simd/{200,400,1000}[/threads:2]
+//   BM_SignedDistanceTransform/{ref,simd}/{200,400,1000}[/threads:2]
 //   BM_DistanceQuery/simd/400 (one bilinear distance + gradient)
-// Counter: cells/s (queries/s for the query).
+// No suffix = one thread (the references are serial). Counters: cells/s,
+// bytes/s = cells/s × 8 (read the occupancy, write the distance: the
+// compulsory traffic; queries/s for the query).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -36,15 +38,20 @@ spot::Grid make_map(int n) {
 }
 
 void set_rate(benchmark::State& state, int n) {
-  state.counters["cells/s"] = benchmark::Counter(static_cast<double>(n) * n * state.iterations(),
-                                                 benchmark::Counter::kIsRate);
+  const double cells = static_cast<double>(n) * n * static_cast<double>(state.iterations());
+  state.counters["cells/s"] = benchmark::Counter(cells, benchmark::Counter::kIsRate);
+  state.counters["bytes/s"] = benchmark::Counter(8.0 * cells, benchmark::Counter::kIsRate);
 }
 
-void BM_Ref(benchmark::State& state, int n) {
+void BM_Ref(benchmark::State& state, int n, bool signed_field) {
   const spot::Grid occ = make_map(n);
   spot::Grid out(occ.geometry());
   for (auto _ : state) {
-    spot::distance_transform_reference(occ.view(), out.view());
+    if (signed_field) {
+      spot::signed_distance_transform_reference(occ.view(), out.view());
+    } else {
+      spot::distance_transform_reference(occ.view(), out.view());
+    }
     benchmark::DoNotOptimize(out.data());
   }
   set_rate(state, n);
@@ -91,10 +98,13 @@ void BM_Query(benchmark::State& state, int n) {
 
 int register_all() {
   for (int n : {200, 400, 1000}) {
-    benchmark::RegisterBenchmark(spot::bench::name("DistanceTransform", "ref", n).c_str(), BM_Ref,
-                                 n)
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
+    for (const bool signed_field : {false, true}) {
+      const char* kernel = signed_field ? "SignedDistanceTransform" : "DistanceTransform";
+      benchmark::RegisterBenchmark(spot::bench::name(kernel, "ref", n).c_str(), BM_Ref, n,
+                                   signed_field)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+    }
     for (int threads : {1, 2}) {
       for (const bool signed_field : {false, true}) {
         const char* kernel = signed_field ? "SignedDistanceTransform" : "DistanceTransform";

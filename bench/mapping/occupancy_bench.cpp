@@ -2,9 +2,11 @@
 //   BM_OccupancyUpdate/{ref,simd}/160x90 — one depth frame (walls and a
 //     pedestrian-sized excluded patch, some no-return pixels) into a 400²
 //     window at 0.1 m, camera range 6 m
-//   BM_Inflate/{ref,simd}/400[/threads:2] — inflation by the UAV radius
-//     (0.25 m) of a 400² map with ~6% occupied cells
-// Counters: pixels/s, cells/s.
+//   BM_Inflate/{ref,simd}/{200,400,1000}[/threads:2] — inflation by the UAV
+//     radius (0.25 m) of an n² map with walls seen from 60 poses; no suffix =
+//     one thread (the ref is serial)
+// Counters: pixels/s, cells/s; bytes/s = cells/s × 8 for the inflation (read
+// the map, write the inflated map: the compulsory traffic).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -121,8 +123,9 @@ void BM_InflateRun(benchmark::State& state, int n, int threads, bool reference) 
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
-  state.counters["cells/s"] = benchmark::Counter(static_cast<double>(n) * n * state.iterations(),
-                                                 benchmark::Counter::kIsRate);
+  const double cells = static_cast<double>(n) * n * static_cast<double>(state.iterations());
+  state.counters["cells/s"] = benchmark::Counter(cells, benchmark::Counter::kIsRate);
+  state.counters["bytes/s"] = benchmark::Counter(8.0 * cells, benchmark::Counter::kIsRate);
 }
 
 int register_all() {
@@ -134,16 +137,18 @@ int register_all() {
                                BM_Update, false)
       ->Unit(benchmark::kMicrosecond)
       ->UseRealTime();
-  benchmark::RegisterBenchmark(spot::bench::name("Inflate", "ref", 400).c_str(), BM_InflateRun, 400,
-                               1, true)
-      ->Unit(benchmark::kMicrosecond)
-      ->UseRealTime();
-  for (int threads : {1, 2}) {
-    benchmark::RegisterBenchmark(
-        spot::bench::name("Inflate", "simd", 400, threads == 1 ? 0 : threads).c_str(),
-        BM_InflateRun, 400, threads, false)
+  for (int n : {200, 400, 1000}) {
+    benchmark::RegisterBenchmark(spot::bench::name("Inflate", "ref", n).c_str(), BM_InflateRun, n,
+                                 1, true)
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
+    for (int threads : {1, 2}) {
+      benchmark::RegisterBenchmark(
+          spot::bench::name("Inflate", "simd", n, threads == 1 ? 0 : threads).c_str(),
+          BM_InflateRun, n, threads, false)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+    }
   }
   return 0;
 }

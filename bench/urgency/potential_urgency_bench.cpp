@@ -1,12 +1,15 @@
 // Benchmarks of the U_p map (docs/model.md U1–U3): the fixed-node double
 // reference, the fast kernel and SUNDIALS per-cell adaptive quadrature.
 //   BM_UrgencyPotential/{ref,simd}/{200,400,1000}, .../simd/N/threads:2,
-//   BM_UrgencyPotential/sundials/64, BM_ExpThroughput/simd (probe).
+//   BM_UrgencyPotential/sundials/{64,200}[/threads:2] (~40 µs per cell: 400²
+//   and 1000² would take 6 s and 40 s per iteration, so they are left out),
+//   BM_ExpThroughput/simd (probe; see also bench/machine/).
 // Standard problem: window at 0.1 m, uniform M_p = 0.2, a 3 s straight
 // trajectory at 2 m/s starting at the grid centre, default UrgencyParams.
 // Counters: cells/s; cells*nodes/s = cells·nodes per second (the work of a
 // plain loop over all cells and nodes); evals/s = integrand evaluations
-// actually made; exp_bound_fraction = (cells*nodes/s) / (vectorized exp/s of
+// actually made; flop/s = 15 × evals/s (the header's cost estimate);
+// exp_bound_fraction = (cells*nodes/s) / (vectorized exp/s of
 // the probe, same binary, same thread count) — above 1 means faster than one
 // exp per cell and node; skipped = share of cells·nodes not evaluated.
 #include <benchmark/benchmark.h>
@@ -145,6 +148,9 @@ void set_counters(benchmark::State& state, int n, int threads, const spot::Poten
   if (st.cells > 0) {
     state.counters["evals/s"] = benchmark::Counter(
         static_cast<double>(st.cell_node_evaluations) * iters, benchmark::Counter::kIsRate);
+    // ~15 flops per evaluation (include/spot/urgency.hpp, "Cost"): an estimate.
+    state.counters["flop/s"] = benchmark::Counter(
+        15.0 * static_cast<double>(st.cell_node_evaluations) * iters, benchmark::Counter::kIsRate);
     state.counters["skipped"] = st.skipped_fraction();
   }
   // cells·nodes/s over exp/s = time of one exp per cell and node / our time.
@@ -212,14 +218,16 @@ const bool registered = [] {
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
   }
-  benchmark::RegisterBenchmark(name("UrgencyPotential", "sundials", 64).c_str(),
-                               BM_UrgencySundials, 64, 1)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
-  benchmark::RegisterBenchmark(name("UrgencyPotential", "sundials", 64, 2).c_str(),
-                               BM_UrgencySundials, 64, 2)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
+  for (int n : {64, 200}) {
+    benchmark::RegisterBenchmark(name("UrgencyPotential", "sundials", n).c_str(),
+                                 BM_UrgencySundials, n, 1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(name("UrgencyPotential", "sundials", n, 2).c_str(),
+                                 BM_UrgencySundials, n, 2)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
   return true;
 }();
 

@@ -3,8 +3,9 @@
 // - BM_UrgencyRecognized/{sundials,ref}/1: the crossing case (UAV along +x at
 //   2 m/s, pedestrian crossing at 1.2 m/s, meeting at t = 1.5 s, P_o = 0.01·I,
 //   t_o = 0), one obstacle per iteration;
-// - BM_UrgencyRecognized/sundials/2: SPEC's standard problem, a curved 3 s
-//   trajectory of 20 control points and 2 tracked obstacles.
+// - BM_UrgencyRecognized/{sundials,ref}/2: SPEC's standard problem, a curved
+//   3 s trajectory of 20 control points and 2 tracked obstacles.
+// Serial (one solver per call), so no thread suffix.
 // Counter evaluations/s (obstacles integrated per second); the time per
 // iteration divided by the size is the time per obstacle.
 #include <benchmark/benchmark.h>
@@ -84,6 +85,18 @@ void BM_StandardSundials(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(urgency.last_stats().steps);
 }
 
+void BM_StandardReference(benchmark::State& state) {
+  const spot::UniformBSpline trajectory = s_curve();
+  const std::vector<spot::RecognizedObstacle> obstacles = {
+      obstacle(4.0, -2.0, 0.0, 1.5, 0.02, 0.0), obstacle(2.0, 3.0, 0.5, -0.8, 0.05, 1.0)};
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (const auto& o : obstacles) sum += spot::recognized_urgency_reference(trajectory, o);
+    benchmark::DoNotOptimize(sum);
+  }
+  set_counters(state, obstacles.size());
+}
+
 const bool kRegistered = [] {
   using spot::bench::name;
   benchmark::RegisterBenchmark(name("UrgencyRecognized", "sundials", 1).c_str(),
@@ -95,6 +108,9 @@ const bool kRegistered = [] {
       ->UseRealTime();
   benchmark::RegisterBenchmark(name("UrgencyRecognized", "sundials", 2).c_str(),
                                BM_StandardSundials)
+      ->Unit(benchmark::kMicrosecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(name("UrgencyRecognized", "ref", 2).c_str(), BM_StandardReference)
       ->Unit(benchmark::kMicrosecond)
       ->UseRealTime();
   return true;

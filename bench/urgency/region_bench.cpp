@@ -5,7 +5,8 @@
 //   BM_DiskContour/simd/20/threads:{1,2}   DiskIntegrator::evaluate, values + gradients
 //   BM_DiskValue/simd/20/threads:{1,2}     the same, values only
 //   BM_DiskGradient/simd/20/threads:{1,2}  the same, gradients only
-//   BM_DiskSetField/simd/400/threads:{1,2} DiskIntegrator::set_field (once per replan)
+//   BM_DiskSetField/simd/{200,400,1000}/threads:{1,2} DiskIntegrator::set_field
+//                                          (once per replan; no reference exists)
 // Counters: centres/s, cells/s.
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -129,11 +130,13 @@ int register_all() {
           ->UseRealTime();
     }
   }
-  for (int threads : {1, 2}) {
-    benchmark::RegisterBenchmark(spot::bench::name("DiskSetField", "simd", 400, threads).c_str(),
-                                 BM_DiskSetField, 400, threads)
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
+  for (int n : {200, 400, 1000}) {
+    for (int threads : {1, 2}) {
+      benchmark::RegisterBenchmark(spot::bench::name("DiskSetField", "simd", n, threads).c_str(),
+                                   BM_DiskSetField, n, threads)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+    }
   }
   return 0;
 }

@@ -1,9 +1,12 @@
 // Benchmarks of the visibility kernels (docs/model.md V1, V3), mirroring
 // tests/visibility/visibility_test.cpp:
-//   BM_VisibilityClear/{ref,simd}/400[/threads:N] — belief clearing on a
-//     400×400 grid at 0.1 m, camera in the middle, HFOV 87°, range 0.2–6 m,
-//     128 azimuth bins, a third of them occluded at 1–6 m. Counter: cells/s
-//     (grid cells per second).
+//   BM_VisibilityClear/{ref,simd}/{200,400,1000}[/threads:N] — belief
+//     clearing on an n×n grid at 0.1 m, camera in the middle, HFOV 87°, range
+//     0.2–6 m, 128 azimuth bins, a third of them occluded at 1–6 m. The ref
+//     (a per-cell test against the returns) is serial; BM_VisibilityClear/simd/400
+//     without a suffix runs 2 threads (SPEC 6.2), reported as counter
+//     omp_threads. Counter: cells/s (grid cells per second; only the cells in
+//     range are touched, so it grows with n at a fixed cost).
 //   BM_DepthToReturns/{ref,simd}/160x90 — a 160×90 depth frame of a wall with
 //     obstacles into 128 bins. Counter: pixels/s.
 #include <benchmark/benchmark.h>
@@ -59,6 +62,7 @@ void BM_VisibilityClear(benchmark::State& state, int n, int threads) {
   }
   state.counters["cells/s"] = benchmark::Counter(static_cast<double>(n) * n * state.iterations(),
                                                  benchmark::Counter::kIsRate);
+  state.counters["omp_threads"] = threads;
 }
 
 std::vector<float> depth_frame(const spot::DepthIntrinsics& k) {
@@ -101,21 +105,25 @@ void BM_DepthToReturns(benchmark::State& state) {
 }
 
 int register_all() {
-  constexpr int n = 400;
-  benchmark::RegisterBenchmark(spot::bench::name("VisibilityClear", "ref", n).c_str(),
-                               BM_VisibilityClear<true>, n, 1)
-      ->Unit(benchmark::kMicrosecond)
-      ->UseRealTime();
-  // Without a suffix: 2 threads, the SPEC 6.2 setting.
-  benchmark::RegisterBenchmark(spot::bench::name("VisibilityClear", "simd", n).c_str(),
-                               BM_VisibilityClear<false>, n, 2)
-      ->Unit(benchmark::kMicrosecond)
-      ->UseRealTime();
-  for (int threads : {1, 2}) {
-    benchmark::RegisterBenchmark(spot::bench::name("VisibilityClear", "simd", n, threads).c_str(),
-                                 BM_VisibilityClear<false>, n, threads)
+  for (int n : {200, 400, 1000}) {
+    benchmark::RegisterBenchmark(spot::bench::name("VisibilityClear", "ref", n).c_str(),
+                                 BM_VisibilityClear<true>, n, 1)
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
+    // Without a suffix: 2 threads, the SPEC 6.2 setting (kept for its name).
+    if (n == 400) {
+      benchmark::RegisterBenchmark(spot::bench::name("VisibilityClear", "simd", n).c_str(),
+                                   BM_VisibilityClear<false>, n, 2)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+    }
+    for (int threads : {1, 2}) {
+      benchmark::RegisterBenchmark(
+          spot::bench::name("VisibilityClear", "simd", n, threads).c_str(),
+          BM_VisibilityClear<false>, n, threads)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+    }
   }
   benchmark::RegisterBenchmark(spot::bench::name("DepthToReturns", "ref", "160x90").c_str(),
                                BM_DepthToReturns<true>)
