@@ -24,3 +24,8 @@ add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_
 add_test(NAME tools.bench_report
          COMMAND /usr/bin/python3 -m unittest tests/tools/bench_report_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# `spot profile` end to end: report.html's plots drawn in headless Chromium
+# (Debian package chromium; the test fails without it), trace.json valid.
+add_test(NAME cli.profile_html COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/profile_html_test.sh $<TARGET_FILE:spot_cli>)
+set_tests_properties(cli.profile_html PROPERTIES TIMEOUT 300)

@@ -20,6 +20,7 @@ packages=(
   libcli11-dev           # command line parsing (spot CLI)
   nlohmann-json3-dev     # JSON output of the tools
   libopencv-imgproc-dev  # benchmark peer only (GaussianBlur); optional for the build
+  chromium               # test only: headless check that spot profile's report.html draws its plots
 )
 
 missing=()

@@ -16,5 +16,6 @@ void register_info(CLI::App& app, Action& action);
 void register_demo(CLI::App& app, Action& action);
 void register_kernels(CLI::App& app, Action& action);
 void register_eval(CLI::App& app, Action& action);  // eval, run, merge
+void register_profile(CLI::App& app, Action& action);
 
 }  // namespace spot::cli

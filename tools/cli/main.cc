@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   spot::cli::register_demo(app, action);
   spot::cli::register_kernels(app, action);
   spot::cli::register_eval(app, action);
+  spot::cli::register_profile(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

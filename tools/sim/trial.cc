@@ -80,6 +80,7 @@ void SimConfig::validate() const {
   positive("accel_limit", accel_limit);
   positive("speed_limit", speed_limit);
   positive("servo_rate", servo_rate);
+  positive("window_size", window_size);
   positive("optimizer_time_budget_s", optimizer_time_budget_s);
   if (!(std::isfinite(detection_noise) && detection_noise >= 0.0))
     throw InvalidArgument("SimConfig.detection_noise: must be finite and >= 0");
@@ -93,6 +94,7 @@ void SimConfig::validate() const {
 PlannerParams method_params(Method method, const SimConfig& config) {
   PlannerParams p;  // the paper's defaults (SPOT)
   p.servo_rate = config.servo_rate;
+  p.window_size = config.window_size;
   p.optimizer.uav_radius = config.uav_radius;
   p.occupancy.inflation_radius = config.uav_radius;
   p.optimizer.time_budget_s = config.optimizer_time_budget_s;
@@ -115,7 +117,8 @@ PlannerParams method_params(Method method, const SimConfig& config) {
 }
 
 TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, const SimConfig& config,
-                   const std::function<void(const ReplanView&)>& on_replan) {
+                   const std::function<void(const ReplanView&)>& on_replan,
+                   const std::function<void(double, const PlannerOutput&)>& on_step) {
   config.validate();
   omp_set_num_threads(config.planner_threads);  // this thread's ICV only
   const PlannerParams params = method_params(method, config);
@@ -238,6 +241,7 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
     in.frames = std::span(&frame, 1);
     if (method == Method::aasa) aasa.observe(frame_dt, v.head<2>().norm(), camera_yaw);
     const PlannerOutput& out = planner.step(in);
+    if (on_step) on_step(t, out);
     trajectory = out.trajectory;
     trajectory_start = out.trajectory_start;
     if (out.status != PlanStatus::no_replan) {

@@ -39,6 +39,7 @@ struct SimConfig {
   double speed_limit = 3.0;         // m/s
   double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera servo
   int planner_threads = 1;          // OpenMP threads inside one trial's planner
+  double window_size = 40.0;        // m, PlannerParams.window_size (side of the local map)
   // The planner's per-solve wall-time budget binds on a loaded machine and
   // would make results machine-dependent: the simulator caps iterations only.
   double optimizer_time_budget_s = 10.0;
@@ -61,8 +62,12 @@ struct ReplanView {
   std::span<const Eigen::Vector2d> obstacles;  // true pedestrian positions
 };
 
+// `on_step` (profiling) is called after every planner step, replan or not,
+// with the frame time and the step's output (its StageTimes); it may throw
+// to end the trial early (spot profile's wall cap), which leaves run_trial.
 TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, const SimConfig& config,
-                   const std::function<void(const ReplanView&)>& on_replan = {});
+                   const std::function<void(const ReplanView&)>& on_replan = {},
+                   const std::function<void(double, const PlannerOutput&)>& on_step = {});
 
 // Deterministic random numbers (splitmix64), the same on every platform.
 class Rng {
