@@ -238,9 +238,14 @@ struct Planner::Impl {
   Safety check(const UniformBSpline& traj, double t_from) const {
     const double t_end = t_from + params.safety_fraction * std::max(0.0, traj.duration() - t_from);
     Safety r{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), -1.0};
+    // The margin never asks for more than the start already has (less 2 cm):
+    // a UAV that ended up closer to a wall than safety_margin may move along
+    // it or away from it, but not closer.
+    const Eigen::Vector3d p0 = traj.position(t_from);
+    const double margin = std::min(params.safety_margin, distance.distance(p0.x(), p0.y()) - 0.02);
     for (double t = t_from; t <= t_end + 1e-9; t += 0.05) {
       const Eigen::Vector3d p = traj.position(t);
-      const double d = distance.distance(p.x(), p.y()) - params.safety_margin;
+      const double d = distance.distance(p.x(), p.y()) - margin;
       r.static_clearance = std::min(r.static_clearance, d);
       const double dt = t - t_from;  // obstacles are predicted from now
       for (const RecognizedObstacle& o : obstacles) {

@@ -3,10 +3,12 @@
 # 3.5 m east–west corridor (y in [7.3, 10.8]); a 3.5 m north–south corridor
 # (x in [21.3, 24.8]) branches off it between rooms E and F. Doorways 1.4 m
 # wide; display cases 1 × 2 m, 2.6 m high, in every room. The rooms open
-# only onto the corridors, so the way from the start (room A, south-west
-# corner) to the goal (room F, north-east corner) is: door A → corridor,
-# east along the corridor, left into the side corridor, right through the
-# door into F.
+# only onto the corridors. The UAV starts at the west end of the corridor;
+# its way to the goal (room F, north-east corner) is east along the
+# corridor, left into the side corridor, right through the door into F.
+# (Starting inside room A made every method spend the trial exploring: with
+# unknown space free, the guide path tried the unseen part of a wall behind
+# a display case first.)
 # The pedestrians (pingpong, triggered by the UAV's position) cross the
 # UAV's way through doorways, hidden by the walls until they step out: a
 # camera looking down the corridor sees a doorway's occupant only when it
@@ -19,7 +21,7 @@
 # scenario measured dodging in a pipe, not observation.)
 name: museum
 bounds: [-1, -1, 31, 21]
-start: [1.5, 1.5, 1.2]
+start: [1.2, 9.05, 1.2]
 goal: [28.5, 18.5, 1.2]
 time_limit: 60
 static:
@@ -54,9 +56,9 @@ static:
   # side corridor | F at x in [24.8, 25.1], door y in [16, 17.4]
   - box: {min: [24.8, 11.1, 0], max: [25.1, 16, 3]}
   - box: {min: [24.8, 17.4, 0], max: [25.1, 20, 3]}
-  # display cases: room A
-  - box: {min: [3, 3, 0], max: [4, 5, 2.6]}
-  - box: {min: [6.5, 1.5, 0], max: [7.5, 3.5, 2.6]}
+  # display cases: room A (off the way to its door)
+  - box: {min: [2.3, 4.6, 0], max: [3.3, 6.2, 2.6]}
+  - box: {min: [6.8, 0.8, 0], max: [7.8, 2.8, 2.6]}
   # room B
   - box: {min: [11, 2.5, 0], max: [13, 3.5, 2.6]}
   - box: {min: [16, 3, 0], max: [18, 4, 2.6]}
