@@ -57,6 +57,13 @@ struct PlannerParams {
   // forth; with less than yaw_min_urgency in the best window (nothing to
   // observe in range) look along the trajectory as trajectory_ahead does.
   double yaw_hysteresis = 0.2;
+  // (Y8) weight of the recognized obstacles' U_r against the potential
+  // urgency in the camera's sector score, B_k = Σ U_p·res² + w_r·Σ U_r. The
+  // paper adds them with weight 1; here U_r of a tracked pedestrian (1–250)
+  // outweighs a whole unseen doorway's U_p (0.01–1) so much that the camera
+  // became a tracker, staring at pedestrians it had passed (docs/results.md
+  // has the sweep that chose 0.001, on seeds held out from the defaults).
+  double recognized_weight = 0.001;
   double yaw_min_urgency = 1e-3;
   double safety_fraction = 2.0 / 3.0;  // share of the duration checked densely (O5)
   double safety_margin = 0.1;  // m: required distance to the inflated map in the check

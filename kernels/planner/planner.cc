@@ -74,6 +74,7 @@ void PlannerParams::validate() const {
   }
   detail::require_non_negative(o, "yaw_lookahead", yaw_lookahead);
   detail::require_range(o, "yaw_hysteresis", yaw_hysteresis, 0.0, 1.0);
+  detail::require_range(o, "recognized_weight", recognized_weight, 0.0, 1e6);
   detail::require_non_negative(o, "yaw_min_urgency", yaw_min_urgency);
   detail::require_range(o, "safety_fraction", safety_fraction, 0.0, 1.0);
   detail::require_non_negative(o, "safety_margin", safety_margin);
@@ -592,7 +593,7 @@ struct Planner::Impl {
       recognized_urgency.evaluate(trajectory, obstacles, params.recognized_urgency, obstacle_urgency);
     }
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
-      obstacle_points[k] = {obstacles[k].x, obstacles[k].y, obstacle_urgency[k]};
+      obstacle_points[k] = {obstacles[k].x, obstacles[k].y, params.recognized_weight * obstacle_urgency[k]};  // (Y8)
     }
     out.times.recognized = seconds_since(t0);
     t0 = Clock::now();

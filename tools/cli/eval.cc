@@ -216,13 +216,13 @@ int run_one(const RunArgs& a) {
     std::fprintf(trace,
                  "t,x,y,speed,camera_yaw,yaw_target,sector_value,status,guide,optimizer,iterations,J_initial,J_final,"
                  "J_collision,J_smoothness,J_feasibility,J_urgency,duration,static_clearance,dynamic_clearance,"
-                 "tracks,track0_x,track0_y,track0_vx,track0_vy,cycle_ms\n");
+                 "tracks,track0_x,track0_y,track0_vx,track0_vy,track0_urgency,cycle_ms\n");
   }
   const sim::TrialLog log = sim::run_trial(sc, m, a.seed, cfg, [&](const sim::ReplanView& v) {
     if (animation) animation->add(v);
     if (trace != nullptr) {
       const PlannerOutput& o = *v.output;
-      std::fprintf(trace, "%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.5g,%s,%s,%s,%d,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.3f,%.3f,%.3f,%zu,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+      std::fprintf(trace, "%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.5g,%s,%s,%s,%d,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.3f,%.3f,%.3f,%zu,%.3f,%.3f,%.3f,%.3f,%.5g,%.3f\n",
                    v.time, v.position.x(), v.position.y(), v.velocity.head<2>().norm(), v.camera_yaw,
                    o.camera_yaw_target, o.sector_value, to_string(o.status), to_string(o.guide_status),
                    to_string(o.optimizer.status), o.optimizer.iterations, o.optimizer.initial.total,
@@ -231,7 +231,7 @@ int run_one(const RunArgs& a) {
                    o.candidate_static_clearance, o.candidate_dynamic_clearance, o.obstacles.size(),
                    o.obstacles.empty() ? NAN : o.obstacles[0].x, o.obstacles.empty() ? NAN : o.obstacles[0].y,
                    o.obstacles.empty() ? NAN : o.obstacles[0].vx, o.obstacles.empty() ? NAN : o.obstacles[0].vy,
-                   o.times.total * 1e3);
+                   o.obstacle_urgency.empty() ? NAN : o.obstacle_urgency[0], o.times.total * 1e3);
     }
   });
   if (trace != nullptr) std::fclose(trace);

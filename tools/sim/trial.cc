@@ -189,7 +189,10 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
           log.end_time = ts;
           log.collision_with = "static";
           for (std::size_t i = 0; i < motions.size(); ++i) {
-            if (world.dynamic_clearance(i, q1, config.uav_radius) < 0.0) {
+            // The swept minimum may lie inside the segment: name the
+            // obstacle that (nearly) touches at either end.
+            if (std::min(world.dynamic_clearance(i, q0, config.uav_radius),
+                         world.dynamic_clearance(i, q1, config.uav_radius)) < 1e-3) {
               log.collision_with = "dynamic " + std::to_string(i);
             }
           }
