@@ -17,7 +17,7 @@ check() {  # check NAME EXPECTED_STATUS PATTERN -- command...
   if [ "$got" -ne "$want" ]; then
     echo "FAIL $name: exit $got, want $want"; cat "$work/err"; fails=$((fails + 1)); return
   fi
-  if [ -n "$pattern" ] && ! grep -qE "$pattern" "$work/out" "$work/err"; then
+  if [ -n "$pattern" ] && ! grep -qE -e "$pattern" "$work/out" "$work/err"; then
     echo "FAIL $name: output lacks /$pattern/"; cat "$work/out" "$work/err"; fails=$((fails + 1)); return
   fi
   if [ "$want" -eq 2 ] && [ "$(wc -l <"$work/err")" -ne 1 ]; then
@@ -69,6 +69,39 @@ printf 'knot_span: 0.2\ncontrol_points: [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]\nspeed
 check unknown_key 2 "t3.yaml: speed: unknown key" -- "$spot" kernels urgency --grid "$work/mp.npy" --trajectory "$work/t3.yaml"
 check horizon 2 "horizon|t_min" -- "$spot" kernels urgency --grid "$work/mp.npy" --trajectory "$work/traj.yaml" --horizon 0.05
 check bad_steps 2 "steps" -- "$spot" demo belief --steps 0
+
+# The simulator: one short trial, two shards merged, and bad input.
+cat >"$work/short.yaml" <<YAML
+name: short
+bounds: [-2, -3, 12, 3]
+start: [0, 0, 1.2]
+goal: [8, 0, 1.2]
+time_limit: 8
+static:
+  - box: {min: [3, 1, 0], max: [4, 3, 2.5]}
+dynamic:
+  - cylinder: {radius: 0.3, height: 1.8}
+    path: [[5, 2.5], [5, -2.5]]
+    speed: 1.0
+    mode: pingpong
+YAML
+check run 0 "short spot seed 4: (success|collision|timeout)" -- "$spot" run --scenario "$work/short.yaml" --method spot --seed 4 \
+  --out "$work/run" --trace "$work/run/trace.csv"
+[ -s "$work/run/short_spot_4.json" ] && [ -s "$work/run/short_spot_4.png" ] && [ "$(wc -l <"$work/run/trace.csv")" -gt 10 ] \
+  || { echo "FAIL run: outputs missing"; fails=$((fails + 1)); }
+check shard0 0 "2 trials" -- "$spot" eval --scenario "$work/short.yaml" --methods spot,ego --trials 2 --shard 0/2 --out "$work/s0" --quiet
+check shard1 0 "2 trials" -- "$spot" eval --scenario "$work/short.yaml" --methods spot,ego --trials 2 --shard 1/2 --out "$work/s1" --quiet
+check merge 0 "merged 2 shard\(s\), 4 trials" -- "$spot" merge "$work/s0/results.json" "$work/s1/results.json" --out "$work/m"
+grep -q '"trials": 2' "$work/m/results.json" && [ -s "$work/m/results.csv" ] && [ -s "$work/m/report.md" ] \
+  || { echo "FAIL merge: merged results lack 2 trials per method"; fails=$((fails + 1)); }
+check merge_duplicate 2 "s0/results.json|twice|duplicate" -- "$spot" merge "$work/s0/results.json" "$work/s0/results.json" --out "$work/m2"
+check eval_unknown_scenario 2 "nope" -- "$spot" eval --scenario nope --quiet
+check eval_bad_methods 2 "--methods: unknown method 'rrt'" -- "$spot" eval --methods spot,rrt --quiet
+check eval_bad_shard 2 "--shard" -- "$spot" eval --shard 3/2 --quiet
+sed 's/speed: 1.0/speed: -1/' "$work/short.yaml" >"$work/neg.yaml"
+check scenario_bad_speed 2 "neg.yaml: dynamic\[0\].speed" -- "$spot" run --scenario "$work/neg.yaml"
+sed 's/goal: \[8, 0, 1.2\]/goal: [3.5, 2, 1.2]/' "$work/short.yaml" >"$work/goal.yaml"
+check scenario_goal_in_box 2 "goal.yaml: goal" -- "$spot" run --scenario "$work/goal.yaml"
 
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]

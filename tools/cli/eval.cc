@@ -270,7 +270,14 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
     }
     shards.push_back(sim::results_from_json(j, path));
   }
-  const sim::Results merged = sim::merge(shards);
+  sim::Results merged;
+  try {
+    merged = sim::merge(shards);
+  } catch (const InvalidArgument& e) {
+    std::string files;
+    for (std::size_t i = 0; i < inputs.size(); ++i) files += (i ? ", " : "") + std::to_string(i + 1) + ": " + inputs[i];
+    throw InvalidArgument(std::string(e.what()) + " (shards " + files + ")");
+  }
   std::filesystem::create_directories(out);
   sim::write_results(merged, out);
   sim::plot_table2(merged, out + "/table2.png");
