@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -83,6 +84,7 @@ struct EvalArgs {
   std::string shard;
   int jobs = 0;
   double d_f = 3.0;
+  double recognized_weight = std::numeric_limits<double>::quiet_NaN();
   bool pictures = true;
   bool quiet = false;
 };
@@ -99,6 +101,7 @@ int run_eval(const EvalArgs& a) {
   o.seed = a.seed;
   o.jobs = a.jobs;
   o.sim.d_f = a.d_f;
+  o.sim.recognized_weight = a.recognized_weight;
   if (!a.shard.empty()) parse_shard(a.shard, o.shard_index, o.shard_count);
   o.keep_logs = a.pictures;
   const bool tty = isatty(fileno(stderr)) != 0;
@@ -128,6 +131,7 @@ int run_eval(const EvalArgs& a) {
   config["trials"] = o.trials;
   config["seed"] = o.seed;
   config["d_f"] = o.sim.d_f;
+  if (!std::isnan(o.sim.recognized_weight)) config["recognized_weight"] = o.sim.recognized_weight;
   config["shard"] = a.shard.empty() ? std::string("0/1") : a.shard;
   config["build"] = build_json();
   std::vector<std::string> scenario_order, method_order;
@@ -299,6 +303,8 @@ void register_eval(CLI::App& app, Action& action) {
   e->add_option("--shard", a->shard, "run shard K/N of the job list (0 <= K < N), e.g. $SLURM_ARRAY_TASK_ID/8");
   e->add_option("--jobs", a->jobs, "parallel trials (0: one per hardware thread)")->capture_default_str();
   e->add_option("--d-f", a->d_f, "distance d_f of the lead-time and coverage metrics, m")->capture_default_str();
+  e->add_option("--recognized-weight", a->recognized_weight,
+                 "SPOT/SPOT*: weight of the tracks' U_r in the camera's sector score (docs/model.md Y8)");
   e->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
   e->add_flag("--quiet", a->quiet, "no progress lines");
   e->callback([&action, a]() { action = [a]() { return run_eval(*a); }; });

@@ -84,6 +84,8 @@ void SimConfig::validate() const {
   positive("optimizer_time_budget_s", optimizer_time_budget_s);
   if (!(std::isfinite(detection_noise) && detection_noise >= 0.0))
     throw InvalidArgument("SimConfig.detection_noise: must be finite and >= 0");
+  if (!std::isnan(recognized_weight) && !(std::isfinite(recognized_weight) && recognized_weight >= 0.0))
+    throw InvalidArgument("--recognized-weight (SimConfig.recognized_weight): must be finite and >= 0");
   if (substeps < 1 || substeps > 100) throw InvalidArgument("SimConfig.substeps: must be in [1, 100]");
   if (min_hits < 1) throw InvalidArgument("SimConfig.min_hits: must be >= 1");
   if (image_width < 8 || image_height < 8 || image_width > 4096 || image_height > 4096)
@@ -98,6 +100,7 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   p.optimizer.uav_radius = config.uav_radius;
   p.occupancy.inflation_radius = config.uav_radius;
   p.optimizer.time_budget_s = config.optimizer_time_budget_s;
+  if (!std::isnan(config.recognized_weight)) p.recognized_weight = config.recognized_weight;
   switch (method) {
     case Method::spot:
       break;

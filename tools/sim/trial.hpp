@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <functional>
 #include <string>
 #include <vector>
@@ -43,6 +44,9 @@ struct SimConfig {
   // The planner's per-solve wall-time budget binds on a loaded machine and
   // would make results machine-dependent: the simulator caps iterations only.
   double optimizer_time_budget_s = 10.0;
+  // SPOT and SPOT*: PlannerParams::recognized_weight (docs/model.md Y8);
+  // NaN keeps the planner's default.
+  double recognized_weight = std::numeric_limits<double>::quiet_NaN();
   void validate() const;            // InvalidArgument naming the field
 };
 

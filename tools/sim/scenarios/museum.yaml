@@ -10,15 +10,15 @@
 # unknown space free, the guide path tried the unseen part of a wall behind
 # a display case first.)
 # The pedestrians (pingpong, triggered by the UAV's position) cross the
-# UAV's way through doorways, hidden by the walls until they step out: a
+# UAV's way from door to door, hidden by the walls until they step out: a
 # camera looking down the corridor sees a doorway's occupant only when it
-# is already in the corridor, while one looking at the doorways ahead sees
-# it in the door. 0 crosses the corridor from room B's door to room E's
-# west door; 1 comes out of room E's east door into the corridor and goes
-# back; 2 crosses the side corridor from room E's side door; 3 comes out of
-# room F's door into the side corridor. (An earlier version had pedestrians
-# walking head-on along 2.7 m corridors: no planner could pass them, so the
-# scenario measured dodging in a pipe, not observation.)
+# is already in the corridor, while one looking into the doorways ahead sees
+# it in the room. 0 and 1 cross the main corridor (room B ↔ room E), 2 steps
+# out of room E's side door 2 m into the side corridor and goes back, 3 walks
+# inside room F past the door the UAV comes in by. (An earlier version had pedestrians
+# walking head-on along 2.7 m corridors, or back and forth between a door
+# and the far wall, filling the corridor: no planner could pass them, so
+# the scenario measured dodging in a pipe, not observation.)
 name: museum
 bounds: [-1, -1, 31, 21]
 start: [1.2, 9.05, 1.2]
@@ -31,10 +31,11 @@ static:
   - box: {min: [-0.3, 0, 0], max: [0, 20, 3]}
   - box: {min: [30, 0, 0], max: [30.3, 20, 3]}
   # south wall of the corridor (y in [7, 7.3]); doors at x in [5, 6.4] (A),
-  # [12, 13.4] (B) and [26, 27.4] (C)
+  # [12, 13.4] and [16, 17.4] (B) and [26, 27.4] (C)
   - box: {min: [0, 7, 0], max: [5, 7.3, 3]}
   - box: {min: [6.4, 7, 0], max: [12, 7.3, 3]}
-  - box: {min: [13.4, 7, 0], max: [26, 7.3, 3]}
+  - box: {min: [13.4, 7, 0], max: [16, 7.3, 3]}
+  - box: {min: [17.4, 7, 0], max: [26, 7.3, 3]}
   - box: {min: [27.4, 7, 0], max: [30, 7.3, 3]}
   # north wall of the corridor (y in [10.8, 11.1]); doors at x in [2, 3.4] (D),
   # [12, 13.4] (E west) and [16, 17.4] (E east); open at x in [21.3, 24.8]
@@ -76,28 +77,28 @@ static:
   - box: {min: [27, 12.5, 0], max: [28, 14.5, 2.6]}
   - box: {min: [28.5, 14.5, 0], max: [29.5, 16, 2.6]}
 dynamic:
-  # 0: across the corridor, from room B's door to room E's west door
+  # 0: across the corridor, from room B's west door to room E's west door
   - cylinder: {radius: 0.3, height: 1.8}
     path: [[12.7, 5.0], [12.7, 12.8]]
     speed: 1.1
     mode: pingpong
     trigger: {uav_x_greater: 6.5}
-  # 1: out of room E's east door into the corridor, and back
+  # 1: across the corridor, from room E's east door to room B's east door
   - cylinder: {radius: 0.3, height: 1.8}
-    path: [[16.7, 14.0], [16.7, 8.0]]
+    path: [[16.7, 13.5], [16.7, 4.8]]
     speed: 1.1
     mode: pingpong
     trigger: {uav_x_greater: 11.0}
-  # 2: across the side corridor, out of room E's side door
+  # 2: out of room E's side door into the side corridor (2 m) and back
   - cylinder: {radius: 0.3, height: 1.8}
-    path: [[19.5, 14.2], [24.3, 14.2]]
+    path: [[19.5, 14.2], [23.3, 14.2]]
     speed: 1.1
     mode: pingpong
     trigger: {uav_x_greater: 18.0}
-  # 3: out of room F's door into the side corridor, and back
+  # 3: inside room F, along its west wall past the door the UAV comes in by
   - cylinder: {radius: 0.3, height: 1.8}
-    path: [[27.5, 16.7], [21.8, 16.7]]
-    speed: 1.1
+    path: [[26.0, 12.0], [26.0, 19.2]]
+    speed: 1.0
     mode: pingpong
     trigger: {uav_y_greater: 11.5}
 randomize: {speed_jitter: 0.2, phase_jitter: 1.0, seed_offset: 3000}
