@@ -7,7 +7,7 @@ foreach(src IN LISTS SPOT_TEST_SOURCES)
   get_filename_component(dir ${src} DIRECTORY)
   get_filename_component(domain ${dir} NAME)
   set(name test_${domain}_${stem})
-  add_executable(${name} ${src})
+  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/common/lsan_suppressions.cc)
   target_compile_options(${name} PRIVATE ${SPOT_WARNINGS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE spot::spot spot_tools GTest::gtest GTest::gtest_main

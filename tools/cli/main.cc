@@ -6,6 +6,10 @@
 #include "spot/error.hpp"
 #include "tools/cli/commands.hpp"
 
+// LeakSanitizer (asan preset): fontconfig keeps its caches, filled by cairo's
+// text rendering in the pictures, until exit by design.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+
 int main(int argc, char** argv) {
   CLI::App app{"spot — observation-aware planning kernels for a UAV with a steerable depth camera"};
   app.require_subcommand(1);
