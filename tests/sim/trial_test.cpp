@@ -8,7 +8,14 @@
 
 #include "common/targets.hpp"
 #include "spot/error.hpp"
+#include <gif_lib.h>
+
+#include <filesystem>
+#include <set>
+#include <unistd.h>
+
 #include "tools/sim/aasa.hpp"
+#include "tools/sim/animation.hpp"
 #include "tools/sim/evaluate.hpp"
 #include "tools/sim/trial.hpp"
 
@@ -121,6 +128,37 @@ TEST(Trial, BadInputNamesTheField) {
   o.shard_count = 2;
   o.shard_index = 2;
   test::expect_throws_naming([&] { evaluate(o); }, "--shard");
+}
+
+TEST(Animation, WritesAFrameEveryOtherReplanThatDecodes) {
+  Scenario corner = builtin_scenario("corner");
+  corner.time_limit = 3.0;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("spot_anim_" + std::to_string(::getpid()) + ".gif")).string();
+  Animation animation(corner, path);
+  int replans = 0;
+  run_trial(corner, Method::spot, 1, {}, [&](const ReplanView& v) {
+    ++replans;
+    animation.add(v);
+  });
+  ASSERT_GT(replans, 10);
+  EXPECT_EQ(animation.frames(), (replans + 1) / 2);
+  animation.finish();
+  int err = 0;
+  GifFileType* gif = DGifOpenFileName(path.c_str(), &err);
+  ASSERT_NE(gif, nullptr);
+  ASSERT_EQ(DGifSlurp(gif), GIF_OK);
+  EXPECT_EQ(gif->ImageCount, animation.frames());
+  EXPECT_EQ(gif->SWidth, 2 * 400 + 4);  // belief | urgency, 400² cells at one pixel each
+  EXPECT_EQ(gif->SHeight, 400);
+  std::set<int> colours;
+  const SavedImage& last = gif->SavedImages[gif->ImageCount - 1];
+  for (int i = 0; i < gif->SWidth * gif->SHeight; i += 7) colours.insert(last.RasterBits[i]);
+  EXPECT_GT(colours.size(), 5u) << "a drawn frame, not a blank one";
+  DGifCloseFile(gif, &err);
+  std::filesystem::remove(path);
+  Animation empty(corner, path);
+  EXPECT_THROW(empty.finish(), std::runtime_error);
 }
 
 TEST(Rng, DeterministicAndInRange) {

@@ -210,7 +210,13 @@ int run_one(const RunArgs& a) {
   sim::SimConfig cfg;
   cfg.d_f = a.d_f;
   std::unique_ptr<sim::Animation> animation;
-  if (!a.animate.empty()) animation = std::make_unique<sim::Animation>(sc, a.animate);
+  if (!a.animate.empty()) {
+    const std::filesystem::path parent = std::filesystem::path(a.animate).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    if (ec) throw InvalidArgument("--animate: cannot create " + parent.string() + " (" + ec.message() + ")");
+    animation = std::make_unique<sim::Animation>(sc, a.animate);
+  }
   std::FILE* trace = nullptr;
   if (!a.trace.empty()) {
     const std::filesystem::path parent = std::filesystem::path(a.trace).parent_path();

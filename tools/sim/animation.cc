@@ -118,8 +118,8 @@ void Animation::finish() {
                                                                  static_cast<GifByteType>(51 * g),
                                                                  static_cast<GifByteType>(51 * b)};
   ColorMapObject* map = GifMakeMapObject(256, colours.data());
+  EGifSetGifVersion(gif, true);  // GIF89a: frame delays and looping
   bool ok = EGifPutScreenDesc(gif, impl_->width, impl_->height, 8, 0, map) == GIF_OK;
-  EGifSetGifVersion(gif, true);
   // Loop forever (NETSCAPE2.0 application extension).
   const GifByteType netscape[] = {'N', 'E', 'T', 'S', 'C', 'A', 'P', 'E', '2', '.', '0'};
   const GifByteType loop[] = {1, 0, 0};
