@@ -93,7 +93,11 @@ void BM_DiffuseOpenCV(benchmark::State& state, int n, int threads) {
     benchmark::DoNotOptimize(dst.data);
   }
   set_rate(state, n);
-  cv::setNumThreads(-1);
+  // Leave OpenCV sequential: its TBB worker pool (the default, -1) otherwise
+  // keeps spinning on this 2-core machine and steals the cores from the next
+  // benchmark's OpenMP threads (BM_Diffuse/simd/*/threads:2 measured ~14 ms
+  // instead of ~0.12 ms after an OpenCV run in the same process).
+  cv::setNumThreads(0);
 }
 #endif
 

@@ -4,10 +4,15 @@
 //   vertical pass    F[j][i] = Σ_m w_m · T[j+m−R][i]   (SIMD over i, tiled)
 // with F = border outside the grid. The maths is those two lines; the rest of
 // this file is the schedule: symmetric taps (w_m = w_{2R−m}, one FMA per tap
-// pair), four independent accumulators to hide FMA latency, column strips so
-// that the 2R+1 rows a strip reads stay in L1, one OpenMP region for both
-// passes. Every output cell is computed by the same instruction sequence
-// whatever the thread count, so results are bit-identical across threads.
+// pair), register-blocked rows with sliding windows so that each source
+// vector is loaded about once per block, one OpenMP region for both passes.
+// On AVX-512 with a 64-byte aligned field, the horizontal pass is done as a
+// vertical pass on the transpose (both passes vertical, each writing its
+// result transposed in 16×16 register tiles: F → (V F)ᵀ → (V (V F)ᵀ)ᵀ);
+// elsewhere the horizontal pass runs on rows (or on 16-row tiles transposed
+// into L1 on AVX-512 for unaligned caller views). Every output cell is
+// computed by the same instruction sequence whatever the thread count, so
+// results are bit-identical across threads.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "kernels/belief/diffusion.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
@@ -18,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 HWY_BEFORE_NAMESPACE();
 namespace spot {
@@ -218,22 +224,76 @@ inline void Transpose16(__m512 r[16]) {
   }
 }
 
+// 1-D convolution along a tile of 16-float column vectors, in place: on
+// entry tile + 16·s holds input column s − R (s = 0 .. ncols + 2R − 1), on
+// exit tile + 16·c holds output column c (c < ncols, a multiple of kBlock).
+// Output columns c0 .. c0 + kBlock − 1 read tile columns c0 .. c0 + kBlock −
+// 1 + 2R and are stored over tile columns c0 .. c0 + kBlock − 1, which no
+// later block reads, so the tile (ncols + 2R vectors, ~28 KB at 400 columns)
+// stays in L1. Addresses are fixed offsets from one pointer (no row table).
+// Same pairing and order of operations as VerticalBlock.
+template <int kBlock, int R>
+void TileConvolveFixed(float* tile, int ncols, const float* HWY_RESTRICT w) {
+  constexpr int kLanes = 16;
+  const __m512 wc = _mm512_set1_ps(w[R]);
+  for (int c0 = 0; c0 < ncols; c0 += kBlock) {
+    const float* x = tile + kLanes * c0;
+    __m512 acc[kBlock];
+#pragma GCC unroll 16
+    for (int k = 0; k < kBlock; ++k) acc[k] = _mm512_mul_ps(wc, _mm512_load_ps(x + kLanes * (R + k)));
+#pragma GCC unroll 64
+    for (int m = 0; m < R; ++m) {
+      const __m512 wm = _mm512_set1_ps(w[m]);
+#pragma GCC unroll 16
+      for (int k = 0; k < kBlock; ++k) {
+        acc[k] = _mm512_fmadd_ps(wm, _mm512_add_ps(_mm512_load_ps(x + kLanes * (k + m)),
+                                                   _mm512_load_ps(x + kLanes * (k + 2 * R - m))),
+                                 acc[k]);
+      }
+    }
+#pragma GCC unroll 16
+    for (int k = 0; k < kBlock; ++k) _mm512_store_ps(tile + kLanes * (c0 + k), acc[k]);
+  }
+}
+
+// TileConvolveFixed for any radius (the tap loop is not unrolled).
+template <int kBlock>
+void TileConvolve(float* tile, int ncols, const float* HWY_RESTRICT w, int r) {
+  constexpr int kLanes = 16;
+  const __m512 wc = _mm512_set1_ps(w[r]);
+  for (int c0 = 0; c0 < ncols; c0 += kBlock) {
+    const float* x = tile + kLanes * c0;
+    __m512 acc[kBlock];
+#pragma GCC unroll 16
+    for (int k = 0; k < kBlock; ++k) acc[k] = _mm512_mul_ps(wc, _mm512_load_ps(x + kLanes * (r + k)));
+    for (int m = 0; m < r; ++m) {
+      const __m512 wm = _mm512_set1_ps(w[m]);
+#pragma GCC unroll 16
+      for (int k = 0; k < kBlock; ++k) {
+        acc[k] = _mm512_fmadd_ps(wm, _mm512_add_ps(_mm512_load_ps(x + kLanes * (k + m)),
+                                                   _mm512_load_ps(x + kLanes * (k + 2 * r - m))),
+                                 acc[k]);
+      }
+    }
+#pragma GCC unroll 16
+    for (int k = 0; k < kBlock; ++k) _mm512_store_ps(tile + kLanes * (c0 + k), acc[k]);
+  }
+}
+
 // Horizontal pass of 16 rows at once: the rows are transposed 16×16 at a
 // time into a tile of column vectors (one vector = one column of the 16
 // rows, border columns = border), the 1-D convolution then runs along the
-// tile exactly as the vertical pass runs along rows (VerticalBlock: aligned
-// loads, sliding register windows), and the result is transposed back into
-// the scratch rows. `tile` holds (nx + 2R + 16) + nx + 16 vectors.
+// tile in place (TileConvolve), and the result is transposed back into the
+// scratch rows. `tile` holds at least 16·(nx rounded up to 16 + 2R) floats.
 void HorizontalBlock16(const float* field, std::ptrdiff_t stride, int j0, int nx, float border,
                        const float* HWY_RESTRICT w, int r, float* HWY_RESTRICT scratch,
                        std::ptrdiff_t sstride, float* HWY_RESTRICT tile) {
   constexpr int kLanes = 16;
   const int chunks = (nx + kLanes - 1) / kLanes;
-  float* in = tile;                                       // column c at in + 16·(c + R)
-  float* outc = tile + kLanes * (chunks * kLanes + 2 * r + kLanes);  // column c at outc + 16·c
+  float* in = tile;  // input column c at in + 16·(c + R)
   const __m512 b = _mm512_set1_ps(border);
   for (int c = 0; c < r; ++c) _mm512_store_ps(in + kLanes * c, b);
-  for (int c = r + nx; c < chunks * kLanes + 2 * r + kLanes; ++c) _mm512_store_ps(in + kLanes * c, b);
+  for (int c = r + nx; c < chunks * kLanes + 2 * r; ++c) _mm512_store_ps(in + kLanes * c, b);
   __m512 v[16];
   for (int q = 0; q < chunks; ++q) {
     const int c0 = q * kLanes, width = std::min(kLanes, nx - c0);
@@ -245,20 +305,129 @@ void HorizontalBlock16(const float* field, std::ptrdiff_t stride, int j0, int nx
     Transpose16(v);
     for (int k = 0; k < width; ++k) _mm512_store_ps(in + kLanes * (c0 + r + k), v[k]);
   }
-  // Convolution along the tile: output column c uses input columns c..c+2R.
   constexpr int kBlock = 8;
-  const float* src[2 * 1024 + kBlock];
-  float* out[kBlock];
-  for (int c0 = 0; c0 < chunks * kLanes; c0 += kBlock) {
-    for (int s = 0; s < 2 * r + kBlock; ++s) src[s] = in + kLanes * (c0 + s);
-    for (int k = 0; k < kBlock; ++k) out[k] = outc + kLanes * (c0 + k);
-    VerticalBlockAny<kBlock>(src, out, kLanes, kLanes, w, r);
+#if !defined(__SANITIZE_ADDRESS__)
+  if (r == 18) {
+    TileConvolveFixed<kBlock, 18>(tile, chunks * kLanes, w);
+  } else
+#endif
+  {
+    TileConvolve<kBlock>(tile, chunks * kLanes, w, r);
   }
   for (int q = 0; q < chunks; ++q) {
-    for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(outc + kLanes * (q * kLanes + k));
+    for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(tile + kLanes * (q * kLanes + k));
     Transpose16(v);
     // Scratch rows are padded to 16 floats: whole-vector stores are safe.
     for (int k = 0; k < kLanes; ++k) _mm512_store_ps(scratch + (j0 + k) * sstride + q * kLanes, v[k]);
+  }
+}
+
+// `rows` (≤ 16) output rows of the vertical pass into dst[0 .. rows−1], over
+// whole vectors up to vec_end (the callers' rows are padded to it, and the
+// padding columns' results are don't-care).
+void VerticalRows16(const float* const* src, float* const* dst, int rows, int vec_end,
+                    const float* HWY_RESTRICT w, int r) {
+  int k = 0;
+  for (; k + 8 <= rows; k += 8) VerticalBlockAny<8>(src + k, dst + k, vec_end, vec_end, w, r);
+  for (; k < rows; ++k) VerticalRow(src + k, dst[k], vec_end, vec_end, w, r);
+}
+
+// One vertical pass written transposed: out(j, i) = Σ_m w_m · in(i, j+m−R)
+// for rows j of `in` (ny rows of nx floats, stride `stride`, 64-byte aligned
+// rows; border rows = border_row) into `out` (nx rounded up to 16 rows of
+// `ostride` floats). Rows are done 16 at a time into the thread's buffer
+// `rows16` (16 rows of `bstride` floats, in L1/L2, then a padded copy of
+// the last row of `in`) by the vertical kernel, then transposed 16×16 in
+// registers into `out`. Columns of `out` past ny and rows past nx receive
+// don't-care values (padding): `in` is read as whole vectors, padding
+// columns included (`stride` is a multiple of 16 floats).
+void VerticalPassTransposed(const float* in, std::ptrdiff_t stride, int nx, int ny,
+                            const float* HWY_RESTRICT w, int r, const float* border_row,
+                            float* out, std::ptrdiff_t ostride, float* HWY_RESTRICT rows16,
+                            std::ptrdiff_t bstride) {
+  constexpr int kLanes = 16;
+  const int vec_end = (nx + kLanes - 1) / kLanes * kLanes;  // padding columns too
+  const int chunks = vec_end / kLanes;
+  const int blocks = (ny + kLanes - 1) / kLanes;
+  const float* src[2 * 1024 + kLanes];
+  float* dst[kLanes];
+  for (int k = 0; k < kLanes; ++k) dst[k] = rows16 + k * bstride;
+  // The padding of the last row may lie past the caller's buffer: that row
+  // is read from a padded copy (the other rows' padding is inside the view).
+  float* last_row = rows16 + kLanes * bstride;
+  std::copy(in + (ny - 1) * stride, in + (ny - 1) * stride + nx, last_row);
+  std::fill(last_row + nx, last_row + vec_end, border_row[0]);
+  __m512 v[16];
+#pragma omp for schedule(static)
+  for (int b = 0; b < blocks; ++b) {
+    const int j0 = b * kLanes;
+    for (int s = 0; s < 2 * r + kLanes; ++s) {
+      const int row = j0 - r + s;
+      src[s] = (row < 0 || row >= ny) ? border_row : row == ny - 1 ? last_row : in + row * stride;
+    }
+    VerticalRows16(src, dst, std::min(kLanes, ny - j0), vec_end, w, r);
+    for (int q = 0; q < chunks; ++q) {
+      for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(dst[k] + q * kLanes);
+      Transpose16(v);
+      float* o = out + (q * kLanes) * ostride + j0;
+      for (int k = 0; k < kLanes; ++k) _mm512_store_ps(o + k * ostride, v[k]);
+    }
+  }
+}
+
+// The transpose of a 16-row block of `t` (rows i0 .. i0+15 of tstride
+// floats, columns 0 .. ny−1) into columns i0 .. min(i0+16, nx) of `field`,
+// masking the columns past nx and the rows past ny.
+void TransposeBack(const float* const* t, int i0, int nx, int ny, float* field,
+                   std::ptrdiff_t stride) {
+  constexpr int kLanes = 16;
+  const int width = std::min(kLanes, nx - i0);
+  const __mmask16 mask = static_cast<__mmask16>((1u << width) - 1);
+  __m512 v[16];
+  for (int j0 = 0; j0 < ny; j0 += kLanes) {
+    for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(t[k] + j0);
+    Transpose16(v);
+    const int height = std::min(kLanes, ny - j0);
+    float* o = field + j0 * stride + i0;
+    if (width == kLanes) {
+      for (int k = 0; k < height; ++k) _mm512_storeu_ps(o + k * stride, v[k]);
+    } else {
+      for (int k = 0; k < height; ++k) _mm512_mask_storeu_ps(o + k * stride, mask, v[k]);
+    }
+  }
+}
+
+// Both passes as vertical passes (the horizontal one on the transpose):
+//   T = (V F)ᵀ,  F = (V T)ᵀ,
+// the transposes fused into the passes as 16×16 in-register transposes, so
+// that both passes use the vertical kernel (aligned loads, sliding register
+// windows) and no pass re-reads the grid only to transpose it. Requires
+// 64-byte aligned rows of F (the caller checks). One OpenMP region.
+void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, const float* w, int r,
+                        float* t, std::ptrdiff_t tstride, float* buffers,
+                        std::ptrdiff_t buffer_len, std::ptrdiff_t bstride, const float* border_row,
+                        bool parallel, int max_threads) {
+  constexpr int kLanes = 16;
+#pragma omp parallel num_threads(max_threads) if (parallel)
+  {
+    float* rows16 = buffers + omp_get_thread_num() * buffer_len;
+    VerticalPassTransposed(field, stride, nx, ny, w, r, border_row, t, tstride, rows16, bstride);
+    // (implicit barrier: the second pass reads columns of T written by others)
+    const int tblocks = (nx + kLanes - 1) / kLanes;
+    const int vec_end = (ny + kLanes - 1) / kLanes * kLanes;  // padding columns too
+    const float* src[2 * 1024 + kLanes];
+    float* dst[kLanes];
+    for (int k = 0; k < kLanes; ++k) dst[k] = rows16 + k * bstride;
+#pragma omp for schedule(static)
+    for (int b = 0; b < tblocks; ++b) {
+      const int i0 = b * kLanes;
+      for (int s = 0; s < 2 * r + kLanes; ++s) {
+        const int row = i0 - r + s;
+        src[s] = (row < 0 || row >= nx) ? border_row : t + row * tstride;
+      }
+      VerticalRows16(src, dst, std::min(kLanes, nx - i0), vec_end, w, r);
+      TransposeBack(dst, i0, nx, ny, field, stride);
+    }
   }
 }
 #endif
@@ -268,13 +437,24 @@ void HorizontalBlock16(const float* field, std::ptrdiff_t stride, int j0, int nx
 // sstride floats equal to `border`.
 void DiffuseImpl(float* field, std::ptrdiff_t stride, int nx, int ny, const float* w, int r,
                  float border, float* scratch, std::ptrdiff_t sstride, float* pads,
-                 std::ptrdiff_t pad_len, const float* border_row, int max_threads) {
+                 std::ptrdiff_t pad_len, const float* border_row, std::ptrdiff_t tstride,
+                 std::ptrdiff_t bstride, int max_threads) {
+  const bool parallel = static_cast<long>(nx) * ny * (2 * r + 1) > 200000 && max_threads > 1;
+#if SPOT_DIFFUSION_TRANSPOSED_HORIZONTAL
+  if (reinterpret_cast<std::uintptr_t>(field) % 64 == 0 && stride % 16 == 0) {
+    DiffuseTwoVertical(field, stride, nx, ny, w, r, scratch, tstride, pads, pad_len, bstride,
+                       border_row, parallel, max_threads);
+    return;
+  }
+#else
+  (void)tstride;
+  (void)bstride;
+#endif
   const hn::ScalableTag<float> d;
   const int N = static_cast<int>(hn::Lanes(d));
   const int vec_end = nx / N * N;
   constexpr int kBlock = 8;  // output rows per vertical block
   const int blocks = (ny + kBlock - 1) / kBlock;
-  const bool parallel = static_cast<long>(nx) * ny * (2 * r + 1) > 200000 && max_threads > 1;
 #pragma omp parallel num_threads(max_threads) if (parallel)
   {
     const int thread = omp_get_thread_num();
@@ -343,12 +523,25 @@ float* align_to_line(float* p) {
 }
 
 // Per-thread row buffer: a padded row with a vector of slack, or, for the
-// transposed 16-row path, an input and an output tile of 16-float columns;
-// rounded to whole cache lines so that every thread's buffer is aligned.
-std::ptrdiff_t row_buffer_floats(int nx, int r) {
+// AVX-512 paths, a tile of 16-float columns (unaligned views) or 16 rows of
+// either pass's padded row length plus a padded copy of the field's last row
+// (aligned fields); rounded to whole cache lines so that every thread's
+// buffer is aligned.
+std::ptrdiff_t row_buffer_floats(int nx, int ny, int r) {
   const std::ptrdiff_t cols = (nx + 15) / 16 * 16;
   const std::ptrdiff_t tile = 16 * (cols + 2 * r + 16) + 16 * cols;
-  return (std::max<std::ptrdiff_t>(nx + 2 * r + 32, tile) + 15) / 16 * 16;
+  const std::ptrdiff_t rows16 = 17 * std::max(padded_stride(nx), padded_stride(ny));
+  return (std::max<std::ptrdiff_t>({nx + 2 * r + 32, tile, rows16}) + 15) / 16 * 16;
+}
+
+// Scratch floats: one border row of the longer padded row length, then
+// either the horizontal pass's ny rows or the transposed field (nx rounded
+// up to 16 rows of padded_stride(ny)); 16 floats of slack for alignment.
+std::size_t scratch_floats(int nx, int ny) {
+  const std::ptrdiff_t sstride = padded_stride(nx), tstride = padded_stride(ny);
+  const std::ptrdiff_t trows = (nx + 15) / 16 * 16;
+  return static_cast<std::size_t>(std::max(sstride, tstride) +
+                                  std::max(sstride * ny, tstride * trows) + 16);
 }
 
 int kernel_radius(double sigma_cells, double truncation_sigmas) {
@@ -419,8 +612,9 @@ GaussianDiffusion::GaussianDiffusion(int max_nx, int max_ny, double max_sigma_ce
   check_sigma("GaussianDiffusion", max_sigma_cells, truncation_sigmas, 0.0f);
   const int r = kernel_radius(max_sigma_cells, truncation_sigmas);
   taps_.reserve(2 * r + 1);
-  scratch_.reserve(static_cast<std::size_t>(padded_stride(max_nx)) * (max_ny + 1) + 16);
-  row_pad_.reserve(static_cast<std::size_t>(omp_get_max_threads()) * row_buffer_floats(max_nx, r) +
+  scratch_.reserve(scratch_floats(max_nx, max_ny));
+  row_pad_.reserve(static_cast<std::size_t>(omp_get_max_threads()) *
+                       row_buffer_floats(max_nx, max_ny, r) +
                    16);
 }
 
@@ -447,23 +641,24 @@ void GaussianDiffusion::apply(GridView field, double sigma_cells, float border,
   }
   const std::ptrdiff_t sstride = padded_stride(nx);
   const int threads = std::max(1, omp_get_max_threads());
-  const std::ptrdiff_t pad_len = row_buffer_floats(nx, r);
+  const std::ptrdiff_t tstride = padded_stride(ny);
+  const std::ptrdiff_t bstride = std::max(sstride, tstride);
+  const std::ptrdiff_t pad_len = row_buffer_floats(nx, ny, r);
   // Grow-only buffers: after the first call on a grid no allocation happens.
   // 16 floats of slack so that the scratch rows can start on a 64-byte line:
   // the vertical pass then loads whole cache lines.
-  const std::size_t scratch_need = static_cast<std::size_t>(sstride) * (ny + 1) + 16;
+  const std::size_t scratch_need = scratch_floats(nx, ny);
   if (scratch_.size() < scratch_need) scratch_.resize(scratch_need);
   if (row_pad_.size() < static_cast<std::size_t>(threads * pad_len + 16)) {
     row_pad_.resize(threads * pad_len + 16);
   }
-  float* scratch = align_to_line(scratch_.data());
-  float* border_row = scratch + sstride * ny;
-  std::fill(border_row, border_row + sstride, border);
+  float* border_row = align_to_line(scratch_.data());
+  std::fill(border_row, border_row + bstride, border);
+  float* scratch = border_row + bstride;
   detail::apply_target_from_env();
   HWY_DYNAMIC_DISPATCH(DiffuseImpl)(field.data(), field.stride(), nx, ny, taps_.data(), r, border,
                                     scratch, sstride, align_to_line(row_pad_.data()), pad_len,
-                                    border_row,
-                                    threads);
+                                    border_row, tstride, bstride, threads);
 }
 
 void predict_potential_belief(GridView potential_belief, const BeliefParams& params,

@@ -130,6 +130,36 @@ TEST(Diffuse, WorksOnUnpaddedCallerViews) {
   });
 }
 
+TEST(Diffuse, WorksOnAlignedSubWindowViews) {
+  // A window of a larger grid (aligned rows, stride of the parent, width not
+  // a multiple of 16): the cells of the parent outside the window, which the
+  // kernel may read as row padding, must not be written.
+  const int nx = 37, ny = 23;
+  test::for_each_target([&](const std::string&) {
+    Grid parent = random_grid(64, 30, 11);
+    const Grid before = parent;
+    GridGeometry g;
+    g.nx = nx;
+    g.ny = ny;
+    GridView view(parent.data(), parent.stride(), g);
+    Grid in(g);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) in(i, j) = view(i, j);
+    GaussianDiffusion diffusion;
+    diffusion.apply(view, 4.47, 0.2f);
+    const Grid ref = reference(in, 4.47, 0.2f);
+    for (int j = 0; j < parent.ny(); ++j) {
+      for (int i = 0; i < parent.nx(); ++i) {
+        if (i < nx && j < ny) {
+          ASSERT_NEAR(parent(i, j), ref(i, j), kTolerance) << i << "," << j;
+        } else {
+          ASSERT_EQ(parent(i, j), before(i, j)) << i << "," << j;
+        }
+      }
+    }
+  });
+}
+
 TEST(Diffuse, ConstantPriorFieldStaysConstant) {
   test::for_each_target([&](const std::string&) {
     Grid field(random_grid(123, 77, 1).geometry(), 0.2f);
