@@ -142,7 +142,7 @@ def main():
             L.append(f"SPOT only, {c0.get('trials')} trials per scenario, seeds {c0.get('seed')}…"
                      f"{c0.get('seed', 0) + c0.get('trials', 1) - 1} — held out from the evaluation's seeds; "
                      "`spot eval --methods spot --seed 101 --recognized-weight W`. The paper's weight is 1; the default "
-                     "is 0.01.\n")
+                     "is 0.001.\n")
             scen = [k for k in rows[0][2].keys()]
             L.append("| w_r | success % (avg) | lead time s (avg) | coverage % (avg) | " +
                      " | ".join(f"{k} success %" for k in scen) + " |")

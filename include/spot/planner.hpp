@@ -62,8 +62,8 @@ struct PlannerParams {
   // paper adds them with weight 1; here U_r of a tracked pedestrian (1–250)
   // outweighs a whole unseen doorway's U_p (0.01–1) so much that the camera
   // became a tracker, staring at pedestrians it had passed (docs/results.md
-  // has the sweep that chose 0.01, on seeds held out from the defaults).
-  double recognized_weight = 0.01;
+  // has the sweep that chose 0.001, on seeds held out from the defaults).
+  double recognized_weight = 0.001;
   double yaw_min_urgency = 1e-3;
   double safety_fraction = 2.0 / 3.0;  // share of the duration checked densely (O5)
   double safety_margin = 0.1;  // m: required distance to the inflated map in the check
