@@ -484,24 +484,24 @@ GuidePlanner::Status GuidePlanner::plan_reusing(ConstGridView inflated, PathPoin
     const bool same_goal = endpoints_usable && std::abs(last[0] - geo.cell_centre_x(t.gi)) <= tol &&
                            std::abs(last[1] - geo.cell_centre_y(t.gj)) <= tol;
     if (same_goal) {
-      // Closest point of the polyline to the start.
-      double best_d2 = std::numeric_limits<double>::infinity();
-      std::size_t best_k = 0;
-      PathPoint best_q{};
-      for (std::size_t k = 0; k + 1 < path_inout.size(); ++k) {
+      // Distance from the start to segment k of the polyline.
+      const auto segment_distance = [&](std::size_t k) {
         const PathPoint& a = path_inout[k];
         const PathPoint& b = path_inout[k + 1];
         const double ux = b[0] - a[0], uy = b[1] - a[1];
         const double len2 = ux * ux + uy * uy;
         double s = len2 > 0 ? ((start[0] - a[0]) * ux + (start[1] - a[1]) * uy) / len2 : 0.0;
         s = std::clamp(s, 0.0, 1.0);
-        const PathPoint q{a[0] + s * ux, a[1] + s * uy};
-        const double d2 =
-            (q[0] - start[0]) * (q[0] - start[0]) + (q[1] - start[1]) * (q[1] - start[1]);
-        if (d2 < best_d2) {
-          best_d2 = d2;
+        return std::hypot(a[0] + s * ux - start[0], a[1] + s * uy - start[1]);
+      };
+      // Closest point of the polyline to the start.
+      double best_d = std::numeric_limits<double>::infinity();
+      std::size_t best_k = 0;
+      for (std::size_t k = 0; k + 1 < path_inout.size(); ++k) {
+        const double d = segment_distance(k);
+        if (d < best_d) {
+          best_d = d;
           best_k = k;
-          best_q = q;
         }
       }
       // Progress along the path: the UAV may have passed the closest
@@ -509,27 +509,20 @@ GuidePlanner::Status GuidePlanner::plan_reusing(ConstGridView inflated, PathPoin
       // behind it). Among the next segments within 1 m of arc length, take
       // the last one that is about as close (within two cells), so that the
       // reused path never starts by turning back.
+      double deviation = best_d;
       {
-        const double slack = std::sqrt(best_d2) + 2.0 * geo.resolution;
+        const double slack = best_d + 2.0 * geo.resolution;
         double arc = 0.0;
         for (std::size_t k = best_k + 1; k + 1 < path_inout.size() && arc <= 1.0; ++k) {
-          const PathPoint& a = path_inout[k];
-          const PathPoint& b = path_inout[k + 1];
-          const double ux = b[0] - a[0], uy = b[1] - a[1];
-          const double len2 = ux * ux + uy * uy;
-          double s = len2 > 0 ? ((start[0] - a[0]) * ux + (start[1] - a[1]) * uy) / len2 : 0.0;
-          s = std::clamp(s, 0.0, 1.0);
-          const PathPoint q{a[0] + s * ux, a[1] + s * uy};
-          const double d = std::hypot(q[0] - start[0], q[1] - start[1]);
+          const double d = segment_distance(k);
           if (d <= slack) {
             best_k = k;
-            best_q = q;
-            best_d2 = std::max(best_d2, d * d);
+            deviation = std::max(deviation, d);
           }
-          arc += std::sqrt(len2);
+          arc += std::hypot(path_inout[k + 1][0] - path_inout[k][0], path_inout[k + 1][1] - path_inout[k][1]);
         }
       }
-      if (std::sqrt(best_d2) <= params_.reuse_max_deviation) {
+      if (deviation <= params_.reuse_max_deviation) {
         scratch_.clear();
         const PathPoint s0{geo.cell_centre_x(t.si), geo.cell_centre_y(t.sj)};
         scratch_.push_back(s0);
@@ -539,7 +532,6 @@ GuidePlanner::Status GuidePlanner::plan_reusing(ConstGridView inflated, PathPoin
         // Continue from the first vertex after the closest point that lies
         // ahead of the start (the step to it does not point back along its
         // segment), so that the reused path never starts by turning back.
-        (void)best_q;
         std::size_t first = best_k + 1;
         while (first + 1 < path_inout.size()) {
           const PathPoint& v = path_inout[first];

@@ -477,7 +477,6 @@ struct Planner::Impl {
         double best_span = ctx.knot_span;
         bool best_safe = false;
         OptimizerReport best_report = out.optimizer;
-        const double first_cost = out.optimizer.final.total;
         const double first_clearance = out.candidate_dynamic_clearance;
         std::copy(qs.begin(), qs.end(), q_best.begin());
         // The control point and obstacle of the closest predicted approach.
@@ -522,7 +521,6 @@ struct Planner::Impl {
             }
           }
         }
-        (void)first_cost;
         std::copy(q_best.begin(), q_best.begin() + n, qs.begin());
         ctx.knot_span = best_span;
         out.optimizer = best_report;
