@@ -103,5 +103,9 @@ check scenario_bad_speed 2 "neg.yaml: dynamic\[0\].speed" -- "$spot" run --scena
 sed 's/goal: \[8, 0, 1.2\]/goal: [3.5, 2, 1.2]/' "$work/short.yaml" >"$work/goal.yaml"
 check scenario_goal_in_box 2 "goal.yaml: goal" -- "$spot" run --scenario "$work/goal.yaml"
 
+printf 'x' >"$work/afile"
+check eval_out_is_a_file 2 "--out: cannot create" -- "$spot" eval --scenario "$work/short.yaml" --trials 1 --out "$work/afile/sub" --quiet
+check profile_out_is_a_file 2 "--out: cannot create" -- "$spot" profile --scenario corner --time 1 --no-scaling --out "$work/afile/sub" --quiet
+
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -14,6 +14,7 @@
 #include "spot/error.hpp"
 #include "spot/visibility.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/common/output_dir.hpp"
 #include "tools/common/image.hpp"
 
 namespace spot::cli {
@@ -82,7 +83,7 @@ void camera_at(double t, double& x, double& y, double& yaw) {
 int run_belief_demo(const std::string& out_dir, int steps, int cells) {
   if (steps < 1 || steps > 10000) throw InvalidArgument("demo belief --steps: must be in [1, 10000]");
   if (cells < 16 || cells > 4000) throw InvalidArgument("demo belief --size: must be in [16, 4000]");
-  std::filesystem::create_directories(out_dir);
+  tools::make_output_dir(out_dir, "demo belief --out");
   BeliefParams params;
   FovParams fov;
   GridGeometry g;

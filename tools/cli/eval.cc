@@ -19,6 +19,7 @@
 #include "spot/error.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/common/build_info.hpp"
+#include "tools/common/output_dir.hpp"
 #include "tools/sim/animation.hpp"
 #include "tools/sim/evaluate.hpp"
 #include "tools/sim/plot.hpp"
@@ -120,7 +121,7 @@ int run_eval(const EvalArgs& a) {
                  tty ? "   " : "\n");
     if (tty && done == total) std::fprintf(stderr, "\n");
   };
-  std::filesystem::create_directories(a.out);
+  tools::make_output_dir(a.out, "--out");
   const sim::EvalRun run = sim::evaluate(o);
 
   nlohmann::json config;
@@ -212,15 +213,13 @@ int run_one(const RunArgs& a) {
   std::unique_ptr<sim::Animation> animation;
   if (!a.animate.empty()) {
     const std::filesystem::path parent = std::filesystem::path(a.animate).parent_path();
-    std::error_code ec;
-    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-    if (ec) throw InvalidArgument("--animate: cannot create " + parent.string() + " (" + ec.message() + ")");
+    if (!parent.empty()) tools::make_output_dir(parent.string(), "--animate");
     animation = std::make_unique<sim::Animation>(sc, a.animate);
   }
   std::FILE* trace = nullptr;
   if (!a.trace.empty()) {
     const std::filesystem::path parent = std::filesystem::path(a.trace).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent);
+    if (!parent.empty()) tools::make_output_dir(parent.string(), "--trace");
     trace = std::fopen(a.trace.c_str(), "w");
     if (trace == nullptr) throw InvalidArgument("--trace: cannot write " + a.trace);
     std::fprintf(trace,
@@ -247,7 +246,7 @@ int run_one(const RunArgs& a) {
   if (trace != nullptr) std::fclose(trace);
   if (animation) animation->finish();
   const sim::TrialMetrics metrics = sim::compute_metrics(log, cfg.d_f);
-  std::filesystem::create_directories(a.out);
+  tools::make_output_dir(a.out, "--out");
   const std::string stem = a.out + "/" + sc.name + "_" + sim::to_string(m) + "_" + std::to_string(a.seed);
   {
     std::ofstream f(stem + ".json");
@@ -288,7 +287,7 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
     for (std::size_t i = 0; i < inputs.size(); ++i) files += (i ? ", " : "") + std::to_string(i + 1) + ": " + inputs[i];
     throw InvalidArgument(std::string(e.what()) + " (shards " + files + ")");
   }
-  std::filesystem::create_directories(out);
+  tools::make_output_dir(out, "--out");
   sim::write_results(merged, out);
   sim::plot_table2(merged, out + "/table2.png");
   std::printf("%s", sim::table_text(merged).c_str());

@@ -23,6 +23,7 @@
 #include "spot/urgency.hpp"
 #include "tools/cli/commands.hpp"
 #include "tools/common/npy.hpp"
+#include "tools/common/output_dir.hpp"
 #include "tools/common/yaml_input.hpp"
 
 namespace spot::cli {
@@ -96,9 +97,7 @@ std::vector<RecognizedObstacle> load_obstacles(const std::string& path) {
 }
 
 std::string prepare_out(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InvalidArgument("--out " + dir + ": cannot create directory (" + ec.message() + ")");
+  tools::make_output_dir(dir, "--out");
   return dir;
 }
 

@@ -8,6 +8,7 @@
 
 #include "spot/error.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/common/output_dir.hpp"
 #include "tools/sim/profile.hpp"
 #include "tools/sim/scenario.hpp"
 
@@ -67,6 +68,7 @@ int run_profile(const ProfileArgs& a) {
     };
   }
   o.validate();
+  tools::make_output_dir(a.out, "--out");
   const sim::ProfileResult result = sim::run_profile(o);
   sim::write_profile(result, a.out);
   std::vector<double> cycles;

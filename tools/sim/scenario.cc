@@ -12,6 +12,7 @@
 
 #include "spot/error.hpp"
 #include "tools/common/yaml_input.hpp"
+#include "tools/sim/rng.hpp"
 
 // The scenario files of tools/sim/scenarios/, embedded by tools/CMakeLists.txt
 // (generated from tools/sim/builtin_scenarios.cc.in at configure time).
@@ -254,20 +255,6 @@ Scenario parse_root(const YamlNode& root, const std::string& source, double uav_
   return s;
 }
 
-// splitmix64 (Steele, Lea, Flood 2014): a fixed, platform-independent
-// generator; uniform doubles from its top 53 bits.
-std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-double uniform(std::uint64_t& state, double lo, double hi) {
-  const double u = static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53;  // [0, 1)
-  return lo + (hi - lo) * u;
-}
-
 }  // namespace
 
 const char* to_string(PathMode mode) {
@@ -443,10 +430,10 @@ std::vector<DynamicMotion> make_motions(const Scenario& scenario, std::uint64_t 
     // One independent stream per obstacle: the index goes through a
     // splitmix64 step of its own so that neighbouring indices (and seeds) do
     // not give correlated streams.
-    std::uint64_t index_state = static_cast<std::uint64_t>(i) * 0xD1B54A32D192ED03ULL + 1;
-    std::uint64_t state = seed ^ r.seed_offset ^ splitmix64(index_state);
-    const double speed = spec.speed * (1.0 + uniform(state, -r.speed_jitter, r.speed_jitter));
-    const double delay = spec.start_delay + uniform(state, 0.0, r.phase_jitter);
+    Rng index_stream(static_cast<std::uint64_t>(i) * 0xD1B54A32D192ED03ULL + 1);
+    Rng rng(seed ^ r.seed_offset ^ index_stream.next());
+    const double speed = spec.speed * (1.0 + rng.uniform(-r.speed_jitter, r.speed_jitter));
+    const double delay = spec.start_delay + rng.uniform(0.0, r.phase_jitter);
     motions.emplace_back(spec, speed, delay);
   }
   return motions;

@@ -16,11 +16,9 @@ namespace {
 
 double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
+// Seed of a trial's noise stream from (seed, scenario name).
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t z = a ^ (b + 0x9e3779b97f4a7c15ULL + (a << 6) + (a >> 2));
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  return splitmix64_mix(a ^ (b + 0x9e3779b97f4a7c15ULL + (a << 6) + (a >> 2)));
 }
 
 std::uint64_t hash_name(const std::string& s) {
@@ -30,20 +28,6 @@ std::uint64_t hash_name(const std::string& s) {
 }
 
 }  // namespace
-
-std::uint64_t Rng::next() {
-  std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
-double Rng::normal() {
-  const double u1 = std::max(uniform(), 1e-300), u2 = uniform();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
 
 const std::vector<std::string>& method_names() {
   static const std::vector<std::string> names = {"spot", "spot_star", "ego", "aasa"};

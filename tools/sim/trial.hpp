@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "spot/planner.hpp"
+#include "tools/sim/rng.hpp"
 #include "tools/sim/scenario.hpp"
 #include "tools/sim/trial_log.hpp"
 
@@ -72,16 +73,5 @@ struct ReplanView {
 TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, const SimConfig& config,
                    const std::function<void(const ReplanView&)>& on_replan = {},
                    const std::function<void(double, const PlannerOutput&)>& on_step = {});
-
-// Deterministic random numbers (splitmix64), the same on every platform.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next();
-  double uniform();   // [0, 1)
-  double normal();    // N(0, 1), Box–Muller
- private:
-  std::uint64_t state_;
-};
 
 }  // namespace spot::sim
