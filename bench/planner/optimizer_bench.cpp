@@ -8,11 +8,14 @@
 //     crossing the path, U_p from spot::potential_urgency on the initial
 //     trajectory (M_p = prior beyond the part of the corridor already seen)
 //     and DiskIntegrator::set_field (r_s = 6 m).
+//     J_v is evaluated on the DiskLattice (R3) at the planner's default
+//     spacing, reset before every solve.
+//   BM_Optimize/spot_exact/20 — the same with (R1)/(R2) at every evaluation
+//     (OptimizerParams::urgency_lattice = 0).
 //   BM_Optimize/spot_star/20 — the same solve with λ_v = 0 (SPOT*, EGO-style).
 //   .../threads:2            — the same with 2 OpenMP threads (without the
-//     suffix: 1 thread, set with omp_set_num_threads). The disk sums open an
-//     OpenMP region per evaluation (DiskIntegrator::evaluate), so on a loaded
-//     machine the 2-thread solve can be much slower than the 1-thread one.
+//     suffix: 1 thread, set with omp_set_num_threads). DiskIntegrator::evaluate
+//     runs serially for fewer than 64 centres, so the two should be equal.
 // Every iteration restarts from the same initial control points (a copy from
 // a saved array: no allocation, no PauseTiming). The time budget is lifted
 // (1 s) so that each solve does the same work however loaded the machine is;
@@ -24,6 +27,7 @@
 
 #include <algorithm>
 #include <array>
+#include <string>
 #include <vector>
 
 #include "bench/common/bench_util.hpp"
@@ -103,19 +107,28 @@ struct Scene {
   }
 };
 
-void BM_Optimize(benchmark::State& state, double lambda_v, int threads) {
+// lattice: the (R3) spacing, 0 = exact disk sums at every evaluation. The
+// lattice is reset inside the timed loop, so every solve pays for the nodes
+// it computes (as the first solve of a replan does in the planner).
+void BM_Optimize(benchmark::State& state, double lambda_v, double lattice, int threads) {
   omp_set_num_threads(threads);
   const Scene scene;
   spot::OptimizerParams params;
   params.lambda_v = lambda_v;
   params.time_budget_s = 1.0;  // never binding: the same work on a loaded machine
   spot::TrajectoryOptimizer optimizer(params, kPoints);
+  spot::DiskLattice disk_lattice;
+  spot::OptimizationContext ctx = scene.ctx;
+  if (lattice > 0.0) ctx.urgency_lattice = &disk_lattice;
   std::array<Eigen::Vector3d, kPoints> q = scene.initial;
-  spot::OptimizerReport report = optimizer.optimize(q, scene.ctx);  // warm-up
-  long iterations = 0, evaluations = 0;
+  if (lattice > 0.0) disk_lattice.reset(scene.disks, lattice);
+  spot::OptimizerReport report = optimizer.optimize(q, ctx);  // warm-up
+  long iterations = 0, evaluations = 0, nodes = 0;
   for (auto _ : state) {
     std::copy(scene.initial.begin(), scene.initial.end(), q.begin());
-    report = optimizer.optimize(q, scene.ctx);
+    if (lattice > 0.0) disk_lattice.reset(scene.disks, lattice);
+    report = optimizer.optimize(q, ctx);
+    nodes += disk_lattice.nodes_computed();
     benchmark::DoNotOptimize(q.data());
     benchmark::ClobberMemory();
     iterations += report.iterations;
@@ -124,6 +137,7 @@ void BM_Optimize(benchmark::State& state, double lambda_v, int threads) {
   const double n = static_cast<double>(state.iterations());
   state.counters["iterations"] = static_cast<double>(iterations) / n;
   state.counters["evaluations"] = static_cast<double>(evaluations) / n;
+  state.counters["lattice_nodes"] = static_cast<double>(nodes) / n;
   state.counters["J_v"] = report.final.urgency;
   state.counters["J_c"] = report.final.collision;
   state.counters["J_s"] = report.final.smoothness;
@@ -133,11 +147,13 @@ void BM_Optimize(benchmark::State& state, double lambda_v, int threads) {
 
 int register_all() {
   for (const int threads : {1, 2}) {
-    for (const bool spot_star : {false, true}) {
-      benchmark::RegisterBenchmark(spot::bench::name("Optimize", spot_star ? "spot_star" : "spot",
-                                                     kPoints, threads == 1 ? 0 : threads)
+    for (const char* variant : {"spot", "spot_exact", "spot_star"}) {
+      const std::string v = variant;
+      const double lambda_v = v == "spot_star" ? 0.0 : 0.25;
+      const double lattice = v == "spot" ? spot::OptimizerParams{}.urgency_lattice : 0.0;
+      benchmark::RegisterBenchmark(spot::bench::name("Optimize", variant, kPoints, threads == 1 ? 0 : threads)
                                        .c_str(),
-                                   BM_Optimize, spot_star ? 0.0 : 0.25, threads)
+                                   BM_Optimize, lambda_v, lattice, threads)
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
     }

@@ -23,6 +23,7 @@ namespace spot {
 
 class DistanceField;
 class DiskIntegrator;
+class DiskLattice;
 
 // validate() throws spot::InvalidArgument naming the field.
 struct OptimizerParams {
@@ -41,6 +42,10 @@ struct OptimizerParams {
   int memory = 8;             // L-BFGS memory m, in [3, 32]
   double time_budget_s = 0.004;  // wall time per solve; the best point so far is returned
   double gradient_tolerance = 1e-4;  // stop when ‖∇J‖ <= tol·max(1, ‖x‖)
+  // (R3) spacing of the DiskLattice the planner evaluates J_v on (m; finite,
+  // 0 or in [resolution/4, r_s]); 0 = exact disk sums (R1, R2) at every
+  // evaluation, ~10× slower per solve.
+  double urgency_lattice = 0.2;
   void validate() const;
   // Knot span the planner uses: 1.2·ctrl_pt_dist / v_max.
   double knot_span() const { return 1.2 * ctrl_pt_dist / v_max; }
@@ -60,6 +65,8 @@ struct OptimizationContext {
   double knot_span = 0.24;                   // ts, s
   const DistanceField* distance = nullptr;   // static map; null: no static J_c
   const DiskIntegrator* urgency = nullptr;   // U_p disk sums; null or λ_v = 0: no J_v
+  DiskLattice* urgency_lattice = nullptr;    // if bound: J_v on this lattice of `urgency`'s
+                                             // sums (R3) instead of (R1)/(R2) directly
   std::span<const RecognizedObstacle> obstacles;  // predicted as p + v·t (t from now)
   double time_offset = 0.0;  // s: time of the spline's t = 0 relative to the obstacles' "now"
 };

@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -126,6 +127,59 @@ class DiskIntegrator {
   int contour_n_ = 0;                 // N of (R2)
   std::vector<float> contour_table_;  // 4 padded arrays: r/res·cos, r/res·sin, cos, sin
   std::ptrdiff_t contour_padded_ = 0;  // length of each array (N rounded up, zero tail)
+};
+
+// (R3) J_v's surrogate: a lattice of nodes, spacing h, over the integrator's
+// window, each node holding the exact (R1) value and (R2) gradient of the
+// disk sum at that point, filled lazily (a node is computed the first time a
+// query needs it and kept until reset), and interpolated by bicubic Hermite
+// with the cross derivative set to 0:
+//   U^lat(x, y) = Σ_{a,b∈{0,1}} [f_ab·H_a(t)H_b(s) + h·∂x f_ab·G_a(t)H_b(s) + h·∂y f_ab·H_a(t)G_b(s)]
+// on the lattice cell containing (x, y), t, s ∈ [0, 1] its local coordinates,
+// H_0 = 2t³ − 3t² + 1, H_1 = 3t² − 2t³, G_0 = t³ − 2t² + t, G_1 = t³ − t².
+// U^lat is C¹, equals (R1) at the nodes and has (R2) as its gradient there,
+// and query() returns the exact gradient of U^lat (so a line search sees a
+// value and a gradient that agree). The disk sum changes slowly (it is U
+// convolved with a disk of radius r_s), so a spacing of a few cells loses
+// little; the optimizer's many evaluations per replan then cost a few
+// multiply-adds each, and every solve of a replan shares the nodes computed.
+// Outside the lattice (beyond the window) query() evaluates (R1)/(R2) directly.
+// A node's value depends only on its position, never on the order of the
+// queries, so results are deterministic. Not thread-safe: one lattice per
+// thread (queries write the cache).
+class DiskLattice {
+ public:
+  DiskLattice() = default;
+
+  // Binds to `integrator` (which must have a field and must outlive the
+  // queries) and forgets every node, O(1). Nodes are at origin + (k·h, l·h),
+  // k, l = 0..⌈extent/h⌉. Allocates only when the lattice has more nodes than
+  // any before. Throws InvalidArgument for an integrator without a field or
+  // h not finite in [res/4, r_s].
+  void reset(const DiskIntegrator& integrator, double spacing);
+  bool bound() const { return integrator_ != nullptr; }
+  double spacing() const { return h_; }
+
+  // U^lat at (x, y); its gradient into *gx, *gy when both are non-null.
+  // Throws InvalidArgument for a non-finite point or before reset().
+  double query(double x, double y, double* gx, double* gy) const;
+
+  // Nodes computed since reset() (each costs one (R1) + (R2) evaluation).
+  long nodes_computed() const { return computed_; }
+
+ private:
+  struct Node {
+    double f = 0.0, gx = 0.0, gy = 0.0;
+    std::uint32_t generation = 0;  // valid iff == generation_
+  };
+  const Node& node(int k, int l) const;
+
+  const DiskIntegrator* integrator_ = nullptr;
+  double h_ = 0.0, ox_ = 0.0, oy_ = 0.0;
+  int kx_ = 0, ky_ = 0;  // nodes per axis
+  std::uint32_t generation_ = 0;
+  mutable std::vector<Node> nodes_;
+  mutable long computed_ = 0;
 };
 
 }  // namespace spot

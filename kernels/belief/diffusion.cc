@@ -675,8 +675,8 @@ void clear_occupied(GridView potential_belief, ConstGridView occupancy, const Be
   if (!params.zero_occupied) return;
   const float threshold = params.occupied_threshold;
   for (int j = 0; j < potential_belief.ny(); ++j) {
-    float* m = potential_belief.row(j);
-    const float* o = occupancy.row(j);
+    float* __restrict m = potential_belief.row(j);
+    const float* __restrict o = occupancy.row(j);
     for (int i = 0; i < potential_belief.nx(); ++i) m[i] = o[i] >= threshold ? 0.0f : m[i];
   }
 }

@@ -514,8 +514,13 @@ double OccupancyMap::occupancy_probability(int i, int j) const {
 
 void OccupancyMap::occupied_mask(GridView out) const {
   validate_output("OccupancyMap::occupied_mask", out, geometry());
+  // Row by row with restrict pointers, so that the compiler vectorises it
+  // (cell by cell through is_occupied it took ~250 µs at 400²).
+  const float threshold = l_occupied_;
   for (int j = 0; j < out.ny(); ++j) {
-    for (int i = 0; i < out.nx(); ++i) out(i, j) = is_occupied(i, j) ? 1.0f : 0.0f;
+    const float* __restrict l = log_odds_.row(j);
+    float* __restrict o = out.row(j);
+    for (int i = 0; i < out.nx(); ++i) o[i] = l[i] > threshold ? 1.0f : 0.0f;
   }
 }
 

@@ -89,6 +89,7 @@ void OptimizerParams::validate() const {
   detail::require_range(o, "memory", memory, 3, 32);
   detail::require_positive(o, "time_budget_s", time_budget_s);
   detail::require_positive(o, "gradient_tolerance", gradient_tolerance);
+  detail::require_non_negative(o, "urgency_lattice", urgency_lattice);
 }
 
 void start_control_points(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
@@ -271,31 +272,35 @@ double TrajectoryOptimizer::evaluate(std::span<const Eigen::Vector3d> q,
   // convention, the one the paper's weights were tuned with).
   // (O4) feasibility on the physical V_i = ΔQ/ts, A_i = Δ²Q/ts², J_i = Δ³Q/ts³.
   {
-    const double ts2 = ts * ts, ts3 = ts2 * ts;
+    // Reciprocals once: the divisions per control point were a third of an
+    // evaluation's time.
+    const double inv_ts = 1.0 / ts, inv_ts2 = inv_ts * inv_ts, inv_ts3 = inv_ts2 * inv_ts;
+    const double wv = p.weight_v * p.lambda_d * inv_ts, wa = p.lambda_d * p.weight_a * inv_ts2,
+                 wj = p.lambda_d * p.weight_j * inv_ts3;
     Eigen::Vector3d e;
     for (int i = 0; i + 1 < n; ++i) {
-      const Eigen::Vector3d v = (q[i + 1] - q[i]) / ts;
+      const Eigen::Vector3d v = (q[i + 1] - q[i]) * inv_ts;
       t.feasibility += p.weight_v * excess(v, p.v_max, &e);
-      e *= p.weight_v * p.lambda_d / ts;
+      e *= wv;
       g[i] -= e;
       g[i + 1] += e;
     }
     for (int i = 0; i + 2 < n; ++i) {
       const Eigen::Vector3d d2 = q[i] - 2.0 * q[i + 1] + q[i + 2];  // = A·ts²
-      const Eigen::Vector3d a = d2 / ts2;
+      const Eigen::Vector3d a = d2 * inv_ts2;
       t.smoothness += d2.squaredNorm();
       t.feasibility += p.weight_a * excess(a, p.a_max, &e);
-      const Eigen::Vector3d ga = 2.0 * p.lambda_s * d2 + p.lambda_d * p.weight_a * e / ts2;
+      const Eigen::Vector3d ga = 2.0 * p.lambda_s * d2 + wa * e;
       g[i] += ga;
       g[i + 1] -= 2.0 * ga;
       g[i + 2] += ga;
     }
     for (int i = 0; i + 3 < n; ++i) {
       const Eigen::Vector3d d3 = q[i + 3] - 3.0 * q[i + 2] + 3.0 * q[i + 1] - q[i];  // = J·ts³
-      const Eigen::Vector3d j = d3 / ts3;
+      const Eigen::Vector3d j = d3 * inv_ts3;
       t.smoothness += d3.squaredNorm();
       t.feasibility += p.weight_j * excess(j, p.j_max, &e);
-      const Eigen::Vector3d gj = 2.0 * p.lambda_s * d3 + p.lambda_d * p.weight_j * e / ts3;
+      const Eigen::Vector3d gj = 2.0 * p.lambda_s * d3 + wj * e;
       g[i] -= gj;
       g[i + 1] += 3.0 * gj;
       g[i + 2] -= 3.0 * gj;
@@ -320,14 +325,27 @@ double TrajectoryOptimizer::evaluate(std::span<const Eigen::Vector3d> q,
       const double reach = o.radius + p.uav_radius + p.safe_distance;
       t.collision += penalty(reach - dist, p.safe_distance, &slope);
       if (slope > 0.0 && dist > 1e-9) {
-        g[i].x() -= p.lambda_c * slope * dx / dist;
-        g[i].y() -= p.lambda_c * slope * dy / dist;
+        const double s = p.lambda_c * slope / dist;
+        g[i].x() -= s * dx;
+        g[i].y() -= s * dy;
       }
     }
   }
 
-  // (O1) urgency: J_v = −Σ_i U^disk(Q_i), gradient −∮U n ds (R2).
-  if (ctx.urgency != nullptr && ctx.urgency->has_field() && p.lambda_v > 0.0 && last > first) {
+  // (O1) urgency: J_v = −Σ_i U^disk(Q_i), gradient −∮U n ds (R2); or the
+  // same on the lattice surrogate (R3) when the context has one.
+  if (ctx.urgency_lattice != nullptr && ctx.urgency_lattice->bound() && p.lambda_v > 0.0) {
+    // (R3) the lattice surrogate: exact gradient of the interpolant.
+    for (int i = first; i < last; ++i) {
+      double gx = 0.0, gy = 0.0;
+      t.urgency -= ctx.urgency_lattice->query(q[i].x(), q[i].y(), want_grad ? &gx : nullptr,
+                                              want_grad ? &gy : nullptr);
+      if (want_grad) {
+        g[i].x() -= p.lambda_v * gx;
+        g[i].y() -= p.lambda_v * gy;
+      }
+    }
+  } else if (ctx.urgency != nullptr && ctx.urgency->has_field() && p.lambda_v > 0.0 && last > first) {
     const int m = last - first;
     for (int k = 0; k < m; ++k) centres_[k] = {q[first + k].x(), q[first + k].y()};
     ctx.urgency->evaluate(std::span(centres_.data(), m), std::span(disk_values_.data(), m),

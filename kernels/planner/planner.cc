@@ -91,6 +91,12 @@ void PlannerParams::validate() const {
   sector.validate();
   disk.validate();
   optimizer.validate();
+  if (optimizer.urgency_lattice > 0.0 &&
+      !(optimizer.urgency_lattice >= 0.25 * resolution && optimizer.urgency_lattice <= disk.radius)) {
+    throw InvalidArgument("PlannerParams.optimizer.urgency_lattice: must be 0 or in [resolution/4, disk.radius] = [" +
+                          std::to_string(0.25 * resolution) + ", " + std::to_string(disk.radius) + "] m (got " +
+                          std::to_string(optimizer.urgency_lattice) + ")");
+  }
   guide.validate();
   tracker.validate();
 }
@@ -107,6 +113,7 @@ struct Planner::Impl {
   std::vector<PathPoint> path, local_path, warm_path;
   PotentialUrgency urgency_workspace;
   DiskIntegrator disks;
+  DiskLattice disk_lattice;  // (R3) J_v's surrogate, refilled lazily after each set_field
   TrajectoryOptimizer optimizer;
   RecognizedUrgency recognized_urgency;
   OcclusionScene scene;
@@ -381,6 +388,7 @@ struct Planner::Impl {
       if (need_urgency && now - last_urgency >= params.urgency_update_period) {
         ::spot::potential_urgency(potential.view(), candidate, params.urgency, urgency.view(), urgency_workspace);
         disks.set_field(urgency.view(), params.disk);
+        if (params.optimizer.urgency_lattice > 0.0) disk_lattice.reset(disks, params.optimizer.urgency_lattice);
         last_urgency = now;
       }
       out.times.urgency = seconds_since(t0);
@@ -389,6 +397,7 @@ struct Planner::Impl {
       OptimizationContext ctx;
       ctx.distance = &distance;
       ctx.urgency = params.optimizer.lambda_v > 0.0 ? &disks : nullptr;
+      ctx.urgency_lattice = ctx.urgency != nullptr && disk_lattice.bound() ? &disk_lattice : nullptr;
       ctx.obstacles = obstacles;
       ctx.time_offset = 0.0;
       std::copy(qs.begin(), qs.end(), q_init.begin());

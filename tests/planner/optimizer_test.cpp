@@ -159,6 +159,37 @@ TEST(Optimizer, UrgencyGradientMatchesFiniteDifferencesOnASmoothField) {
   expect_gradient_matches(opt, q, scene.ctx, 2e-2, 2e-4);
 }
 
+// On the lattice surrogate (R3) the gradient is the exact derivative of the
+// value, so the whole J (every term on) matches central differences to
+// rounding, unlike the exact (R1)/(R2) pair above; and the solve lands near
+// the one on the exact sums.
+TEST(Optimizer, LatticeUrgencyGradientIsExactAndSolvesAlike) {
+  Scene scene;
+  DiskLattice lattice;
+  lattice.reset(scene.disks, 0.2);
+  OptimizationContext ctx = scene.ctx;
+  ctx.urgency_lattice = &lattice;
+  OptimizerParams params;
+  params.lambda_v = 1.0;
+  const TrajectoryOptimizer opt(params);
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    auto q = line_points(14, {-2, -3, 1.2}, {5, 0, 1.2}, seed, 0.2);
+    expect_gradient_matches(opt, q, ctx, 1e-4, 1e-5);
+  }
+  params.lambda_v = 0.25;
+  params.time_budget_s = 10.0;
+  TrajectoryOptimizer on_lattice(params), exact(params);
+  auto q_lattice = line_points(14, {-2, -3, 1.2}, {5, 0, 1.2}, 0, 0.0);
+  auto q_exact = q_lattice;
+  const OptimizerReport a = on_lattice.optimize(q_lattice, ctx);
+  const OptimizerReport b = exact.optimize(q_exact, scene.ctx);
+  EXPECT_GT(lattice.nodes_computed(), 0);
+  EXPECT_NEAR(a.final.total, b.final.total, 1e-3 * std::abs(b.final.total));  // measured 1e-5
+  double worst = 0.0;
+  for (std::size_t i = 0; i < q_exact.size(); ++i) worst = std::max(worst, (q_lattice[i] - q_exact[i]).norm());
+  EXPECT_LT(worst, 0.005);  // m (measured 3e-5)
+}
+
 TEST(Optimizer, StartControlPointsReproduceTheStartState) {
   const Eigen::Vector3d p(1, 2, 1.2), v(0.5, -1.0, 0.1), a(0.3, 0.2, -0.4);
   std::vector<Eigen::Vector3d> q(8, Eigen::Vector3d::Zero());

@@ -716,5 +716,162 @@ TEST(DiskIntegrator, NoAllocationsInSteadyState) {
   EXPECT_EQ(spot::test::allocation_count(), before);
 }
 
+// ---------------------------------------------------------------- (R3) lattice
+
+// At the nodes the lattice is the integrator: same value, same gradient.
+TEST(DiskLattice, ExactAtNodes) {
+  const GridGeometry g = geometry(400, 400);
+  const Grid field = sample(g, smooth_field());
+  DiskIntegrator integ;
+  integ.set_field(field.cview());
+  DiskLattice lattice;
+  lattice.reset(integ, 0.2);
+  for (const auto& [k, l] : {std::pair{40, 60}, std::pair{100, 100}, std::pair{0, 0}, std::pair{199, 3}}) {
+    const double x = g.origin_x + 0.2 * k, y = g.origin_y + 0.2 * l;
+    double gx = 0.0, gy = 0.0;
+    const double f = lattice.query(x, y, &gx, &gy);
+    const auto grad = integ.contour_gradient(x, y);
+    EXPECT_NEAR(f, integ.disk_value(x, y), 1e-9 * std::max(1.0, std::abs(f))) << k << " " << l;
+    EXPECT_NEAR(gx, grad[0], 1e-9 * std::max(1.0, norm(grad))) << k << " " << l;
+    EXPECT_NEAR(gy, grad[1], 1e-9 * std::max(1.0, norm(grad))) << k << " " << l;
+  }
+}
+
+// query()'s gradient is the derivative of query()'s value (what a line search
+// needs), checked by central differences at random points, and the surface
+// is C¹ across the lattice lines (values and gradients agree on both sides).
+TEST(DiskLattice, GradientIsTheDerivativeOfTheValueAndContinuous) {
+  const GridGeometry g = geometry(400, 400);
+  const Grid field = sample(g, smooth_field());
+  DiskIntegrator integ;
+  integ.set_field(field.cview());
+  DiskLattice lattice;
+  lattice.reset(integ, 0.3);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-12.0, 12.0);
+  const double step = 1e-5;
+  for (int k = 0; k < 50; ++k) {
+    const double x = pos(rng), y = pos(rng);
+    double gx = 0.0, gy = 0.0, unused = 0.0;
+    lattice.query(x, y, &gx, &gy);
+    const double fdx = (lattice.query(x + step, y, &unused, &unused) - lattice.query(x - step, y, &unused, &unused)) / (2 * step);
+    const double fdy = (lattice.query(x, y + step, &unused, &unused) - lattice.query(x, y - step, &unused, &unused)) / (2 * step);
+    const double scale = std::max(1.0, std::hypot(gx, gy));
+    EXPECT_NEAR(gx, fdx, 1e-5 * scale) << x << " " << y;
+    EXPECT_NEAR(gy, fdy, 1e-5 * scale) << x << " " << y;
+  }
+  // Across the vertical lattice line through node column 70 and the
+  // horizontal one through node row 33.
+  for (int k = 0; k < 20; ++k) {
+    const double line_x = g.origin_x + 0.3 * 70, y = -5.0 + 0.37 * k;
+    double ga[2], gb[2];
+    const double fa = lattice.query(line_x - 1e-9, y, &ga[0], &ga[1]);
+    const double fb = lattice.query(line_x + 1e-9, y, &gb[0], &gb[1]);
+    EXPECT_NEAR(fa, fb, 1e-6 * std::max(1.0, std::abs(fa)));
+    EXPECT_NEAR(ga[0], gb[0], 1e-5 * std::max(1.0, std::abs(ga[0])));
+    EXPECT_NEAR(ga[1], gb[1], 1e-5 * std::max(1.0, std::abs(ga[1])));
+    const double line_y = g.origin_y + 0.3 * 33, x = -5.0 + 0.37 * k;
+    const double fc = lattice.query(x, line_y - 1e-9, &ga[0], &ga[1]);
+    const double fd = lattice.query(x, line_y + 1e-9, &gb[0], &gb[1]);
+    EXPECT_NEAR(fc, fd, 1e-6 * std::max(1.0, std::abs(fc)));
+    EXPECT_NEAR(ga[1], gb[1], 1e-5 * std::max(1.0, std::abs(ga[1])));
+  }
+}
+
+// Between the nodes the surrogate stays close to the exact sums: on the
+// Gaussian of σ = 2 m (r_s = 6 m, 0.1 m cells) at the planner's default
+// spacing of 0.2 m. Measured: value within 2.2e-5 of the exact one relative
+// to max|U^disk|, gradient within 3.2e-3 of max|∇U^disk| (most of it the
+// 7e-4 by which (R2) is not the derivative of (R1)); bounds about 2× that.
+TEST(DiskLattice, CloseToTheExactSumsBetweenNodes) {
+  const GridGeometry g = geometry(400, 400);
+  const Grid field = sample(g, gaussian(0.3, -0.7, 2.0));
+  DiskIntegrator integ;
+  integ.set_field(field.cview());
+  DiskLattice lattice;
+  lattice.reset(integ, 0.2);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(-9.0, 9.0);
+  const double peak = integ.disk_value(0.3, -0.7);
+  double max_grad = 0.0;
+  for (int k = 0; k < 200; ++k) max_grad = std::max(max_grad, norm(integ.contour_gradient(pos(rng), pos(rng))));
+  double worst_value = 0.0, worst_grad = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double x = pos(rng), y = pos(rng);
+    double gx = 0.0, gy = 0.0;
+    const double f = lattice.query(x, y, &gx, &gy);
+    worst_value = std::max(worst_value, std::abs(f - integ.disk_value(x, y)) / peak);
+    worst_grad = std::max(worst_grad, norm(diff({gx, gy}, integ.contour_gradient(x, y))) / max_grad);
+  }
+  EXPECT_LE(worst_value, 5e-5);
+  EXPECT_LE(worst_grad, 6e-3);
+  EXPECT_GT(lattice.nodes_computed(), 300);  // lazily: only the cells visited
+  EXPECT_LT(lattice.nodes_computed(), 4 * 300 + 1);
+}
+
+// Beyond the window the lattice answers with the integrator itself.
+TEST(DiskLattice, OutsideTheWindowIsExact) {
+  const GridGeometry g = geometry(200, 200);
+  const Grid field = sample(g, smooth_field());
+  DiskIntegrator integ;
+  integ.set_field(field.cview());
+  DiskLattice lattice;
+  lattice.reset(integ, 0.25);
+  for (const Centre c : {Centre{-23.0, -5.0}, Centre{0.5, -3.1}, Centre{-10.0, 2.0}}) {
+    double gx = 0.0, gy = 0.0;
+    const double f = lattice.query(c[0], c[1], &gx, &gy);
+    const auto grad = integ.contour_gradient(c[0], c[1]);
+    EXPECT_DOUBLE_EQ(f, integ.disk_value(c[0], c[1]));
+    EXPECT_DOUBLE_EQ(gx, grad[0]);
+    EXPECT_DOUBLE_EQ(gy, grad[1]);
+  }
+  EXPECT_EQ(lattice.nodes_computed(), 0);
+}
+
+// reset() forgets the nodes: after a new field, queries see the new field.
+TEST(DiskLattice, ResetForgetsNodesAndAllocatesOnce) {
+  const GridGeometry g = geometry(400, 400);
+  const Grid a = sample(g, gaussian(0.0, 0.0, 2.0));
+  const Grid b = sample(g, gaussian(3.0, 1.0, 1.0, 2.0));
+  DiskIntegrator integ;
+  integ.set_field(a.cview());
+  DiskLattice lattice;
+  lattice.reset(integ, 0.2);
+  double gx = 0.0, gy = 0.0;
+  const double fa = lattice.query(0.31, -0.17, &gx, &gy);
+  EXPECT_EQ(lattice.nodes_computed(), 4);
+  lattice.query(0.33, -0.15, &gx, &gy);  // same lattice cell: no new node
+  EXPECT_EQ(lattice.nodes_computed(), 4);
+  const long before = spot::test::allocation_count();
+  integ.set_field(b.cview());
+  lattice.reset(integ, 0.2);
+  EXPECT_EQ(lattice.nodes_computed(), 0);
+  const double fb = lattice.query(0.31, -0.17, &gx, &gy);
+  EXPECT_EQ(spot::test::allocation_count(), before);
+  EXPECT_NEAR(fb, integ.disk_value(0.31, -0.17), 1e-4 * std::abs(fb));
+  EXPECT_GT(std::abs(fb - fa), 0.1 * std::abs(fa));
+}
+
+TEST(DiskLattice, BadInputsThrow) {
+  DiskIntegrator integ;
+  DiskLattice lattice;
+  double gx = 0.0, gy = 0.0;
+  EXPECT_THROW(lattice.reset(integ, 0.2), InvalidArgument);  // no field
+  EXPECT_THROW(lattice.query(0.0, 0.0, &gx, &gy), InvalidArgument);  // not reset
+  const Grid field = sample(geometry(100, 100), smooth_field());
+  integ.set_field(field.cview());
+  for (const double h : {0.0, 0.01, -1.0, 7.0, std::nan("")}) {
+    try {
+      lattice.reset(integ, h);
+      ADD_FAILURE() << "spacing " << h << " accepted";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("spacing"), std::string::npos) << e.what();
+    }
+  }
+  lattice.reset(integ, 0.2);
+  EXPECT_THROW(lattice.query(std::nan(""), 0.0, &gx, &gy), InvalidArgument);
+  EXPECT_THROW(lattice.query(0.0, INFINITY, &gx, &gy), InvalidArgument);
+}
+
 }  // namespace
 }  // namespace spot
