@@ -2,9 +2,13 @@
 // between the kernels, every buffer allocated at construction.
 #include "spot/planner.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <string>
 
@@ -113,15 +117,13 @@ struct Planner::Impl {
   std::vector<PathPoint> path, local_path, warm_path;
   PotentialUrgency urgency_workspace;
   DiskIntegrator disks;
-  DiskLattice disk_lattice;  // (R3) J_v's surrogate, refilled lazily after each set_field
-  TrajectoryOptimizer optimizer;
   RecognizedUrgency recognized_urgency;
   OcclusionScene scene;
   SectorYawResult sector;
   UniformBSpline trajectory, candidate, alternative;
   double trajectory_start = 0.0;
   bool has_trajectory = false;
-  std::vector<Eigen::Vector3d> q, q_init, q_best;
+  std::vector<Eigen::Vector3d> q, q_init;
   std::vector<float> returns;
   std::vector<RecognizedObstacle> obstacles;
   std::vector<double> obstacle_urgency;
@@ -135,8 +137,32 @@ struct Planner::Impl {
   bool has_yaw_target = false;
   PlannerOutput out;
 
+  // Dense safety check result (O5), see check().
+  struct Safety {
+    double static_clearance, dynamic_clearance, failure;
+    bool ok() const { return failure < 0.0; }
+  };
+  // One solve (O5: optimize, time reallocation, safety check). Independent
+  // solves — the first and the warm-started one (O9), the two dodge sides
+  // (O8) — run in two slots at once on the planner's two threads. Each slot
+  // has its own optimizer and (R3) lattice (the lattice's cache is not
+  // shared between threads); a lattice node's value depends only on its
+  // position, so the results are those of running the solves one by one.
+  struct SolveSlot {
+    TrajectoryOptimizer optimizer;
+    DiskLattice lattice;
+    std::vector<Eigen::Vector3d> q;
+    UniformBSpline spline;
+    double knot_span = 0.0;
+    OptimizerReport report;
+    int rounds = 0;
+    Safety safety{0.0, 0.0, -1.0};
+    std::exception_ptr error;
+  };
+  std::array<SolveSlot, 2> slots;
+
   Impl(const PlannerParams& p, const Eigen::Vector3d& start)
-      : params(p), tracker(p.tracker), guide(p.guide), optimizer(p.optimizer, kMaxControlPoints) {
+      : params(p), tracker(p.tracker), guide(p.guide) {
     const int n = p.window_cells();
     geometry.resolution = p.resolution;
     geometry.nx = geometry.ny = n;
@@ -157,7 +183,6 @@ struct Planner::Impl {
     warm_path.reserve(4 * n);
     q.resize(kMaxControlPoints);
     q_init.resize(kMaxControlPoints);
-    q_best.resize(kMaxControlPoints);
     returns.resize(static_cast<std::size_t>(std::ceil(p.fov.hfov_deg)));
     obstacles.reserve(64);
     obstacle_urgency.reserve(64);
@@ -169,6 +194,11 @@ struct Planner::Impl {
     candidate.set_control_points(q, p.optimizer.knot_span());
     alternative.set_control_points(q, p.optimizer.knot_span());
     trajectory.set_control_points(std::span(q.data(), 8), p.optimizer.knot_span());
+    for (SolveSlot& slot : slots) {
+      slot.optimizer = TrajectoryOptimizer(p.optimizer, kMaxControlPoints);
+      slot.q.assign(q.begin(), q.end());
+      slot.spline.set_control_points(slot.q, p.optimizer.knot_span());
+    }
   }
 
   CameraPose2D camera2d(const CameraPose3D& c) const { return {c.x, c.y, c.yaw}; }
@@ -239,10 +269,6 @@ struct Planner::Impl {
   // of its remaining duration (O5): the smallest distances to the inflated
   // map (less safety_margin) and to the predicted dynamic obstacles' disks,
   // and the local time of the first failure (−1: passed).
-  struct Safety {
-    double static_clearance, dynamic_clearance, failure;
-    bool ok() const { return failure < 0.0; }
-  };
   Safety check(const UniformBSpline& traj, double t_from) const {
     const double t_end = t_from + params.safety_fraction * std::max(0.0, traj.duration() - t_from);
     Safety r{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), -1.0};
@@ -275,6 +301,63 @@ struct Planner::Impl {
       out.candidate_failure_time = r.failure;
     }
     return r.ok();
+  }
+
+  // One solve in `slot` from its control points q[0, n) (O5: with time
+  // reallocation when the limits are exceeded by > 5 %), then its safety
+  // check. Thread-safe for different slots: it writes only the slot.
+  void run_solve(SolveSlot& slot, int n, OptimizationContext ctx, const Eigen::Vector3d& p,
+                 const Eigen::Vector3d& v, const Eigen::Vector3d& a, double ts0) const {
+    ctx.urgency_lattice = ctx.urgency != nullptr && slot.lattice.bound() ? &slot.lattice : nullptr;
+    ctx.knot_span = ts0;
+    std::span<Eigen::Vector3d> qs(slot.q.data(), n);
+    slot.report = slot.optimizer.optimize(qs, ctx);
+    slot.rounds = 0;
+    for (int round = 0; round < 2; ++round) {
+      const double ratio = feasibility_ratio(qs, ctx.knot_span, params.optimizer);
+      if (ratio <= 1.05) break;
+      ctx.knot_span *= ratio;
+      start_control_points(p, v, a, ctx.knot_span, qs.data());
+      slot.report = slot.optimizer.optimize(qs, ctx);
+      ++slot.rounds;
+    }
+    slot.knot_span = ctx.knot_span;
+    slot.spline.set_control_points(qs, ctx.knot_span);
+    slot.safety = check(slot.spline, 0.0);
+  }
+  // Slots [0, count) (count 1 or 2), the two at once when the planner has
+  // two threads. An exception in a slot is rethrown after both finished.
+  void run_solves(int count, int n, const OptimizationContext& ctx, const Eigen::Vector3d& p,
+                  const Eigen::Vector3d& v, const Eigen::Vector3d& a, double ts0) {
+    const auto one = [&](int k) {
+      slots[k].error = nullptr;
+      try {
+        run_solve(slots[k], n, ctx, p, v, a, ts0);
+      } catch (...) {
+        slots[k].error = std::current_exception();
+      }
+    };
+    if (count == 2 && omp_get_max_threads() > 1) {
+#pragma omp parallel num_threads(2)
+      one(omp_get_thread_num());
+    } else {
+      for (int k = 0; k < count; ++k) one(k);
+    }
+    for (int k = 0; k < count; ++k) {
+      if (slots[k].error) std::rethrow_exception(slots[k].error);
+    }
+  }
+  // Makes `slot`'s solve the candidate (into q, candidate and the output's
+  // optimizer report and clearances); returns whether it passed the check.
+  bool adopt(const SolveSlot& slot, int n) {
+    std::copy(slot.q.begin(), slot.q.begin() + n, q.begin());
+    candidate.set_control_points(std::span(q.data(), n), slot.knot_span);
+    out.optimizer = slot.report;
+    out.feasibility_rounds = slot.rounds;
+    out.candidate_static_clearance = slot.safety.static_clearance;
+    out.candidate_dynamic_clearance = slot.safety.dynamic_clearance;
+    out.candidate_failure_time = slot.safety.failure;
+    return slot.safety.ok();
   }
 
   // Local guide path from `start` to the point `horizon` along the path.
@@ -388,7 +471,9 @@ struct Planner::Impl {
       if (need_urgency && now - last_urgency >= params.urgency_update_period) {
         ::spot::potential_urgency(potential.view(), candidate, params.urgency, urgency.view(), urgency_workspace);
         disks.set_field(urgency.view(), params.disk);
-        if (params.optimizer.urgency_lattice > 0.0) disk_lattice.reset(disks, params.optimizer.urgency_lattice);
+        if (params.optimizer.urgency_lattice > 0.0) {
+          for (SolveSlot& slot : slots) slot.lattice.reset(disks, params.optimizer.urgency_lattice);
+        }
         last_urgency = now;
       }
       out.times.urgency = seconds_since(t0);
@@ -397,43 +482,20 @@ struct Planner::Impl {
       OptimizationContext ctx;
       ctx.distance = &distance;
       ctx.urgency = params.optimizer.lambda_v > 0.0 ? &disks : nullptr;
-      ctx.urgency_lattice = ctx.urgency != nullptr && disk_lattice.bound() ? &disk_lattice : nullptr;
       ctx.obstacles = obstacles;
       ctx.time_offset = 0.0;
       std::copy(qs.begin(), qs.end(), q_init.begin());
-      // One solve from the initial control points in q (O5: with time
-      // reallocation when the limits are exceeded by > 5 %); leaves the
-      // result in `candidate` and returns whether it passed the safety check.
-      const auto solve = [&]() {
-        ctx.knot_span = ts0;
-        out.optimizer = optimizer.optimize(qs, ctx);
-        out.feasibility_rounds = 0;
-        for (int round = 0; round < 2; ++round) {
-          const double ratio = feasibility_ratio(qs, ctx.knot_span, params.optimizer);
-          if (ratio <= 1.05) break;
-          ctx.knot_span *= ratio;
-          start_control_points(p, v, a, ctx.knot_span, qs.data());
-          out.optimizer = optimizer.optimize(qs, ctx);
-          ++out.feasibility_rounds;
-        }
-        candidate.set_control_points(qs, ctx.knot_span);
-        return safe(candidate, 0.0, true);
-      };
-      bool passed = solve();
+      std::copy(qs.begin(), qs.end(), slots[0].q.begin());
       // (O9) Warm start. With dynamic obstacles tracked, a second solve
       // starts from the previous trajectory (its remainder, then the guide
       // path beyond it), so that a side chosen to pass an obstacle is kept
       // from one replan to the next instead of being re-decided from the
       // guide path, which runs through the obstacle, every 80 ms. The safe
-      // solution with the lower cost wins.
+      // solution with the lower cost wins. Both solves run at once.
+      bool warm = false;
       if (has_trajectory && !obstacles.empty()) {
         const double tl0 = now - trajectory_start;
         if (tl0 >= 0.0 && tl0 < trajectory.duration() - 0.2) {
-          const bool first_safe = passed;
-          const double first_cost = out.optimizer.final.total, first_span = ctx.knot_span;
-          const OptimizerReport first_report = out.optimizer;
-          const int first_rounds = out.feasibility_rounds;
-          std::copy(qs.begin(), qs.end(), q_best.begin());
           warm_path.clear();
           warm_path.push_back({p.x(), p.y()});
           double walked = 0.0;
@@ -458,36 +520,28 @@ struct Planner::Impl {
             warm_path.push_back(local_path[k]);
           }
           if (warm_path.size() >= 2 && walked > 0.5) {
-            fit_control_points(warm_path, p, v, a, ts0, qs);
-            const bool warm_safe = solve();
-            const double warm_cost = out.optimizer.final.total;
-            const bool take_warm = (warm_safe && !first_safe) || (warm_safe == first_safe && warm_cost < first_cost);
-            out.warm_started = take_warm;
-            if (take_warm) {
-              passed = warm_safe;
-            } else {
-              std::copy(q_best.begin(), q_best.begin() + n, qs.begin());
-              ctx.knot_span = first_span;
-              out.optimizer = first_report;
-              out.feasibility_rounds = first_rounds;
-              candidate.set_control_points(qs, ctx.knot_span);
-              passed = safe(candidate, 0.0, true);
-            }
+            fit_control_points(warm_path, p, v, a, ts0, std::span(slots[1].q.data(), n));
+            warm = true;
           }
         }
       }
+      run_solves(warm ? 2 : 1, n, ctx, p, v, a, ts0);
+      int chosen = 0;
+      if (warm) {
+        const bool first_safe = slots[0].safety.ok(), warm_safe = slots[1].safety.ok();
+        const bool take_warm = (warm_safe && !first_safe) ||
+                               (warm_safe == first_safe && slots[1].report.final.total < slots[0].report.final.total);
+        out.warm_started = take_warm;
+        chosen = take_warm ? 1 : 0;
+      }
+      bool passed = adopt(slots[chosen], n);
       // (O8) A dynamic obstacle ahead: the collision gradient pushes a
       // head-on trajectory back along itself (it stops short in front of an
-      // oncoming pedestrian). Try the two sides: the initial control points
-      // bent sideways around the obstacle's predicted position, and keep the
-      // safe solution with the lowest cost.
+      // oncoming pedestrian). Try the two sides (at once): the initial
+      // control points bent sideways around the obstacle's predicted
+      // position, and keep the safe solution with the lowest cost.
       if (!passed && !obstacles.empty() && out.candidate_dynamic_clearance < params.dodge_clearance) {
-        double best_cost = std::numeric_limits<double>::infinity();
-        double best_span = ctx.knot_span;
-        bool best_safe = false;
-        OptimizerReport best_report = out.optimizer;
         const double first_clearance = out.candidate_dynamic_clearance;
-        std::copy(qs.begin(), qs.end(), q_best.begin());
         // The control point and obstacle of the closest predicted approach.
         int i_star = 3;
         std::size_t o_star = 0;
@@ -512,29 +566,30 @@ struct Planner::Impl {
           const Eigen::Vector3d normal(-dir.y() / len, dir.x() / len, 0.0);
           const double offset = o.radius + params.optimizer.uav_radius + params.optimizer.safe_distance;
           const double width = std::max(1.0, 2.0 * offset) / std::max(1e-3, len / 2.0);  // in control points
-          for (const double side : {1.0, -1.0}) {
+          for (int k = 0; k < 2; ++k) {
+            const double side = k == 0 ? 1.0 : -1.0;
             for (int i = 0; i < n; ++i) {
               const double w = (i < 3 || i >= n - 3) ? 0.0 : std::exp(-0.5 * std::pow((i - i_star) / width, 2));
-              qs[i] = q_init[i] + side * offset * w * normal;
-            }
-            const bool ok = solve();
-            const double cost = out.optimizer.final.total;
-            if ((ok && (!best_safe || cost < best_cost)) ||
-                (!ok && !best_safe && out.candidate_dynamic_clearance > first_clearance &&
-                 out.candidate_static_clearance >= 0.0 && cost < best_cost)) {
-              best_safe = ok;
-              best_cost = cost;
-              best_span = ctx.knot_span;
-              best_report = out.optimizer;
-              std::copy(qs.begin(), qs.end(), q_best.begin());
+              slots[k].q[i] = q_init[i] + side * offset * w * normal;
             }
           }
+          run_solves(2, n, ctx, p, v, a, ts0);
+          int best = -1;
+          bool best_safe = false;
+          double best_cost = std::numeric_limits<double>::infinity();
+          for (int k = 0; k < 2; ++k) {
+            const bool ok = slots[k].safety.ok();
+            const double cost = slots[k].report.final.total;
+            if ((ok && (!best_safe || cost < best_cost)) ||
+                (!ok && !best_safe && slots[k].safety.dynamic_clearance > first_clearance &&
+                 slots[k].safety.static_clearance >= 0.0 && cost < best_cost)) {
+              best = k;
+              best_safe = ok;
+              best_cost = cost;
+            }
+          }
+          if (best >= 0) passed = adopt(slots[best], n);
         }
-        std::copy(q_best.begin(), q_best.begin() + n, qs.begin());
-        ctx.knot_span = best_span;
-        out.optimizer = best_report;
-        candidate.set_control_points(qs, ctx.knot_span);
-        passed = safe(candidate, 0.0, true);
         ++out.dodge_attempts;
       }
       out.times.optimize = seconds_since(t0);
