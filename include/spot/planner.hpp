@@ -117,6 +117,10 @@ struct PlannerInput {
 };
 
 // Wall time of each stage of the last step, seconds (0 when skipped).
+// distance: occupied mask, clearing M_p on it, inflation, signed distance
+// field; guide: the A* guide path and, on the second thread at the same time,
+// the occlusion scene's BVH; optimize: every solve of the replan (the
+// independent ones two at a time).
 struct StageTimes {
   double shift = 0, predict = 0, visibility = 0, occupancy = 0, tracks = 0, raster = 0,
          distance = 0, guide = 0, urgency = 0, optimize = 0, recognized = 0, yaw = 0, total = 0;

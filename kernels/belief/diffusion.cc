@@ -674,6 +674,10 @@ void clear_occupied(GridView potential_belief, ConstGridView occupancy, const Be
   }
   if (!params.zero_occupied) return;
   const float threshold = params.occupied_threshold;
+  // Bandwidth-bound: both threads for a large grid (elementwise, so the
+  // result does not depend on the thread count).
+  const bool parallel = static_cast<long>(potential_belief.nx()) * potential_belief.ny() >= 16384;
+#pragma omp parallel for schedule(static) if (parallel)
   for (int j = 0; j < potential_belief.ny(); ++j) {
     float* __restrict m = potential_belief.row(j);
     const float* __restrict o = occupancy.row(j);

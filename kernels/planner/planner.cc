@@ -360,6 +360,24 @@ struct Planner::Impl {
     return slot.safety.ok();
   }
 
+  // The guide path from p to the goal into `path` (out.guide_status). It
+  // keeps guide_clearance from the inflated map where it can: the fit of
+  // the control points cuts corners, and a path hugging the inflated walls
+  // would start the optimizer inside them.
+  void plan_guide(const Eigen::Vector3d& p, const Eigen::Vector3d& goal) {
+    const ConstGridView dist = distance.view();
+    const float clearance = static_cast<float>(params.guide_clearance);
+    for (int j = 0; j < geometry.ny; ++j) {
+      const float* __restrict d = dist.row(j);
+      float* __restrict g = guide_grid.row(j);
+      for (int i = 0; i < geometry.nx; ++i) g[i] = d[i] < clearance ? 1.0f : 0.0f;
+    }
+    out.guide_status = guide.plan_reusing(guide_grid.view(), {p.x(), p.y()}, {goal.x(), goal.y()}, path);
+    if (!has_path(out.guide_status) || out.guide_status == GuidePathStatus::start_blocked) {
+      out.guide_status = guide.plan_reusing(inflated.view(), {p.x(), p.y()}, {goal.x(), goal.y()}, path);
+    }
+  }
+
   // Local guide path from `start` to the point `horizon` along the path.
   double make_local_path(const PathPoint& start) {
     local_path.clear();
@@ -415,7 +433,6 @@ struct Planner::Impl {
     clear_occupied(potential.view(), occupied.view(), params.belief);
     occupancy.inflate(inflated.view());
     distance.compute(inflated.view(), true);
-    scene.update(occupied.view(), 0.5f);
     out.times.distance = seconds_since(t0);
 
     // Start state: the previous trajectory at `now` when the UAV follows it.
@@ -430,6 +447,7 @@ struct Planner::Impl {
     }
     const double goal_distance = (in.goal.head<2>() - in.position.head<2>()).norm();
     if (goal_distance < params.goal_tolerance) {
+      scene.update(occupied.view(), 0.5f);
       hold(in.position, now);
       out.status = PlanStatus::at_goal;
       finish_yaw(in, now);
@@ -437,19 +455,31 @@ struct Planner::Impl {
     }
 
     t0 = Clock::now();
-    // The guide path keeps guide_clearance from the inflated map where it
-    // can: the fit of the control points cuts corners, and a path hugging
-    // the inflated walls would start the optimizer inside them.
-    const ConstGridView dist = distance.view();
-    const float clearance = static_cast<float>(params.guide_clearance);
-    for (int j = 0; j < geometry.ny; ++j) {
-      const float* d = dist.row(j);
-      float* g = guide_grid.row(j);
-      for (int i = 0; i < geometry.nx; ++i) g[i] = d[i] < clearance ? 1.0f : 0.0f;
+    // The guide path and the occlusion scene (the Embree BVH of the occupied
+    // cells, for the camera yaw at the end) are independent serial work: one
+    // thread each. The guide stage's time covers both.
+    std::exception_ptr errors[2];
+#pragma omp parallel sections num_threads(2) if (omp_get_max_threads() > 1)
+    {
+#pragma omp section
+      {
+        try {
+          scene.update(occupied.view(), 0.5f);
+        } catch (...) {
+          errors[0] = std::current_exception();
+        }
+      }
+#pragma omp section
+      {
+        try {
+          plan_guide(p, in.goal);
+        } catch (...) {
+          errors[1] = std::current_exception();
+        }
+      }
     }
-    out.guide_status = guide.plan_reusing(guide_grid.view(), {p.x(), p.y()}, {in.goal.x(), in.goal.y()}, path);
-    if (!has_path(out.guide_status) || out.guide_status == GuidePathStatus::start_blocked) {
-      out.guide_status = guide.plan_reusing(inflated.view(), {p.x(), p.y()}, {in.goal.x(), in.goal.y()}, path);
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
     }
     out.times.guide = seconds_since(t0);
     const double ts0 = params.optimizer.knot_span();
