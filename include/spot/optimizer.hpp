@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -69,6 +70,9 @@ struct OptimizationContext {
                                              // sums (R3) instead of (R1)/(R2) directly
   std::span<const RecognizedObstacle> obstacles;  // predicted as p + v·t (t from now)
   double time_offset = 0.0;  // s: time of the spline's t = 0 relative to the obstacles' "now"
+  // s: caps OptimizerParams::time_budget_s for this solve (a caller's
+  // remaining budget); <= 0 stops after the first evaluation. Not NaN.
+  double time_budget_s = std::numeric_limits<double>::infinity();
 };
 
 enum class OptimizerStatus {

@@ -45,6 +45,11 @@ struct PlannerParams {
   double window_size = 40.0;   // m, side of the square local window
   double resolution = 0.1;     // m, cell side
   double replan_period = 0.08; // s between replans (step() replans when this much time passed)
+  // s of wall time per step, from step()'s entry: each solve gets at most
+  // what is left (and the optimizer's own time_budget_s), returning its best
+  // point so far; the O8 dodge solves are skipped when nothing is left. The
+  // stages before the solves always run. 10 ms = the paper's budget.
+  double replan_budget = 0.010;
   double horizon = 7.5;        // m, local goal distance along the guide path
   double urgency_update_period = 0.0;  // s; 0: U_p map every replan
   double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera yaw servo

@@ -403,7 +403,10 @@ OptimizerReport TrajectoryOptimizer::optimize(std::span<Eigen::Vector3d> q,
   if (x.size() != dim) x.resize(dim);
   for (int k = 0; k < free_points; ++k) x.segment<3>(3 * k) = q[kFixed + k];
   double best_f = std::numeric_limits<double>::infinity();
-  const double budget = params_.time_budget_s;
+  if (std::isnan(ctx.time_budget_s)) {
+    throw InvalidArgument("OptimizationContext.time_budget_s: must not be NaN");
+  }
+  const double budget = std::min(params_.time_budget_s, ctx.time_budget_s);
   int evaluations = 0;
   auto objective = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& grad) -> double {
     if (evaluations > 0 &&

@@ -67,6 +67,7 @@ void PlannerParams::validate() const {
   detail::require_positive(o, "resolution", resolution);
   detail::require_range(o, "window_size", window_size, 4.0 * resolution, kMaxGridSide * resolution);
   detail::require_positive(o, "replan_period", replan_period);
+  detail::require_positive(o, "replan_budget", replan_budget);
   detail::require_positive(o, "horizon", horizon);
   detail::require_non_negative(o, "urgency_update_period", urgency_update_period);
   detail::require_positive(o, "servo_rate", servo_rate);
@@ -136,6 +137,10 @@ struct Planner::Impl {
   double yaw_target = 0.0;     // the camera policy's last target (Y6)
   bool has_yaw_target = false;
   PlannerOutput out;
+  Clock::time_point step_start{};  // for replan_budget
+
+  // Wall time left of replan_budget, s (<= 0: spent).
+  double budget_left() const { return params.replan_budget - seconds_since(step_start); }
 
   // Dense safety check result (O5), see check().
   struct Safety {
@@ -311,6 +316,7 @@ struct Planner::Impl {
     ctx.urgency_lattice = ctx.urgency != nullptr && slot.lattice.bound() ? &slot.lattice : nullptr;
     ctx.knot_span = ts0;
     std::span<Eigen::Vector3d> qs(slot.q.data(), n);
+    ctx.time_budget_s = budget_left();
     slot.report = slot.optimizer.optimize(qs, ctx);
     slot.rounds = 0;
     for (int round = 0; round < 2; ++round) {
@@ -318,6 +324,7 @@ struct Planner::Impl {
       if (ratio <= 1.05) break;
       ctx.knot_span *= ratio;
       start_control_points(p, v, a, ctx.knot_span, qs.data());
+      ctx.time_budget_s = budget_left();
       slot.report = slot.optimizer.optimize(qs, ctx);
       ++slot.rounds;
     }
@@ -570,7 +577,8 @@ struct Planner::Impl {
       // oncoming pedestrian). Try the two sides (at once): the initial
       // control points bent sideways around the obstacle's predicted
       // position, and keep the safe solution with the lowest cost.
-      if (!passed && !obstacles.empty() && out.candidate_dynamic_clearance < params.dodge_clearance) {
+      if (!passed && !obstacles.empty() && out.candidate_dynamic_clearance < params.dodge_clearance &&
+          budget_left() > 0.0) {
         const double first_clearance = out.candidate_dynamic_clearance;
         // The control point and obstacle of the closest predicted approach.
         int i_star = 3;
@@ -760,6 +768,7 @@ void Planner::request_replan() { impl_->force_replan = true; }
 const PlannerOutput& Planner::step(const PlannerInput& in) {
   Impl& m = *impl_;
   const auto start = Clock::now();
+  m.step_start = start;
   if (!std::isfinite(in.time) || !in.position.allFinite() || !in.velocity.allFinite() ||
       !in.acceleration.allFinite() || !in.goal.allFinite() || !std::isfinite(in.camera_yaw)) {
     throw InvalidArgument("PlannerInput: time, position, velocity, acceleration, goal and camera_yaw must be finite");

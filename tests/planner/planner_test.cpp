@@ -28,6 +28,7 @@ PlannerParams test_params() {
   PlannerParams p;
   p.window_size = 24.0;  // smaller window: faster tests, same behaviour here
   p.optimizer.time_budget_s = 10.0;  // never binding: results must not depend on the clock
+  p.replan_budget = 100.0;
   return p;
 }
 
@@ -99,10 +100,75 @@ TEST(Planner, NoHeapAllocationInSteadyState) {
   EXPECT_EQ(test::allocation_count() - before, 0) << "heap allocations in 30 steady-state steps";
 }
 
+// replan_budget: with none left the solves stop after their first
+// evaluation (best point so far) and the planner still returns a finite
+// trajectory; with a generous one the same steps run their solves out.
+TEST(Planner, ReplanBudgetBoundsTheSolves) {
+  for (const double budget : {1e-9, 100.0}) {
+    PlannerParams params = test_params();
+    params.replan_budget = budget;
+    const Eigen::Vector3d start(0, 0, 1.2), goal(5, 0, 1.2);
+    Planner planner(params, start);
+    const tools::BoxWorld world = corner_world();
+    const DepthIntrinsics in = tools::intrinsics_for_hfov(params.fov.hfov_deg, 160, 90);
+    tools::DepthFrameBuffers buffers;
+    world.render({start.x(), start.y(), start.z(), 0.0}, in, params.fov.range_max, buffers);
+    SensorFrame frame;
+    frame.camera = {start.x(), start.y(), start.z(), 0.0};
+    frame.depth = buffers.depth.data();
+    frame.depth_stride = 160;
+    frame.intrinsics = in;
+    frame.dynamic_mask = buffers.dynamic_mask.data();
+    PlannerInput input;
+    input.position = start;
+    input.goal = goal;
+    int replans = 0, cut = 0;
+    for (int k = 0; k < 12; ++k) {
+      frame.time = input.time = k / 30.0;
+      input.frames = std::span(&frame, 1);
+      const PlannerOutput& out = planner.step(input);
+      if (out.status == PlanStatus::no_replan) continue;
+      ++replans;
+      if (out.optimizer.status == OptimizerStatus::time_budget) {
+        ++cut;
+        EXPECT_LE(out.optimizer.evaluations, 1);
+      }
+      EXPECT_EQ(out.dodge_attempts, 0);
+      for (double t = 0.0; t <= out.trajectory->duration(); t += 0.1) {
+        EXPECT_TRUE(out.trajectory->position(t).allFinite());
+      }
+    }
+    EXPECT_GT(replans, 2);
+    if (budget < 1.0) {
+      EXPECT_EQ(cut, replans) << "every solve should have hit the budget";
+    } else {
+      EXPECT_EQ(cut, 0);
+    }
+  }
+}
+
 TEST(Planner, BadInputIsRejected) {
   PlannerParams params = test_params();
   params.replan_period = -1;
   EXPECT_THROW(Planner(params, {0, 0, 1}), InvalidArgument);
+  for (const double budget : {0.0, -1.0, std::nan("")}) {
+    params = test_params();
+    params.replan_budget = budget;
+    try {
+      Planner planner(params, {0, 0, 1});
+      ADD_FAILURE() << "replan_budget " << budget << " accepted";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("PlannerParams.replan_budget"), std::string::npos) << e.what();
+    }
+  }
+  params = test_params();
+  params.optimizer.urgency_lattice = 0.01;  // below resolution/4
+  try {
+    Planner planner(params, {0, 0, 1});
+    ADD_FAILURE() << "urgency_lattice 0.01 accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("urgency_lattice"), std::string::npos) << e.what();
+  }
   params = test_params();
   params.optimizer.v_max = 0;
   try {

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
     params.camera_policy = spot::CameraPolicy::trajectory_ahead;
   }
   params.optimizer.time_budget_s = 0.05;  // generous: this example checks behaviour, not speed
+  params.replan_budget = 0.5;
   spot::tools::FlightConfig cfg;
   cfg.start = {0, 0, 1.2};
   cfg.goal = {7.5, 12, 1.2};

@@ -84,6 +84,7 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   p.optimizer.uav_radius = config.uav_radius;
   p.occupancy.inflation_radius = config.uav_radius;
   p.optimizer.time_budget_s = config.optimizer_time_budget_s;
+  p.replan_budget = 1e3 * config.optimizer_time_budget_s;  // lifted as well: never binding
   if (!std::isnan(config.recognized_weight)) p.recognized_weight = config.recognized_weight;
   switch (method) {
     case Method::spot:

@@ -42,8 +42,9 @@ struct SimConfig {
   double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera servo
   int planner_threads = 1;          // OpenMP threads inside one trial's planner
   double window_size = 40.0;        // m, PlannerParams.window_size (side of the local map)
-  // The planner's per-solve wall-time budget binds on a loaded machine and
-  // would make results machine-dependent: the simulator caps iterations only.
+  // The planner's per-solve wall-time budget (and its replan_budget, set to
+  // 1000× this) binds on a loaded machine and would make results
+  // machine-dependent: the simulator caps iterations only.
   double optimizer_time_budget_s = 10.0;
   // SPOT and SPOT*: PlannerParams::recognized_weight (docs/model.md Y8);
   // NaN keeps the planner's default.
