@@ -148,6 +148,7 @@ class TrajectoryOptimizer {
   mutable std::vector<Eigen::Vector3d> gradient_, trial_;
   mutable std::vector<std::array<double, 2>> centres_, disk_gradients_;
   mutable std::vector<double> disk_values_;
+  mutable std::vector<double> flat_;  // evaluate(): coordinates, difference coefficients, gradient
   std::vector<double> best_;
   Eigen::VectorXd x_;
 };

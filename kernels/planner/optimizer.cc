@@ -40,21 +40,6 @@ inline double penalty(double c, double d, double* slope) {
   return 3.0 * d * c * c - 3.0 * d * d * c + d * d * d;
 }
 
-// (O4) F(x) = Σ_axes max(0, |x_k| − limit)², with its gradient.
-inline double excess(const Eigen::Vector3d& x, double limit, Eigen::Vector3d* grad) {
-  double f = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    const double e = std::abs(x[k]) - limit;
-    if (e > 0.0) {
-      f += e * e;
-      (*grad)[k] = 2.0 * e * (x[k] > 0 ? 1.0 : -1.0);
-    } else {
-      (*grad)[k] = 0.0;
-    }
-  }
-  return f;
-}
-
 struct BudgetExceeded {};
 
 }  // namespace
@@ -227,6 +212,7 @@ TrajectoryOptimizer::TrajectoryOptimizer(const OptimizerParams& params, int max_
   disk_gradients_.resize(n);
   disk_values_.resize(n);
   best_.resize(3 * n);
+  flat_.resize(5 * (3 * n + 9));
 }
 
 TrajectoryOptimizer::~TrajectoryOptimizer() = default;
@@ -271,41 +257,64 @@ double TrajectoryOptimizer::evaluate(std::span<const Eigen::Vector3d> q,
   // third differences, i.e. acceleration·ts² and jerk·ts³ (EGO-Planner's
   // convention, the one the paper's weights were tuned with).
   // (O4) feasibility on the physical V_i = ΔQ/ts, A_i = Δ²Q/ts², J_i = Δ³Q/ts³.
+  //
+  // On the flat coordinates x[3i + k] = Q_i[k] the differences are plain
+  // stencils (Δ¹x[m] = x[m+3] − x[m], ...), so every loop below is
+  // elementwise and vectorises; the gradient is gathered from the padded
+  // per-difference coefficients (c1, c2, c3: ∂J/∂Δ¹, ∂J/∂Δ², ∂J/∂Δ³) instead
+  // of scattered point by point.
   {
-    // Reciprocals once: the divisions per control point were a third of an
-    // evaluation's time.
     const double inv_ts = 1.0 / ts, inv_ts2 = inv_ts * inv_ts, inv_ts3 = inv_ts2 * inv_ts;
-    const double wv = p.weight_v * p.lambda_d * inv_ts, wa = p.lambda_d * p.weight_a * inv_ts2,
-                 wj = p.lambda_d * p.weight_j * inv_ts3;
-    Eigen::Vector3d e;
-    for (int i = 0; i + 1 < n; ++i) {
-      const Eigen::Vector3d v = (q[i + 1] - q[i]) * inv_ts;
-      t.feasibility += p.weight_v * excess(v, p.v_max, &e);
-      e *= wv;
-      g[i] -= e;
-      g[i + 1] += e;
+    const double wv = 2.0 * p.lambda_d * p.weight_v * inv_ts, wa = 2.0 * p.lambda_d * p.weight_a * inv_ts2,
+                 wj = 2.0 * p.lambda_d * p.weight_j * inv_ts3, ws = 2.0 * p.lambda_s;
+    const int len = 3 * n;
+    constexpr int kPad = 9;  // zeros before each coefficient array (gather reads m − 9)
+    double* __restrict x = flat_.data();
+    double* __restrict c1 = x + len + kPad;
+    double* __restrict c2 = c1 + len + kPad;
+    double* __restrict c3 = c2 + len + kPad;
+    double* __restrict gf = c3 + len + kPad;
+    for (int i = 0; i < n; ++i) {
+      x[3 * i] = q[i].x();
+      x[3 * i + 1] = q[i].y();
+      x[3 * i + 2] = q[i].z();
     }
-    for (int i = 0; i + 2 < n; ++i) {
-      const Eigen::Vector3d d2 = q[i] - 2.0 * q[i + 1] + q[i + 2];  // = A·ts²
-      const Eigen::Vector3d a = d2 * inv_ts2;
-      t.smoothness += d2.squaredNorm();
-      t.feasibility += p.weight_a * excess(a, p.a_max, &e);
-      const Eigen::Vector3d ga = 2.0 * p.lambda_s * d2 + wa * e;
-      g[i] += ga;
-      g[i + 1] -= 2.0 * ga;
-      g[i + 2] += ga;
+    std::fill(c1 - kPad, c1 + len, 0.0);
+    std::fill(c2 - kPad, c2 + len, 0.0);
+    std::fill(c3 - kPad, c3 + len, 0.0);
+    double fv = 0.0, fa = 0.0, fj = 0.0, s2 = 0.0, s3 = 0.0;
+    // (O4) F(x) = Σ max(0, |x| − limit)²: e and its slope 2e·sign(x).
+    for (int m = 0; m + 3 < len; ++m) {
+      const double v = (x[m + 3] - x[m]) * inv_ts;
+      const double e = std::max(0.0, std::abs(v) - p.v_max);
+      fv += e * e;
+      c1[m] = wv * std::copysign(e, v);
     }
-    for (int i = 0; i + 3 < n; ++i) {
-      const Eigen::Vector3d d3 = q[i + 3] - 3.0 * q[i + 2] + 3.0 * q[i + 1] - q[i];  // = J·ts³
-      const Eigen::Vector3d j = d3 * inv_ts3;
-      t.smoothness += d3.squaredNorm();
-      t.feasibility += p.weight_j * excess(j, p.j_max, &e);
-      const Eigen::Vector3d gj = 2.0 * p.lambda_s * d3 + wj * e;
-      g[i] -= gj;
-      g[i + 1] += 3.0 * gj;
-      g[i + 2] -= 3.0 * gj;
-      g[i + 3] += gj;
+    for (int m = 0; m + 6 < len; ++m) {
+      const double d2 = x[m] - 2.0 * x[m + 3] + x[m + 6];  // = A·ts²
+      const double a = d2 * inv_ts2;
+      const double e = std::max(0.0, std::abs(a) - p.a_max);
+      s2 += d2 * d2;
+      fa += e * e;
+      c2[m] = ws * d2 + wa * std::copysign(e, a);
     }
+    for (int m = 0; m + 9 < len; ++m) {
+      const double d3 = x[m + 9] - 3.0 * x[m + 6] + 3.0 * x[m + 3] - x[m];  // = J·ts³
+      const double j = d3 * inv_ts3;
+      const double e = std::max(0.0, std::abs(j) - p.j_max);
+      s3 += d3 * d3;
+      fj += e * e;
+      c3[m] = ws * d3 + wj * std::copysign(e, j);
+    }
+    // ∂/∂x[m] of Δ¹x[m'] is −1 at m' = m, +1 at m' = m − 3; of Δ²: 1, −2, 1 at
+    // m, m − 3, m − 6; of Δ³: −1, 3, −3, 1 at m, m − 3, m − 6, m − 9.
+    for (int m = 0; m < len; ++m) {
+      gf[m] = -c1[m] + c1[m - 3] + c2[m] - 2.0 * c2[m - 3] + c2[m - 6] - c3[m] + 3.0 * c3[m - 3] -
+              3.0 * c3[m - 6] + c3[m - 9];
+    }
+    for (int i = 0; i < n; ++i) g[i] = Eigen::Vector3d(gf[3 * i], gf[3 * i + 1], gf[3 * i + 2]);
+    t.smoothness = s2 + s3;
+    t.feasibility = p.weight_v * fv + p.weight_a * fa + p.weight_j * fj;
   }
 
   // (O2) collision: static distance field and predicted dynamic obstacles.
