@@ -136,9 +136,12 @@ Clearance clearance(const std::vector<Eigen::Vector3d>& q, double ts, const Dist
 // solves stop at the iteration limit; initial trajectory 0.436 m from the
 // corner):
 //   thin walls   (prior M_p behind the walls, as in the planner):
-//                λ_v = 0.25 → 0.190 m from the inner corner, λ_v = 0 → 0.223 m
+//                λ_v = 0.25 → 0.192 m from the inner corner, λ_v = 0 → 0.273 m
 //   solid blocks (M_p = 0 outside the corridor):
-//                λ_v = 0.25 → 0.229 m,                      λ_v = 0 → 0.223 m
+//                λ_v = 0.25 → 0.229 m,                      λ_v = 0 → 0.273 m
+// (at 0f6388f; before the optimizer's smoothness terms were vectorised the
+// λ_v = 0 solve stopped at 0.223 m: where the iteration limit leaves a solve
+// moves the closest approach by ~5 cm on its own)
 // Why: J_v = −Σ_i U^disk(Q_i) over disks of r_s = 6 m that ignore occlusion,
 // so its gradient (R2, the contour integral of U_p on the 6 m circle) pulls
 // each control point toward the U_p mass that lies ~r_s away. With thin
@@ -147,7 +150,7 @@ Clearance clearance(const std::vector<Eigen::Vector3d>& q, double ts, const Dist
 // the corner (−0.012 to −0.031 along the corner-to-point direction, per unit
 // λ_v); with solid blocks every bit of U_p near the turn is inside all the
 // turn points' disks and the gradient there is ~1e-4, i.e. J_v has almost
-// no say. A smaller r_s (2 m, solid blocks) gives 0.264 vs 0.223 m — still
+// no say. A smaller r_s (2 m, solid blocks) gave 0.264 vs 0.223 m — still
 // less than the margin. Enable when J_v (or its region) models what the
 // camera can see from Q_i.
 class BlindCorner : public ::testing::TestWithParam<bool> {};
