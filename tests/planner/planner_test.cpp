@@ -61,24 +61,32 @@ TEST(Planner, SameFlightWithOneAndTwoThreads) {
   }
 }
 
+// One 160×90 depth frame of the corner world from a fixed pose at `start`
+// looking along +x (the frame's time is the caller's).
+struct FixedView {
+  tools::DepthFrameBuffers buffers;
+  SensorFrame frame;
+  FixedView(const PlannerParams& params, const Eigen::Vector3d& start) {
+    const DepthIntrinsics in = tools::intrinsics_for_hfov(params.fov.hfov_deg, 160, 90);
+    corner_world().render({start.x(), start.y(), start.z(), 0.0}, in, params.fov.range_max, buffers);
+    frame.camera = {start.x(), start.y(), start.z(), 0.0};
+    frame.depth = buffers.depth.data();
+    frame.depth_stride = 160;
+    frame.intrinsics = in;
+    frame.dynamic_mask = buffers.dynamic_mask.data();
+  }
+};
+
 // Heap allocations counted through operator new (Embree's BVH rebuilds, via
 // TBB, happen only when the static map changes; none here after warm-up).
 TEST(Planner, NoHeapAllocationInSteadyState) {
   // A straight corridor, per-azimuth returns and depth frames from a fixed
   // pose: after warm-up, steps (replans included) must not allocate.
-  tools::BoxWorld world = corner_world();
   PlannerParams params = test_params();
   const Eigen::Vector3d start(0, 0, 1.2), goal(5, 0, 1.2);
   Planner planner(params, start);
-  const DepthIntrinsics in = tools::intrinsics_for_hfov(params.fov.hfov_deg, 160, 90);
-  tools::DepthFrameBuffers buffers;
-  world.render({start.x(), start.y(), start.z(), 0.0}, in, params.fov.range_max, buffers);
-  SensorFrame frame;
-  frame.camera = {start.x(), start.y(), start.z(), 0.0};
-  frame.depth = buffers.depth.data();
-  frame.depth_stride = 160;
-  frame.intrinsics = in;
-  frame.dynamic_mask = buffers.dynamic_mask.data();
+  FixedView view(params, start);
+  SensorFrame& frame = view.frame;
   std::vector<Detection> detections(1);
   detections[0].x = 3.0;
   detections[0].y = 0.5;
@@ -109,16 +117,8 @@ TEST(Planner, ReplanBudgetBoundsTheSolves) {
     params.replan_budget = budget;
     const Eigen::Vector3d start(0, 0, 1.2), goal(5, 0, 1.2);
     Planner planner(params, start);
-    const tools::BoxWorld world = corner_world();
-    const DepthIntrinsics in = tools::intrinsics_for_hfov(params.fov.hfov_deg, 160, 90);
-    tools::DepthFrameBuffers buffers;
-    world.render({start.x(), start.y(), start.z(), 0.0}, in, params.fov.range_max, buffers);
-    SensorFrame frame;
-    frame.camera = {start.x(), start.y(), start.z(), 0.0};
-    frame.depth = buffers.depth.data();
-    frame.depth_stride = 160;
-    frame.intrinsics = in;
-    frame.dynamic_mask = buffers.dynamic_mask.data();
+    FixedView view(params, start);
+    SensorFrame& frame = view.frame;
     PlannerInput input;
     input.position = start;
     input.goal = goal;
