@@ -237,7 +237,11 @@ struct Planner::Impl {
   void integrate(const SensorFrame& f) {
     auto t0 = Clock::now();
     if (!std::isfinite(f.time)) throw InvalidArgument("SensorFrame.time: must be finite");
-    if (f.time - last_predict >= params.belief.dt || !std::isfinite(last_predict)) {
+    // (1e-9: frame times are sums of 1/30 s, so three frames after a predict
+    // the elapsed time can round to just under Δt = 0.1 s; without it the
+    // predicts fell every 4th frame, at Δt = 0.133 s, whose kernel radius
+    // (21) misses the diffusion's unrolled R = 18 path: ~2.5× the cost.)
+    if (f.time - last_predict >= params.belief.dt - 1e-9 || !std::isfinite(last_predict)) {
       if (std::isfinite(last_predict)) {
         predict_potential_belief(potential.view(), params.belief, f.time - last_predict, diffusion);
       }

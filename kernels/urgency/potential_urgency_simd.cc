@@ -257,7 +257,7 @@ int PotentialUrgencyKernel(const float* mp_data, std::ptrdiff_t mp_stride, float
       const int tid = omp_get_thread_num();
       float* acc = w.acc.data() + static_cast<std::ptrdiff_t>(tid) * w.sx;
       RowNodes& rn = w.row_nodes[static_cast<std::size_t>(tid)];
-#pragma omp for schedule(static, 4)
+#pragma omp for schedule(dynamic, 4)
       for (int j = 0; j < ny; ++j) {
         ComputeRow(d, w, j, nx, chunks, mp_data + static_cast<std::ptrdiff_t>(j) * mp_stride,
                    out_data + static_cast<std::ptrdiff_t>(j) * out_stride, acc, rn,
