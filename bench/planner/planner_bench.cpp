@@ -19,7 +19,8 @@
 // the OpenMP thread count is set with omp_set_num_threads (not
 // benchmark's ->Threads()).
 // Counters: mean wall time of each stage from PlannerOutput::times
-// (<stage>_us), the p99 of the cycle time over the iterations (p99_us), the
+// (<stage>_us), the median and p99 of the cycle time over the iterations
+// (median_us, p99_us; the reported time is the mean), the
 // share of cycles whose new trajectory passed the safety check (replanned),
 // and the mean optimizer iterations per cycle (opt_iterations).
 // The loop allocates nothing besides what the library does (buffers are
@@ -222,6 +223,11 @@ void BM_PlannerCycle(benchmark::State& state, int cells, int threads) {
     std::nth_element(wall.begin(), wall.begin() + static_cast<std::ptrdiff_t>(rank),
                      wall.begin() + static_cast<std::ptrdiff_t>(k));
     state.counters["p99_us"] = 1e6 * wall[rank];
+    // The median (the SPEC 6.2 target is on it; the reported time is the mean).
+    const std::size_t mid = (k - 1) / 2;
+    std::nth_element(wall.begin(), wall.begin() + static_cast<std::ptrdiff_t>(mid),
+                     wall.begin() + static_cast<std::ptrdiff_t>(k));
+    state.counters["median_us"] = 1e6 * wall[mid];
   }
   state.counters["replanned"] = static_cast<double>(replanned) / n;
   state.counters["opt_iterations"] = static_cast<double>(opt_iterations) / n;
