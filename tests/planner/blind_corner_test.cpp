@@ -136,12 +136,9 @@ Clearance clearance(const std::vector<Eigen::Vector3d>& q, double ts, const Dist
 // solves stop at the iteration limit; initial trajectory 0.436 m from the
 // corner):
 //   thin walls   (prior M_p behind the walls, as in the planner):
-//                λ_v = 0.25 → 0.192 m from the inner corner, λ_v = 0 → 0.273 m
+//                λ_v = 0.25 → 0.192 m from the inner corner, λ_v = 0 → 0.223 m
 //   solid blocks (M_p = 0 outside the corridor):
-//                λ_v = 0.25 → 0.229 m,                      λ_v = 0 → 0.273 m
-// (at 0f6388f; before the optimizer's smoothness terms were vectorised the
-// λ_v = 0 solve stopped at 0.223 m: where the iteration limit leaves a solve
-// moves the closest approach by ~5 cm on its own)
+//                λ_v = 0.25 → 0.229 m,                      λ_v = 0 → 0.223 m
 // Why: J_v = −Σ_i U^disk(Q_i) over disks of r_s = 6 m that ignore occlusion,
 // so its gradient (R2, the contour integral of U_p on the 6 m circle) pulls
 // each control point toward the U_p mass that lies ~r_s away. With thin
