@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <new>
 
 HWY_BEFORE_NAMESPACE();
 namespace spot {
@@ -332,68 +333,113 @@ void VerticalRows16(const float* const* src, float* const* dst, int rows, int ve
   for (; k < rows; ++k) VerticalRow(src + k, dst[k], vec_end, vec_end, w, r);
 }
 
-// One vertical pass written transposed: out(j, i) = Σ_m w_m · in(i, j+m−R)
-// for rows j of `in` (ny rows of nx floats, stride `stride`, 64-byte aligned
-// rows; border rows = border_row) into `out` (nx rounded up to 16 rows of
-// `ostride` floats). Rows are done 16 at a time into the thread's buffer
-// `rows16` (16 rows of `bstride` floats, in L1/L2, then a padded copy of
-// the last row of `in`) by the vertical kernel, then transposed 16×16 in
-// registers into `out`. Columns of `out` past ny and rows past nx receive
-// don't-care values (padding): `in` is read as whole vectors, padding
-// columns included (`stride` is a multiple of 16 floats).
-void VerticalPassTransposed(const float* in, std::ptrdiff_t stride, int nx, int ny,
-                            const float* HWY_RESTRICT w, int r, const float* border_row,
-                            float* out, std::ptrdiff_t ostride, float* HWY_RESTRICT rows16,
-                            std::ptrdiff_t bstride) {
+// The vertical pass down one 16-float column strip, blocks b ∈ [b_lo, b_hi)
+// of 16 output rows (of n): rows[s] is source row s − R of the strip (row
+// table of StripRows). Each block's output vectors go to `tile` (row k at
+// tile + 16k; rows past n are don't-care), then sink(b) consumes them.
+template <class Sink>
+void VerticalStrip(const float* const* rows, int n, int b_lo, int b_hi, const float* HWY_RESTRICT w,
+                   int r, float* HWY_RESTRICT tile, const Sink& sink) {
   constexpr int kLanes = 16;
-  const int vec_end = (nx + kLanes - 1) / kLanes * kLanes;  // padding columns too
-  const int chunks = vec_end / kLanes;
-  const int blocks = (ny + kLanes - 1) / kLanes;
-  const float* src[2 * 1024 + kLanes];
   float* dst[kLanes];
-  for (int k = 0; k < kLanes; ++k) dst[k] = rows16 + k * bstride;
-  // The padding of the last row may lie past the caller's buffer: that row
-  // is read from a padded copy (the other rows' padding is inside the view).
-  float* last_row = rows16 + kLanes * bstride;
-  std::copy(in + (ny - 1) * stride, in + (ny - 1) * stride + nx, last_row);
-  std::fill(last_row + nx, last_row + vec_end, border_row[0]);
-  __m512 v[16];
-#pragma omp for schedule(static)
-  for (int b = 0; b < blocks; ++b) {
-    const int j0 = b * kLanes;
-    for (int s = 0; s < 2 * r + kLanes; ++s) {
-      const int row = j0 - r + s;
-      src[s] = (row < 0 || row >= ny) ? border_row : row == ny - 1 ? last_row : in + row * stride;
-    }
-    VerticalRows16(src, dst, std::min(kLanes, ny - j0), vec_end, w, r);
-    for (int q = 0; q < chunks; ++q) {
-      for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(dst[k] + q * kLanes);
-      Transpose16(v);
-      float* o = out + (q * kLanes) * ostride + j0;
-      for (int k = 0; k < kLanes; ++k) _mm512_store_ps(o + k * ostride, v[k]);
-    }
+  for (int k = 0; k < kLanes; ++k) dst[k] = tile + k * kLanes;
+  for (int b = b_lo; b < b_hi; ++b) {
+    VerticalRows16(rows + kLanes * b, dst, std::min(kLanes, n - kLanes * b), kLanes, w, r);
+    sink(b);
   }
 }
 
-// The transpose of a 16-row block of `t` (rows i0 .. i0+15 of tstride
-// floats, columns 0 .. ny−1) into columns i0 .. min(i0+16, nx) of `field`,
-// masking the columns past nx and the rows past ny.
-void TransposeBack(const float* const* t, int i0, int nx, int ny, float* field,
-                   std::ptrdiff_t stride) {
+// Work split of both passes. The 16×16 tiles of the grid are numbered
+// u = q·nb + b in [0, nq·nb), q the 16-column strip of F (= the 16-row block
+// of T), b the 16-row block of F (= the 16-column strip of T); each thread
+// owns the contiguous range [u0, u1) in both passes. Pass 1 reads the F
+// columns of its own tiles (written by this thread's previous pass 2, so
+// from its own cache) and writes the T rows of the same tiles; pass 2 reads
+// those T rows plus R rows of halo on each side and writes the F columns.
+// Only the halo and the seam tiles cross between cores, and the split is
+// balanced to one tile (25 strips split 12.5 : 12.5 at 400 cells).
+struct TileRange {
+  long u0, u1;
+  TileRange(long tiles, int thread, int threads)
+      : u0(tiles * thread / threads), u1(tiles * (thread + 1) / threads) {}
+  // Tiles q·nb + b of strip q: b ∈ [Lo, Hi).
+  int BlockLo(long q, int nb) const { return static_cast<int>(std::max(0L, u0 - q * nb)); }
+  int BlockHi(long q, int nb) const { return static_cast<int>(std::min<long>(nb, u1 - q * nb)); }
+  // Tiles q·nb + b of block b: q ∈ [Lo, Hi).
+  int StripLo(long b, int nb) const { return static_cast<int>(u0 > b ? (u0 - b + nb - 1) / nb : 0); }
+  int StripHi(long b, int nb) const { return static_cast<int>(u1 > b ? (u1 - b + nb - 1) / nb : 0); }
+};
+
+// Row table of one 16-float column strip: rows[s] = source row s − R
+// (s = 0 .. n + 2R + 15, border rows outside [0, n)) offset to column c0, so
+// that the vertical kernel of block b reads rows + 16·b at column 0.
+void StripRows(const float* in, std::ptrdiff_t stride, int n, int r, const float* border_row,
+               const float* last_row, int c0, const float** rows) {
+  for (int s = 0; s < n + 2 * r + 16; ++s) {
+    const int row = s - r;
+    rows[s] = ((row < 0 || row >= n) ? border_row : row == n - 1 ? last_row : in + row * stride) + c0;
+  }
+}
+
+// One vertical pass written transposed, over the tiles of `range`:
+// out(j, i) = Σ_m w_m · in(i, j+m−R) for rows j of `in` (ny rows of nx
+// floats, stride `stride`, 64-byte aligned rows; border rows = border_row)
+// into `out` (nx rounded up to 16 rows of `ostride` floats). Strip by strip
+// (q outer), block by block down the strip: the strip's source rows (~25 KB
+// at 400 rows) stay in L1 from one block to the next, so each source line is
+// fetched once per pass. Each tile is computed into `tile` (16 rows of 16
+// floats) by the vertical kernel and stored transposed 16×16 in registers.
+// Columns of `out` past ny and rows past nx receive don't-care values
+// (padding): `in` is read as whole vectors, padding columns included
+// (`stride` is a multiple of 16 floats); the last row of `in` is read from
+// `last_row`, a copy padded with border values (its padding may lie past the
+// caller's buffer; the other rows' padding is inside the view).
+void VerticalPassTransposed(const float* in, std::ptrdiff_t stride, int ny,
+                            const float* HWY_RESTRICT w, int r, const float* border_row,
+                            const float* last_row, float* out, std::ptrdiff_t ostride,
+                            const TileRange& range, int nb, float* HWY_RESTRICT tile,
+                            const float** rows) {
   constexpr int kLanes = 16;
-  const int width = std::min(kLanes, nx - i0);
-  const __mmask16 mask = static_cast<__mmask16>((1u << width) - 1);
-  __m512 v[16];
-  for (int j0 = 0; j0 < ny; j0 += kLanes) {
-    for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(t[k] + j0);
-    Transpose16(v);
-    const int height = std::min(kLanes, ny - j0);
-    float* o = field + j0 * stride + i0;
-    if (width == kLanes) {
-      for (int k = 0; k < height; ++k) _mm512_storeu_ps(o + k * stride, v[k]);
-    } else {
-      for (int k = 0; k < height; ++k) _mm512_mask_storeu_ps(o + k * stride, mask, v[k]);
-    }
+  for (long q = range.u0 / nb; q * nb < range.u1; ++q) {
+    StripRows(in, stride, ny, r, border_row, last_row, static_cast<int>(q) * kLanes, rows);
+    float* o = out + (q * kLanes) * ostride;
+    VerticalStrip(rows, ny, range.BlockLo(q, nb), range.BlockHi(q, nb), w, r, tile, [&](int b) {
+      __m512 v[16];
+      for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(tile + k * kLanes);
+      Transpose16(v);
+      for (int k = 0; k < kLanes; ++k) _mm512_store_ps(o + k * ostride + b * kLanes, v[k]);
+    });
+  }
+}
+
+// The second pass over the tiles of `range`: the vertical pass on T (nx rows
+// of `tstride` floats, border rows outside), F(i, j) = Σ_m w_m · T(i+m−R, j),
+// strip by strip of 16 T columns j (block by block of T rows i inside), each
+// tile transposed back in registers into rows j, columns i of `field`,
+// masking the columns past nx and the rows past ny.
+void VerticalPassBack(const float* t, std::ptrdiff_t tstride, int nx, int ny,
+                      const float* HWY_RESTRICT w, int r, const float* border_row, float* field,
+                      std::ptrdiff_t stride, const TileRange& range, int nb,
+                      float* HWY_RESTRICT tile, const float** rows) {
+  constexpr int kLanes = 16;
+  for (int c = 0; c < nb; ++c) {
+    const int q_lo = range.StripLo(c, nb), q_hi = range.StripHi(c, nb);
+    if (q_lo >= q_hi) continue;
+    const int j0 = c * kLanes, height = std::min(kLanes, ny - j0);
+    StripRows(t, tstride, nx, r, border_row, t + (nx - 1) * tstride, j0, rows);
+    VerticalStrip(rows, nx, q_lo, q_hi, w, r, tile, [&](int q) {
+      const int i0 = q * kLanes, width = std::min(kLanes, nx - i0);
+      __m512 v[16];
+      for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(tile + k * kLanes);
+      Transpose16(v);
+      float* o = field + j0 * stride + i0;
+      if (width == kLanes) {
+        for (int k = 0; k < height; ++k) _mm512_store_ps(o + k * stride, v[k]);
+      } else {
+        const __mmask16 mask = static_cast<__mmask16>((1u << width) - 1);
+        for (int k = 0; k < height; ++k) _mm512_mask_storeu_ps(o + k * stride, mask, v[k]);
+      }
+    });
   }
 }
 
@@ -402,32 +448,29 @@ void TransposeBack(const float* const* t, int i0, int nx, int ny, float* field,
 // the transposes fused into the passes as 16×16 in-register transposes, so
 // that both passes use the vertical kernel (aligned loads, sliding register
 // windows) and no pass re-reads the grid only to transpose it. Requires
-// 64-byte aligned rows of F (the caller checks). One OpenMP region.
+// 64-byte aligned rows of F (the caller checks). One OpenMP region, the
+// tiles split as in TileRange. Per-thread buffer: a padded copy of the last
+// row of F (bstride floats), then the row table of one strip.
 void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, const float* w, int r,
                         float* t, std::ptrdiff_t tstride, float* buffers,
                         std::ptrdiff_t buffer_len, std::ptrdiff_t bstride, const float* border_row,
                         bool parallel, int max_threads) {
   constexpr int kLanes = 16;
+  const int nq = (nx + kLanes - 1) / kLanes, nb = (ny + kLanes - 1) / kLanes;
 #pragma omp parallel num_threads(max_threads) if (parallel)
   {
-    float* rows16 = buffers + omp_get_thread_num() * buffer_len;
-    VerticalPassTransposed(field, stride, nx, ny, w, r, border_row, t, tstride, rows16, bstride);
-    // (implicit barrier: the second pass reads columns of T written by others)
-    const int tblocks = (nx + kLanes - 1) / kLanes;
-    const int vec_end = (ny + kLanes - 1) / kLanes * kLanes;  // padding columns too
-    const float* src[2 * 1024 + kLanes];
-    float* dst[kLanes];
-    for (int k = 0; k < kLanes; ++k) dst[k] = rows16 + k * bstride;
-#pragma omp for schedule(static)
-    for (int b = 0; b < tblocks; ++b) {
-      const int i0 = b * kLanes;
-      for (int s = 0; s < 2 * r + kLanes; ++s) {
-        const int row = i0 - r + s;
-        src[s] = (row < 0 || row >= nx) ? border_row : t + row * tstride;
-      }
-      VerticalRows16(src, dst, std::min(kLanes, nx - i0), vec_end, w, r);
-      TransposeBack(dst, i0, nx, ny, field, stride);
-    }
+    float* last_row = buffers + omp_get_thread_num() * buffer_len;
+    std::copy(field + (ny - 1) * stride, field + (ny - 1) * stride + nx, last_row);
+    std::fill(last_row + nx, last_row + nq * kLanes, border_row[0]);
+    const float** rows = ::new (static_cast<void*>(last_row + bstride))
+        const float*[std::max(nx, ny) + 2 * r + kLanes];
+    alignas(64) float tile[kLanes * kLanes];
+    const TileRange range(static_cast<long>(nq) * nb, omp_get_thread_num(), omp_get_num_threads());
+    VerticalPassTransposed(field, stride, ny, w, r, border_row, last_row, t, tstride, range, nb,
+                           tile, rows);
+    // The second pass reads the halo rows of T written by the neighbours.
+#pragma omp barrier
+    VerticalPassBack(t, tstride, nx, ny, w, r, border_row, field, stride, range, nb, tile, rows);
   }
 }
 #endif
@@ -523,15 +566,17 @@ float* align_to_line(float* p) {
 }
 
 // Per-thread row buffer: a padded row with a vector of slack, or, for the
-// AVX-512 paths, a tile of 16-float columns (unaligned views) or 16 rows of
-// either pass's padded row length plus a padded copy of the field's last row
-// (aligned fields); rounded to whole cache lines so that every thread's
-// buffer is aligned.
+// AVX-512 paths, a tile of 16-float columns (unaligned views) or a padded
+// copy of the field's last row and the row table of one strip (aligned
+// fields); rounded to whole cache lines so that every thread's buffer is
+// aligned.
 std::ptrdiff_t row_buffer_floats(int nx, int ny, int r) {
   const std::ptrdiff_t cols = (nx + 15) / 16 * 16;
   const std::ptrdiff_t tile = 16 * (cols + 2 * r + 16) + 16 * cols;
-  const std::ptrdiff_t rows16 = 17 * std::max(padded_stride(nx), padded_stride(ny));
-  return (std::max<std::ptrdiff_t>({nx + 2 * r + 32, tile, rows16}) + 15) / 16 * 16;
+  constexpr std::ptrdiff_t kFloatsPerPointer = sizeof(const float*) / sizeof(float);
+  const std::ptrdiff_t strips = std::max(padded_stride(nx), padded_stride(ny)) +
+                                kFloatsPerPointer * (std::max(nx, ny) + 2 * r + 16);
+  return (std::max<std::ptrdiff_t>({nx + 2 * r + 32, tile, strips}) + 15) / 16 * 16;
 }
 
 // Scratch floats: one border row of the longer padded row length, then
