@@ -51,6 +51,12 @@ struct PlannerParams {
   // stages before the solves always run. 10 ms = the paper's budget.
   double replan_budget = 0.010;
   double horizon = 7.5;        // m, local goal distance along the guide path
+  // m: side of the square around the UAV on which the signed distance field
+  // is computed (clamped to the window; >= window_size: all of it). Queries
+  // beyond it see its edge values; the guide path uses the inflated map
+  // there (no guide_clearance). As Fast-Planner's local ESDF range: the
+  // optimizer and the safety check only look within about horizon + a few m.
+  double distance_window = 24.0;
   double urgency_update_period = 0.0;  // s; 0: U_p map every replan
   double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera yaw servo
   double camera_height = 0.0;  // m above the UAV position (depth camera mount)
@@ -125,7 +131,9 @@ struct PlannerInput {
 // distance: occupied mask, clearing M_p on it, inflation, signed distance
 // field; guide: the A* guide path and, on the second thread at the same time,
 // the occlusion scene's BVH; optimize: every solve of the replan (the
-// independent ones two at a time).
+// independent ones two at a time). visibility and occupancy run at the same
+// time, one thread each, so with two threads their sum exceeds the wall time
+// they take.
 struct StageTimes {
   double shift = 0, predict = 0, visibility = 0, occupancy = 0, tracks = 0, raster = 0,
          distance = 0, guide = 0, urgency = 0, optimize = 0, recognized = 0, yaw = 0, total = 0;
@@ -194,7 +202,7 @@ class Planner {
   ConstGridView potential_urgency() const;
   ConstGridView inflated_occupancy() const;
   const OccupancyMap& occupancy() const;
-  const DistanceField& distance_field() const;
+  const DistanceField& distance_field() const;  // over distance_window around the UAV (its geometry says where)
   std::span<const PathPoint> guide_path() const;
   const SectorYawResult& sector() const;
 

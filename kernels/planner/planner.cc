@@ -69,6 +69,7 @@ void PlannerParams::validate() const {
   detail::require_positive(o, "replan_period", replan_period);
   detail::require_positive(o, "replan_budget", replan_budget);
   detail::require_positive(o, "horizon", horizon);
+  detail::require_range(o, "distance_window", distance_window, 2.0 * horizon, 1e6);
   detail::require_non_negative(o, "urgency_update_period", urgency_update_period);
   detail::require_positive(o, "servo_rate", servo_rate);
   detail::require_finite(o, "camera_height", camera_height);
@@ -138,6 +139,7 @@ struct Planner::Impl {
   bool has_yaw_target = false;
   PlannerOutput out;
   Clock::time_point step_start{};  // for replan_budget
+  int dist_i0 = 0, dist_j0 = 0;     // cell of the window where the distance field starts
 
   // Wall time left of replan_budget, s (<= 0: spent).
   double budget_left() const { return params.replan_budget - seconds_since(step_start); }
@@ -248,27 +250,55 @@ struct Planner::Impl {
       last_predict = f.time;
     }
     out.times.predict += seconds_since(t0);
-    t0 = Clock::now();
     const CameraPose2D cam = camera2d(f.camera);
     std::span<const float> r = f.returns;
-    if (f.depth != nullptr) {
-      depth_to_azimuth_returns(f.depth, f.depth_stride, f.intrinsics, f.camera, params.depth_z_min,
-                               params.depth_z_max, params.fov, returns);
-    } else {
+    if (f.depth == nullptr) {
       if (r.empty()) throw InvalidArgument("SensorFrame: needs a depth image or per-azimuth returns");
       if (r.size() != returns.size()) {
         throw InvalidArgument("SensorFrame.returns: expected " + std::to_string(returns.size()) +
                               " bins (one per degree of the FoV)");
       }
-      std::copy(r.begin(), r.end(), returns.begin());
     }
-    clear_visible(potential.view(), cam, params.fov, returns);
-    out.times.visibility += seconds_since(t0);
-    t0 = Clock::now();
-    if (f.depth != nullptr) {
-      occupancy.integrate_depth(f.depth, f.depth_stride, f.intrinsics, f.camera, f.dynamic_mask);
+    // Visibility clearing (M_p) and the occupancy update (log-odds) read the
+    // same frame and write different maps: one thread each.
+    std::exception_ptr errors[2];
+    double visibility_s = 0.0, occupancy_s = 0.0;
+#pragma omp parallel sections num_threads(2) if (f.depth != nullptr && omp_get_max_threads() > 1)
+    {
+#pragma omp section
+      {
+        const auto ts = Clock::now();
+        try {
+          if (f.depth != nullptr) {
+            depth_to_azimuth_returns(f.depth, f.depth_stride, f.intrinsics, f.camera, params.depth_z_min,
+                                     params.depth_z_max, params.fov, returns);
+          } else {
+            std::copy(r.begin(), r.end(), returns.begin());
+          }
+          clear_visible(potential.view(), cam, params.fov, returns);
+        } catch (...) {
+          errors[0] = std::current_exception();
+        }
+        visibility_s = seconds_since(ts);
+      }
+#pragma omp section
+      {
+        const auto ts = Clock::now();
+        try {
+          if (f.depth != nullptr) {
+            occupancy.integrate_depth(f.depth, f.depth_stride, f.intrinsics, f.camera, f.dynamic_mask);
+          }
+        } catch (...) {
+          errors[1] = std::current_exception();
+        }
+        occupancy_s = seconds_since(ts);
+      }
     }
-    out.times.occupancy += seconds_since(t0);
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+    out.times.visibility += visibility_s;
+    out.times.occupancy += occupancy_s;
     t0 = Clock::now();
     tracker.update(f.time, f.detections, [this, &cam](double x, double y) { return visible(cam, x, y); });
     out.times.tracks += seconds_since(t0);
@@ -376,17 +406,44 @@ struct Planner::Impl {
   // the control points cuts corners, and a path hugging the inflated walls
   // would start the optimizer inside them.
   void plan_guide(const Eigen::Vector3d& p, const Eigen::Vector3d& goal) {
+    // Inside the distance window: blocked within guide_clearance of the
+    // inflated map; beyond it: the inflated map itself.
     const ConstGridView dist = distance.view();
     const float clearance = static_cast<float>(params.guide_clearance);
+    const int i0 = dist_i0, j0 = dist_j0, i1 = i0 + dist.nx(), j1 = j0 + dist.ny();
     for (int j = 0; j < geometry.ny; ++j) {
-      const float* __restrict d = dist.row(j);
+      const float* __restrict inf = inflated.row(j);
       float* __restrict g = guide_grid.row(j);
-      for (int i = 0; i < geometry.nx; ++i) g[i] = d[i] < clearance ? 1.0f : 0.0f;
+      if (j < j0 || j >= j1) {
+        for (int i = 0; i < geometry.nx; ++i) g[i] = inf[i] >= 0.5f ? 1.0f : 0.0f;
+        continue;
+      }
+      const float* __restrict d = dist.row(j - j0);
+      for (int i = 0; i < i0; ++i) g[i] = inf[i] >= 0.5f ? 1.0f : 0.0f;
+      for (int i = i0; i < i1; ++i) g[i] = d[i - i0] < clearance ? 1.0f : 0.0f;
+      for (int i = i1; i < geometry.nx; ++i) g[i] = inf[i] >= 0.5f ? 1.0f : 0.0f;
     }
     out.guide_status = guide.plan_reusing(guide_grid.view(), {p.x(), p.y()}, {goal.x(), goal.y()}, path);
     if (!has_path(out.guide_status) || out.guide_status == GuidePathStatus::start_blocked) {
       out.guide_status = guide.plan_reusing(inflated.view(), {p.x(), p.y()}, {goal.x(), goal.y()}, path);
     }
+  }
+
+  // The part of the inflated map the distance field covers: the square of
+  // distance_window cells around the UAV, clamped to the window (its size
+  // is fixed, so the field never reallocates). Sets dist_i0, dist_j0.
+  ConstGridView distance_view(const Eigen::Vector3d& position) {
+    const int side = std::min(geometry.nx, std::max(1, static_cast<int>(std::lround(params.distance_window / geometry.resolution))));
+    const int side_y = std::min(geometry.ny, side);
+    dist_i0 = std::clamp(geometry.cell_x(position.x()) - side / 2, 0, geometry.nx - side);
+    dist_j0 = std::clamp(geometry.cell_y(position.y()) - side_y / 2, 0, geometry.ny - side_y);
+    GridGeometry g = geometry;
+    g.origin_x += dist_i0 * geometry.resolution;
+    g.origin_y += dist_j0 * geometry.resolution;
+    g.nx = side;
+    g.ny = side_y;
+    return ConstGridView(inflated.data() + static_cast<std::ptrdiff_t>(dist_j0) * inflated.stride() + dist_i0,
+                         inflated.stride(), g);
   }
 
   // Local guide path from `start` to the point `horizon` along the path.
@@ -443,7 +500,7 @@ struct Planner::Impl {
     occupancy.occupied_mask(occupied.view());
     clear_occupied(potential.view(), occupied.view(), params.belief);
     occupancy.inflate(inflated.view());
-    distance.compute(inflated.view(), true);
+    distance.compute(distance_view(in.position), true);
     out.times.distance = seconds_since(t0);
 
     // Start state: the previous trajectory at `now` when the UAV follows it.

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <vector>
 
+#include "spot/distance_field.hpp"
 #include "spot/error.hpp"
 #include "tests/common/allocation_counter.hpp"
 #include "tools/common/flight.hpp"
@@ -144,6 +145,47 @@ TEST(Planner, ReplanBudgetBoundsTheSolves) {
     } else {
       EXPECT_EQ(cut, 0);
     }
+  }
+}
+
+// distance_window: the signed distance field covers that square around the
+// UAV (clamped to the window), the same size every replan; a window of the
+// whole map gives the whole map.
+TEST(Planner, DistanceFieldCoversTheDistanceWindowAroundTheUAV) {
+  for (const double side : {16.0, 100.0}) {
+    PlannerParams params = test_params();  // 24 m window
+    params.distance_window = side;
+    const Eigen::Vector3d start(0.3, -0.2, 1.2);
+    Planner planner(params, start);
+    FixedView view(params, start);
+    PlannerInput input;
+    input.position = start;
+    input.goal = {5, 0, 1.2};
+    input.frames = std::span(&view.frame, 1);
+    planner.step(input);
+    const GridGeometry& g = planner.distance_field().geometry();
+    const int expected = side < params.window_size ? 160 : params.window_cells();
+    EXPECT_EQ(g.nx, expected);
+    EXPECT_EQ(g.ny, expected);
+    const double cx = g.origin_x + 0.5 * g.nx * g.resolution, cy = g.origin_y + 0.5 * g.ny * g.resolution;
+    if (side < params.window_size) {
+      EXPECT_NEAR(cx, start.x(), g.resolution);
+      EXPECT_NEAR(cy, start.y(), g.resolution);
+    }
+    // The field matches a transform of the inflated map computed on its own.
+    DistanceField whole(params.window_cells(), params.window_cells());
+    whole.compute(planner.inflated_occupancy(), true);
+    for (const double x : {cx - 3.0, cx, cx + 2.5}) {
+      EXPECT_NEAR(planner.distance_field().distance(x, -1.2), whole.distance(x, -1.2), 1e-5) << x;
+    }
+  }
+  PlannerParams params = test_params();
+  params.distance_window = params.horizon;  // < 2·horizon
+  try {
+    Planner planner(params, {0, 0, 1});
+    ADD_FAILURE() << "distance_window = horizon accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("PlannerParams.distance_window"), std::string::npos) << e.what();
   }
 }
 
