@@ -472,35 +472,37 @@ void DistanceTransformImpl(const float* occ, std::ptrdiff_t os, float* out, std:
       if (in_place) {
 #pragma omp barrier
       }
-      // Phase 2, two blocks at a time.
+      // Phase 2, two blocks at a time; an odd block left over at the end of
+      // a thread's range runs alone (K = 1) instead of beside an empty
+      // partner, which cost as much as a pair (at 400 columns one thread
+      // has 13 blocks: 7 steps against the other's 6 before).
       constexpr int kGroup = detail::kBlocksPerStep;
       std::int32_t* links[kGroup];
       for (int k = 0; k < kGroup; ++k) links[k] = env + k * (envelope_stride / kGroup);
-      for (int b = b_begin; b < b_end; b += kGroup) {
+      const auto step = [&]<int K>(int b) {
         const int c0 = b * N;
-        int cols[kGroup];
-        for (int k = 0; k < kGroup; ++k) {
-          cols[k] = b + k < b_end ? std::min(N, nx - c0 - k * N) : 0;
-        }
-        FillMode mode[kGroup];
+        int cols[K];
+        for (int k = 0; k < K; ++k) cols[k] = std::min(N, nx - c0 - k * N);
+        FillMode mode[K];
         if (!signed_field) {
-          std::fill_n(mode, kGroup, FillMode::kDistance);
-          ColumnEnvelopes<kGroup, false>(h, hs, c0, cols, ny, lockstep_shift, links, mode, out,
-                                         ostride, res, cap, nullptr);
-          continue;
+          std::fill_n(mode, K, FillMode::kDistance);
+          ColumnEnvelopes<K, false>(h, hs, c0, cols, ny, lockstep_shift, links, mode, out, ostride,
+                                    res, cap, nullptr);
+          return;
         }
         // (D2): d²_occupied first; the free-cell pass then combines, or only
         // finishes the blocks that hold no occupied cell.
-        std::fill_n(mode, kGroup, FillMode::kSquared);
-        bool occupied[kGroup];
-        ColumnEnvelopes<kGroup, true>(h, hs, c0, cols, ny, lockstep_shift, links, mode, out,
-                                      ostride, res, cap, occupied);
-        for (int k = 0; k < kGroup; ++k) {
-          mode[k] = occupied[k] ? FillMode::kSigned : FillMode::kFinish;
-        }
-        ColumnEnvelopes<kGroup, false>(h_free, hs, c0, cols, ny, lockstep_shift, links, mode,
-                                       out, ostride, res, cap, nullptr);
-      }
+        std::fill_n(mode, K, FillMode::kSquared);
+        bool occupied[K];
+        ColumnEnvelopes<K, true>(h, hs, c0, cols, ny, lockstep_shift, links, mode, out, ostride,
+                                 res, cap, occupied);
+        for (int k = 0; k < K; ++k) mode[k] = occupied[k] ? FillMode::kSigned : FillMode::kFinish;
+        ColumnEnvelopes<K, false>(h_free, hs, c0, cols, ny, lockstep_shift, links, mode, out,
+                                  ostride, res, cap, nullptr);
+      };
+      int b = b_begin;
+      for (; b + kGroup <= b_end; b += kGroup) step.template operator()<kGroup>(b);
+      for (; b < b_end; ++b) step.template operator()<1>(b);
     } else {
       const int blocks = (nx + detail::kColumnBlock - 1) / detail::kColumnBlock;
       float* d2_free = scratch + thread * scratch_stride;
