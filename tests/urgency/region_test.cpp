@@ -718,14 +718,24 @@ TEST(DiskIntegrator, NoAllocationsInSteadyState) {
 
 // ---------------------------------------------------------------- (R3) lattice
 
+// A field on the 400² window, its integrator and a lattice of spacing h.
+struct LatticeScene {
+  GridGeometry g = geometry(400, 400);
+  Grid field;
+  DiskIntegrator integ;
+  DiskLattice lattice;
+  LatticeScene(const Field& f, double h) : field(sample(g, f)) {
+    integ.set_field(field.cview());
+    lattice.reset(integ, h);
+  }
+};
+
 // At the nodes the lattice is the integrator: same value, same gradient.
 TEST(DiskLattice, ExactAtNodes) {
-  const GridGeometry g = geometry(400, 400);
-  const Grid field = sample(g, smooth_field());
-  DiskIntegrator integ;
-  integ.set_field(field.cview());
-  DiskLattice lattice;
-  lattice.reset(integ, 0.2);
+  LatticeScene scene(smooth_field(), 0.2);
+  const GridGeometry& g = scene.g;
+  const DiskIntegrator& integ = scene.integ;
+  DiskLattice& lattice = scene.lattice;
   for (const auto& [k, l] : {std::pair{40, 60}, std::pair{100, 100}, std::pair{0, 0}, std::pair{199, 3}}) {
     const double x = g.origin_x + 0.2 * k, y = g.origin_y + 0.2 * l;
     double gx = 0.0, gy = 0.0;
@@ -741,12 +751,9 @@ TEST(DiskLattice, ExactAtNodes) {
 // needs), checked by central differences at random points, and the surface
 // is C¹ across the lattice lines (values and gradients agree on both sides).
 TEST(DiskLattice, GradientIsTheDerivativeOfTheValueAndContinuous) {
-  const GridGeometry g = geometry(400, 400);
-  const Grid field = sample(g, smooth_field());
-  DiskIntegrator integ;
-  integ.set_field(field.cview());
-  DiskLattice lattice;
-  lattice.reset(integ, 0.3);
+  LatticeScene scene(smooth_field(), 0.3);
+  const GridGeometry& g = scene.g;
+  DiskLattice& lattice = scene.lattice;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> pos(-12.0, 12.0);
   const double step = 1e-5;
@@ -784,12 +791,9 @@ TEST(DiskLattice, GradientIsTheDerivativeOfTheValueAndContinuous) {
 // to max|U^disk|, gradient within 3.2e-3 of max|∇U^disk| (most of it the
 // 7e-4 by which (R2) is not the derivative of (R1)); bounds about 2× that.
 TEST(DiskLattice, CloseToTheExactSumsBetweenNodes) {
-  const GridGeometry g = geometry(400, 400);
-  const Grid field = sample(g, gaussian(0.3, -0.7, 2.0));
-  DiskIntegrator integ;
-  integ.set_field(field.cview());
-  DiskLattice lattice;
-  lattice.reset(integ, 0.2);
+  LatticeScene scene(gaussian(0.3, -0.7, 2.0), 0.2);
+  const DiskIntegrator& integ = scene.integ;
+  DiskLattice& lattice = scene.lattice;
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> pos(-9.0, 9.0);
   const double peak = integ.disk_value(0.3, -0.7);
