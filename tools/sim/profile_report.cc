@@ -142,7 +142,8 @@ std::vector<Table> build_tables(const ProfileResult& r, const Samples& main) {
   }
   tables.push_back(stage_table("Stages of the full cycle (main runs)",
                                "Every replan step of the main runs pooled. Share = stage time summed / cycle time "
-                               "summed; 'other' is the part no stage timer covers (safety checks, output).",
+                               "summed; 'other' is the part no stage timer covers (safety checks, output). visibility and "
+                               "occupancy run at once on two threads, so shares can add up to more than 100 %.",
                                main.cycle, main.cycle_stage, false));
   tables.push_back(stage_table("Frame-only steps (main runs)",
                                "The steps between replans: window shift and the integration of one depth frame "
