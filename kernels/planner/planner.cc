@@ -380,7 +380,16 @@ struct Planner::Impl {
     };
     if (count == 2 && omp_get_max_threads() > 1) {
 #pragma omp parallel num_threads(2)
-      one(omp_get_thread_num());
+      {
+        // The team may have one thread (e.g. when step() is called inside
+        // the caller's own parallel region): then it runs both.
+        if (omp_get_num_threads() == 1) {
+          one(0);
+          one(1);
+        } else {
+          one(omp_get_thread_num());
+        }
+      }
     } else {
       for (int k = 0; k < count; ++k) one(k);
     }

@@ -62,6 +62,38 @@ TEST(Planner, SameFlightWithOneAndTwoThreads) {
   }
 }
 
+// With a pedestrian walking toward the UAV the warm-started and dodge solves
+// run in pairs; the flight is the same with 1 thread, 2 threads, and 2
+// threads asked for inside a caller's parallel region (where the pair's
+// team has one thread, which must then run both solves).
+TEST(Planner, SameFlightWithAPedestrianInsideACallersParallelRegion) {
+  tools::BoxWorld world = corner_world();
+  world.dynamics.push_back({4.0, 0.3, 0.3});
+  tools::FlightConfig cfg;
+  cfg.start = {0, 0, 1.2};
+  cfg.goal = {4.5, 0, 1.2};
+  cfg.duration = 2.5;
+  cfg.animate = [](double t, const Eigen::Vector3d&, tools::BoxWorld& w) { w.dynamics[0].x = 4.0 - 0.8 * t; };
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const tools::FlightResult one = tools::fly(world, test_params(), cfg);
+  omp_set_num_threads(2);
+  const tools::FlightResult two = tools::fly(world, test_params(), cfg);
+  tools::FlightResult nested;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    nested = tools::fly(world, test_params(), cfg);
+  }
+  omp_set_num_threads(saved);
+  ASSERT_EQ(one.samples.size(), two.samples.size());
+  ASSERT_EQ(one.samples.size(), nested.samples.size());
+  for (std::size_t k = 0; k < one.samples.size(); ++k) {
+    ASSERT_EQ(one.samples[k].position, two.samples[k].position) << "sample " << k;
+    ASSERT_EQ(one.samples[k].position, nested.samples[k].position) << "sample " << k;
+  }
+}
+
 // One 160×90 depth frame of the corner world from a fixed pose at `start`
 // looking along +x (the frame's time is the caller's).
 struct FixedView {
