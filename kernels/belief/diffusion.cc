@@ -232,42 +232,19 @@ inline void Transpose16(__m512 r[16]) {
 // 1 + 2R and are stored over tile columns c0 .. c0 + kBlock − 1, which no
 // later block reads, so the tile (ncols + 2R vectors, ~28 KB at 400 columns)
 // stays in L1. Addresses are fixed offsets from one pointer (no row table).
-// Same pairing and order of operations as VerticalBlock.
-template <int kBlock, int R>
-void TileConvolveFixed(float* tile, int ncols, const float* HWY_RESTRICT w) {
+// Same pairing and order of operations as VerticalBlock. kR > 0 fixes the
+// radius at compile time (the tap loop unrolls completely); kR = 0 takes r.
+template <int kBlock, int kR = 0>
+void TileConvolve(float* tile, int ncols, const float* HWY_RESTRICT w, int r_runtime) {
   constexpr int kLanes = 16;
-  const __m512 wc = _mm512_set1_ps(w[R]);
-  for (int c0 = 0; c0 < ncols; c0 += kBlock) {
-    const float* x = tile + kLanes * c0;
-    __m512 acc[kBlock];
-#pragma GCC unroll 16
-    for (int k = 0; k < kBlock; ++k) acc[k] = _mm512_mul_ps(wc, _mm512_load_ps(x + kLanes * (R + k)));
-#pragma GCC unroll 64
-    for (int m = 0; m < R; ++m) {
-      const __m512 wm = _mm512_set1_ps(w[m]);
-#pragma GCC unroll 16
-      for (int k = 0; k < kBlock; ++k) {
-        acc[k] = _mm512_fmadd_ps(wm, _mm512_add_ps(_mm512_load_ps(x + kLanes * (k + m)),
-                                                   _mm512_load_ps(x + kLanes * (k + 2 * R - m))),
-                                 acc[k]);
-      }
-    }
-#pragma GCC unroll 16
-    for (int k = 0; k < kBlock; ++k) _mm512_store_ps(tile + kLanes * (c0 + k), acc[k]);
-  }
-}
-
-// TileConvolveFixed for any radius (the tap loop is not unrolled).
-template <int kBlock>
-void TileConvolve(float* tile, int ncols, const float* HWY_RESTRICT w, int r) {
-  constexpr int kLanes = 16;
+  const int r = kR > 0 ? kR : r_runtime;
   const __m512 wc = _mm512_set1_ps(w[r]);
   for (int c0 = 0; c0 < ncols; c0 += kBlock) {
     const float* x = tile + kLanes * c0;
     __m512 acc[kBlock];
 #pragma GCC unroll 16
     for (int k = 0; k < kBlock; ++k) acc[k] = _mm512_mul_ps(wc, _mm512_load_ps(x + kLanes * (r + k)));
-    for (int m = 0; m < r; ++m) {
+    const auto tap_pair = [&](int m) {
       const __m512 wm = _mm512_set1_ps(w[m]);
 #pragma GCC unroll 16
       for (int k = 0; k < kBlock; ++k) {
@@ -275,6 +252,12 @@ void TileConvolve(float* tile, int ncols, const float* HWY_RESTRICT w, int r) {
                                                    _mm512_load_ps(x + kLanes * (k + 2 * r - m))),
                                  acc[k]);
       }
+    };
+    if constexpr (kR > 0) {
+#pragma GCC unroll 64
+      for (int m = 0; m < kR; ++m) tap_pair(m);
+    } else {
+      for (int m = 0; m < r; ++m) tap_pair(m);
     }
 #pragma GCC unroll 16
     for (int k = 0; k < kBlock; ++k) _mm512_store_ps(tile + kLanes * (c0 + k), acc[k]);
@@ -309,7 +292,7 @@ void HorizontalBlock16(const float* field, std::ptrdiff_t stride, int j0, int nx
   constexpr int kBlock = 8;
 #if !defined(__SANITIZE_ADDRESS__)
   if (r == 18) {
-    TileConvolveFixed<kBlock, 18>(tile, chunks * kLanes, w);
+    TileConvolve<kBlock, 18>(tile, chunks * kLanes, w, r);
   } else
 #endif
   {
