@@ -118,16 +118,20 @@ TEST(Diffuse, WorksOnUnpaddedCallerViews) {
   const Grid in = random_grid(nx, ny, 3);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) view(i, j) = in(i, j);
-  test::for_each_target([&](const std::string&) {
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) view(i, j) = in(i, j);
-    GaussianDiffusion diffusion;
-    diffusion.apply(view, 2.5, 0.2f);
-    const Grid ref = reference(in, 2.5, 0.2f);
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) ASSERT_NEAR(view(i, j), ref(i, j), kTolerance);
-    for (int k = nx * ny; k < nx * ny + 5; ++k) ASSERT_EQ(buffer[k], -7.0f);
-  });
+  // σ = 2.5 (a radius only the generic tap loop handles) and 4.47 (R = 18,
+  // the unrolled one).
+  for (const double sigma : {2.5, 4.47}) {
+    const Grid ref = reference(in, sigma, 0.2f);
+    test::for_each_target([&](const std::string&) {
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) view(i, j) = in(i, j);
+      GaussianDiffusion diffusion;
+      diffusion.apply(view, sigma, 0.2f);
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) ASSERT_NEAR(view(i, j), ref(i, j), kTolerance) << sigma;
+      for (int k = nx * ny; k < nx * ny + 5; ++k) ASSERT_EQ(buffer[k], -7.0f);
+    });
+  }
 }
 
 TEST(Diffuse, WorksOnAlignedSubWindowViews) {
