@@ -331,17 +331,6 @@ struct Planner::Impl {
     }
     return r;
   }
-  // check() that records the result in the output when `record`.
-  bool safe(const UniformBSpline& traj, double t_from, bool record) {
-    const Safety r = check(traj, t_from);
-    if (record) {
-      out.candidate_static_clearance = r.static_clearance;
-      out.candidate_dynamic_clearance = r.dynamic_clearance;
-      out.candidate_failure_time = r.failure;
-    }
-    return r.ok();
-  }
-
   // One solve in `slot` from its control points q[0, n) (O5: with time
   // reallocation when the limits are exceeded by > 5 %), then its safety
   // check. Thread-safe for different slots: it writes only the slot.
@@ -707,7 +696,7 @@ struct Planner::Impl {
 
     const double previous_t = now - trajectory_start;
     const bool previous_safe =
-        has_trajectory && previous_t < trajectory.duration() && safe(trajectory, previous_t, false);
+        has_trajectory && previous_t < trajectory.duration() && check(trajectory, previous_t).ok();
     // Whether keeping the previous trajectory still gets the UAV somewhere
     // (not just holding at its end).
     const bool previous_moving =
