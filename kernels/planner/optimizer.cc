@@ -249,7 +249,6 @@ double TrajectoryOptimizer::evaluate(std::span<const Eigen::Vector3d> q,
   const OptimizerParams& p = params_;
   const double ts = ctx.knot_span;
   Eigen::Vector3d* g = gradient_.data();
-  for (int i = 0; i < n; ++i) g[i].setZero();
   CostTerms t;
   const int first = kFixed, last = n - kFixed;  // free points [first, last)
 
