@@ -91,20 +91,20 @@ inline float VerticalTap(const float* const* rows, const float* w, int r, int i)
 // Columns past the last whole vector (i >= vec_end) are done in scalar code,
 // so the caller's row padding is never written.
 void VerticalRow(const float* const* HWY_RESTRICT rows, float* HWY_RESTRICT out, int nx,
-                 int vec_end, const float* HWY_RESTRICT w, int r) {
+                 int vec_end, const float* HWY_RESTRICT w, int r, int i0 = 0) {
   const hn::ScalableTag<float> d;
   const int N = static_cast<int>(hn::Lanes(d));
   const auto wc = hn::Set(d, w[r]);
-  int i = 0;
+  int i = i0;
   for (; i < vec_end; i += N) {
     auto a = hn::Mul(wc, hn::Load(d, rows[r] + i));
     for (int m = 0; m < r; ++m) {
       a = hn::MulAdd(hn::Set(d, w[m]),
                      hn::Add(hn::Load(d, rows[m] + i), hn::Load(d, rows[2 * r - m] + i)), a);
     }
-    hn::StoreU(a, d, out + i);
+    hn::StoreU(a, d, out + (i - i0));
   }
-  for (; i < nx; ++i) out[i] = VerticalTap(rows, w, r, i);
+  for (; i < nx; ++i) out[i - i0] = VerticalTap(rows, w, r, i);
 }
 
 // kBlock consecutive output rows of the vertical pass. src[s], s = 0 ..
@@ -117,12 +117,12 @@ void VerticalRow(const float* const* HWY_RESTRICT rows, float* HWY_RESTRICT out,
 // VerticalRow, hence bit-identical results.
 template <int kBlock>
 void VerticalBlock(const float* const* HWY_RESTRICT src, float* const* HWY_RESTRICT out, int nx,
-                   int vec_end, const float* HWY_RESTRICT w, int r) {
+                   int vec_end, const float* HWY_RESTRICT w, int r, int i0 = 0) {
   const hn::ScalableTag<float> d;
   using V = hn::Vec<decltype(d)>;
   const int N = static_cast<int>(hn::Lanes(d));
   const auto wc = hn::Set(d, w[r]);
-  for (int i = 0; i < vec_end; i += N) {
+  for (int i = i0; i < vec_end; i += N) {
     V acc[kBlock], lo[kBlock], hi[kBlock];
 #pragma GCC unroll 16
     for (int k = 0; k < kBlock; ++k) {
@@ -144,10 +144,10 @@ void VerticalBlock(const float* const* HWY_RESTRICT src, float* const* HWY_RESTR
       hi[0] = hn::Load(d, src[2 * r - m - 1] + i);
     }
 #pragma GCC unroll 16
-    for (int k = 0; k < kBlock; ++k) hn::StoreU(acc[k], d, out[k] + i);
+    for (int k = 0; k < kBlock; ++k) hn::StoreU(acc[k], d, out[k] + (i - i0));
   }
   for (int k = 0; k < kBlock; ++k) {
-    for (int i = vec_end; i < nx; ++i) out[k][i] = VerticalTap(src + k, w, r, i);
+    for (int i = vec_end; i < nx; ++i) out[k][i - i0] = VerticalTap(src + k, w, r, i);
   }
 }
 
@@ -158,12 +158,12 @@ void VerticalBlock(const float* const* HWY_RESTRICT src, float* const* HWY_RESTR
 // (no moves). Same pairing and order of operations as VerticalBlock.
 template <int kBlock, int R>
 void VerticalBlockFixed(const float* const* HWY_RESTRICT src, float* const* HWY_RESTRICT out,
-                        int nx, int vec_end, const float* HWY_RESTRICT w) {
+                        int nx, int vec_end, const float* HWY_RESTRICT w, int i0 = 0) {
   const hn::ScalableTag<float> d;
   using V = hn::Vec<decltype(d)>;
   const int N = static_cast<int>(hn::Lanes(d));
   const auto wc = hn::Set(d, w[R]);
-  for (int i = 0; i < vec_end; i += N) {
+  for (int i = i0; i < vec_end; i += N) {
     V acc[kBlock];
 #pragma GCC unroll 16
     for (int k = 0; k < kBlock; ++k) acc[k] = hn::Mul(wc, hn::Load(d, src[R + k] + i));
@@ -177,10 +177,10 @@ void VerticalBlockFixed(const float* const* HWY_RESTRICT src, float* const* HWY_
       }
     }
 #pragma GCC unroll 16
-    for (int k = 0; k < kBlock; ++k) hn::StoreU(acc[k], d, out[k] + i);
+    for (int k = 0; k < kBlock; ++k) hn::StoreU(acc[k], d, out[k] + (i - i0));
   }
   for (int k = 0; k < kBlock; ++k) {
-    for (int i = vec_end; i < nx; ++i) out[k][i] = VerticalTap(src + k, w, R, i);
+    for (int i = vec_end; i < nx; ++i) out[k][i - i0] = VerticalTap(src + k, w, R, i);
   }
 }
 
@@ -190,11 +190,11 @@ void VerticalBlockFixed(const float* const* HWY_RESTRICT src, float* const* HWY_
 // the sanitizers none is, to keep the asan build's compile time sane).
 template <int kBlock>
 void VerticalBlockAny(const float* const* src, float* const* out, int nx, int vec_end,
-                      const float* w, int r) {
+                      const float* w, int r, int i0 = 0) {
 #if !defined(__SANITIZE_ADDRESS__)
-  if (r == 18) return VerticalBlockFixed<kBlock, 18>(src, out, nx, vec_end, w);
+  if (r == 18) return VerticalBlockFixed<kBlock, 18>(src, out, nx, vec_end, w, i0);
 #endif
-  VerticalBlock<kBlock>(src, out, nx, vec_end, w, r);
+  VerticalBlock<kBlock>(src, out, nx, vec_end, w, r, i0);
 }
 
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
@@ -306,116 +306,106 @@ void HorizontalBlock16(const float* field, std::ptrdiff_t stride, int j0, int nx
   }
 }
 
-// `rows` (≤ 16) output rows of the vertical pass into dst[0 .. rows−1], over
-// whole vectors up to vec_end (the callers' rows are padded to it, and the
-// padding columns' results are don't-care).
-void VerticalRows16(const float* const* src, float* const* dst, int rows, int vec_end,
+// `rows` (≤ 16) output rows of the vertical pass, columns [col, col + 16)
+// of the source rows, into dst[0 .. rows−1].
+void VerticalRows16(const float* const* src, float* const* dst, int rows, int col,
                     const float* HWY_RESTRICT w, int r) {
   int k = 0;
-  for (; k + 8 <= rows; k += 8) VerticalBlockAny<8>(src + k, dst + k, vec_end, vec_end, w, r);
-  for (; k < rows; ++k) VerticalRow(src + k, dst[k], vec_end, vec_end, w, r);
+  for (; k + 8 <= rows; k += 8) VerticalBlockAny<8>(src + k, dst + k, col + 16, col + 16, w, r, col);
+  for (; k < rows; ++k) VerticalRow(src + k, dst[k], col + 16, col + 16, w, r, col);
 }
 
-// The vertical pass down one 16-float column strip, blocks b ∈ [b_lo, b_hi)
-// of 16 output rows (of n): rows[s] is source row s − R of the strip (row
-// table of StripRows). Each block's output vectors go to `tile` (row k at
-// tile + 16k; rows past n are don't-care), then sink(b) consumes them.
+// The vertical pass down the 16-float column strip [col, col + 16), blocks
+// b ∈ [0, blocks) of 16 output rows (of n): rows[s] is source row s − R
+// (one row table serves every strip of a pass). Each block's output vectors
+// go to `tile` (row k at tile + 16k; rows past n keep the previous block's
+// values, don't-care), then sink(b) consumes them.
 template <class Sink>
-void VerticalStrip(const float* const* rows, int n, int b_lo, int b_hi, const float* HWY_RESTRICT w,
-                   int r, float* HWY_RESTRICT tile, const Sink& sink) {
+void VerticalStrip(const float* const* rows, int n, int blocks, int col,
+                   const float* HWY_RESTRICT w, int r, float* HWY_RESTRICT tile, const Sink& sink) {
   constexpr int kLanes = 16;
   float* dst[kLanes];
   for (int k = 0; k < kLanes; ++k) dst[k] = tile + k * kLanes;
-  for (int b = b_lo; b < b_hi; ++b) {
-    VerticalRows16(rows + kLanes * b, dst, std::min(kLanes, n - kLanes * b), kLanes, w, r);
+  for (int b = 0; b < blocks; ++b) {
+    VerticalRows16(rows + kLanes * b, dst, std::min(kLanes, n - kLanes * b), col, w, r);
     sink(b);
   }
 }
 
-// Work split of both passes. The 16×16 tiles of the grid are numbered
-// u = q·nb + b in [0, nq·nb), q the 16-column strip of F (= the 16-row block
-// of T), b the 16-row block of F (= the 16-column strip of T); each thread
-// owns the contiguous range [u0, u1) in both passes. Pass 1 reads the F
-// columns of its own tiles (written by this thread's previous pass 2, so
-// from its own cache) and writes the T rows of the same tiles; pass 2 reads
-// those T rows plus R rows of halo on each side and writes the F columns.
-// Only the halo and the seam tiles cross between cores, and the split is
-// balanced to one tile (25 strips split 12.5 : 12.5 at 400 cells).
-struct TileRange {
-  long u0, u1;
-  TileRange(long tiles, int thread, int threads)
-      : u0(tiles * thread / threads), u1(tiles * (thread + 1) / threads) {}
-  // Tiles q·nb + b of strip q: b ∈ [Lo, Hi).
-  int BlockLo(long q, int nb) const { return static_cast<int>(std::max(0L, u0 - q * nb)); }
-  int BlockHi(long q, int nb) const { return static_cast<int>(std::min<long>(nb, u1 - q * nb)); }
-  // Tiles q·nb + b of block b: q ∈ [Lo, Hi).
-  int StripLo(long b, int nb) const { return static_cast<int>(u0 > b ? (u0 - b + nb - 1) / nb : 0); }
-  int StripHi(long b, int nb) const { return static_cast<int>(u1 > b ? (u1 - b + nb - 1) / nb : 0); }
+// Work split of both passes: thread t of p owns the output rows [y0, y1) =
+// [ny·t/p, ny·(t+1)/p) of F, in both passes, with a transposed intermediate
+// T_t of its own (T_t(i, j − y0) = (V F)(i, j), nx rounded up to 16 rows of
+// `tt_stride` floats). Pass 1 (along y, on F) needs R rows of F on each
+// side of [y0, y1); the thread copies those halo rows into its own buffer
+// first, all threads meet once, and from then on nothing is shared: pass 1
+// reads F rows [y0, y1) and the halo copy, pass 2 (along x, on T_t) reads
+// only T_t and writes F rows [y0, y1). The only rows that cross between
+// cores are the 2R halo rows, read once as contiguous rows; a split of
+// the tiles along x instead made the second pass read R lines of every row
+// of the neighbour's part of T, one line per row (strided), and cost about
+// 25 % at 400² on two cores. Which thread computes a cell does not change
+// the instruction sequence that computes it, so results are bit-identical
+// for any thread count.
+struct RowRange {
+  int y0, y1;
+  RowRange(int ny, int thread, int threads)
+      : y0(static_cast<int>(static_cast<long>(ny) * thread / threads)),
+        y1(static_cast<int>(static_cast<long>(ny) * (thread + 1) / threads)) {}
 };
 
-// Row table of one 16-float column strip: rows[s] = source row s − R
-// (s = 0 .. n + 2R + 15, border rows outside [0, n)) offset to column c0, so
-// that the vertical kernel of block b reads rows + 16·b at column 0.
-void StripRows(const float* in, std::ptrdiff_t stride, int n, int r, const float* border_row,
-               const float* last_row, int c0, const float** rows) {
-  for (int s = 0; s < n + 2 * r + 16; ++s) {
-    const int row = s - r;
-    rows[s] = ((row < 0 || row >= n) ? border_row : row == n - 1 ? last_row : in + row * stride) + c0;
-  }
+// Floats of one thread's T_t in a team of `threads`: nx rounded up to 16
+// rows of tt_stride = its rows rounded up to 16 (at most ceil(ny/threads)).
+inline std::ptrdiff_t TransposedStride(int ny, int threads) {
+  return ((ny + threads - 1) / threads + 15) / 16 * 16;
 }
 
-// One vertical pass written transposed, over the tiles of `range`:
-// out(j, i) = Σ_m w_m · in(i, j+m−R) for rows j of `in` (ny rows of nx
-// floats, stride `stride`, 64-byte aligned rows; border rows = border_row)
-// into `out` (nx rounded up to 16 rows of `ostride` floats). Strip by strip
-// (q outer), block by block down the strip: the strip's source rows (~25 KB
-// at 400 rows) stay in L1 from one block to the next, so each source line is
-// fetched once per pass. Each tile is computed into `tile` (16 rows of 16
-// floats) by the vertical kernel and stored transposed 16×16 in registers.
-// Columns of `out` past ny and rows past nx receive don't-care values
-// (padding): `in` is read as whole vectors, padding columns included
-// (`stride` is a multiple of 16 floats); the last row of `in` is read from
-// `last_row`, a copy padded with border values (its padding may lie past the
-// caller's buffer; the other rows' padding is inside the view).
-void VerticalPassTransposed(const float* in, std::ptrdiff_t stride, int ny,
-                            const float* HWY_RESTRICT w, int r, const float* border_row,
-                            const float* last_row, float* out, std::ptrdiff_t ostride,
-                            const TileRange& range, int nb, float* HWY_RESTRICT tile,
-                            const float** rows) {
+// Pass 1 of one thread: for every 16-float column strip q of F, the vertical
+// pass over the output rows [y0, y1), each 16×16 tile stored transposed in
+// registers into T_t (rows 16q .. 16q+15, columns 16b .. 16b+15 for block b
+// of the thread's rows). Source rows come from `src_row(row)`: F, the halo
+// copy, the padded copy of the last row, or the border row. Columns past
+// nx and T_t columns past y1 − y0 get don't-care values.
+template <class SrcRow>
+void VerticalPassToT(int nq, int r, int y0, int y1, const float* HWY_RESTRICT w,
+                     const SrcRow& src_row, float* tt, std::ptrdiff_t tt_stride,
+                     float* HWY_RESTRICT tile, const float** rows) {
   constexpr int kLanes = 16;
-  for (long q = range.u0 / nb; q * nb < range.u1; ++q) {
-    StripRows(in, stride, ny, r, border_row, last_row, static_cast<int>(q) * kLanes, rows);
-    float* o = out + (q * kLanes) * ostride;
-    VerticalStrip(rows, ny, range.BlockLo(q, nb), range.BlockHi(q, nb), w, r, tile, [&](int b) {
+  const int n = y1 - y0, blocks = (n + kLanes - 1) / kLanes;
+  for (int s = 0; s < kLanes * blocks + 2 * r; ++s) rows[s] = src_row(y0 - r + s);
+  for (int q = 0; q < nq; ++q) {
+    const int c0 = q * kLanes;
+    float* o = tt + c0 * tt_stride;
+    VerticalStrip(rows, n, blocks, c0, w, r, tile, [&](int b) {
       __m512 v[16];
       for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(tile + k * kLanes);
       Transpose16(v);
-      for (int k = 0; k < kLanes; ++k) _mm512_store_ps(o + k * ostride + b * kLanes, v[k]);
+      for (int k = 0; k < kLanes; ++k) _mm512_store_ps(o + k * tt_stride + b * kLanes, v[k]);
     });
   }
 }
 
-// The second pass over the tiles of `range`: the vertical pass on T (nx rows
-// of `tstride` floats, border rows outside), F(i, j) = Σ_m w_m · T(i+m−R, j),
-// strip by strip of 16 T columns j (block by block of T rows i inside), each
-// tile transposed back in registers into rows j, columns i of `field`,
-// masking the columns past nx and the rows past ny.
-void VerticalPassBack(const float* t, std::ptrdiff_t tstride, int nx, int ny,
-                      const float* HWY_RESTRICT w, int r, const float* border_row, float* field,
-                      std::ptrdiff_t stride, const TileRange& range, int nb,
-                      float* HWY_RESTRICT tile, const float** rows) {
+// Pass 2 of one thread: the vertical pass on T_t (nx rows, border rows
+// outside), F(i, j) = Σ_m w_m · T_t(i+m−R, j − y0), strip by strip of 16
+// T_t columns (16 rows of F), each tile transposed back in registers into
+// rows j, columns i of `field`, masking the columns past nx and the rows
+// past y1.
+void VerticalPassFromT(const float* tt, std::ptrdiff_t tt_stride, int nx, int y0, int y1,
+                       const float* HWY_RESTRICT w, int r, const float* border_row, float* field,
+                       std::ptrdiff_t stride, float* HWY_RESTRICT tile, const float** rows) {
   constexpr int kLanes = 16;
-  for (int c = 0; c < nb; ++c) {
-    const int q_lo = range.StripLo(c, nb), q_hi = range.StripHi(c, nb);
-    if (q_lo >= q_hi) continue;
-    const int j0 = c * kLanes, height = std::min(kLanes, ny - j0);
-    StripRows(t, tstride, nx, r, border_row, t + (nx - 1) * tstride, j0, rows);
-    VerticalStrip(rows, nx, q_lo, q_hi, w, r, tile, [&](int q) {
+  const int n = y1 - y0, strips = (n + kLanes - 1) / kLanes, nq = (nx + kLanes - 1) / kLanes;
+  for (int s = 0; s < kLanes * nq + 2 * r; ++s) {
+    const int row = s - r;
+    rows[s] = row < 0 || row >= nx ? border_row : tt + row * tt_stride;
+  }
+  for (int c = 0; c < strips; ++c) {
+    const int j0 = c * kLanes, height = std::min(kLanes, n - j0);
+    VerticalStrip(rows, nx, nq, j0, w, r, tile, [&](int q) {
       const int i0 = q * kLanes, width = std::min(kLanes, nx - i0);
       __m512 v[16];
       for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(tile + k * kLanes);
       Transpose16(v);
-      float* o = field + j0 * stride + i0;
+      float* o = field + (y0 + j0) * stride + i0;
       if (width == kLanes) {
         for (int k = 0; k < height; ++k) _mm512_store_ps(o + k * stride, v[k]);
       } else {
@@ -432,28 +422,53 @@ void VerticalPassBack(const float* t, std::ptrdiff_t tstride, int nx, int ny,
 // that both passes use the vertical kernel (aligned loads, sliding register
 // windows) and no pass re-reads the grid only to transpose it. Requires
 // 64-byte aligned rows of F (the caller checks). One OpenMP region, the
-// tiles split as in TileRange. Per-thread buffer: a padded copy of the last
-// row of F (bstride floats), then the row table of one strip.
+// rows split as in RowRange. `t`: the threads' T_t one after the other.
+// Per-thread buffer (`buffer_len` floats): a padded copy of the last row of
+// F (bstride floats), the 2R halo rows (hstride floats each), then the row
+// table of one strip.
 void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, const float* w, int r,
-                        float* t, std::ptrdiff_t tstride, float* buffers,
-                        std::ptrdiff_t buffer_len, std::ptrdiff_t bstride, const float* border_row,
-                        bool parallel, int max_threads) {
+                        float* t, float* buffers, std::ptrdiff_t buffer_len, std::ptrdiff_t bstride,
+                        const float* border_row, bool parallel, int max_threads) {
   constexpr int kLanes = 16;
-  const int nq = (nx + kLanes - 1) / kLanes, nb = (ny + kLanes - 1) / kLanes;
+  const int nq = (nx + kLanes - 1) / kLanes;
+  const std::ptrdiff_t hstride = static_cast<std::ptrdiff_t>(nq) * kLanes;
 #pragma omp parallel num_threads(max_threads) if (parallel)
   {
-    float* last_row = buffers + omp_get_thread_num() * buffer_len;
-    std::copy(field + (ny - 1) * stride, field + (ny - 1) * stride + nx, last_row);
-    std::fill(last_row + nx, last_row + nq * kLanes, border_row[0]);
-    const float** rows = ::new (static_cast<void*>(last_row + bstride))
-        const float*[std::max(nx, ny) + 2 * r + kLanes];
-    alignas(64) float tile[kLanes * kLanes];
-    const TileRange range(static_cast<long>(nq) * nb, omp_get_thread_num(), omp_get_num_threads());
-    VerticalPassTransposed(field, stride, ny, w, r, border_row, last_row, t, tstride, range, nb,
-                           tile, rows);
-    // The second pass reads the halo rows of T written by the neighbours.
+    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    const RowRange range(ny, thread, threads);
+    const std::ptrdiff_t tt_stride = TransposedStride(ny, threads);
+    float* tt = t + thread * hstride * tt_stride;
+    float* last_row = buffers + thread * buffer_len;
+    float* halo = last_row + bstride;  // rows y0−R .. y0−1, then y1 .. y1+R−1
+    const auto copy_row = [&](int row, float* dst) {
+      std::copy(field + row * stride, field + row * stride + nx, dst);
+      std::fill(dst + nx, dst + hstride, border_row[0]);
+    };
+    copy_row(ny - 1, last_row);
+    // The halo rows belong to the neighbours, who overwrite them in pass 2:
+    // copy them before anyone starts writing.
+    for (int k = 0; k < r; ++k) {
+      const int below = range.y0 - r + k, above = range.y1 + k;
+      if (below >= 0) copy_row(below, halo + k * hstride);
+      if (above < ny) copy_row(above, halo + (r + k) * hstride);
+    }
+    const float** rows =
+        ::new (static_cast<void*>(halo + 2 * r * hstride)) const float*[std::max(nx, ny) + 2 * r + kLanes];
+    // Zeroed once: rows of a partial last block are don't-care but defined.
+    alignas(64) float tile[kLanes * kLanes] = {};
 #pragma omp barrier
-    VerticalPassBack(t, tstride, nx, ny, w, r, border_row, field, stride, range, nb, tile, rows);
+    // (Rows past y1 + R − 1 are in the table of a partial last block but
+    // never read; they point at the border row.)
+    const auto src_row = [&](int row) -> const float* {
+      if (row < 0 || row >= ny || row < range.y0 - r || row >= range.y1 + r) return border_row;
+      if (row == ny - 1) return last_row;
+      if (row < range.y0) return halo + (row - (range.y0 - r)) * hstride;
+      if (row >= range.y1) return halo + (r + row - range.y1) * hstride;
+      return field + row * stride;
+    };
+    VerticalPassToT(nq, r, range.y0, range.y1, w, src_row, tt, tt_stride, tile, rows);
+    VerticalPassFromT(tt, tt_stride, nx, range.y0, range.y1, w, r, border_row, field, stride, tile,
+                      rows);
   }
 }
 #endif
@@ -463,17 +478,16 @@ void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, con
 // sstride floats equal to `border`.
 void DiffuseImpl(float* field, std::ptrdiff_t stride, int nx, int ny, const float* w, int r,
                  float border, float* scratch, std::ptrdiff_t sstride, float* pads,
-                 std::ptrdiff_t pad_len, const float* border_row, std::ptrdiff_t tstride,
-                 std::ptrdiff_t bstride, int max_threads) {
+                 std::ptrdiff_t pad_len, const float* border_row, std::ptrdiff_t bstride,
+                 int max_threads) {
   const bool parallel = static_cast<long>(nx) * ny * (2 * r + 1) > 200000 && max_threads > 1;
 #if SPOT_DIFFUSION_TRANSPOSED_HORIZONTAL
   if (reinterpret_cast<std::uintptr_t>(field) % 64 == 0 && stride % 16 == 0) {
-    DiffuseTwoVertical(field, stride, nx, ny, w, r, scratch, tstride, pads, pad_len, bstride,
-                       border_row, parallel, max_threads);
+    DiffuseTwoVertical(field, stride, nx, ny, w, r, scratch, pads, pad_len, bstride, border_row,
+                       parallel, max_threads);
     return;
   }
 #else
-  (void)tstride;
   (void)bstride;
 #endif
   const hn::ScalableTag<float> d;
@@ -550,26 +564,29 @@ float* align_to_line(float* p) {
 
 // Per-thread row buffer: a padded row with a vector of slack, or, for the
 // AVX-512 paths, a tile of 16-float columns (unaligned views) or a padded
-// copy of the field's last row and the row table of one strip (aligned
-// fields); rounded to whole cache lines so that every thread's buffer is
-// aligned.
+// copy of the field's last row, the 2R halo rows and the row table of one
+// strip (aligned fields); rounded to whole cache lines so that every
+// thread's buffer is aligned.
 std::ptrdiff_t row_buffer_floats(int nx, int ny, int r) {
   const std::ptrdiff_t cols = (nx + 15) / 16 * 16;
   const std::ptrdiff_t tile = 16 * (cols + 2 * r + 16) + 16 * cols;
   constexpr std::ptrdiff_t kFloatsPerPointer = sizeof(const float*) / sizeof(float);
-  const std::ptrdiff_t strips = std::max(padded_stride(nx), padded_stride(ny)) +
+  const std::ptrdiff_t strips = std::max(padded_stride(nx), padded_stride(ny)) + 2 * r * cols +
                                 kFloatsPerPointer * (std::max(nx, ny) + 2 * r + 16);
   return (std::max<std::ptrdiff_t>({nx + 2 * r + 32, tile, strips}) + 15) / 16 * 16;
 }
 
 // Scratch floats: one border row of the longer padded row length, then
-// either the horizontal pass's ny rows or the transposed field (nx rounded
-// up to 16 rows of padded_stride(ny)); 16 floats of slack for alignment.
-std::size_t scratch_floats(int nx, int ny) {
+// either the horizontal pass's ny rows or the threads' transposed parts of
+// the field (nx rounded up to 16 rows of TransposedStride(ny, p) floats for
+// each of p ≤ `threads` threads: at most ny + 16·threads columns in all);
+// 16 floats of slack for alignment.
+std::size_t scratch_floats(int nx, int ny, int threads) {
   const std::ptrdiff_t sstride = padded_stride(nx), tstride = padded_stride(ny);
   const std::ptrdiff_t trows = (nx + 15) / 16 * 16;
-  return static_cast<std::size_t>(std::max(sstride, tstride) +
-                                  std::max(sstride * ny, tstride * trows) + 16);
+  return static_cast<std::size_t>(
+      std::max(sstride, tstride) +
+      std::max(sstride * ny, trows * (ny + 16 * static_cast<std::ptrdiff_t>(threads))) + 16);
 }
 
 int kernel_radius(double sigma_cells, double truncation_sigmas) {
@@ -640,7 +657,7 @@ GaussianDiffusion::GaussianDiffusion(int max_nx, int max_ny, double max_sigma_ce
   check_sigma("GaussianDiffusion", max_sigma_cells, truncation_sigmas, 0.0f);
   const int r = kernel_radius(max_sigma_cells, truncation_sigmas);
   taps_.reserve(2 * r + 1);
-  scratch_.reserve(scratch_floats(max_nx, max_ny));
+  scratch_.reserve(scratch_floats(max_nx, max_ny, std::max(1, omp_get_max_threads())));
   row_pad_.reserve(static_cast<std::size_t>(omp_get_max_threads()) *
                        row_buffer_floats(max_nx, max_ny, r) +
                    16);
@@ -675,7 +692,7 @@ void GaussianDiffusion::apply(GridView field, double sigma_cells, float border,
   // Grow-only buffers: after the first call on a grid no allocation happens.
   // 16 floats of slack so that the scratch rows can start on a 64-byte line:
   // the vertical pass then loads whole cache lines.
-  const std::size_t scratch_need = scratch_floats(nx, ny);
+  const std::size_t scratch_need = scratch_floats(nx, ny, threads);
   if (scratch_.size() < scratch_need) scratch_.resize(scratch_need);
   if (row_pad_.size() < static_cast<std::size_t>(threads * pad_len + 16)) {
     row_pad_.resize(threads * pad_len + 16);
@@ -686,7 +703,7 @@ void GaussianDiffusion::apply(GridView field, double sigma_cells, float border,
   detail::apply_target_from_env();
   HWY_DYNAMIC_DISPATCH(DiffuseImpl)(field.data(), field.stride(), nx, ny, taps_.data(), r, border,
                                     scratch, sstride, align_to_line(row_pad_.data()), pad_len,
-                                    border_row, tstride, bstride, threads);
+                                    border_row, bstride, threads);
 }
 
 void predict_potential_belief(GridView potential_belief, const BeliefParams& params,

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <new>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "spot/belief.hpp"
@@ -250,6 +251,52 @@ TEST(Diffuse, BitIdenticalForOneAndTwoThreads) {
   test::with_threads(2, [&] { two = fast(in, 4.47, 0.2f); });
   for (int j = 0; j < 300; ++j)
     for (int i = 0; i < 400; ++i) ASSERT_EQ(one(i, j), two(i, j)) << i << "," << j;
+}
+
+// The rows are split between the threads (each copies the R halo rows on
+// either side of its part first): teams of 1, 2 and 3 threads, a call from
+// inside a caller's parallel region (a team of one while two threads are
+// available) and parts shorter than the kernel radius (20 rows over three
+// threads, R = 18: the halo reaches past the neighbour into the border)
+// all give the same bits, which match the reference.
+TEST(Diffuse, BitIdenticalForAnyTeamAndRowSplit) {
+  for (const auto& [nx, ny] : {std::pair{400, 300}, std::pair{1000, 20}, std::pair{300, 61}}) {
+    const Grid in = random_grid(nx, ny, 23);
+    Grid one, two, three, nested;
+    test::with_threads(1, [&] { one = fast(in, 4.47, 0.2f); });
+    test::with_threads(2, [&] { two = fast(in, 4.47, 0.2f); });
+    test::with_threads(3, [&] { three = fast(in, 4.47, 0.2f); });
+    test::with_threads(2, [&] {
+#pragma omp parallel num_threads(2)
+      {
+#pragma omp single
+        nested = fast(in, 4.47, 0.2f);
+      }
+    });
+    EXPECT_LE(max_abs_diff(one, reference(in, 4.47, 0.2f)), kTolerance) << nx << "x" << ny;
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        ASSERT_EQ(one(i, j), two(i, j)) << nx << "x" << ny << " at " << i << "," << j;
+        ASSERT_EQ(one(i, j), three(i, j)) << nx << "x" << ny << " at " << i << "," << j;
+        ASSERT_EQ(one(i, j), nested(i, j)) << nx << "x" << ny << " at " << i << "," << j;
+      }
+    }
+  }
+}
+
+// One object serves calls with different team sizes (its buffers are sized
+// for the largest team it may see).
+TEST(Diffuse, OneObjectAcrossTeamSizes) {
+  const Grid in = random_grid(400, 200, 29);
+  Grid expected;
+  test::with_threads(1, [&] { expected = fast(in, 4.47, 0.2f); });
+  GaussianDiffusion diffusion(400, 200, 4.47);
+  for (int threads : {2, 3, 1, 2}) {
+    Grid out = in;
+    test::with_threads(threads, [&] { diffusion.apply(out.view(), 4.47, 0.2f); });
+    for (int j = 0; j < 200; ++j)
+      for (int i = 0; i < 400; ++i) ASSERT_EQ(out(i, j), expected(i, j)) << threads << ": " << i << "," << j;
+  }
 }
 
 TEST(Diffuse, NoAllocationAfterTheFirstCall) {
