@@ -7,13 +7,18 @@
 // symmetric-tap separable formulation (per pass and cell: one multiply, then
 // R adds and R FMAs), charged to every impl alike, so it is an equivalent
 // rate for ref and opencv; bytes/s = cells/s × 8 (read F, write F: the
-// compulsory traffic of one in-place pass over the grid).
+// compulsory traffic of one in-place pass over the grid); median_us = the
+// median wall time of one call over the iterations (the reported time is
+// the mean, which the shared machine's occasional stalls pull up).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "bench/common/bench_util.hpp"
 #include "spot/belief.hpp"
@@ -45,6 +50,30 @@ constexpr int kRadius = 18;  // ceil(4 · kSigmaCells)
 constexpr double kFlopsPerCell = 2.0 * (3 * kRadius + 1);
 constexpr double kBytesPerCell = 8.0;
 
+// Wall time of each iteration, kept in a buffer sized before the loop.
+class CallTimes {
+ public:
+  explicit CallTimes(const benchmark::State& state) {
+    times_.reserve(static_cast<std::size_t>(std::min<benchmark::IterationCount>(state.max_iterations, 1 << 22)));
+  }
+  void start() { t0_ = std::chrono::steady_clock::now(); }
+  void stop() {
+    if (times_.size() < times_.capacity()) {
+      times_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
+    }
+  }
+  void report(benchmark::State& state) {
+    if (times_.empty()) return;
+    const auto mid = times_.begin() + static_cast<std::ptrdiff_t>((times_.size() - 1) / 2);
+    std::nth_element(times_.begin(), mid, times_.end());
+    state.counters["median_us"] = 1e6 * *mid;
+  }
+
+ private:
+  std::vector<double> times_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
 void set_rate(benchmark::State& state, int n) {
   const double cells = static_cast<double>(n) * n * static_cast<double>(state.iterations());
   state.counters["cells/s"] = benchmark::Counter(cells, benchmark::Counter::kIsRate);
@@ -69,12 +98,16 @@ void BM_DiffuseSimd(benchmark::State& state, int n, int threads) {
   const spot::Grid original = field;
   spot::GaussianDiffusion diffusion(n, n, kSigmaCells);
   diffusion.apply(field.view(), kSigmaCells, kPrior);  // warm-up: buffers, threads
+  CallTimes times(state);
   for (auto _ : state) {
+    times.start();
     diffusion.apply(field.view(), kSigmaCells, kPrior);
     benchmark::DoNotOptimize(field.data());
     benchmark::ClobberMemory();
+    times.stop();
   }
   set_rate(state, n);
+  times.report(state);
 }
 
 #ifdef SPOT_HAVE_OPENCV
@@ -87,12 +120,16 @@ void BM_DiffuseOpenCV(benchmark::State& state, int n, int threads) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) src.at<float>(j, i) = in(i, j) - kPrior;
   const int ksize = 2 * static_cast<int>(std::ceil(4.0 * kSigmaCells)) + 1;
+  CallTimes times(state);
   for (auto _ : state) {
+    times.start();
     cv::GaussianBlur(src, dst, cv::Size(ksize, ksize), kSigmaCells, kSigmaCells,
                      cv::BORDER_CONSTANT);
     benchmark::DoNotOptimize(dst.data);
+    times.stop();
   }
   set_rate(state, n);
+  times.report(state);
   // Leave OpenCV sequential: its TBB worker pool (the default, -1) otherwise
   // keeps spinning on this 2-core machine and steals the cores from the next
   // benchmark's OpenMP threads (BM_Diffuse/simd/*/threads:2 measured ~14 ms
