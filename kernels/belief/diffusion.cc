@@ -340,10 +340,11 @@ void VerticalStrip(const float* const* rows, int n, int blocks, int col,
 // first, all threads meet once, and from then on nothing is shared: pass 1
 // reads F rows [y0, y1) and the halo copy, pass 2 (along x, on T_t) reads
 // only T_t and writes F rows [y0, y1). The only rows that cross between
-// cores are the 2R halo rows, read once as contiguous rows; a split of
-// the tiles along x instead made the second pass read R lines of every row
-// of the neighbour's part of T, one line per row (strided), and cost about
-// 25 % at 400² on two cores. Which thread computes a cell does not change
+// cores are the 2R halo rows, read once as contiguous rows. (A split of the
+// tiles along x instead made the second pass read R lines of every row of
+// the neighbour's part of T, one line per row, and slowed the neighbour's
+// next first pass by about a third: 112 against 93 µs per call at 400² on
+// two cores.) Which thread computes a cell does not change
 // the instruction sequence that computes it, so results are bit-identical
 // for any thread count.
 struct RowRange {
