@@ -342,9 +342,9 @@ void VerticalStrip(const float* const* rows, int n, int blocks, int col,
 // only T_t and writes F rows [y0, y1). The only rows that cross between
 // cores are the 2R halo rows, read once as contiguous rows. (A split of the
 // tiles along x instead made the second pass read R lines of every row of
-// the neighbour's part of T, one line per row, and slowed the neighbour's
-// next first pass by about a third; bench/history.jsonl has
-// BM_Diffuse/simd/400/threads:2 before and after the change.) Which thread computes a cell does not change
+// the neighbour's part of T, one line per row, which slowed both threads
+// down; bench/history.jsonl has BM_Diffuse/simd/400/threads:2 before and
+// after the change.) Which thread computes a cell does not change
 // the instruction sequence that computes it, so results are bit-identical
 // for any thread count.
 struct RowRange {
