@@ -69,6 +69,8 @@ class GaussianDiffusion {
   double taps_truncation_ = -1.0;
   std::vector<float> scratch_; // intermediate rows (padded stride)
   std::vector<float> row_pad_; // per-thread padded row buffers
+  std::vector<std::uint64_t> flags_;  // per-thread "pass 1 done" (epoch), 64 B apart
+  std::uint64_t epoch_ = 0;           // number of apply() calls
 };
 
 // Belief predict (B1, B2): M_p ← G * M_p with σ = diffusion_sigma_cells(...),

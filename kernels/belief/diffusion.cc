@@ -21,10 +21,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <new>
+#include <thread>
 
 HWY_BEFORE_NAMESPACE();
 namespace spot {
@@ -336,17 +338,16 @@ void VerticalStrip(const float* const* rows, int n, int blocks, int col,
 // [ny·t/p, ny·(t+1)/p) of F, in both passes, with a transposed intermediate
 // T_t of its own (T_t(i, j − y0) = (V F)(i, j), nx rounded up to 16 rows of
 // `tt_stride` floats). Pass 1 (along y, on F) needs R rows of F on each
-// side of [y0, y1); the thread copies those halo rows into its own buffer
-// first, all threads meet once, and from then on nothing is shared: pass 1
-// reads F rows [y0, y1) and the halo copy, pass 2 (along x, on T_t) reads
-// only T_t and writes F rows [y0, y1). The only rows that cross between
-// cores are the 2R halo rows, read once as contiguous rows. (A split of the
-// tiles along x instead made the second pass read R lines of every row of
-// the neighbour's part of T, one line per row, which slowed both threads
-// down; bench/history.jsonl has BM_Diffuse/simd/400/threads:2 before and
-// after the change.) Which thread computes a cell does not change
-// the instruction sequence that computes it, so results are bit-identical
-// for any thread count.
+// side of [y0, y1), the halo; pass 2 (along x, on T_t) reads only T_t and
+// writes F rows [y0, y1). The only rows that cross between cores are the 2R
+// halo rows, and a thread overwrites its rows in pass 2 only once the
+// threads that read them have finished pass 1 (DiffuseTwoVertical). (A
+// split of the tiles along x instead made the second pass read R lines of
+// every row of the neighbour's part of T, one line per row, which slowed
+// both threads down; bench/history.jsonl has BM_Diffuse/simd/400/threads:2
+// before and after the change.) Which thread computes a cell does not
+// change the instruction sequence that computes it, so results are
+// bit-identical for any thread count.
 struct RowRange {
   int y0, y1;
   RowRange(int ny, int thread, int threads)
@@ -363,25 +364,60 @@ inline std::ptrdiff_t TransposedStride(int ny, int threads) {
 // Pass 1 of one thread: for every 16-float column strip q of F, the vertical
 // pass over the output rows [y0, y1), each 16×16 tile stored transposed in
 // registers into T_t (rows 16q .. 16q+15, columns 16b .. 16b+15 for block b
-// of the thread's rows). Source rows come from `src_row(row)`: F, the halo
-// copy, the padded copy of the last row, or the border row. Columns past
+// of the thread's rows). Source rows come from `src_row(row)`: F, the
+// padded copy of the last row, or the border row. Columns past
 // nx and T_t columns past y1 − y0 get don't-care values.
+//
+// The `halo_below` rows under y0 and `halo_above` rows from y1 on are other
+// threads' rows of F, last written by their cores: each of their lines is a
+// transfer between cores, and loading them strip by strip where they are
+// needed stalled the pass. So the blocks that do not read them come first,
+// strip after strip, each also asking for a few halo lines into this core's
+// L2 (prefetch, which does not stall), and the blocks that read them last.
 template <class SrcRow>
-void VerticalPassToT(int nq, int r, int y0, int y1, const float* HWY_RESTRICT w,
-                     const SrcRow& src_row, float* tt, std::ptrdiff_t tt_stride,
-                     float* HWY_RESTRICT tile, const float** rows) {
+void VerticalPassToT(int nq, int r, int y0, int y1, int halo_below, int halo_above,
+                     const float* HWY_RESTRICT w, const SrcRow& src_row, float* tt,
+                     std::ptrdiff_t tt_stride, float* HWY_RESTRICT tile, const float** rows) {
   constexpr int kLanes = 16;
   const int n = y1 - y0, blocks = (n + kLanes - 1) / kLanes;
   for (int s = 0; s < kLanes * blocks + 2 * r; ++s) rows[s] = src_row(y0 - r + s);
-  for (int q = 0; q < nq; ++q) {
+  float* dst[kLanes];
+  for (int k = 0; k < kLanes; ++k) dst[k] = tile + k * kLanes;
+  const auto block = [&](int q, int b) {
     const int c0 = q * kLanes;
-    float* o = tt + c0 * tt_stride;
-    VerticalStrip(rows, n, blocks, c0, w, r, tile, [&](int b) {
-      __m512 v[16];
-      for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(tile + k * kLanes);
-      Transpose16(v);
-      for (int k = 0; k < kLanes; ++k) _mm512_store_ps(o + k * tt_stride + b * kLanes, v[k]);
-    });
+    VerticalRows16(rows + kLanes * b, dst, std::min(kLanes, n - kLanes * b), c0, w, r);
+    __m512 v[16];
+    for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(tile + k * kLanes);
+    Transpose16(v);
+    float* o = tt + c0 * tt_stride + b * kLanes;
+    for (int k = 0; k < kLanes; ++k) _mm512_store_ps(o + k * tt_stride, v[k]);
+  };
+  // Block b reads the table entries [16b, 16b + 16 + 2R); the halo rows are
+  // entries [R − halo_below, R) and [R + n, R + n + halo_above).
+  const auto reads_halo = [&](int b) {
+    return (halo_below > 0 && kLanes * b < r) || (halo_above > 0 && kLanes * b + kLanes + r > n);
+  };
+  int interior = 0;
+  for (int b = 0; b < blocks; ++b) interior += reads_halo(b) ? 0 : 1;
+  // Halo line k: row entry halo_entry(k / nq), column strip k % nq.
+  const int halo_rows = halo_below + halo_above, halo_lines = halo_rows * nq;
+  const auto halo_entry = [&](int h) { return h < halo_below ? r - halo_below + h : r + n + h - halo_below; };
+  const int per_block = interior > 0 ? (halo_lines + interior * nq - 1) / (interior * nq) : 0;
+  int next_line = 0;
+  for (int q = 0; q < nq; ++q) {
+    for (int b = 0; b < blocks; ++b) {
+      if (reads_halo(b)) continue;
+      for (int k = 0; k < per_block && next_line < halo_lines; ++k, ++next_line) {
+        const float* line = rows[halo_entry(next_line / nq)] + kLanes * (next_line % nq);
+        _mm_prefetch(reinterpret_cast<const char*>(line), _MM_HINT_T1);
+      }
+      block(q, b);
+    }
+  }
+  for (int q = 0; q < nq; ++q) {
+    for (int b = 0; b < blocks; ++b) {
+      if (reads_halo(b)) block(q, b);
+    }
   }
 }
 
@@ -389,19 +425,23 @@ void VerticalPassToT(int nq, int r, int y0, int y1, const float* HWY_RESTRICT w,
 // outside), F(i, j) = Σ_m w_m · T_t(i+m−R, j − y0), strip by strip of 16
 // T_t columns (16 rows of F), each tile transposed back in registers into
 // rows j, columns i of `field`, masking the columns past nx and the rows
-// past y1.
+// past y1. `before_strip(a, b)` is called before the strip that writes F
+// rows [a, b); the strips for which `shared(a, b)` holds are done last.
+template <class Shared, class BeforeStrip>
 void VerticalPassFromT(const float* tt, std::ptrdiff_t tt_stride, int nx, int y0, int y1,
                        const float* HWY_RESTRICT w, int r, const float* border_row, float* field,
-                       std::ptrdiff_t stride, float* HWY_RESTRICT tile, const float** rows) {
+                       std::ptrdiff_t stride, float* HWY_RESTRICT tile, const float** rows,
+                       const Shared& shared, const BeforeStrip& before_strip) {
   constexpr int kLanes = 16;
   const int n = y1 - y0, strips = (n + kLanes - 1) / kLanes, nq = (nx + kLanes - 1) / kLanes;
   for (int s = 0; s < kLanes * nq + 2 * r; ++s) {
     const int row = s - r;
     rows[s] = row < 0 || row >= nx ? border_row : tt + row * tt_stride;
   }
-  for (int c = 0; c < strips; ++c) {
+  const auto strip = [&](int c) {
     const int j0 = c * kLanes, height = std::min(kLanes, n - j0);
-    VerticalStrip(rows, nx, nq, j0, w, r, tile, [&](int q) {
+    before_strip(y0 + j0, y0 + j0 + height);
+    const auto sink = [&](int q) {
       const int i0 = q * kLanes, width = std::min(kLanes, nx - i0);
       __m512 v[16];
       for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(tile + k * kLanes);
@@ -413,7 +453,17 @@ void VerticalPassFromT(const float* tt, std::ptrdiff_t tt_stride, int nx, int y0
         const __mmask16 mask = static_cast<__mmask16>((1u << width) - 1);
         for (int k = 0; k < height; ++k) _mm512_mask_storeu_ps(o + k * stride, mask, v[k]);
       }
-    });
+    };
+    VerticalStrip(rows, nx, nq, j0, w, r, tile, sink);
+  };
+  const auto is_shared = [&](int c) {
+    return shared(y0 + c * kLanes, y0 + std::min(n, (c + 1) * kLanes));
+  };
+  for (int c = 0; c < strips; ++c) {
+    if (!is_shared(c)) strip(c);
+  }
+  for (int c = 0; c < strips; ++c) {
+    if (is_shared(c)) strip(c);
   }
 }
 
@@ -425,11 +475,21 @@ void VerticalPassFromT(const float* tt, std::ptrdiff_t tt_stride, int nx, int y0
 // 64-byte aligned rows of F (the caller checks). One OpenMP region, the
 // rows split as in RowRange. `t`: the threads' T_t one after the other.
 // Per-thread buffer (`buffer_len` floats): a padded copy of the last row of
-// F (bstride floats), the 2R halo rows (hstride floats each), then the row
-// table of one strip.
+// F (bstride floats), copies of up to 2R of the thread's own rows (hstride
+// floats each), then the row table of one strip.
+//
+// Pass 1 of thread t reads the rows [y0 − R, y1 + R) of F, pass 2 of thread
+// u overwrites u's own rows: u may write a row that t reads only once t has
+// finished pass 1. Thread t announces that by storing `epoch` into
+// flags[8t] (release); u does the strips that no other thread reads first
+// and, before each strip that another thread reads, waits for that thread's
+// flag (acquire). Pass 1 takes as long on every thread, so in the normal
+// course u finds the flag set long before it gets there and never waits;
+// there is no barrier in the region.
 void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, const float* w, int r,
                         float* t, float* buffers, std::ptrdiff_t buffer_len, std::ptrdiff_t bstride,
-                        const float* border_row, bool parallel, int max_threads) {
+                        const float* border_row, bool parallel, int max_threads,
+                        std::uint64_t* flags, std::uint64_t epoch) {
   constexpr int kLanes = 16;
   const int nq = (nx + kLanes - 1) / kLanes;
   const std::ptrdiff_t hstride = static_cast<std::ptrdiff_t>(nq) * kLanes;
@@ -440,36 +500,82 @@ void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, con
     const std::ptrdiff_t tt_stride = TransposedStride(ny, threads);
     float* tt = t + thread * hstride * tt_stride;
     float* last_row = buffers + thread * buffer_len;
-    float* halo = last_row + bstride;  // rows y0−R .. y0−1, then y1 .. y1+R−1
+    // Rows read by thread u in pass 1.
+    const auto read_lo = [&](int u) { return RowRange(ny, u, threads).y0 - r; };
+    const auto read_hi = [&](int u) { return RowRange(ny, u, threads).y1 + r; };
+    // This thread's rows that others read too: [y0, y0 + below) and
+    // [y1 − above, y1). Pass 1 reads them from a copy taken first: once a
+    // neighbour has read one of their lines, the line may have moved to the
+    // neighbour's core, and reading it again here would move it back.
+    const int n = range.y1 - range.y0;
+    int below = 0, above = 0;
+    for (int u = 0; u < threads; ++u) {
+      if (u < thread) below = std::max(below, std::min(n, read_hi(u) - range.y0));
+      if (u > thread) above = std::max(above, std::min(n, range.y1 - read_lo(u)));
+    }
+    if (below + above >= n) {
+      below = n;
+      above = 0;
+    }
+    float* edges = last_row + bstride;  // below rows, then above rows
     const auto copy_row = [&](int row, float* dst) {
       std::copy(field + row * stride, field + row * stride + nx, dst);
       std::fill(dst + nx, dst + hstride, border_row[0]);
     };
-    copy_row(ny - 1, last_row);
-    // The halo rows belong to the neighbours, who overwrite them in pass 2:
-    // copy them before anyone starts writing.
-    for (int k = 0; k < r; ++k) {
-      const int below = range.y0 - r + k, above = range.y1 + k;
-      if (below >= 0) copy_row(below, halo + k * hstride);
-      if (above < ny) copy_row(above, halo + (r + k) * hstride);
-    }
-    const float** rows =
-        ::new (static_cast<void*>(halo + 2 * r * hstride)) const float*[std::max(nx, ny) + 2 * r + kLanes];
+    for (int k = 0; k < below; ++k) copy_row(range.y0 + k, edges + k * hstride);
+    for (int k = 0; k < above; ++k) copy_row(range.y1 - above + k, edges + (below + k) * hstride);
+    // The last row is read through a padded copy (its vector loads past nx
+    // would leave the caller's rows), taken before pass 1 like every read.
+    const bool reads_last = range.y0 < range.y1 && ny - 1 < read_hi(thread);
+    if (reads_last) copy_row(ny - 1, last_row);
+    const float** rows = ::new (static_cast<void*>(edges + (below + above) * hstride))
+        const float*[std::max(nx, ny) + 2 * r + kLanes];
     // Zeroed once: rows of a partial last block are don't-care but defined.
     alignas(64) float tile[kLanes * kLanes] = {};
-#pragma omp barrier
     // (Rows past y1 + R − 1 are in the table of a partial last block but
     // never read; they point at the border row.)
     const auto src_row = [&](int row) -> const float* {
       if (row < 0 || row >= ny || row < range.y0 - r || row >= range.y1 + r) return border_row;
+      if (row >= range.y0 && row < range.y0 + below) return edges + (row - range.y0) * hstride;
+      if (row >= range.y1 - above && row < range.y1) {
+        return edges + (below + row - (range.y1 - above)) * hstride;
+      }
       if (row == ny - 1) return last_row;
-      if (row < range.y0) return halo + (row - (range.y0 - r)) * hstride;
-      if (row >= range.y1) return halo + (r + row - range.y1) * hstride;
       return field + row * stride;
     };
-    VerticalPassToT(nq, r, range.y0, range.y1, w, src_row, tt, tt_stride, tile, rows);
-    VerticalPassFromT(tt, tt_stride, nx, range.y0, range.y1, w, r, border_row, field, stride, tile,
-                      rows);
+    if (range.y0 < range.y1) {
+      const int halo_below = range.y0 - std::max(0, range.y0 - r);
+      const int halo_above = std::min(ny, range.y1 + r) - range.y1;
+      VerticalPassToT(nq, r, range.y0, range.y1, halo_below, halo_above, w, src_row, tt, tt_stride,
+                      tile, rows);
+    }
+    std::atomic_ref<std::uint64_t>(flags[8 * thread]).store(epoch, std::memory_order_release);
+    // Pass 2: rows [a, b) of this band are shared if another thread reads them.
+    const auto shared = [&](int a, int b) {
+      for (int u = 0; u < threads; ++u) {
+        if (u != thread && a < read_hi(u) && b > read_lo(u)) return true;
+      }
+      return false;
+    };
+    const auto before_strip = [&](int a, int b) {
+      for (int u = 0; u < threads; ++u) {
+        if (u == thread || a >= read_hi(u) || b <= read_lo(u)) continue;
+        const std::atomic_ref<std::uint64_t> flag(flags[8 * u]);
+        // Spin briefly, then yield: with more threads than cores the
+        // neighbour may be descheduled.
+        for (int spins = 0; flag.load(std::memory_order_acquire) != epoch; ++spins) {
+          if (spins < 1000) {
+            _mm_pause();
+          } else {
+            std::this_thread::yield();
+          }
+        }
+      }
+    };
+    if (range.y0 < range.y1) {
+      VerticalPassFromT(tt, tt_stride, nx, range.y0, range.y1, w, r, border_row, field, stride,
+                        tile, rows, shared, before_strip);
+    }
   }
 }
 #endif
@@ -480,16 +586,18 @@ void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, con
 void DiffuseImpl(float* field, std::ptrdiff_t stride, int nx, int ny, const float* w, int r,
                  float border, float* scratch, std::ptrdiff_t sstride, float* pads,
                  std::ptrdiff_t pad_len, const float* border_row, std::ptrdiff_t bstride,
-                 int max_threads) {
+                 int max_threads, std::uint64_t* flags, std::uint64_t epoch) {
   const bool parallel = static_cast<long>(nx) * ny * (2 * r + 1) > 200000 && max_threads > 1;
 #if SPOT_DIFFUSION_TRANSPOSED_HORIZONTAL
   if (reinterpret_cast<std::uintptr_t>(field) % 64 == 0 && stride % 16 == 0) {
     DiffuseTwoVertical(field, stride, nx, ny, w, r, scratch, pads, pad_len, bstride, border_row,
-                       parallel, max_threads);
+                       parallel, max_threads, flags, epoch);
     return;
   }
 #else
   (void)bstride;
+  (void)flags;
+  (void)epoch;
 #endif
   const hn::ScalableTag<float> d;
   const int N = static_cast<int>(hn::Lanes(d));
@@ -565,8 +673,8 @@ float* align_to_line(float* p) {
 
 // Per-thread row buffer: a padded row with a vector of slack, or, for the
 // AVX-512 paths, a tile of 16-float columns (unaligned views) or a padded
-// copy of the field's last row, the 2R halo rows and the row table of one
-// strip (aligned fields); rounded to whole cache lines so that every
+// copy of the field's last row, copies of up to 2R of the thread's own
+// rows and the row table of one strip (aligned fields); rounded to whole cache lines so that every
 // thread's buffer is aligned.
 std::ptrdiff_t row_buffer_floats(int nx, int ny, int r) {
   const std::ptrdiff_t cols = (nx + 15) / 16 * 16;
@@ -662,6 +770,7 @@ GaussianDiffusion::GaussianDiffusion(int max_nx, int max_ny, double max_sigma_ce
   row_pad_.reserve(static_cast<std::size_t>(omp_get_max_threads()) *
                        row_buffer_floats(max_nx, max_ny, r) +
                    16);
+  flags_.assign(8 * static_cast<std::size_t>(std::max(1, omp_get_max_threads())), 0);
 }
 
 void GaussianDiffusion::apply(GridView field, double sigma_cells, float border,
@@ -698,13 +807,15 @@ void GaussianDiffusion::apply(GridView field, double sigma_cells, float border,
   if (row_pad_.size() < static_cast<std::size_t>(threads * pad_len + 16)) {
     row_pad_.resize(threads * pad_len + 16);
   }
+  // One pass-1-done flag per thread, a cache line apart (DiffuseTwoVertical).
+  if (flags_.size() < static_cast<std::size_t>(8 * threads)) flags_.resize(8 * threads, 0);
   float* border_row = align_to_line(scratch_.data());
   std::fill(border_row, border_row + bstride, border);
   float* scratch = border_row + bstride;
   detail::apply_target_from_env();
   HWY_DYNAMIC_DISPATCH(DiffuseImpl)(field.data(), field.stride(), nx, ny, taps_.data(), r, border,
                                     scratch, sstride, align_to_line(row_pad_.data()), pad_len,
-                                    border_row, bstride, threads);
+                                    border_row, bstride, threads, flags_.data(), ++epoch_);
 }
 
 void predict_potential_belief(GridView potential_belief, const BeliefParams& params,

@@ -253,8 +253,9 @@ TEST(Diffuse, BitIdenticalForOneAndTwoThreads) {
     for (int i = 0; i < 400; ++i) ASSERT_EQ(one(i, j), two(i, j)) << i << "," << j;
 }
 
-// The rows are split between the threads (each copies the R halo rows on
-// either side of its part first): teams of 1, 2 and 3 threads, a call from
+// The rows are split between the threads (each reads R rows of its
+// neighbours' parts, which they overwrite only once it is done with them):
+// teams of 1, 2 and 3 threads, a call from
 // inside a caller's parallel region (a team of one while two threads are
 // available) and parts shorter than the kernel radius (20 rows over three
 // threads, R = 18: the halo reaches past the neighbour into the border)
@@ -279,6 +280,31 @@ TEST(Diffuse, BitIdenticalForAnyTeamAndRowSplit) {
         ASSERT_EQ(one(i, j), two(i, j)) << nx << "x" << ny << " at " << i << "," << j;
         ASSERT_EQ(one(i, j), three(i, j)) << nx << "x" << ny << " at " << i << "," << j;
         ASSERT_EQ(one(i, j), nested(i, j)) << nx << "x" << ny << " at " << i << "," << j;
+      }
+    }
+  }
+}
+
+// More threads than cores: threads are descheduled mid-call, so a thread
+// reaches the rows its neighbours read while they are still reading them and
+// must wait for them. Repeated calls, each bit-identical to one thread.
+TEST(Diffuse, OversubscribedTeamsWaitForTheirNeighbours) {
+  for (const auto& [nx, ny] : {std::pair{300, 61}, std::pair{1000, 20}, std::pair{200, 160}}) {
+    const Grid in = random_grid(nx, ny, 31);
+    Grid expected;
+    test::with_threads(1, [&] { expected = fast(in, 4.47, 0.2f); });
+    for (int threads : {4, 5, 7}) {
+      GaussianDiffusion diffusion;
+      for (int call = 0; call < 20; ++call) {
+        Grid out = in;
+        test::with_threads(threads, [&] { diffusion.apply(out.view(), 4.47, 0.2f); });
+        for (int j = 0; j < ny; ++j) {
+          for (int i = 0; i < nx; ++i) {
+            ASSERT_EQ(out(i, j), expected(i, j))
+                << nx << "x" << ny << ", " << threads << " threads, call " << call << " at " << i
+                << "," << j;
+          }
+        }
       }
     }
   }
