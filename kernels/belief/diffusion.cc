@@ -336,8 +336,8 @@ void VerticalStrip(const float* const* rows, int n, int blocks, int col,
 
 // Work split of both passes: thread t of p owns the output rows [y0, y1) =
 // [ny·t/p, ny·(t+1)/p) of F, in both passes, with a transposed intermediate
-// T_t of its own (T_t(i, j − y0) = (V F)(i, j), nx rounded up to 16 rows of
-// `tt_stride` floats). Pass 1 (along y, on F) needs R rows of F on each
+// T_t of its own (T_t(i, j − y0) = (V F)(i, j), laid out as in
+// TransposedLayout). Pass 1 (along y, on F) needs R rows of F on each
 // side of [y0, y1), the halo; pass 2 (along x, on T_t) reads only T_t and
 // writes F rows [y0, y1). The only rows that cross between cores are the 2R
 // halo rows, and a thread overwrites its rows in pass 2 only once the
@@ -355,16 +355,28 @@ struct RowRange {
         y1(static_cast<int>(static_cast<long>(ny) * (thread + 1) / threads)) {}
 };
 
-// Floats of one thread's T_t in a team of `threads`: nx rounded up to 16
-// rows of tt_stride = its rows rounded up to 16 (at most ceil(ny/threads)).
-inline std::ptrdiff_t TransposedStride(int ny, int threads) {
-  return ((ny + threads - 1) / threads + 15) / 16 * 16;
-}
+// Layout of one thread's T_t: strip-major. Strip c holds the T_t columns
+// 16c .. 16c+15 (rows 16c .. 16c+15 of the thread's part of F) for the T
+// rows i = −R .. 16·nq + R − 1 (the columns of F, nx rounded up to 16, with
+// R rows of border on either side), 16 floats per row, one row after the
+// other. Pass 1 then stores each 16×16 tile as 1 KB of consecutive lines,
+// and pass 2 reads each strip as consecutive lines, with the border rows
+// in place.
+struct TransposedLayout {
+  int strips;                 // per thread: ceil(ceil(ny/threads)/16)
+  std::ptrdiff_t strip_rows;  // 16·nq + 2R
+  TransposedLayout(int nx, int ny, int threads, int r)
+      : strips(((ny + threads - 1) / threads + 15) / 16),
+        strip_rows((nx + 15) / 16 * 16 + 2 * static_cast<std::ptrdiff_t>(r)) {}
+  std::ptrdiff_t floats_per_thread() const { return strips * strip_rows * 16; }
+  // Offset of T row i (i ≥ −R) of strip c.
+  std::ptrdiff_t at(int c, int i, int r) const { return (c * strip_rows + i + r) * 16; }
+};
 
 // Pass 1 of one thread: for every 16-float column strip q of F, the vertical
 // pass over the output rows [y0, y1), each 16×16 tile stored transposed in
-// registers into T_t (rows 16q .. 16q+15, columns 16b .. 16b+15 for block b
-// of the thread's rows). Source rows come from `src_row(row)`: F, the
+// registers into T_t (strip b, rows 16q .. 16q+15, for block b of the
+// thread's rows). Source rows come from `src_row(row)`: F, the
 // padded copy of the last row, or the border row. Columns past
 // nx and T_t columns past y1 − y0 get don't-care values.
 //
@@ -377,7 +389,7 @@ inline std::ptrdiff_t TransposedStride(int ny, int threads) {
 template <class SrcRow>
 void VerticalPassToT(int nq, int r, int y0, int y1, int halo_below, int halo_above,
                      const float* HWY_RESTRICT w, const SrcRow& src_row, float* tt,
-                     std::ptrdiff_t tt_stride, float* HWY_RESTRICT tile, const float** rows) {
+                     const TransposedLayout& layout, float* HWY_RESTRICT tile, const float** rows) {
   constexpr int kLanes = 16;
   const int n = y1 - y0, blocks = (n + kLanes - 1) / kLanes;
   for (int s = 0; s < kLanes * blocks + 2 * r; ++s) rows[s] = src_row(y0 - r + s);
@@ -389,8 +401,8 @@ void VerticalPassToT(int nq, int r, int y0, int y1, int halo_below, int halo_abo
     __m512 v[16];
     for (int k = 0; k < kLanes; ++k) v[k] = _mm512_load_ps(tile + k * kLanes);
     Transpose16(v);
-    float* o = tt + c0 * tt_stride + b * kLanes;
-    for (int k = 0; k < kLanes; ++k) _mm512_store_ps(o + k * tt_stride, v[k]);
+    float* o = tt + layout.at(b, c0, r);
+    for (int k = 0; k < kLanes; ++k) _mm512_store_ps(o + k * kLanes, v[k]);
   };
   // Block b reads the table entries [16b, 16b + 16 + 2R); the halo rows are
   // entries [R − halo_below, R) and [R + n, R + n + halo_above).
@@ -428,16 +440,14 @@ void VerticalPassToT(int nq, int r, int y0, int y1, int halo_below, int halo_abo
 // past y1. `before_strip(a, b)` is called before the strip that writes F
 // rows [a, b); the strips for which `shared(a, b)` holds are done last.
 template <class Shared, class BeforeStrip>
-void VerticalPassFromT(const float* tt, std::ptrdiff_t tt_stride, int nx, int y0, int y1,
-                       const float* HWY_RESTRICT w, int r, const float* border_row, float* field,
+void VerticalPassFromT(const float* tt, const TransposedLayout& layout, int nx, int y0, int y1,
+                       const float* HWY_RESTRICT w, int r, float* field,
                        std::ptrdiff_t stride, float* HWY_RESTRICT tile, const float** rows,
                        const Shared& shared, const BeforeStrip& before_strip) {
   constexpr int kLanes = 16;
   const int n = y1 - y0, strips = (n + kLanes - 1) / kLanes, nq = (nx + kLanes - 1) / kLanes;
-  for (int s = 0; s < kLanes * nq + 2 * r; ++s) {
-    const int row = s - r;
-    rows[s] = row < 0 || row >= nx ? border_row : tt + row * tt_stride;
-  }
+  // The table of strip 0; strip c is at column offset layout.at(c, −R, r).
+  for (int s = 0; s < kLanes * nq + 2 * r; ++s) rows[s] = tt + s * kLanes;
   const auto strip = [&](int c) {
     const int j0 = c * kLanes, height = std::min(kLanes, n - j0);
     before_strip(y0 + j0, y0 + j0 + height);
@@ -454,7 +464,7 @@ void VerticalPassFromT(const float* tt, std::ptrdiff_t tt_stride, int nx, int y0
         for (int k = 0; k < height; ++k) _mm512_mask_storeu_ps(o + k * stride, mask, v[k]);
       }
     };
-    VerticalStrip(rows, nx, nq, j0, w, r, tile, sink);
+    VerticalStrip(rows, nx, nq, static_cast<int>(layout.at(c, -r, r)), w, r, tile, sink);
   };
   const auto is_shared = [&](int c) {
     return shared(y0 + c * kLanes, y0 + std::min(n, (c + 1) * kLanes));
@@ -497,8 +507,8 @@ void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, con
   {
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
     const RowRange range(ny, thread, threads);
-    const std::ptrdiff_t tt_stride = TransposedStride(ny, threads);
-    float* tt = t + thread * hstride * tt_stride;
+    const TransposedLayout layout(nx, ny, threads, r);
+    float* tt = t + thread * layout.floats_per_thread();
     float* last_row = buffers + thread * buffer_len;
     // Rows read by thread u in pass 1.
     const auto read_lo = [&](int u) { return RowRange(ny, u, threads).y0 - r; };
@@ -546,8 +556,17 @@ void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, con
     if (range.y0 < range.y1) {
       const int halo_below = range.y0 - std::max(0, range.y0 - r);
       const int halo_above = std::min(ny, range.y1 + r) - range.y1;
-      VerticalPassToT(nq, r, range.y0, range.y1, halo_below, halo_above, w, src_row, tt, tt_stride,
+      VerticalPassToT(nq, r, range.y0, range.y1, halo_below, halo_above, w, src_row, tt, layout,
                       tile, rows);
+      // The border rows of each strip: T rows −R .. −1 and nx .. nx + R − 1
+      // (pass 1 wrote don't-care values into rows nx .. 16·nq − 1).
+      const __m512 border = _mm512_set1_ps(border_row[0]);
+      for (int c = 0; c < (n + kLanes - 1) / kLanes; ++c) {
+        for (int i = 0; i < r; ++i) {
+          _mm512_store_ps(tt + layout.at(c, i - r, r), border);
+          _mm512_store_ps(tt + layout.at(c, nx + i, r), border);
+        }
+      }
     }
     std::atomic_ref<std::uint64_t>(flags[8 * thread]).store(epoch, std::memory_order_release);
     // Pass 2: rows [a, b) of this band are shared if another thread reads them.
@@ -573,7 +592,7 @@ void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, con
       }
     };
     if (range.y0 < range.y1) {
-      VerticalPassFromT(tt, tt_stride, nx, range.y0, range.y1, w, r, border_row, field, stride,
+      VerticalPassFromT(tt, layout, nx, range.y0, range.y1, w, r, field, stride,
                         tile, rows, shared, before_strip);
     }
   }
@@ -687,12 +706,13 @@ std::ptrdiff_t row_buffer_floats(int nx, int ny, int r) {
 
 // Scratch floats: one border row of the longer padded row length, then
 // either the horizontal pass's ny rows or the threads' transposed parts of
-// the field (nx rounded up to 16 rows of TransposedStride(ny, p) floats for
-// each of p ≤ `threads` threads: at most ny + 16·threads columns in all);
-// 16 floats of slack for alignment.
-std::size_t scratch_floats(int nx, int ny, int threads) {
+// the field (TransposedLayout: strips of 16 columns, nx rounded up to 16
+// plus 2R rows each, ceil(ceil(ny/p)/16) strips for each of p ≤ `threads`
+// threads: at most ny + 16·threads columns in all); 16 floats of slack for
+// alignment.
+std::size_t scratch_floats(int nx, int ny, int threads, int r) {
   const std::ptrdiff_t sstride = padded_stride(nx), tstride = padded_stride(ny);
-  const std::ptrdiff_t trows = (nx + 15) / 16 * 16;
+  const std::ptrdiff_t trows = (nx + 15) / 16 * 16 + 2 * static_cast<std::ptrdiff_t>(r);
   return static_cast<std::size_t>(
       std::max(sstride, tstride) +
       std::max(sstride * ny, trows * (ny + 16 * static_cast<std::ptrdiff_t>(threads))) + 16);
@@ -766,7 +786,7 @@ GaussianDiffusion::GaussianDiffusion(int max_nx, int max_ny, double max_sigma_ce
   check_sigma("GaussianDiffusion", max_sigma_cells, truncation_sigmas, 0.0f);
   const int r = kernel_radius(max_sigma_cells, truncation_sigmas);
   taps_.reserve(2 * r + 1);
-  scratch_.reserve(scratch_floats(max_nx, max_ny, std::max(1, omp_get_max_threads())));
+  scratch_.reserve(scratch_floats(max_nx, max_ny, std::max(1, omp_get_max_threads()), r));
   row_pad_.reserve(static_cast<std::size_t>(omp_get_max_threads()) *
                        row_buffer_floats(max_nx, max_ny, r) +
                    16);
@@ -802,7 +822,7 @@ void GaussianDiffusion::apply(GridView field, double sigma_cells, float border,
   // Grow-only buffers: after the first call on a grid no allocation happens.
   // 16 floats of slack so that the scratch rows can start on a 64-byte line:
   // the vertical pass then loads whole cache lines.
-  const std::size_t scratch_need = scratch_floats(nx, ny, threads);
+  const std::size_t scratch_need = scratch_floats(nx, ny, threads, r);
   if (scratch_.size() < scratch_need) scratch_.resize(scratch_need);
   if (row_pad_.size() < static_cast<std::size_t>(threads * pad_len + 16)) {
     row_pad_.resize(threads * pad_len + 16);
