@@ -376,9 +376,9 @@ struct TransposedLayout {
 // Pass 1 of one thread: for every 16-float column strip q of F, the vertical
 // pass over the output rows [y0, y1), each 16×16 tile stored transposed in
 // registers into T_t (strip b, rows 16q .. 16q+15, for block b of the
-// thread's rows). Source rows come from `src_row(row)`: F, the
-// padded copy of the last row, or the border row. Columns past
-// nx and T_t columns past y1 − y0 get don't-care values.
+// thread's rows). Source rows come from `src_row(row)`: F, the copies of
+// the thread's shared rows and of the last row, or the border row. Columns
+// past nx and T_t columns past y1 − y0 get don't-care values.
 //
 // The `halo_below` rows under y0 and `halo_above` rows from y1 on are other
 // threads' rows of F, last written by their cores: each of their lines is a
@@ -413,7 +413,9 @@ void VerticalPassToT(int nq, int r, int y0, int y1, int halo_below, int halo_abo
   for (int b = 0; b < blocks; ++b) interior += reads_halo(b) ? 0 : 1;
   // Halo line k: row entry halo_entry(k / nq), column strip k % nq.
   const int halo_rows = halo_below + halo_above, halo_lines = halo_rows * nq;
-  const auto halo_entry = [&](int h) { return h < halo_below ? r - halo_below + h : r + n + h - halo_below; };
+  const auto halo_entry = [&](int h) {
+    return h < halo_below ? r - halo_below + h : r + n + h - halo_below;
+  };
   const int per_block = interior > 0 ? (halo_lines + interior * nq - 1) / (interior * nq) : 0;
   int next_line = 0;
   for (int q = 0; q < nq; ++q) {
@@ -433,8 +435,8 @@ void VerticalPassToT(int nq, int r, int y0, int y1, int halo_below, int halo_abo
   }
 }
 
-// Pass 2 of one thread: the vertical pass on T_t (nx rows, border rows
-// outside), F(i, j) = Σ_m w_m · T_t(i+m−R, j − y0), strip by strip of 16
+// Pass 2 of one thread: the vertical pass on T_t (nx rows, and the border
+// rows on either side in place), F(i, j) = Σ_m w_m · T_t(i+m−R, j − y0), strip by strip of 16
 // T_t columns (16 rows of F), each tile transposed back in registers into
 // rows j, columns i of `field`, masking the columns past nx and the rows
 // past y1. `before_strip(a, b)` is called before the strip that writes F
@@ -693,8 +695,8 @@ float* align_to_line(float* p) {
 // Per-thread row buffer: a padded row with a vector of slack, or, for the
 // AVX-512 paths, a tile of 16-float columns (unaligned views) or a padded
 // copy of the field's last row, copies of up to 2R of the thread's own
-// rows and the row table of one strip (aligned fields); rounded to whole cache lines so that every
-// thread's buffer is aligned.
+// rows and the row table of one strip (aligned fields); rounded to whole
+// cache lines so that every thread's buffer is aligned.
 std::ptrdiff_t row_buffer_floats(int nx, int ny, int r) {
   const std::ptrdiff_t cols = (nx + 15) / 16 * 16;
   const std::ptrdiff_t tile = 16 * (cols + 2 * r + 16) + 16 * cols;
