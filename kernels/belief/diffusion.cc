@@ -435,11 +435,11 @@ void VerticalPassToT(int nq, int r, int y0, int y1, int halo_below, int halo_abo
   }
 }
 
-// Pass 2 of one thread: the vertical pass on T_t (nx rows, and the border
-// rows on either side in place), F(i, j) = Σ_m w_m · T_t(i+m−R, j − y0), strip by strip of 16
-// T_t columns (16 rows of F), each tile transposed back in registers into
-// rows j, columns i of `field`, masking the columns past nx and the rows
-// past y1. `before_strip(a, b)` is called before the strip that writes F
+// Pass 2 of one thread: the vertical pass on T_t (nx rows, with the border
+// rows on either side in place), F(i, j) = Σ_m w_m · T_t(i+m−R, j − y0),
+// strip by strip of 16 T_t columns (16 rows of F), each tile transposed
+// back in registers into rows j, columns i of `field`, masking the columns
+// past nx and the rows past y1. `before_strip(a, b)` is called before the strip that writes F
 // rows [a, b); the strips for which `shared(a, b)` holds are done last.
 template <class Shared, class BeforeStrip>
 void VerticalPassFromT(const float* tt, const TransposedLayout& layout, int nx, int y0, int y1,
