@@ -64,9 +64,7 @@ class CallTimes {
   }
   void report(benchmark::State& state) {
     if (times_.empty()) return;
-    const auto mid = times_.begin() + static_cast<std::ptrdiff_t>((times_.size() - 1) / 2);
-    std::nth_element(times_.begin(), mid, times_.end());
-    state.counters["median_us"] = 1e6 * *mid;
+    state.counters["median_us"] = 1e6 * spot::bench::quantile(times_, times_.size(), 0.5);
   }
 
  private:

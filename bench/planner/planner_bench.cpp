@@ -219,15 +219,9 @@ void BM_PlannerCycle(benchmark::State& state, int cells, int threads) {
   state.counters["yaw_us"] = mean_us(sum.yaw);
   state.counters["total_us"] = mean_us(sum.total);
   if (k > 0) {
-    const std::size_t rank = std::min(k - 1, static_cast<std::size_t>(std::ceil(0.99 * k)) - 1);
-    std::nth_element(wall.begin(), wall.begin() + static_cast<std::ptrdiff_t>(rank),
-                     wall.begin() + static_cast<std::ptrdiff_t>(k));
-    state.counters["p99_us"] = 1e6 * wall[rank];
+    state.counters["p99_us"] = 1e6 * spot::bench::quantile(wall, k, 0.99);
     // The median (the SPEC 6.2 target is on it; the reported time is the mean).
-    const std::size_t mid = (k - 1) / 2;
-    std::nth_element(wall.begin(), wall.begin() + static_cast<std::ptrdiff_t>(mid),
-                     wall.begin() + static_cast<std::ptrdiff_t>(k));
-    state.counters["median_us"] = 1e6 * wall[mid];
+    state.counters["median_us"] = 1e6 * spot::bench::quantile(wall, k, 0.5);
   }
   state.counters["replanned"] = static_cast<double>(replanned) / n;
   state.counters["opt_iterations"] = static_cast<double>(opt_iterations) / n;
