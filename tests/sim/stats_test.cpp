@@ -217,10 +217,11 @@ TEST(BootstrapMean, WidthMatchesNormalTheoryAndShrinksWithN) {
   for (int n : {50, 200, 800}) {
     const std::vector<double> v = normal_sample(n, -1.0, 3.0, 100 + n);
     const Interval ci = bootstrap_mean_interval(v);
-    const double expected = 2.0 * 1.959963984540054 * sd_of(v) / std::sqrt(n);
-    EXPECT_NEAR((ci.hi - ci.lo) / expected, 1.0, 0.15) << n;
-    // Roughly centred on the sample mean.
-    EXPECT_NEAR((ci.lo + ci.hi) / 2.0, mean_of(v), 0.15 * expected) << n;
+    const double half = 1.959963984540054 * sd_of(v) / std::sqrt(n);
+    EXPECT_NEAR((ci.hi - ci.lo) / (2.0 * half), 1.0, 0.15) << n;
+    // Each side ≈ 1.96·sd/√n (a 90 % lower limit would be 1.645·sd/√n).
+    EXPECT_NEAR((mean_of(v) - ci.lo) / half, 1.0, 0.12) << n;
+    EXPECT_NEAR((ci.hi - mean_of(v)) / half, 1.0, 0.12) << n;
   }
   const Interval small = bootstrap_mean_interval(normal_sample(20, 0.0, 1.0, 3));
   const Interval large = bootstrap_mean_interval(normal_sample(320, 0.0, 1.0, 3));
@@ -229,6 +230,35 @@ TEST(BootstrapMean, WidthMatchesNormalTheoryAndShrinksWithN) {
   const std::vector<double> v = normal_sample(100, 0.0, 1.0, 11);
   const Interval i95 = bootstrap_mean_interval(v), i50 = bootstrap_mean_interval(v, 1, 2000, 0.5);
   EXPECT_LT(i50.hi - i50.lo, 0.5 * (i95.hi - i95.lo));
+}
+
+// The quantile rule of stats.hpp, replayed step by step: resample i draws
+// index ⌊u·n⌋ from Rng(seed).uniform(); the limits are the 50th and 1950th
+// smallest of the 2000 resample means (R = 99, level 0.9: the 5th and 95th).
+Interval replay_bootstrap(const std::vector<double>& v, std::uint64_t seed, int resamples,
+                          int lo_rank, int hi_rank) {
+  Rng rng(seed);
+  std::vector<double> means;
+  for (int r = 0; r < resamples; ++r) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      sum += v[static_cast<std::size_t>(rng.uniform() * static_cast<double>(v.size()))];
+    means.push_back(sum / static_cast<double>(v.size()));
+  }
+  std::sort(means.begin(), means.end());
+  return {means[static_cast<std::size_t>(lo_rank - 1)], means[static_cast<std::size_t>(hi_rank - 1)]};
+}
+
+TEST(BootstrapMean, NearestRankOnSortedResampleMeans) {
+  const std::vector<double> v = normal_sample(15, 0.0, 1.0, 21);
+  const Interval got = bootstrap_mean_interval(v, 3);
+  const Interval want = replay_bootstrap(v, 3, 2000, 50, 1950);
+  EXPECT_EQ(got.lo, want.lo);
+  EXPECT_EQ(got.hi, want.hi);
+  const Interval got90 = bootstrap_mean_interval(v, 4, 99, 0.9);
+  const Interval want90 = replay_bootstrap(v, 4, 99, 5, 95);  // ⌈0.05·99⌉, ⌈0.95·99⌉
+  EXPECT_EQ(got90.lo, want90.lo);
+  EXPECT_EQ(got90.hi, want90.hi);
 }
 
 TEST(BootstrapMean, DegenerateSamplesAndNaN) {
@@ -350,6 +380,14 @@ TEST(PooledRatio, DegenerateAndErrors) {
   EXPECT_DOUBLE_EQ(r.value, 0.5);
   EXPECT_EQ(r.ci.lo, 0.5);
   EXPECT_EQ(r.ci.hi, 0.5);
+  // A unit with den 0 but num > 0: resamples of only that unit (Σden = 0,
+  // a quarter of them) are left out, not counted as +inf. The others give
+  // 2/2 = 1 (half) or 2/4 = 0.5 (a quarter).
+  const std::vector<double> num2 = {1.0, 1.0}, den2 = {0.0, 2.0};
+  const Ratio r2 = pooled_ratio(num2, den2);
+  EXPECT_DOUBLE_EQ(r2.value, 1.0);
+  EXPECT_EQ(r2.ci.lo, 0.5);
+  EXPECT_EQ(r2.ci.hi, 1.0);
   const std::vector<double> three = {1.0, 2.0, 3.0};
   EXPECT_THROW(pooled_ratio(three, ones), InvalidArgument);
   EXPECT_THROW(pooled_ratio(ones, ones, 1, 0), InvalidArgument);
