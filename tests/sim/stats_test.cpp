@@ -32,7 +32,8 @@ TEST(WilsonInterval, MatchesIndependentValues) {
       {8, 10, 0.49016247153664183, 0.94331784854562473},
       {0, 10, 0.0, 0.2775327998628892},
       {10, 10, 0.72246720013711074, 1.0},
-      // Newcombe (1998, Stat. Med. 17:857, Table I): 81/263 → 0.2553 to 0.3662.
+      // Quoted (not re-checked against the paper) as Newcombe (1998, Stat. Med.
+      // 17:857) Table I: 81/263 → 0.2553 to 0.3662.
       {81, 263, 0.25528851987827422, 0.36620957698280004},
       {15, 148, 0.062386399530736297, 0.16048724172330803},
       {1, 29, 0.0061132142927626532, 0.17175521879320288},
@@ -114,11 +115,13 @@ void table(int both, int only_a, int only_b, int neither, std::vector<std::uint8
 }
 
 TEST(PairedSuccess, CountsAndPublishedNewcombeExample) {
-  // Fagerland, Lydersen & Laake (2017), §8.5 (Cavo et al. 2012), R
-  // contingencytables::Newcombe_square_and_add_CI_paired_2x2 on
-  // [[59, 6], [16, 80]]: estimate −0.0621, 95 % CI −0.1186 to −0.0046. (With
-  // the unadjusted φ the limits would be −0.1174 and −0.0059.) Full-precision
-  // limits from an independent Python implementation of the same formula.
+  // The worked example of Fagerland, Lydersen & Laake (2017, ch. 8; Cavo et
+  // al. 2012) as printed by the tests of R contingencytables::
+  // Newcombe_square_and_add_CI_paired_2x2: estimate −0.0621, 95 % CI −0.1186
+  // to −0.0046. The counts [[59, 6], [16, 80]] are not in that printout; they
+  // give the estimate −10/161 and both printed limits (with the unadjusted φ
+  // the limits would be −0.1174 and −0.0059). Full-precision limits from an
+  // independent Python implementation of the formula in stats.hpp.
   std::vector<std::uint8_t> a, b;
   table(59, 6, 16, 80, a, b);
   const PairedSuccess r = paired_success(a, b);

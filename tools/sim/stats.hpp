@@ -82,8 +82,9 @@ PairedDifference paired_difference(std::span<const double> a, std::span<const do
 // where, with A = both·neither − only_a·only_b and M the product of the four
 // margins, φ = (A − n/2)/√M if A > n/2, 0 if 0 ≤ A ≤ n/2, A/√M if A < 0, and
 // 0 when M = 0 (the form of Fagerland, Lydersen & Laake, "Statistical
-// Analysis of Contingency Tables", 2017, §8.5, R contingencytables::
-// Newcombe_square_and_add_CI_paired_2x2). mcnemar_p = mcnemar_exact_p(only_a,
+// Analysis of Contingency Tables", 2017, ch. 8, as in R contingencytables::
+// Newcombe_square_and_add_CI_paired_2x2; it reproduces their published
+// example, the plain φ = A/√M does not). mcnemar_p = mcnemar_exact_p(only_a,
 // only_b). No pairs → difference, ci and mcnemar_p NaN. Throws unless a and
 // b have the same length.
 struct PairedSuccess {
