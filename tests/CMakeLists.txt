@@ -10,6 +10,8 @@ foreach(src IN LISTS SPOT_TEST_SOURCES)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/common/lsan_suppressions.cc)
   target_compile_options(${name} PRIVATE ${SPOT_WARNINGS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+  # Where the tests find files of the source tree (golden results, scenarios).
+  target_compile_definitions(${name} PRIVATE SPOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE spot::spot spot_tools GTest::gtest GTest::gtest_main
                         SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial embree)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST

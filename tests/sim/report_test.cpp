@@ -371,14 +371,15 @@ TEST(WriteResults, WritesJsonCsvAndReport) {
   std::getline(lines, header);
   EXPECT_EQ(header,
             "scenario,method,trial,seed,outcome,success,encounters,lead_time_s,coverage_ratio,path_length_m,"
-            "flight_time_s,min_dynamic_clearance_m,planner_ms_median,planner_ms_p99");
+            "flight_time_s,min_dynamic_clearance_m,planner_ms_median,planner_ms_p99,lead_possible_s,"
+            "coverage_possible_ratio,missed_lead_s");
   int rows = 0;
   while (std::getline(lines, line)) {
     ++rows;
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 13) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
   }
   EXPECT_EQ(rows, static_cast<int>(r.trials.size()));
-  EXPECT_NE(csv.find("street,spot,0,1000,success,1,1,1,0.2,10,8,1,1,2\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("street,spot,0,1000,success,1,1,1,0.2,10,8,1,1,2,,,\n"), std::string::npos) << csv;
   EXPECT_NE(csv.find("street,spot,3,1003,timeout,0,0,,,"), std::string::npos) << csv;  // NaN: empty
 
   const std::string md = read_text(dir / "report.md");

@@ -94,9 +94,8 @@ TEST(Builtin, UnknownNameIsNamed) {
 // The embedded text is the file in the source tree (the configure step
 // regenerates it when a file changes).
 TEST(Builtin, EmbeddedTextMatchesTheSourceFiles) {
-  const std::filesystem::path dir =
-      std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "tools/sim/scenarios";
-  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << "source tree not found at " << dir;
+  const std::filesystem::path dir = std::filesystem::path(SPOT_SOURCE_DIR) / "tools/sim/scenarios";
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
   for (const std::string& name : builtin_scenario_names()) {
     const std::filesystem::path file = dir / (name + ".yaml");
     std::ifstream in(file);

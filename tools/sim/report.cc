@@ -49,6 +49,83 @@ void push_finite(std::vector<double>& v, double x) {
   if (std::isfinite(x)) v.push_back(x);
 }
 
+// The fields of MethodSummary from the intervals on (over `group`'s trials).
+void add_intervals_and_bound(MethodSummary& s, const std::vector<const TrialRecord*>& group) {
+  int successes = 0;
+  std::vector<double> lead, coverage, lead_possible, coverage_possible, missed;
+  std::vector<double> eff_num, eff_den, cov_num, cov_den;
+  s.encounters = 0;
+  for (const TrialRecord* r : group) {
+    const TrialMetrics& m = r->metrics;
+    successes += m.success ? 1 : 0;
+    s.encounters += m.encounters;
+    if (m.encounters > 0) {
+      push_finite(lead, m.lead_time);
+      push_finite(coverage, m.coverage);
+      push_finite(lead_possible, m.lead_possible);
+      push_finite(coverage_possible, m.coverage_possible);
+    }
+    for (const Encounter& e : m.encounter_list) {
+      if (std::isnan(e.lead_possible)) continue;
+      missed.push_back(e.lead_possible - e.lead);
+      if (e.lead_possible > kEfficiencyMinLead) {
+        eff_num.push_back(e.lead);
+        eff_den.push_back(e.lead_possible);
+      }
+      if (e.within_detectable > 0.0) {
+        cov_num.push_back(e.within_detected);
+        cov_den.push_back(e.within_detectable);
+      }
+    }
+  }
+  s.success_ci = wilson_interval(successes, static_cast<int>(group.size()));
+  s.lead_time_ci = bootstrap_mean_interval(lead);
+  s.coverage_ci = bootstrap_mean_interval(coverage);
+  s.lead_possible_s = mean_of(lead_possible);
+  s.lead_possible_ci = bootstrap_mean_interval(lead_possible);
+  s.coverage_possible_ratio = mean_of(coverage_possible);
+  s.coverage_possible_ci = bootstrap_mean_interval(coverage_possible);
+  s.missed_lead_s = mean_of(missed);
+  s.camera_efficiency = pooled_ratio(eff_num, eff_den);
+  s.coverage_efficiency = pooled_ratio(cov_num, cov_den);
+}
+
+// SPOT against `b` over the trials of `scenarios` with the same (scenario,
+// trial index).
+PairedComparison compare(const std::vector<TrialRecord>& trials, const std::vector<std::string>& scenarios,
+                         const std::string& a, const std::string& b) {
+  std::map<std::pair<std::string, int>, const TrialRecord*> of_b;
+  for (const TrialRecord& r : trials)
+    if (r.method == b) of_b[{r.scenario, r.trial}] = &r;
+  std::vector<std::uint8_t> success_a, success_b;
+  std::vector<double> lead_a, lead_b, cov_a, cov_b, lp_a, lp_b, cp_a, cp_b;
+  for (const TrialRecord& r : trials) {
+    if (r.method != a || std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end()) continue;
+    const auto it = of_b.find({r.scenario, r.trial});
+    if (it == of_b.end()) continue;
+    const TrialMetrics &ma = r.metrics, &mb = it->second->metrics;
+    success_a.push_back(ma.success ? 1 : 0);
+    success_b.push_back(mb.success ? 1 : 0);
+    lead_a.push_back(ma.lead_time);
+    lead_b.push_back(mb.lead_time);
+    cov_a.push_back(ma.coverage);
+    cov_b.push_back(mb.coverage);
+    lp_a.push_back(ma.lead_possible);
+    lp_b.push_back(mb.lead_possible);
+    cp_a.push_back(ma.coverage_possible);
+    cp_b.push_back(mb.coverage_possible);
+  }
+  PairedComparison c;
+  c.a = a;
+  c.b = b;
+  c.success = paired_success(success_a, success_b);
+  c.lead_time = paired_difference(lead_a, lead_b);
+  c.coverage = paired_difference(cov_a, cov_b);
+  c.lead_possible = paired_difference(lp_a, lp_b);
+  c.coverage_possible = paired_difference(cp_a, cp_b);
+  return c;
+}
+
 MethodSummary summarize_group(const std::vector<const TrialRecord*>& group) {
   MethodSummary s;
   s.trials = static_cast<int>(group.size());
@@ -83,6 +160,7 @@ MethodSummary summarize_group(const std::vector<const TrialRecord*>& group) {
   s.flight_time_s = mean_of(flight);
   s.planner_ms_median = mean_of(planner_median);
   s.planner_ms_p99 = mean_of(planner_p99);
+  add_intervals_and_bound(s, group);
   return s;
 }
 
@@ -144,6 +222,8 @@ std::size_t index_in(const std::vector<std::string>& names, const std::string& n
 // JSON has no NaN or infinity: both are written as null.
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
+json interval_json(const Interval& i) { return json::array({number(i.lo), number(i.hi)}); }
+
 json summary_json(const MethodSummary& s) {
   return json{{"trials", s.trials},
               {"success_ratio", number(s.success_ratio)},
@@ -158,11 +238,57 @@ json summary_json(const MethodSummary& s) {
               {"planner_ms_median", number(s.planner_ms_median)},
               {"planner_ms_p99", number(s.planner_ms_p99)},
               {"collisions", s.collisions},
-              {"timeouts", s.timeouts}};
+              {"timeouts", s.timeouts},
+              {"success_ci", interval_json(s.success_ci)},
+              {"lead_time_ci", interval_json(s.lead_time_ci)},
+              {"coverage_ci", interval_json(s.coverage_ci)},
+              {"encounters", s.encounters},
+              {"lead_possible_s", number(s.lead_possible_s)},
+              {"lead_possible_ci", interval_json(s.lead_possible_ci)},
+              {"coverage_possible_ratio", number(s.coverage_possible_ratio)},
+              {"coverage_possible_ci", interval_json(s.coverage_possible_ci)},
+              {"missed_lead_s", number(s.missed_lead_s)},
+              {"camera_efficiency", number(s.camera_efficiency.value)},
+              {"camera_efficiency_ci", interval_json(s.camera_efficiency.ci)},
+              {"camera_efficiency_encounters", s.camera_efficiency.units},
+              {"coverage_efficiency", number(s.coverage_efficiency.value)},
+              {"coverage_efficiency_ci", interval_json(s.coverage_efficiency.ci)}};
+}
+
+json paired_difference_json(const PairedDifference& d) {
+  return json{{"pairs", d.pairs},          {"mean", number(d.mean)}, {"ci", interval_json(d.ci)},
+              {"plus", d.plus},            {"minus", d.minus},       {"ties", d.ties},
+              {"sign_test_p", number(d.sign_p)}};
+}
+
+json paired_json(const PairedComparison& c) {
+  return json{{"a", c.a},
+              {"b", c.b},
+              {"success", {{"pairs", c.success.pairs},
+                           {"both", c.success.both},
+                           {"only_a", c.success.only_a},
+                           {"only_b", c.success.only_b},
+                           {"neither", c.success.neither},
+                           {"difference", number(c.success.difference)},
+                           {"ci", interval_json(c.success.ci)},
+                           {"mcnemar_p", number(c.success.mcnemar_p)}}},
+              {"lead_time_s", paired_difference_json(c.lead_time)},
+              {"coverage_ratio", paired_difference_json(c.coverage)},
+              {"lead_possible_s", paired_difference_json(c.lead_possible)},
+              {"coverage_possible_ratio", paired_difference_json(c.coverage_possible)}};
 }
 
 json trial_json(const TrialRecord& r) {
   const TrialMetrics& m = r.metrics;
+  json encounters = json::array();
+  for (const Encounter& e : m.encounter_list)
+    encounters.push_back({{"obstacle", e.obstacle},
+                          {"t_enter_s", e.t_enter},
+                          {"lead_s", e.lead},
+                          {"lead_possible_s", number(e.lead_possible)},
+                          {"within_s", e.within},
+                          {"within_detected_s", e.within_detected},
+                          {"within_detectable_s", number(e.within_detectable)}});
   return json{{"scenario", r.scenario},
               {"method", r.method},
               {"trial", r.trial},
@@ -178,7 +304,12 @@ json trial_json(const TrialRecord& r) {
               {"planner_ms_median", number(m.planner_time_median * 1e3)},
               {"planner_ms_p99", number(m.planner_time_p99 * 1e3)},
               {"planner_ms_max", number(m.planner_time_max * 1e3)},
-              {"first_detection_sample", m.first_detection_sample}};
+              {"first_detection_sample", m.first_detection_sample},
+              {"lead_possible_s", number(m.lead_possible)},
+              {"coverage_possible_ratio", number(m.coverage_possible)},
+              {"missed_lead_s", number(m.missed_lead)},
+              {"first_detectable_sample", m.first_detectable_sample},
+              {"encounter_list", encounters}};
 }
 
 // Reads results.json back; every error names the source and the key path.
@@ -257,6 +388,24 @@ class JsonReader {
     return out;
   }
 
+  // Keys added after the first schema (the opportunity bound, intervals):
+  // optional, so results of older runs still read (as NaN / empty).
+  double optional_real(const json& parent, const std::string& path, const std::string& key) const {
+    return parent.is_object() && parent.contains(key) ? real(parent, path, key) : kNaN;
+  }
+
+  Interval interval(const json& parent, const std::string& path, const std::string& key) const {
+    if (!parent.contains(key)) return {};
+    const json& v = field(parent, path, key);
+    if (!v.is_array() || v.size() != 2) fail(join(path, key), "must be an array [lo, hi]");
+    Interval i;
+    for (int k = 0; k < 2; ++k) {
+      if (!v[k].is_null() && !v[k].is_number()) fail(join(path, key), "must hold numbers or null");
+      (k == 0 ? i.lo : i.hi) = v[k].is_null() ? kNaN : v[k].get<double>();
+    }
+    return i;
+  }
+
   static std::string join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
   }
@@ -279,6 +428,21 @@ class JsonReader {
     s.planner_ms_p99 = real(j, path, "planner_ms_p99");
     s.collisions = integer(j, path, "collisions");
     s.timeouts = integer(j, path, "timeouts");
+    s.success_ci = interval(j, path, "success_ci");
+    s.lead_time_ci = interval(j, path, "lead_time_ci");
+    s.coverage_ci = interval(j, path, "coverage_ci");
+    s.encounters = j.contains("encounters") ? integer(j, path, "encounters") : 0;
+    s.lead_possible_s = optional_real(j, path, "lead_possible_s");
+    s.lead_possible_ci = interval(j, path, "lead_possible_ci");
+    s.coverage_possible_ratio = optional_real(j, path, "coverage_possible_ratio");
+    s.coverage_possible_ci = interval(j, path, "coverage_possible_ci");
+    s.missed_lead_s = optional_real(j, path, "missed_lead_s");
+    s.camera_efficiency.value = optional_real(j, path, "camera_efficiency");
+    s.camera_efficiency.ci = interval(j, path, "camera_efficiency_ci");
+    s.camera_efficiency.units =
+        j.contains("camera_efficiency_encounters") ? integer(j, path, "camera_efficiency_encounters") : 0;
+    s.coverage_efficiency.value = optional_real(j, path, "coverage_efficiency");
+    s.coverage_efficiency.ci = interval(j, path, "coverage_efficiency_ci");
     return s;
   }
 
@@ -314,6 +478,32 @@ class JsonReader {
         fail(join(path, "first_detection_sample") + "[" + std::to_string(i) + "]", "must be an integer");
       m.first_detection_sample.push_back(first[i].get<int>());
     }
+    m.lead_possible = optional_real(j, path, "lead_possible_s");
+    m.coverage_possible = optional_real(j, path, "coverage_possible_ratio");
+    m.missed_lead = optional_real(j, path, "missed_lead_s");
+    if (j.contains("first_detectable_sample")) {
+      const json& fd = array(j, path, "first_detectable_sample");
+      for (std::size_t i = 0; i < fd.size(); ++i) {
+        if (!fd[i].is_number_integer())
+          fail(join(path, "first_detectable_sample") + "[" + std::to_string(i) + "]", "must be an integer");
+        m.first_detectable_sample.push_back(fd[i].get<int>());
+      }
+    }
+    if (j.contains("encounter_list")) {
+      const json& list = array(j, path, "encounter_list");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string at = join(path, "encounter_list") + "[" + std::to_string(i) + "]";
+        Encounter e;
+        e.obstacle = integer(list[i], at, "obstacle");
+        e.t_enter = real(list[i], at, "t_enter_s");
+        e.lead = real(list[i], at, "lead_s");
+        e.lead_possible = real(list[i], at, "lead_possible_s");
+        e.within = real(list[i], at, "within_s");
+        e.within_detected = real(list[i], at, "within_detected_s");
+        e.within_detectable = real(list[i], at, "within_detectable_s");
+        m.encounter_list.push_back(e);
+      }
+    }
     return r;
   }
 
@@ -339,6 +529,19 @@ std::string fixed(double x, int decimals) {
 }
 
 std::string percent(double ratio, int decimals = 1) { return fixed(ratio * 100.0, decimals); }
+
+// "x [lo, hi]" with `scale` applied; "n/a" for NaN.
+std::string with_ci(double x, const Interval& ci, int decimals, double scale = 1.0) {
+  if (std::isnan(x)) return "n/a";
+  return fixed(x * scale, decimals) + " [" + fixed(ci.lo * scale, decimals) + ", " + fixed(ci.hi * scale, decimals) +
+         "]";
+}
+
+std::string p_value(double p) {
+  if (std::isnan(p)) return "n/a";
+  return p < 0.001 ? std::string("< 0.001") : fixed(p, 3);
+}
+
 
 std::string with_sd(double mean, double sd, int decimals, double scale = 1.0) {
   if (std::isnan(mean)) return "n/a";
@@ -431,7 +634,8 @@ void write_file(const std::filesystem::path& path, const std::string& text) {
 std::string results_csv(const Results& results) {
   std::ostringstream out;
   out << "scenario,method,trial,seed,outcome,success,encounters,lead_time_s,coverage_ratio,"
-         "path_length_m,flight_time_s,min_dynamic_clearance_m,planner_ms_median,planner_ms_p99\n";
+         "path_length_m,flight_time_s,min_dynamic_clearance_m,planner_ms_median,planner_ms_p99,"
+         "lead_possible_s,coverage_possible_ratio,missed_lead_s\n";
   for (const TrialRecord& r : results.trials) {
     const TrialMetrics& m = r.metrics;
     out << csv_text(r.scenario) << ',' << csv_text(r.method) << ',' << r.trial << ',' << r.seed << ','
@@ -439,9 +643,51 @@ std::string results_csv(const Results& results) {
         << csv_number(m.lead_time) << ',' << csv_number(m.coverage) << ','
         << csv_number(m.path_length) << ',' << csv_number(m.flight_time) << ','
         << csv_number(m.min_dynamic_clearance) << ',' << csv_number(m.planner_time_median * 1e3)
-        << ',' << csv_number(m.planner_time_p99 * 1e3) << '\n';
+        << ',' << csv_number(m.planner_time_p99 * 1e3) << ',' << csv_number(m.lead_possible) << ','
+        << csv_number(m.coverage_possible) << ',' << csv_number(m.missed_lead) << '\n';
   }
   return out.str();
+}
+
+// The opportunity-bound table and the paired comparisons of one block
+// (a scenario, or "average" with its summaries).
+void bound_and_paired_markdown(std::ostringstream& md, const Results& results,
+                               const std::map<std::string, MethodSummary>& per_method, const std::string& key) {
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string& method : results.method_order) {
+    const auto it = per_method.find(method);
+    if (it == per_method.end()) continue;
+    const MethodSummary& s = it->second;
+    rows.push_back({method_display_name(method), with_ci(s.success_ratio, s.success_ci, 0, 100.0),
+                    std::to_string(s.encounters), with_ci(s.lead_time_s, s.lead_time_ci, 2),
+                    with_ci(s.lead_possible_s, s.lead_possible_ci, 2),
+                    with_ci(s.camera_efficiency.value, s.camera_efficiency.ci, 2), fixed(s.missed_lead_s, 2),
+                    with_ci(s.coverage_ratio, s.coverage_ci, 1, 100.0),
+                    with_ci(s.coverage_possible_ratio, s.coverage_possible_ci, 1, 100.0),
+                    with_ci(s.coverage_efficiency.value, s.coverage_efficiency.ci, 2)});
+  }
+  md << markdown_table({"method", "success % [Wilson 95 %]", "encounters", "lead s [95 %]", "possible lead s [95 %]",
+                        "camera efficiency [95 %]", "missed s", "coverage % [95 %]", "possible coverage % [95 %]",
+                        "coverage efficiency [95 %]"},
+                       rows)
+     << '\n';
+  const auto pit = results.paired.find(key);
+  if (pit == results.paired.end() || pit->second.empty()) return;
+  rows.clear();
+  for (const PairedComparison& c : pit->second) {
+    rows.push_back({method_display_name(c.a) + " − " + method_display_name(c.b), std::to_string(c.success.pairs),
+                    with_ci(c.success.difference, c.success.ci, 0, 100.0) + " (p " + p_value(c.success.mcnemar_p) + ")",
+                    with_ci(c.lead_time.mean, c.lead_time.ci, 2) + " (p " + p_value(c.lead_time.sign_p) + ")",
+                    with_ci(c.lead_possible.mean, c.lead_possible.ci, 2),
+                    with_ci(c.coverage.mean, c.coverage.ci, 1, 100.0) + " (p " + p_value(c.coverage.sign_p) + ")",
+                    with_ci(c.coverage_possible.mean, c.coverage_possible.ci, 1, 100.0)});
+  }
+  md << "Paired differences (same world and seed; 95 % intervals; p: McNemar for success, sign test "
+        "otherwise):\n\n"
+     << markdown_table({"pair", "pairs", "success points", "lead s", "possible lead s (vantage)", "coverage points",
+                        "possible coverage points"},
+                       rows)
+     << '\n';
 }
 
 std::string report_markdown(const Results& results) {
@@ -452,7 +698,14 @@ std::string report_markdown(const Results& results) {
         "entry within d_f of the UAV (0 when not detected before), mean over encounters, then "
         "mean ± sd over the trials with an encounter. Coverage: share of the time within d_f "
         "during which the pedestrian was detected. Path length and flight time: successful "
-        "trials only.\n\n";
+        "trials only.\n\n"
+        "Opportunity bound (docs/simulator.md): the same detection rule with a 360° field of view "
+        "from the flown camera positions. Possible lead and coverage: what that camera would have "
+        "achieved; camera efficiency: Σ lead / Σ possible lead over encounters with a possible "
+        "lead > 0.2 s; missed s: mean possible − achieved lead per encounter. Verdict: "
+        "geometry-bound (possible lead < 0.5 s for every method), trajectory-bound (a paired "
+        "interval of the possible lead excludes 0), camera-bound (a method's camera efficiency "
+        "< 0.8), or none.\n\n";
 
   md << "## Averaged over " << joined(results.average_over, ", ") << ", next to the paper's Table II\n\n";
   {
@@ -478,6 +731,9 @@ std::string report_markdown(const Results& results) {
                          rows)
        << "\nMeans over the scenarios of the per-scenario values (counts summed).\n\n"
        << "![Table II: ours against the paper](table2.png)\n\n";
+    md << "Opportunity bound and intervals over the pooled trials of " << joined(results.average_over, ", ")
+       << ":\n\n";
+    bound_and_paired_markdown(md, results, results.average, "average");
   }
 
   for (const std::string& scenario : results.scenario_order) {
@@ -503,12 +759,14 @@ std::string report_markdown(const Results& results) {
                           "planner ms p99"},
                          rows)
        << '\n';
+    md << "Opportunity bound — verdict: **" << verdict(results, scenario) << "**\n\n";
+    bound_and_paired_markdown(md, results, sit->second, scenario);
     for (const std::string& method : results.method_order) {
       if (!sit->second.count(method)) continue;
       md << "![" << scenario << ", " << method_display_name(method) << "](" << scenario << '_'
          << method << ".png)\n";
     }
-    md << '\n';
+    md << "![" << scenario << ": achieved against possible lead](" << scenario << "_bound.png)\n\n";
   }
 
   md << "## Configuration\n\n```json\n" << results.config.dump(2) << "\n```\n\n"
@@ -535,6 +793,7 @@ std::string method_display_name(const std::string& method) {
   if (method == "spot_star") return "SPOT*";
   if (method == "ego") return "EGO";
   if (method == "aasa") return "AASA";
+  if (method == "omni") return "omni (ref.)";
   return method;
 }
 
@@ -581,9 +840,54 @@ Results summarize(std::vector<TrialRecord> trials, nlohmann::json config,
       const auto it = per_method.find(method);
       if (it != per_method.end()) parts.push_back(&it->second);
     }
-    if (!parts.empty()) results.average[method] = average_of(parts);
+    if (!parts.empty()) {
+      MethodSummary& a = results.average[method] = average_of(parts);
+      std::vector<const TrialRecord*> pooled;
+      for (const TrialRecord& r : results.trials)
+        if (r.method == method && std::find(results.average_over.begin(), results.average_over.end(), r.scenario) !=
+                                      results.average_over.end())
+          pooled.push_back(&r);
+      add_intervals_and_bound(a, pooled);
+    }
+  }
+
+  // SPOT against the competitors (omni is a reference, not a competitor).
+  static const std::vector<std::string> competitors = {"spot_star", "ego", "aasa"};
+  const auto has = [&](const std::string& m) {
+    return std::find(results.method_order.begin(), results.method_order.end(), m) != results.method_order.end();
+  };
+  if (has("spot")) {
+    for (const std::string& b : competitors) {
+      if (!has(b)) continue;
+      for (const std::string& scenario : results.scenario_order)
+        results.paired[scenario].push_back(compare(results.trials, {scenario}, "spot", b));
+      results.paired["average"].push_back(compare(results.trials, results.average_over, "spot", b));
+    }
   }
   return results;
+}
+
+std::string verdict(const Results& results, const std::string& scenario) {
+  const auto sit = results.scenarios.find(scenario);
+  if (sit == results.scenarios.end()) return "n/a";
+  double most = -kInf;
+  bool camera = false;
+  for (const auto& [method, s] : sit->second) {
+    if (std::isnan(s.lead_possible_s)) continue;
+    most = std::max(most, s.lead_possible_s);
+    if (method != "omni" && s.camera_efficiency.value < 0.8) camera = true;
+  }
+  if (most == -kInf) return "n/a";
+  if (most < 0.5) return "geometry-bound";
+  bool trajectory = false;
+  const auto pit = results.paired.find(scenario);
+  if (pit != results.paired.end())
+    for (const PairedComparison& c : pit->second)
+      trajectory = trajectory || c.lead_possible.ci.lo > 0.0 || c.lead_possible.ci.hi < 0.0;
+  if (trajectory && camera) return "trajectory-bound, camera-bound";
+  if (trajectory) return "trajectory-bound";
+  if (camera) return "camera-bound";
+  return "none";
 }
 
 nlohmann::json to_json(const Results& results) {
@@ -602,6 +906,13 @@ nlohmann::json to_json(const Results& results) {
   for (const auto& [method, summary] : results.average) average[method] = summary_json(summary);
   j["average"] = average;
   j["average_over"] = results.average_over;
+  json paired = json::object();
+  for (const auto& [scenario, list] : results.paired) {
+    json l = json::array();
+    for (const PairedComparison& c : list) l.push_back(paired_json(c));
+    paired[scenario] = l;
+  }
+  j["paired"] = paired;
   json trials = json::array();
   for (const TrialRecord& r : results.trials) trials.push_back(trial_json(r));
   j["trials"] = trials;
@@ -628,6 +939,9 @@ Results results_from_json(const nlohmann::json& j, const std::string& source) {
   const json& trials = in.array(j, "", "trials");
   for (std::size_t i = 0; i < trials.size(); ++i)
     results.trials.push_back(in.trial(trials[i], "trials[" + std::to_string(i) + "]"));
+  // The paired comparisons are recomputed from the trials (they are a
+  // function of them), not read back.
+  results.paired = summarize(results.trials, results.config, results.scenario_order, results.method_order).paired;
   return results;
 }
 
@@ -642,13 +956,15 @@ void write_results(const Results& results, const std::string& out_dir) {
 }
 
 std::string table_text(const Results& results) {
-  const std::vector<std::string> header = {"method",     "success %", "lead time s (± sd)", "coverage %",
-                                           "collisions", "timeouts",  "planner ms median"};
+  const std::vector<std::string> header = {"method",      "success %",  "lead time s (± sd)", "coverage %",
+                                           "collisions",  "timeouts",   "planner ms median",  "possible lead s",
+                                           "camera eff.", "possible coverage %"};
   auto row = [](const std::string& method, const MethodSummary& s) {
     return std::vector<std::string>{method_display_name(method), percent(s.success_ratio),
                                     with_sd(s.lead_time_s, s.lead_time_sd, 2), percent(s.coverage_ratio),
                                     std::to_string(s.collisions), std::to_string(s.timeouts),
-                                    fixed(s.planner_ms_median, 2)};
+                                    fixed(s.planner_ms_median, 2), fixed(s.lead_possible_s, 2),
+                                    fixed(s.camera_efficiency.value, 2), percent(s.coverage_possible_ratio)};
   };
   std::ostringstream out;
   for (const std::string& scenario : results.scenario_order) {

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tools/sim/stats.hpp"
 #include "tools/sim/trial_log.hpp"
 
 namespace spot::sim {
@@ -35,6 +36,36 @@ struct MethodSummary {
   // Means over the trials of each trial's median / p99 planner time (ms).
   double planner_ms_median = 0.0, planner_ms_p99 = 0.0;
   int collisions = 0, timeouts = 0;
+
+  // Intervals and the opportunity bound (docs/simulator.md, "Opportunity
+  // bound" and "Statistics"; tools/sim/stats.hpp). Per scenario they are
+  // over its trials; in `average` over the pooled trials of the averaged
+  // scenarios (the fields above stay means of the per-scenario values).
+  Interval success_ci;                  // Wilson 95 %
+  Interval lead_time_ci, coverage_ci;   // bootstrap 95 % of the means above
+  int encounters = 0;                   // over all trials
+  // Means over the trials with an encounter of each trial's possible lead
+  // and possible coverage (NaN without the bound), with bootstrap 95 %.
+  double lead_possible_s = 0.0, coverage_possible_ratio = 0.0;
+  Interval lead_possible_ci, coverage_possible_ci;
+  double missed_lead_s = 0.0;  // mean over encounters of lead_possible − lead
+  // Σ lead / Σ lead_possible over the encounters with lead_possible >
+  // kEfficiencyMinLead, and Σ time detected / Σ time detectable within d_f
+  // over the encounters with detectable time; bootstrap 95 % over encounters.
+  Ratio camera_efficiency, coverage_efficiency;
+};
+
+// Encounters whose possible lead is at most this (s) carry no lead to
+// achieve: they are left out of camera_efficiency (SPEC §8).
+inline constexpr double kEfficiencyMinLead = 0.2;
+
+// A paired comparison of method `a` against `b` over the trials with the
+// same (scenario, trial index), hence the same world and seed: per-trial
+// differences a − b of the success, lead time, coverage and the bound.
+struct PairedComparison {
+  std::string a, b;
+  PairedSuccess success;
+  PairedDifference lead_time, coverage, lead_possible, coverage_possible;
 };
 
 struct Results {
@@ -46,7 +77,19 @@ struct Results {
   // present, or every present scenario when none of those is (see summarize).
   std::vector<std::string> average_over;
   std::vector<TrialRecord> trials;
+  // SPOT against each other competitor present (spot_star, ego, aasa), per
+  // scenario and over the trials of `average_over` pooled ("average").
+  std::map<std::string, std::vector<PairedComparison>> paired;
 };
+
+// How much of what was possible a (scenario, method) achieved, from the
+// summaries (docs/simulator.md "Verdicts"): "geometry-bound" when the
+// possible lead is under 0.5 s for every method; else "trajectory-bound" when
+// a paired difference of the possible lead between SPOT and another method
+// has an interval that excludes 0; else "camera-bound" when some method's
+// camera efficiency is under 0.8; else "none" (every camera gets what the
+// geometry allows). "n/a" without the bound.
+std::string verdict(const Results& results, const std::string& scenario);
 
 // The paper's Table II (averaged over its scenarios), for comparison.
 struct PaperRow {

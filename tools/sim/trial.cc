@@ -2,6 +2,7 @@
 #include "tools/sim/trial.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <omp.h>
@@ -9,12 +10,49 @@
 #include "spot/error.hpp"
 #include "tools/common/box_world.hpp"
 #include "tools/sim/aasa.hpp"
+#include "tools/sim/opportunity.hpp"
 #include "tools/sim/world.hpp"
 
 namespace spot::sim {
 namespace {
 
 double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+// The 360° rig (omni's sensor and the opportunity bound): four pinhole
+// cameras at yaw offsets 0, 90°, 180°, 270° from the servo, 90° wide each, so
+// their pixel rays tile the horizon without overlap. Their focal length is
+// the camera's (width = 2·fx), so a pedestrian covers as many pixels as it
+// would in the camera and the same min_hits rule applies to the rig's sum.
+constexpr int kRigCameras = 4;
+constexpr double kRigHfovDeg = 90.0;
+
+struct Rig {
+  DepthIntrinsics intrinsics;
+  std::array<DepthRender, kRigCameras> renders;
+  std::vector<int> hits;                // per obstacle, over the four renders
+  std::vector<Eigen::Vector3d> hit_sum;
+
+  Rig(const DepthIntrinsics& camera, int height) {
+    const int width = static_cast<int>(std::lround(2.0 * camera.fx));
+    intrinsics = tools::intrinsics_for_hfov(kRigHfovDeg, width, height);
+  }
+  CameraPose3D pose(const CameraPose3D& camera, int c) const {
+    CameraPose3D p = camera;
+    p.yaw = wrap(camera.yaw + c * 0.5 * std::numbers::pi);
+    return p;
+  }
+  void render(const SimWorld& world, const CameraPose3D& camera, double range_min, double range_max) {
+    for (int c = 0; c < kRigCameras; ++c) world.render(pose(camera, c), intrinsics, range_min, range_max, renders[c]);
+    const std::size_t n = renders[0].dynamic_hits.size();
+    hits.assign(n, 0);
+    hit_sum.assign(n, Eigen::Vector3d::Zero());
+    for (const DepthRender& r : renders)
+      for (std::size_t o = 0; o < n; ++o) {
+        hits[o] += r.dynamic_hits[o];
+        hit_sum[o] += r.hit_sum[o];
+      }
+  }
+};
 
 // Seed of a trial's noise stream from (seed, scenario name).
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
@@ -30,7 +68,7 @@ std::uint64_t hash_name(const std::string& s) {
 }  // namespace
 
 const std::vector<std::string>& method_names() {
-  static const std::vector<std::string> names = {"spot", "spot_star", "ego", "aasa"};
+  static const std::vector<std::string> names = {"spot", "spot_star", "ego", "aasa", "omni"};
   return names;
 }
 
@@ -40,6 +78,7 @@ const char* to_string(Method m) {
     case Method::spot_star: return "spot_star";
     case Method::ego: return "ego";
     case Method::aasa: return "aasa";
+    case Method::omni: return "omni";
   }
   return "?";
 }
@@ -49,7 +88,8 @@ Method parse_method(const std::string& name, const std::string& key) {
   if (name == "spot_star" || name == "spot*") return Method::spot_star;
   if (name == "ego") return Method::ego;
   if (name == "aasa") return Method::aasa;
-  throw InvalidArgument(key + ": unknown method '" + name + "' (expected spot, spot_star, ego or aasa)");
+  if (name == "omni") return Method::omni;
+  throw InvalidArgument(key + ": unknown method '" + name + "' (expected spot, spot_star, ego, aasa or omni)");
 }
 
 void SimConfig::validate() const {
@@ -65,6 +105,8 @@ void SimConfig::validate() const {
   positive("speed_limit", speed_limit);
   positive("servo_rate", servo_rate);
   positive("window_size", window_size);
+  if (!(std::isfinite(camera_range) && camera_range > 0.5 && camera_range <= 50.0))
+    throw InvalidArgument("--range (SimConfig.camera_range): must be in (0.5, 50] m");
   positive("optimizer_time_budget_s", optimizer_time_budget_s);
   if (!(std::isfinite(detection_noise) && detection_noise >= 0.0))
     throw InvalidArgument("SimConfig.detection_noise: must be finite and >= 0");
@@ -86,6 +128,11 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   p.optimizer.time_budget_s = config.optimizer_time_budget_s;
   p.replan_budget = 1e3 * config.optimizer_time_budget_s;  // lifted as well: never binding
   if (!std::isnan(config.recognized_weight)) p.recognized_weight = config.recognized_weight;
+  // One sensing range for every consumer (the defaults are all 6 m).
+  p.fov.range_max = config.camera_range;
+  p.sector.fov.range_max = config.camera_range;
+  p.disk.radius = config.camera_range;
+  p.occupancy.max_range = config.camera_range;
   switch (method) {
     case Method::spot:
       break;
@@ -99,6 +146,10 @@ PlannerParams method_params(Method method, const SimConfig& config) {
     case Method::aasa:
       p.optimizer.lambda_v = 0.0;
       p.camera_policy = CameraPolicy::external;
+      break;
+    case Method::omni:  // SPOT* with four 90° frames per step: each clears its own quarter
+      p.optimizer.lambda_v = 0.0;
+      p.fov.hfov_deg = kRigHfovDeg;
       break;
   }
   return p;
@@ -137,7 +188,11 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
   const double h = frame_dt / config.substeps;
   const UniformBSpline* trajectory = nullptr;
   double trajectory_start = 0.0;
-  SensorFrame frame;
+  const bool omni = method == Method::omni;
+  Rig rig(intrinsics, config.image_height);
+  OpportunityProbe probe;
+  std::array<std::vector<Detection>, kRigCameras> rig_detections;
+  std::array<SensorFrame, kRigCameras> sensor_frames;  // omni: one per rig camera; else frames[0]
   const auto move_obstacles = [&](double t) {
     for (std::size_t i = 0; i < motions.size(); ++i) positions[i] = motions[i].update(t, p);
     world.set_dynamic_positions(positions);
@@ -188,24 +243,56 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
         }
       }
     }
-    // Render and detect.
-    frame.time = t;
-    frame.camera = {p.x(), p.y(), p.z() + params.camera_height, camera_yaw};
-    world.render(frame.camera, intrinsics, params.fov.range_min, params.fov.range_max, render);
+    // Render and detect: the camera, or for omni the rig.
+    const CameraPose3D camera{p.x(), p.y(), p.z() + params.camera_height, camera_yaw};
+    const double range_min = params.fov.range_min, range_max = params.fov.range_max;
+    if (omni) {
+      rig.render(world, camera, range_min, range_max);
+    } else {
+      world.render(camera, intrinsics, range_min, range_max, render);
+    }
+    const std::vector<int>& hits = omni ? rig.hits : render.dynamic_hits;
+    const std::vector<Eigen::Vector3d>& hit_sum = omni ? rig.hit_sum : render.hit_sum;
+    // The opportunity bound, at the camera's frame rate: a probe only for a
+    // pedestrian the camera missed (what it saw was detectable), which
+    // returns at once when no ray can reach it, so its cost follows the
+    // encounters. Omni's rig is a 360° camera: its detections are the bound.
+    if (config.opportunity_bound && !omni) {
+      for (std::size_t o = 0; o < motions.size(); ++o) {
+        bool detectable = hits[o] >= config.min_hits;
+        if (!detectable) {
+          detectable = probe.hits(world, camera, intrinsics, o, positions[o], scenario.dynamics[o].radius,
+                                  range_min, range_max) >= config.min_hits;
+        }
+        log.obstacles[o].detectable.push_back(detectable ? 1 : 0);
+      }
+    } else if (config.opportunity_bound) {
+      for (std::size_t o = 0; o < motions.size(); ++o) log.obstacles[o].detectable.push_back(hits[o] >= config.min_hits);
+    }
+    for (SensorFrame& f : sensor_frames) f.time = t;
     detections.clear();
+    for (std::vector<Detection>& d : rig_detections) d.clear();
     for (std::size_t o = 0; o < motions.size(); ++o) {
-      const bool seen = render.dynamic_hits[o] >= config.min_hits;
+      const bool seen = hits[o] >= config.min_hits;
       log.obstacles[o].position.push_back(positions[o]);
       log.obstacles[o].detected.push_back(seen ? 1 : 0);
       if (!seen) continue;
       Detection d;
-      const Eigen::Vector3d c = render.hit_sum[o] / render.dynamic_hits[o];
+      const Eigen::Vector3d c = hit_sum[o] / hits[o];
       d.x = c.x() + config.detection_noise * rng.normal();
       d.y = c.y() + config.detection_noise * rng.normal();
       const double var = std::max(config.detection_noise * config.detection_noise, 1e-6);
       d.cov_xx = d.cov_yy = var;
       d.radius = scenario.dynamics[o].radius;
-      detections.push_back(d);
+      if (omni) {
+        // The rig frame with the most hits reports it (once per step).
+        int best = 0;
+        for (int r = 1; r < kRigCameras; ++r)
+          if (rig.renders[r].dynamic_hits[o] > rig.renders[best].dynamic_hits[o]) best = r;
+        rig_detections[best].push_back(d);
+      } else {
+        detections.push_back(d);
+      }
     }
     log.time.push_back(t);
     log.position.push_back(p);
@@ -217,11 +304,25 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
       log.end_time = t;
       break;
     }
-    frame.depth = render.depth.data();
-    frame.depth_stride = config.image_width;
-    frame.intrinsics = intrinsics;
-    frame.dynamic_mask = render.dynamic_mask.data();
-    frame.detections = detections;
+    if (omni) {
+      for (int r = 0; r < kRigCameras; ++r) {
+        SensorFrame& f = sensor_frames[r];
+        f.camera = rig.pose(camera, r);
+        f.depth = rig.renders[r].depth.data();
+        f.depth_stride = rig.intrinsics.width;
+        f.intrinsics = rig.intrinsics;
+        f.dynamic_mask = rig.renders[r].dynamic_mask.data();
+        f.detections = rig_detections[r];
+      }
+    } else {
+      SensorFrame& f = sensor_frames[0];
+      f.camera = camera;
+      f.depth = render.depth.data();
+      f.depth_stride = config.image_width;
+      f.intrinsics = intrinsics;
+      f.dynamic_mask = render.dynamic_mask.data();
+      f.detections = detections;
+    }
     PlannerInput in;
     in.time = t;
     in.position = p;
@@ -229,7 +330,7 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
     in.acceleration = a;
     in.camera_yaw = camera_yaw;
     in.goal = scenario.goal;
-    in.frames = std::span(&frame, 1);
+    in.frames = std::span(sensor_frames.data(), omni ? kRigCameras : 1);
     if (method == Method::aasa) aasa.observe(frame_dt, v.head<2>().norm(), camera_yaw);
     const PlannerOutput& out = planner.step(in);
     if (on_step) on_step(t, out);

@@ -21,9 +21,12 @@
 
 namespace spot::sim {
 
-// The four methods of SPEC §4, identical except camera policy and λ_v.
-enum class Method { spot, spot_star, ego, aasa };
-const std::vector<std::string>& method_names();  // spot, spot_star, ego, aasa
+// The four methods of SPEC §4, identical except camera policy and λ_v, and
+// the reference `omni` (SPEC §8): the SPOT* planner fed by a 360° sensor rig
+// (four 90° depth cameras on the servo), an upper bound for any camera policy
+// on the same planner, shown as a reference, never as a competitor.
+enum class Method { spot, spot_star, ego, aasa, omni };
+const std::vector<std::string>& method_names();  // spot, spot_star, ego, aasa, omni
 const char* to_string(Method method);
 // Throws spot::InvalidArgument naming `key` for an unknown name.
 Method parse_method(const std::string& name, const std::string& key = "--methods");
@@ -40,6 +43,15 @@ struct SimConfig {
   double accel_limit = 6.0;         // m/s², actuator limit of the tracking controller
   double speed_limit = 3.0;         // m/s
   double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera servo
+  // m: the camera's maximum return range (spot eval --range), applied alike
+  // to every method: the rendered depth, the belief clearing (fov), the
+  // sector (Y2) and J_v disk (O1) radius r_s, the occupancy's ray length and
+  // the opportunity bound. 6 m = the planner's defaults.
+  double camera_range = 6.0;
+  // Compute the opportunity bound (ObstacleTrace::detectable): a 360° rig of
+  // four 90° cameras rendered at the camera's position whenever a pedestrian
+  // is within range and the camera did not detect it. Changes no flight.
+  bool opportunity_bound = true;
   int planner_threads = 1;          // OpenMP threads inside one trial's planner
   double window_size = 40.0;        // m, PlannerParams.window_size (side of the local map)
   // The planner's per-solve wall-time budget (and its replan_budget, set to

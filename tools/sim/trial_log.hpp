@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,25 @@ struct ObstacleTrace {
   double radius = 0.3;
   std::vector<Eigen::Vector2d> position;  // true position per sample
   std::vector<std::uint8_t> detected;     // 1 if detected in the frame of that sample
+  // The opportunity bound (docs/simulator.md): 1 if the obstacle could have
+  // been detected in that sample from where the camera was, by the camera's
+  // own detection rule (>= min_hits pixels within range, occluded by the true
+  // world, other pedestrians included) with a 360° horizontal field of view,
+  // or was detected. Empty when the trial did not compute the bound.
+  std::vector<std::uint8_t> detectable;
+};
+
+// One encounter: an obstacle that came within d_f of the UAV, first at
+// t_enter. Lead times count from the first detection (detectability) at or
+// before t_enter, 0 if there was none; the times within d_f are sums of
+// sample weights.
+struct Encounter {
+  int obstacle = 0;
+  double t_enter = 0.0;        // s
+  double lead = 0.0;           // s, achieved
+  double lead_possible = 0.0;  // s, by the bound (NaN without it)
+  double within = 0.0;         // s within d_f
+  double within_detected = 0.0, within_detectable = 0.0;  // s of those (NaN without the bound)
 };
 
 struct TrialLog {
@@ -61,6 +81,16 @@ struct TrialMetrics {
   double planner_time_median = 0.0, planner_time_p99 = 0.0, planner_time_max = 0.0;  // s
   // Where each obstacle was first detected (UAV and obstacle positions); -1 if never.
   std::vector<int> first_detection_sample;
+  // The opportunity bound, same aggregation as lead_time and coverage (NaN
+  // without an encounter or when the log has no bound): mean possible lead,
+  // Σ time within d_f while detectable / Σ time within d_f, and the mean over
+  // encounters of lead_possible − lead ("missed seconds").
+  double lead_possible = std::numeric_limits<double>::quiet_NaN();
+  double coverage_possible = std::numeric_limits<double>::quiet_NaN();
+  double missed_lead = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Encounter> encounter_list;  // in obstacle order
+  // First sample at which each obstacle was detectable; -1 if never or no bound.
+  std::vector<int> first_detectable_sample;
 };
 
 TrialMetrics compute_metrics(const TrialLog& log, double d_f = 3.0);
