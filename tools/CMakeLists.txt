@@ -7,9 +7,11 @@ file(GLOB_RECURSE SPOT_TOOLS_COMMON_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cc)
 
 # The shipped scenarios, embedded as raw string literals in a source generated
-# at configure time (order = builtin_scenario_names(): the paper's table).
-# Each file is a configure dependency, so editing one re-runs this step.
-set(SPOT_BUILTIN_SCENARIOS street corner museum forest)
+# at configure time (order = builtin_scenario_names(): the paper's table, then
+# the paper-faithful variants, which the default evaluation leaves out; see
+# default_scenario_names()). Each file is a configure dependency, so editing
+# one re-runs this step.
+set(SPOT_BUILTIN_SCENARIOS street corner museum forest street_patrol museum_patrol corner_near)
 set(SPOT_BUILTIN_SCENARIO_NAMES "")
 set(SPOT_BUILTIN_SCENARIO_TEXTS "")
 list(LENGTH SPOT_BUILTIN_SCENARIOS SPOT_BUILTIN_SCENARIO_COUNT)

@@ -29,7 +29,9 @@ namespace {
 // ---------------------------------------------------------------- builtins
 
 TEST(Builtin, NamesInThePapersOrder) {
-  EXPECT_EQ(builtin_scenario_names(), (std::vector<std::string>{"street", "corner", "museum", "forest"}));
+  EXPECT_EQ(builtin_scenario_names(), (std::vector<std::string>{"street", "corner", "museum", "forest", "street_patrol",
+                                                                 "museum_patrol", "corner_near"}));
+  EXPECT_EQ(default_scenario_names(), (std::vector<std::string>{"street", "corner", "museum", "forest"}));
 }
 
 TEST(Builtin, EveryScenarioParsesAndValidates) {
@@ -47,7 +49,8 @@ TEST(Builtin, EveryScenarioParsesAndValidates) {
     for (const DynamicSpec& d : s.dynamics) {
       EXPECT_DOUBLE_EQ(d.radius, 0.3);
       EXPECT_DOUBLE_EQ(d.height, 1.8);
-      EXPECT_TRUE(d.has_trigger());
+      // The patrol variants patrol from t = 0 (the paper's wording).
+      EXPECT_EQ(d.has_trigger(), name.find("_patrol") == std::string::npos);
     }
     // resolve_scenario takes the name too.
     EXPECT_EQ(resolve_scenario(name).dynamics.size(), s.dynamics.size());

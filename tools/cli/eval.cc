@@ -85,6 +85,7 @@ struct EvalArgs {
   std::string shard;
   int jobs = 0;
   double d_f = 3.0;
+  double range = 6.0;
   double recognized_weight = std::numeric_limits<double>::quiet_NaN();
   bool pictures = true;
   bool quiet = false;
@@ -93,7 +94,7 @@ struct EvalArgs {
 int run_eval(const EvalArgs& a) {
   sim::EvalOptions o;
   if (a.scenarios.empty()) {
-    for (const std::string& n : sim::builtin_scenario_names()) o.scenarios.push_back(sim::builtin_scenario(n));
+    for (const std::string& n : sim::default_scenario_names()) o.scenarios.push_back(sim::builtin_scenario(n));
   } else {
     for (const std::string& s : a.scenarios) o.scenarios.push_back(sim::resolve_scenario(s));
   }
@@ -102,6 +103,7 @@ int run_eval(const EvalArgs& a) {
   o.seed = a.seed;
   o.jobs = a.jobs;
   o.sim.d_f = a.d_f;
+  o.sim.camera_range = a.range;
   o.sim.recognized_weight = a.recognized_weight;
   if (!a.shard.empty()) parse_shard(a.shard, o.shard_index, o.shard_count);
   o.keep_logs = a.pictures;
@@ -132,6 +134,7 @@ int run_eval(const EvalArgs& a) {
   config["trials"] = o.trials;
   config["seed"] = o.seed;
   config["d_f"] = o.sim.d_f;
+  config["camera_range"] = o.sim.camera_range;
   if (!std::isnan(o.sim.recognized_weight)) config["recognized_weight"] = o.sim.recognized_weight;
   config["shard"] = a.shard.empty() ? std::string("0/1") : a.shard;
   config["build"] = build_json();
@@ -152,6 +155,8 @@ int run_eval(const EvalArgs& a) {
       }
     }
     sim::plot_table2(results, a.out + "/table2.png");
+    for (const std::string& s : results.scenario_order)
+      sim::plot_bound(results, s, a.out + "/" + s + "_bound.png");
   }
   std::printf("%s", sim::table_text(results).c_str());
   std::printf("%zu trials in %s (wall); results in %s/ (results.json, results.csv, report.md%s)\n", run.records.size(),
@@ -175,6 +180,9 @@ nlohmann::json log_json(const sim::TrialLog& l, const sim::TrialMetrics& m) {
                   {"path_length_m", num(m.path_length)},
                   {"flight_time_s", num(m.flight_time)},
                   {"min_dynamic_clearance_m", num(m.min_dynamic_clearance)},
+                  {"lead_possible_s", num(m.lead_possible)},
+                  {"coverage_possible_ratio", num(m.coverage_possible)},
+                  {"missed_lead_s", num(m.missed_lead)},
                   {"planner_ms_median", m.planner_time_median * 1e3},
                   {"planner_ms_p99", m.planner_time_p99 * 1e3}};
   nlohmann::json samples = nlohmann::json::array();
@@ -185,7 +193,9 @@ nlohmann::json log_json(const sim::TrialLog& l, const sim::TrialMetrics& m) {
                         {"camera_yaw", l.camera_yaw[i]}};
     nlohmann::json obs = nlohmann::json::array();
     for (const sim::ObstacleTrace& o : l.obstacles)
-      obs.push_back({{"p", {o.position[i].x(), o.position[i].y()}}, {"detected", o.detected[i] != 0}});
+      obs.push_back({{"p", {o.position[i].x(), o.position[i].y()}},
+                     {"detected", o.detected[i] != 0},
+                     {"detectable", i < o.detectable.size() && o.detectable[i] != 0}});
     s["obstacles"] = obs;
     samples.push_back(s);
   }
@@ -203,6 +213,7 @@ struct RunArgs {
   std::string animate;
   std::string trace;
   double d_f = 3.0;
+  double range = 6.0;
 };
 
 int run_one(const RunArgs& a) {
@@ -210,6 +221,7 @@ int run_one(const RunArgs& a) {
   const sim::Method m = sim::parse_method(a.method, "--method");
   sim::SimConfig cfg;
   cfg.d_f = a.d_f;
+  cfg.camera_range = a.range;
   std::unique_ptr<sim::Animation> animation;
   if (!a.animate.empty()) {
     const std::filesystem::path parent = std::filesystem::path(a.animate).parent_path();
@@ -258,9 +270,10 @@ int run_one(const RunArgs& a) {
   std::printf("%s %s seed %llu: %s after %.2f s", sc.name.c_str(), sim::to_string(m),
               static_cast<unsigned long long>(a.seed), sim::to_string(log.outcome), log.end_time);
   if (!log.collision_with.empty()) std::printf(" (%s)", log.collision_with.c_str());
-  std::printf("; %d encounter(s), lead time %.2f s, coverage %.0f %%, path %.1f m, planner %.2f ms median\n",
-              metrics.encounters, metrics.lead_time, 100.0 * metrics.coverage, metrics.path_length,
-              metrics.planner_time_median * 1e3);
+  std::printf("; %d encounter(s), lead time %.2f s (possible %.2f s), coverage %.0f %% (possible %.0f %%), "
+              "path %.1f m, planner %.2f ms median\n",
+              metrics.encounters, metrics.lead_time, metrics.lead_possible, 100.0 * metrics.coverage,
+              100.0 * metrics.coverage_possible, metrics.path_length, metrics.planner_time_median * 1e3);
   std::printf("wrote %s.json, %s.png%s%s\n", stem.c_str(), stem.c_str(), a.animate.empty() ? "" : ", ",
               a.animate.c_str());
   return 0;
@@ -300,14 +313,22 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
 void register_eval(CLI::App& app, Action& action) {
   auto a = std::make_shared<EvalArgs>();
   CLI::App* e = app.add_subcommand("eval", "closed-loop evaluation: scenarios x methods x trials (Table II)");
-  e->add_option("--scenario", a->scenarios, "scenario file or builtin name (street, corner, museum, forest); repeatable; default: all builtins");
-  e->add_option("--methods", a->methods, "comma-separated methods: spot, spot_star, ego, aasa")->capture_default_str();
+  e->add_option("--scenario", a->scenarios,
+                "scenario file or builtin name (street, corner, museum, forest, street_patrol, museum_patrol, "
+                "corner_near); repeatable; default: street, corner, museum, forest");
+  e->add_option("--methods", a->methods,
+                "comma-separated methods: spot, spot_star, ego, aasa, and the 360° reference omni")
+      ->capture_default_str();
   e->add_option("--trials", a->trials, "trials per scenario and method")->capture_default_str();
   e->add_option("--seed", a->seed, "seed of trial 0 (trial k uses seed + k)")->capture_default_str();
   e->add_option("--out", a->out, "output directory")->capture_default_str();
   e->add_option("--shard", a->shard, "run shard K/N of the job list (0 <= K < N), e.g. $SLURM_ARRAY_TASK_ID/8");
   e->add_option("--jobs", a->jobs, "parallel trials (0: one per hardware thread)")->capture_default_str();
   e->add_option("--d-f", a->d_f, "distance d_f of the lead-time and coverage metrics, m")->capture_default_str();
+  e->add_option("--range", a->range,
+                "camera range, m: the depth returns, belief clearing, sector and J_v radius and the opportunity "
+                "bound, for every method")
+      ->capture_default_str();
   e->add_option("--recognized-weight", a->recognized_weight,
                  "SPOT/SPOT*: weight of the tracks' U_r in the camera's sector score (docs/model.md Y8)");
   e->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
@@ -317,12 +338,13 @@ void register_eval(CLI::App& app, Action& action) {
   auto r = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand("run", "one closed-loop trial with its log and picture");
   run->add_option("--scenario", r->scenario, "scenario file or builtin name")->capture_default_str();
-  run->add_option("--method", r->method, "spot, spot_star, ego or aasa")->capture_default_str();
+  run->add_option("--method", r->method, "spot, spot_star, ego, aasa or omni")->capture_default_str();
   run->add_option("--seed", r->seed, "trial seed")->capture_default_str();
   run->add_option("--out", r->out, "output directory")->capture_default_str();
   run->add_option("--animate", r->animate, "also write an animation (.gif) of the run: camera sector, belief, urgency");
   run->add_option("--trace", r->trace, "also write one CSV line per replan (state, camera, planner diagnostics)");
   run->add_option("--d-f", r->d_f, "distance d_f of the metrics, m")->capture_default_str();
+  run->add_option("--range", r->range, "camera range, m (see spot eval --range)")->capture_default_str();
   run->callback([&action, r]() { action = [r]() { return run_one(*r); }; });
 
   auto inputs = std::make_shared<std::vector<std::string>>();

@@ -42,7 +42,7 @@ sim::Scenario scenario_option(const std::string& value, const char* option) {
 int run_profile(const ProfileArgs& a) {
   sim::ProfileOptions o;
   if (a.scenarios.empty()) {
-    for (const std::string& n : sim::builtin_scenario_names()) o.scenarios.push_back(sim::builtin_scenario(n));
+    for (const std::string& n : sim::default_scenario_names()) o.scenarios.push_back(sim::builtin_scenario(n));
   } else {
     for (const std::string& s : a.scenarios) o.scenarios.push_back(scenario_option(s, "--scenario"));
   }

@@ -66,6 +66,24 @@ void overlay(tools::Image& img, const ReplanView& v, int scale) {
     const auto p = px(o.x, o.y);
     img.circle(p.first, p.second, 5 * scale, {0, 255, 255});
   }
+  // Where each pedestrian was when it first became detectable (the
+  // opportunity bound's 360° camera: green ring) and when the camera first
+  // detected it (yellow ring), with the UAV's position then (small dot).
+  if (v.log == nullptr) return;
+  for (const ObstacleTrace& o : v.log->obstacles) {
+    const auto mark = [&](const std::vector<std::uint8_t>& flags, tools::Rgb colour, int radius) {
+      const auto it = std::find(flags.begin(), flags.end(), std::uint8_t{1});
+      if (it == flags.end()) return;
+      const auto k = static_cast<std::size_t>(it - flags.begin());
+      if (k >= o.position.size() || k >= v.log->position.size()) return;
+      const auto p = px(o.position[k].x(), o.position[k].y());
+      img.circle(p.first, p.second, radius * scale, colour);
+      const auto u = px(v.log->position[k].x(), v.log->position[k].y());
+      img.disk(u.first, u.second, 1.5 * scale, colour);
+    };
+    mark(o.detectable, {0, 255, 0}, 8);
+    mark(o.detected, {255, 255, 0}, 6);
+  }
 }
 
 }  // namespace

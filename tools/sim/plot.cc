@@ -466,4 +466,60 @@ void plot_table2(const Results& results, const std::string& png_path) {
   c.write_png();
 }
 
+PictureSize bound_picture_size(std::size_t methods) {
+  return {static_cast<int>(40 + 260 * std::max<std::size_t>(1, methods)), 330};
+}
+
+void plot_bound(const Results& results, const std::string& scenario, const std::string& png_path) {
+  std::vector<std::string> methods;
+  const auto sit = results.scenarios.find(scenario);
+  if (sit != results.scenarios.end())
+    for (const std::string& m : results.method_order)
+      if (sit->second.count(m)) methods.push_back(m);
+  const PictureSize size = bound_picture_size(methods.size());
+  const Canvas c(size.width, size.height, png_path);
+  c.text(scenario + ": lead time achieved against possible (360° camera from the flown path), per encounter",
+         0.5 * size.width, 20, 14, 0.5, kText, true);
+  double vmax = 0.5;
+  for (const TrialRecord& r : results.trials)
+    if (r.scenario == scenario)
+      for (const Encounter& e : r.metrics.encounter_list)
+        if (std::isfinite(e.lead_possible)) vmax = std::max(vmax, e.lead_possible);
+  const double step = tick_step(vmax * 1.05, 4.0);
+  const double vtop = std::ceil(vmax * 1.05 / step) * step;
+  if (methods.empty()) c.text("no trials", 0.5 * size.width, 0.5 * size.height, 13, 0.5);
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    const double left = 60 + 260.0 * k, right = left + 200, top = 60, bottom = 260;
+    const auto px = [&](double v) { return left + v / vtop * (right - left); };
+    const auto py = [&](double v) { return bottom - v / vtop * (bottom - top); };
+    for (double v = 0.0; v <= vtop + 1e-9; v += step) {
+      c.line(px(v), top, px(v), bottom, kGrid, 1.0);
+      c.line(left, py(v), right, py(v), kGrid, 1.0);
+      c.text(tick_label(v, step), left - 6, py(v), 10, 1.0);
+      c.text(tick_label(v, step), px(v), bottom + 12, 10, 0.5);
+    }
+    c.line(left, bottom, right, bottom, kBlack, 1.0);
+    c.line(left, top, left, bottom, kBlack, 1.0);
+    c.line(px(0), py(0), px(vtop), py(vtop), kPaper, 1.5);  // achieved = possible
+    const MethodSummary& s = sit->second.at(methods[k]);
+    char title[96];
+    std::snprintf(title, sizeof title, "%s: efficiency %s", method_display_name(methods[k]).c_str(),
+                  std::isfinite(s.camera_efficiency.value) ? std::to_string(s.camera_efficiency.value).substr(0, 4).c_str()
+                                                           : "n/a");
+    c.text(title, 0.5 * (left + right), top - 14, 12, 0.5, kText, true);
+    c.text("possible lead s", 0.5 * (left + right), bottom + 30, 11, 0.5);
+    c.text("achieved s", left + 4, top + 8, 10, 0.0);
+    for (const TrialRecord& r : results.trials) {
+      if (r.scenario != scenario || r.method != methods[k]) continue;
+      for (const Encounter& e : r.metrics.encounter_list) {
+        if (!std::isfinite(e.lead_possible)) continue;
+        cairo_arc(c.cr(), px(e.lead_possible), py(e.lead), 3.0, 0.0, 2.0 * M_PI);
+        c.colour(kOurs, 0.6);
+        cairo_fill(c.cr());
+      }
+    }
+  }
+  c.write_png();
+}
+
 }  // namespace spot::sim

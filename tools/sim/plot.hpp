@@ -39,4 +39,12 @@ PictureSize trials_picture_size(const std::array<double, 4>& bounds);
 void plot_table2(const Results& results, const std::string& png_path);
 PictureSize table2_picture_size();
 
+// Achieved against possible lead time per encounter (the opportunity bound)
+// for one scenario: one panel per method present, a dot per encounter of its
+// trials, the diagonal (achieved = possible) and each method's camera
+// efficiency in its title. bound_picture_size(methods). Throws
+// std::runtime_error naming png_path when it cannot be written.
+void plot_bound(const Results& results, const std::string& scenario, const std::string& png_path);
+PictureSize bound_picture_size(std::size_t methods);
+
 }  // namespace spot::sim

@@ -303,6 +303,11 @@ const std::vector<std::string>& builtin_scenario_names() {
   return names;
 }
 
+const std::vector<std::string>& default_scenario_names() {
+  static const std::vector<std::string> names = {"street", "corner", "museum", "forest"};
+  return names;
+}
+
 const std::string& builtin_scenario_yaml(const std::string& name) {
   static const std::vector<std::string> texts(detail::kBuiltinScenarioYaml,
                                               detail::kBuiltinScenarioYaml + detail::kBuiltinScenarioCount);

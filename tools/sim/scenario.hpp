@@ -75,9 +75,13 @@ struct Scenario {
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source, double uav_radius = 0.25);
 Scenario load_scenario_file(const std::string& path, double uav_radius = 0.25);
 
-// The shipped scenarios, in the order of the paper's table: street, corner,
-// museum, forest.
+// The shipped scenarios: those of the paper's table in its order (street,
+// corner, museum, forest), then their paper-faithful variants
+// (street_patrol, museum_patrol, corner_near: see their files' headers).
 const std::vector<std::string>& builtin_scenario_names();
+// What `spot eval` and `spot profile` run by default: street, corner,
+// museum, forest.
+const std::vector<std::string>& default_scenario_names();
 Scenario builtin_scenario(const std::string& name);       // throws InvalidArgument for unknown names
 const std::string& builtin_scenario_yaml(const std::string& name);
 // A path to an existing file, or a builtin name.

@@ -353,6 +353,7 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
         view.velocity = v;
         view.camera_yaw = camera_yaw;
         view.obstacles = positions;
+        view.log = &log;
         on_replan(view);
       }
     }

@@ -78,6 +78,7 @@ struct ReplanView {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   double camera_yaw = 0.0;
   std::span<const Eigen::Vector2d> obstacles;  // true pedestrian positions
+  const TrialLog* log = nullptr;               // the trial's log up to this sample
 };
 
 // `on_step` (profiling) is called after every planner step, replan or not,
