@@ -133,7 +133,9 @@ TEST_P(FamilyWorlds, FeasibleDeterministicAndRoundTrip) {
     EXPECT_FALSE(s.dynamics.empty());
     // Feasible: the goal reachable with the UAV radius (every 4th world:
     // this BFS is slow), pedestrians clear.
-    if (k % 4 == 0) EXPECT_TRUE(reachable(s, 0.25));
+    if (k % 4 == 0) {
+      EXPECT_TRUE(reachable(s, 0.25));
+    }
     const double flight = (s.goal - s.start).head<2>().norm();
     EXPECT_GE(flight, 15.0);
     EXPECT_LE(flight, 50.0);

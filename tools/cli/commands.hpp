@@ -15,7 +15,7 @@ using Action = std::function<int()>;
 void register_info(CLI::App& app, Action& action);
 void register_demo(CLI::App& app, Action& action);
 void register_kernels(CLI::App& app, Action& action);
-void register_eval(CLI::App& app, Action& action);  // eval, run, merge
+void register_eval(CLI::App& app, Action& action);  // eval, run, merge, generate
 void register_profile(CLI::App& app, Action& action);
 
 }  // namespace spot::cli

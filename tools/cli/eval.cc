@@ -1,8 +1,10 @@
 // `spot eval` (the main job: scenarios × methods × trials → Table II shaped
 // results, results.json/csv, report.md, pictures), `spot run` (one trial
-// with its log and picture) and `spot merge` (combine shards).
+// with its log and picture), `spot merge` (combine shards) and `spot generate`
+// (one generated world as a scenario file).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +24,7 @@
 #include "tools/common/output_dir.hpp"
 #include "tools/sim/animation.hpp"
 #include "tools/sim/evaluate.hpp"
+#include "tools/sim/family.hpp"
 #include "tools/sim/plot.hpp"
 #include "tools/sim/report.hpp"
 #include "tools/sim/scenario.hpp"
@@ -61,6 +64,59 @@ void parse_shard(const std::string& text, int& k, int& n) {
   if (n < 1 || k < 0 || k >= n) throw InvalidArgument("--shard: expected 0 <= K < N, got '" + text + "'");
 }
 
+// A decimal integer in [lo, hi] (CLI11's own conversion errors take two
+// lines and accept "-1" for unsigned options).
+std::uint64_t parse_integer(const std::string& text, const std::string& key, std::uint64_t lo, std::uint64_t hi) {
+  std::uint64_t v = 0;
+  bool ok = !text.empty() && text.size() <= 20;
+  for (char c : text) ok = ok && c >= '0' && c <= '9';
+  if (ok) {
+    try {
+      std::size_t used = 0;
+      v = std::stoull(text, &used);
+      ok = used == text.size();
+    } catch (const std::exception&) {
+      ok = false;
+    }
+  }
+  if (!ok || v < lo || v > hi) {
+    std::ostringstream m;
+    m << key << ": expected an integer in [" << lo << ", " << hi << "], got '" << text << "'";
+    throw InvalidArgument(m.str());
+  }
+  return v;
+}
+
+// --family NAME[,NAME...] or all.
+std::vector<std::string> parse_families(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  const auto add = [&](const std::string& name) {
+    for (const std::string& e : out)
+      if (e == name) throw InvalidArgument("--family: '" + name + "' given twice");
+    out.push_back(name);
+  };
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    if (item == "all") {
+      for (const std::string& n : sim::family_names()) add(n);
+      continue;
+    }
+    const auto& names = sim::family_names();
+    if (std::find(names.begin(), names.end(), item) == names.end()) {
+      std::ostringstream m;
+      m << "--family: unknown family '" << item << "' (expected";
+      for (const std::string& n : names) m << " " << n << ",";
+      m << " or all)";
+      throw InvalidArgument(m.str());
+    }
+    add(item);
+  }
+  if (out.empty()) throw InvalidArgument("--family: empty list");
+  return out;
+}
+
 std::string format_duration(double s) {
   char buf[32];
   if (s >= 60.0) {
@@ -78,6 +134,9 @@ nlohmann::json build_json() {
 
 struct EvalArgs {
   std::vector<std::string> scenarios;
+  std::string families;    // --family; empty: none
+  std::string worlds;      // --worlds; empty: 50
+  std::string world_seed;  // --world-seed; empty: 1
   std::string methods = "spot,spot_star,ego,aasa";
   int trials = 10;
   std::uint64_t seed = 1;
@@ -92,7 +151,17 @@ struct EvalArgs {
 
 int run_eval(const EvalArgs& a) {
   sim::EvalOptions o;
-  if (a.scenarios.empty()) {
+  if (a.families.empty()) {
+    if (!a.worlds.empty()) throw InvalidArgument("--worlds: needs --family");
+    if (!a.world_seed.empty()) throw InvalidArgument("--world-seed: needs --family");
+  } else {
+    const int worlds = a.worlds.empty() ? 50 : static_cast<int>(parse_integer(a.worlds, "--worlds", 1, 100000));
+    const std::uint64_t world_seed =
+        a.world_seed.empty() ? 1 : parse_integer(a.world_seed, "--world-seed", 0, 9007199254740992ULL);
+    for (const std::string& f : parse_families(a.families)) o.families.push_back({f, worlds, world_seed});
+  }
+  // Without --scenario: every builtin, unless families are asked for.
+  if (a.scenarios.empty() && o.families.empty()) {
     for (const std::string& n : sim::builtin_scenario_names()) o.scenarios.push_back(sim::builtin_scenario(n));
   } else {
     for (const std::string& s : a.scenarios) o.scenarios.push_back(sim::resolve_scenario(s));
@@ -130,6 +199,11 @@ int run_eval(const EvalArgs& a) {
   config["methods"] = nlohmann::json::array();
   for (sim::Method m : o.methods) config["methods"].push_back(sim::to_string(m));
   config["trials"] = o.trials;
+  if (!o.families.empty()) {  // absent without --family: results.json unchanged
+    config["families"] = nlohmann::json::array();
+    for (const sim::FamilySpec& f : o.families)
+      config["families"].push_back({{"name", f.name}, {"worlds", f.worlds}, {"world_seed", f.world_seed}});
+  }
   config["seed"] = o.seed;
   config["d_f"] = o.sim.d_f;
   if (!std::isnan(o.sim.recognized_weight)) config["recognized_weight"] = o.sim.recognized_weight;
@@ -137,6 +211,7 @@ int run_eval(const EvalArgs& a) {
   config["build"] = build_json();
   std::vector<std::string> scenario_order, method_order;
   for (const sim::Scenario& s : o.scenarios) scenario_order.push_back(s.name);
+  for (const sim::FamilySpec& f : o.families) scenario_order.push_back(sim::family_group(f.name));
   for (sim::Method m : o.methods) method_order.push_back(sim::to_string(m));
   const sim::Results results = sim::summarize(run.records, config, scenario_order, method_order);
   sim::write_results(results, a.out);
@@ -149,6 +224,20 @@ int run_eval(const EvalArgs& a) {
         if (logs.empty()) continue;
         const std::string name = s.name + "_" + sim::to_string(m);
         sim::plot_trials(s, logs, o.sim.d_f, s.name + " — " + sim::to_string(m), a.out + "/" + name + ".png");
+      }
+    }
+    // A family: its first world only (evaluate keeps only world 0's logs).
+    for (const sim::FamilySpec& f : o.families) {
+      const sim::Scenario w = sim::generate_world(f.name, 0, f.world_seed, "--family");
+      const std::string group = sim::family_group(f.name);
+      for (sim::Method m : o.methods) {
+        std::vector<const sim::TrialLog*> logs;
+        for (const sim::TrialLog& l : run.logs)
+          if (l.scenario == w.name && l.method == sim::to_string(m)) logs.push_back(&l);
+        if (logs.empty()) continue;
+        std::ostringstream title;
+        title << group << " (world 0: " << w.name << ") — " << sim::to_string(m);
+        sim::plot_trials(w, logs, o.sim.d_f, title.str(), a.out + "/" + group + "_" + sim::to_string(m) + ".png");
       }
     }
     sim::plot_table2(results, a.out + "/table2.png");
@@ -295,12 +384,53 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
   return 0;
 }
 
+struct GenerateArgs {
+  std::string family, world, world_seed, out;
+  bool force = false;
+};
+
+// spot generate: one world's YAML, written to a temporary file and renamed.
+int run_generate(const GenerateArgs& a) {
+  if (a.family.empty()) throw InvalidArgument("--family: required (street, corridors, corner or forest)");
+  if (a.world.empty()) throw InvalidArgument("--world: required (the world index, >= 0)");
+  if (a.out.empty()) throw InvalidArgument("--out: required (the YAML file to write)");
+  const int index = static_cast<int>(parse_integer(a.world, "--world", 0, 1000000));
+  const std::uint64_t seed = a.world_seed.empty() ? 1 : parse_integer(a.world_seed, "--world-seed", 0, 9007199254740992ULL);
+  const sim::Scenario s = sim::generate_world(a.family, index, seed, "--family");
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(a.out, ec) && !a.force) throw InvalidArgument("--out: " + a.out + " exists (--force overwrites it)");
+  const fs::path parent = fs::path(a.out).parent_path();
+  if (!parent.empty()) tools::make_output_dir(parent.string(), "--out");
+  const std::string tmp = a.out + ".tmp" + std::to_string(getpid());
+  {
+    std::ofstream f(tmp);
+    if (!f) throw InvalidArgument("--out: cannot write " + tmp);
+    f << sim::scenario_to_yaml(s);
+    f.close();
+    if (!f) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, a.out, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InvalidArgument("--out: cannot write " + a.out);
+  }
+  std::printf("wrote %s: %s (%zu boxes, %zu cylinders, %zu pedestrians, time limit %.0f s)\n", a.out.c_str(),
+              s.name.c_str(), s.boxes.size(), s.cylinders.size(), s.dynamics.size(), s.time_limit);
+  return 0;
+}
+
 }  // namespace
 
 void register_eval(CLI::App& app, Action& action) {
   auto a = std::make_shared<EvalArgs>();
   CLI::App* e = app.add_subcommand("eval", "closed-loop evaluation: scenarios x methods x trials (Table II)");
   e->add_option("--scenario", a->scenarios, "scenario file or builtin name (street, corner, museum, forest); repeatable; default: all builtins");
+  e->add_option("--family", a->families,
+                 "generated families, comma-separated (street, corridors, corner, forest) or all; each is one "
+                 "group 'family-<name>' whose trial k flies world k (seed + k)");
+  e->add_option("--worlds", a->worlds, "worlds per family (default 50)");
+  e->add_option("--world-seed", a->world_seed, "seed of the families' worlds (default 1)");
   e->add_option("--methods", a->methods, "comma-separated methods: spot, spot_star, ego, aasa")->capture_default_str();
   e->add_option("--trials", a->trials, "trials per scenario and method")->capture_default_str();
   e->add_option("--seed", a->seed, "seed of trial 0 (trial k uses seed + k)")->capture_default_str();
@@ -331,6 +461,15 @@ void register_eval(CLI::App& app, Action& action) {
   mg->add_option("inputs", *inputs, "results.json of each shard")->required();
   mg->add_option("--out", *out, "output directory")->capture_default_str();
   mg->callback([&action, inputs, out]() { action = [inputs, out]() { return run_merge(*inputs, *out); }; });
+
+  auto g = std::make_shared<GenerateArgs>();
+  CLI::App* gen = app.add_subcommand("generate", "write one generated world (spot eval --family) as a scenario file");
+  gen->add_option("--family", g->family, "street, corridors, corner or forest");
+  gen->add_option("--world", g->world, "world index (>= 0)");
+  gen->add_option("--world-seed", g->world_seed, "seed of the family's worlds (default 1, as spot eval)");
+  gen->add_option("--out", g->out, "the YAML file to write");
+  gen->add_flag("--force", g->force, "overwrite an existing file");
+  gen->callback([&action, g]() { action = [g]() { return run_generate(*g); }; });
 }
 
 }  // namespace spot::cli

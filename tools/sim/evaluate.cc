@@ -8,18 +8,25 @@
 #include <thread>
 
 #include "spot/error.hpp"
+#include "tools/sim/family.hpp"
 
 namespace spot::sim {
 
+std::string family_group(const std::string& family) { return std::string("family-").append(family); }
+
 EvalRun evaluate(const EvalOptions& o) {
-  if (o.scenarios.empty()) throw InvalidArgument("--scenario: no scenario to run");
+  if (o.scenarios.empty() && o.families.empty()) throw InvalidArgument("--scenario: no scenario to run");
+  for (const FamilySpec& f : o.families) {
+    generate_world(f.name, 0, f.world_seed, "--family");  // throws for an unknown name
+    if (f.worlds < 1 || f.worlds > 100000) throw InvalidArgument("--worlds: must be in [1, 100000]");
+  }
   if (o.methods.empty()) throw InvalidArgument("--methods: no method to run");
   if (o.trials < 1 || o.trials > 100000) throw InvalidArgument("--trials: must be in [1, 100000]");
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
     throw InvalidArgument("--shard: expected K/N with 0 <= K < N");
   o.sim.validate();
   struct Job {
-    std::size_t scenario;
+    std::size_t scenario;  // index into o.scenarios, then o.scenarios.size() + family index
     Method method;
     int trial;
   };
@@ -30,6 +37,11 @@ EvalRun evaluate(const EvalOptions& o) {
       for (int k = 0; k < o.trials; ++k, ++index)
         if (static_cast<int>(index % static_cast<std::size_t>(o.shard_count)) == o.shard_index)
           jobs.push_back({s, m, k});
+  for (std::size_t f = 0; f < o.families.size(); ++f)
+    for (Method m : o.methods)
+      for (int k = 0; k < o.families[f].worlds; ++k, ++index)
+        if (static_cast<int>(index % static_cast<std::size_t>(o.shard_count)) == o.shard_index)
+          jobs.push_back({o.scenarios.size() + f, m, k});
 
   EvalRun run;
   run.records.resize(jobs.size());
@@ -49,18 +61,24 @@ EvalRun evaluate(const EvalOptions& o) {
       }
       try {
         const Job& job = jobs[j];
-        const Scenario& sc = o.scenarios[job.scenario];
+        const bool family = job.scenario >= o.scenarios.size();
+        Scenario world;
+        if (family) {
+          const FamilySpec& f = o.families[job.scenario - o.scenarios.size()];
+          world = generate_world(f.name, job.trial, f.world_seed, "--family");
+        }
+        const Scenario& sc = family ? world : o.scenarios[job.scenario];
         const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(job.trial);
         TrialLog log = run_trial(sc, job.method, seed, o.sim);
         TrialRecord rec;
-        rec.scenario = sc.name;
+        rec.scenario = family ? family_group(o.families[job.scenario - o.scenarios.size()].name) : sc.name;
         rec.method = to_string(job.method);
         rec.seed = seed;
         rec.trial = job.trial;
         rec.metrics = compute_metrics(log, o.sim.d_f);
         std::lock_guard<std::mutex> g(lock);
         run.records[j] = rec;
-        if (o.keep_logs) run.logs[j] = std::move(log);
+        if (o.keep_logs && (!family || job.trial == 0)) run.logs[j] = std::move(log);
         ++done;
         if (o.progress) o.progress(done, static_cast<int>(jobs.size()), rec);
       } catch (...) {

@@ -3,10 +3,18 @@
 // scenario and method uses seed base_seed + k (common random numbers across
 // methods). Results come back in job order whatever the thread count, so a
 // run is reproducible on any machine.
+//
+// Families (family.hpp) come after the fixed scenarios in the job list, as
+// family × method × world: each family is one group whose records have
+// scenario "family-<name>", and its trial k flies world k of
+// generate_world(name, k, world_seed) with seed base_seed + k, so every
+// method flies the same worlds with the same seeds. The worlds are
+// generated inside the workers (a few ms each).
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "tools/sim/report.hpp"
@@ -15,8 +23,18 @@
 
 namespace spot::sim {
 
+struct FamilySpec {
+  std::string name;             // one of family_names()
+  int worlds = 0;               // worlds 0 .. worlds − 1, one trial each per method
+  std::uint64_t world_seed = 1;
+};
+
+// The record (and table) name of a family's group: "family-<name>".
+std::string family_group(const std::string& family);
+
 struct EvalOptions {
   std::vector<Scenario> scenarios;
+  std::vector<FamilySpec> families;  // evaluated after the scenarios
   std::vector<Method> methods;
   int trials = 10;
   std::uint64_t seed = 1;
@@ -24,7 +42,7 @@ struct EvalOptions {
   int shard_index = 0;      // run jobs j with j % shard_count == shard_index
   int shard_count = 1;
   SimConfig sim;
-  bool keep_logs = true;    // keep every trial's log (for pictures)
+  bool keep_logs = true;    // keep every trial's log (for pictures); of a family only world 0's
   // Called after each finished trial (from the worker, under a lock).
   std::function<void(int done, int total, const TrialRecord& last)> progress;
 };

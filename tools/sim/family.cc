@@ -32,8 +32,10 @@ std::string cat(const T&... parts) {
   return out.str();
 }
 
-double round_to(double v, double step) { return std::round(v / step) * step; }
-double mm(double v) { return round_to(v, 0.001) + 0.0; }  // + 0.0: no -0
+// To the nearest multiple of 1 / per_unit: k / per_unit is the double
+// nearest to the decimal, so the YAML shows "15.011", not 15.011000000000001.
+double round_to(double v, double per_unit) { return std::round(v * per_unit) / per_unit + 0.0; }  // + 0.0: no -0
+double mm(double v) { return round_to(v, 1000.0); }
 
 // Integer in [lo, hi].
 int uniform_int(Rng& rng, int lo, int hi) {
@@ -105,8 +107,8 @@ void round_scenario(Scenario& s) {
   }
   for (DynamicSpec& d : s.dynamics) {
     for (Vector2d& p : d.path) p = {mm(p.x()), mm(p.y())};
-    d.speed = round_to(d.speed, 0.01);
-    d.start_delay = round_to(d.start_delay, 0.01) + 0.0;
+    d.speed = round_to(d.speed, 100.0);
+    d.start_delay = round_to(d.start_delay, 100.0);
     if (d.trigger_uav_x_greater) d.trigger_uav_x_greater = mm(*d.trigger_uav_x_greater);
     if (d.trigger_uav_x_less) d.trigger_uav_x_less = mm(*d.trigger_uav_x_less);
     if (d.trigger_uav_y_greater) d.trigger_uav_y_greater = mm(*d.trigger_uav_y_greater);
@@ -328,6 +330,7 @@ void generate_street(Scenario& s, Rng& rng) {
       const double y = chance(rng, 0.5) ? kerb : -kerb, dx = rng.uniform(3.0, 5.0);
       d = pedestrian({{cross_x, y}, {cross_x + dx, -y}, {cross_x + 2.0 * dx, y}}, speed, PathMode::pingpong);
     }
+    if (cross_x > s.goal.x() - 1.5) continue;  // not beyond the goal
     d.trigger_uav_x_greater = std::max(0.5, cross_x - rng.uniform(4.0, 8.0));
     d.start_delay = rng.uniform() < 0.3 ? rng.uniform(0.0, 1.0) : 0.0;
     if (!path_clear(s, d.path, d.radius + 0.05)) continue;
@@ -453,7 +456,7 @@ void generate_corridors(Scenario& s, Rng& rng) {
       cross_x = rng.uniform(6.0, std::max(7.0, xmax_way - 8.0));
       d = pedestrian({{cross_x, y}, {cross_x + rng.uniform(5.0, 8.0), y}}, speed, PathMode::pingpong);
     }
-    if (cross_x > xmax_way + 1.0) continue;
+    if (cross_x > (side_corridor ? xs + ws : s.goal.x() - 1.5)) continue;  // not beyond the way
     d.trigger_uav_x_greater = std::max(0.5, cross_x - rng.uniform(4.0, 7.0));
     if (!path_clear(s, d.path, d.radius + 0.05)) continue;
     s.dynamics.push_back(d);
