@@ -40,6 +40,9 @@ check run_generated 0 "corner_017 ego seed 3: (success|collision|timeout)" -- "$
 check eval_family 0 "1 trials" -- "$spot" eval --family forest --worlds 1 --methods ego --no-pictures --quiet --out "$work/e"
 grep -q '"scenario": "family-forest"' "$work/e/results.json" && grep -q '"world_seed": 1' "$work/e/results.json" \
   || { echo "FAIL eval_family: results.json lacks the family group or config"; fails=$((fails + 1)); }
+check family_shard0 0 "1 trials" -- "$spot" eval --family corner --worlds 2 --methods ego --shard 0/2 --no-pictures --quiet --out "$work/s0"
+check family_shard1 0 "1 trials" -- "$spot" eval --family corner --worlds 2 --methods ego --shard 1/2 --no-pictures --quiet --out "$work/s1"
+check family_merge 0 "merged 2 shard\(s\), 2 trials" -- "$spot" merge "$work/s0/results.json" "$work/s1/results.json" --out "$work/m"
 
 check generate_unknown 2 "--family: unknown family 'meadow'" -- "$spot" generate --family meadow --world 0 --out "$work/x.yaml"
 check generate_bad_world 2 "--world:" -- "$spot" generate --family corner --world -2 --out "$work/x.yaml"
