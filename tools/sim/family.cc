@@ -444,19 +444,31 @@ void generate_corridors(Scenario& s, Rng& rng) {
       d = pedestrian(path, speed, PathMode::pingpong);
       cross_x = std::min(ax, bx);
       if (d.path.size() == 3) d.path = {d.path[0], d.path[2]};
-    } else if (kind < 0.8) {  // out of a door 1–2 m into the corridor and back
+    } else if (kind < 0.8) {  // out of a door 0.8–1.4 m into the corridor and back
       const int side = uniform_int(rng, 0, 1);
       if (doors[side].empty()) continue;
       const Door& a = doors[side][rng.next() % doors[side].size()];
       cross_x = (a.x0 + a.x1) / 2.0;
-      const double out = rng.uniform(1.0, 2.0);
+      const double out = rng.uniform(0.8, 1.4);
       d = pedestrian({{cross_x, a.room_y}, {cross_x, side == 0 ? -hc + out : hc - out}}, speed, PathMode::pingpong);
-    } else {  // patrolling along a corridor wall
-      const double y = chance(rng, 0.5) ? hc - 0.45 : -hc + 0.45;
-      cross_x = rng.uniform(6.0, std::max(7.0, xmax_way - 8.0));
-      d = pedestrian({{cross_x, y}, {cross_x + rng.uniform(5.0, 8.0), y}}, speed, PathMode::pingpong);
+    } else {  // patrolling 3–5 m along a wall of a corridor at least 3.2 m wide
+      if (wc < 3.2) continue;
+      const double y = chance(rng, 0.5) ? hc - 0.4 : -hc + 0.4;
+      cross_x = rng.uniform(6.0, std::max(7.0, xmax_way - 6.0));
+      d = pedestrian({{cross_x, y}, {cross_x + rng.uniform(3.0, 5.0), y}}, speed, PathMode::pingpong);
     }
     if (cross_x > (side_corridor ? xs + ws : s.goal.x() - 1.5)) continue;  // not beyond the way
+    // One encounter at a time: each pedestrian's x range 2.5 m from the others'.
+    double lo = d.path[0].x(), hi = lo;
+    for (const Vector2d& w : d.path) {
+      lo = std::min(lo, w.x());
+      hi = std::max(hi, w.x());
+    }
+    if (lo < s.start.x() + 6.0) continue;  // no ambush at take-off
+    bool apart = true;
+    for (const DynamicSpec& o : s.dynamics)
+      for (const Vector2d& w : o.path) apart = apart && (w.x() < lo - 2.5 || w.x() > hi + 2.5);
+    if (!apart) continue;
     d.trigger_uav_x_greater = std::max(0.5, cross_x - rng.uniform(4.0, 7.0));
     if (!path_clear(s, d.path, d.radius + 0.05)) continue;
     s.dynamics.push_back(d);
@@ -467,11 +479,6 @@ void generate_corridors(Scenario& s, Rng& rng) {
 
 // ---------------------------------------------------------------------------
 // corner
-
-// A convex polygon as half-planes n·p <= c, with its vertices.
-struct Convex {
-  std::vector<Vector2d> vertices;  // counter-clockwise
-};
 
 // Clips a convex polygon by n·p <= c (Sutherland–Hodgman).
 std::vector<Vector2d> clip(const std::vector<Vector2d>& poly, const Vector2d& n, double c) {

@@ -35,9 +35,12 @@
 //            5–9 m wide, one 1.2–1.6 m door each, 1–2 display cases 1 × 2 m,
 //            2.6 m tall); in half the worlds the goal is at the end of a
 //            side corridor branching north through the rooms. 2–4
-//            pedestrians: crossing the corridor from a south door to a north
-//            door, stepping out of a door 1–2 m into the corridor and back,
-//            or patrolling along one corridor wall (0.45 m from it).
+//            pedestrians (none within 6 m of the start along x; fewer when
+//            they do not fit 2.5 m apart along x: one encounter at a
+//            time): crossing the corridor from a south
+//            door to a north door, stepping out of a door 0.8–1.4 m into the
+//            corridor and back, or (corridors ≥ 3.2 m wide) patrolling 3–5 m
+//            along a corridor wall, 0.4 m from it.
 //  corner    an L corridor: leg 1 along +x (12–18 m to the inner corner,
 //            2.5–4 m wide), then a left turn by α = 60–120° into leg 2
 //            (2.5–4 m wide, 13–22 m long, goal 1.5 m before its end); walls
