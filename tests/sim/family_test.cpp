@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "spot/error.hpp"
+#include "tools/sim/evaluate.hpp"
 
 namespace spot::sim {
 namespace {
@@ -209,6 +210,71 @@ TEST(Family, YamlWritesTriggersDelaysAndRandomize) {
     SCOPED_TRACE(name);
     const Scenario b = builtin_scenario(name);
     expect_same(b, parse_scenario(scenario_to_yaml(b), b.source));
+  }
+}
+
+// spot eval --family: one group per family, world k with seed + k for every
+// method (paired), the same records on one and two threads, shards
+// partitioning the family jobs after the fixed scenarios. Short time limits
+// keep it quick: the worlds are cut, not the pairing.
+TEST(FamilyEval, GroupsPairsAndShards) {
+  EvalOptions o;
+  Scenario corner = builtin_scenario("corner");
+  corner.time_limit = 1.0;
+  o.scenarios = {corner};
+  o.families = {{"forest", 2, 5}};
+  o.methods = {Method::ego, Method::aasa};
+  o.trials = 1;
+  o.seed = 10;
+  o.keep_logs = true;
+  o.jobs = 2;
+  const EvalRun two = evaluate(o);
+  o.jobs = 1;
+  const EvalRun one = evaluate(o);
+  ASSERT_EQ(two.records.size(), 2u + 4u);
+  for (std::size_t i = 0; i < two.records.size(); ++i) {
+    EXPECT_EQ(two.records[i].scenario, one.records[i].scenario);
+    EXPECT_EQ(two.records[i].metrics.outcome, one.records[i].metrics.outcome);
+    EXPECT_EQ(two.records[i].metrics.path_length, one.records[i].metrics.path_length);
+  }
+  // Job order: corner × {ego, aasa}, then family-forest × {ego, aasa} × worlds.
+  EXPECT_EQ(two.records[0].scenario, "corner");
+  for (std::size_t i = 2; i < 6; ++i) {
+    const TrialRecord& r = two.records[i];
+    EXPECT_EQ(r.scenario, "family-forest");
+    EXPECT_EQ(r.method, i < 4 ? "ego" : "aasa");
+    EXPECT_EQ(r.trial, static_cast<int>((i - 2) % 2));
+    EXPECT_EQ(r.seed, 10u + static_cast<std::uint64_t>(r.trial));
+  }
+  // Logs: world 0 of the family only (for its picture); the world flown is
+  // generate_world(forest, k, 5).
+  EXPECT_EQ(two.logs[2].scenario, "forest_000");
+  EXPECT_TRUE(two.logs[3].time.empty());
+  EXPECT_EQ(two.logs[4].scenario, "forest_000");
+  // Shards split the whole list (6 jobs) as today.
+  o.shard_count = 4;
+  o.shard_index = 3;
+  const EvalRun shard = evaluate(o);
+  ASSERT_EQ(shard.records.size(), 1u);  // job 3: family-forest, ego, world 1
+  EXPECT_EQ(shard.records[0].scenario, "family-forest");
+  EXPECT_EQ(shard.records[0].trial, 1);
+  EXPECT_EQ(shard.records[0].metrics.outcome, two.records[3].metrics.outcome);
+  // Bad families and world counts name the option.
+  o.shard_count = 1;
+  o.shard_index = 0;
+  o.families = {{"meadow", 2, 1}};
+  try {
+    evaluate(o);
+    FAIL() << "no exception";
+  } catch (const InvalidArgument& e) {
+    EXPECT_TRUE(HasSubstr(e.what(), "--family: unknown family 'meadow'"));
+  }
+  o.families = {{"forest", 0, 1}};
+  try {
+    evaluate(o);
+    FAIL() << "no exception";
+  } catch (const InvalidArgument& e) {
+    EXPECT_TRUE(HasSubstr(e.what(), "--worlds"));
   }
 }
 

@@ -1,6 +1,7 @@
 // Running many trials on a thread pool (tools/sim/evaluate.hpp).
 #include "tools/sim/evaluate.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <exception>
@@ -17,7 +18,9 @@ std::string family_group(const std::string& family) { return std::string("family
 EvalRun evaluate(const EvalOptions& o) {
   if (o.scenarios.empty() && o.families.empty()) throw InvalidArgument("--scenario: no scenario to run");
   for (const FamilySpec& f : o.families) {
-    generate_world(f.name, 0, f.world_seed, "--family");  // throws for an unknown name
+    const auto& names = family_names();
+    if (std::find(names.begin(), names.end(), f.name) == names.end())
+      generate_world(f.name, 0, f.world_seed, "--family");  // throws, naming the families
     if (f.worlds < 1 || f.worlds > 100000) throw InvalidArgument("--worlds: must be in [1, 100000]");
   }
   if (o.methods.empty()) throw InvalidArgument("--methods: no method to run");
