@@ -65,4 +65,12 @@ if(SPOT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The Python module (python/, pybind11). Not with the sanitizers: an extension
+# built with ASan cannot be loaded by an uninstrumented interpreter without
+# LD_PRELOAD of libasan, so the asan preset builds and tests the C++ only.
+option(SPOT_BUILD_PYTHON "Build the Python module (needs pybind11, Python 3 headers)" ON)
+if(SPOT_BUILD_PYTHON AND NOT SPOT_SANITIZE)
+  add_subdirectory(python)
+endif()
+
 include(cmake/install.cmake)
