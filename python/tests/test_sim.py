@@ -1,0 +1,83 @@
+"""spot.sim against the CLI: run_trial == `spot run`, evaluate == `spot eval`'s
+results.json (everything but the planner's wall-time figures, which depend
+on the machine)."""
+import json
+import math
+import threading
+import time
+
+import numpy as np
+
+import spot
+import spot.sim
+
+
+def strip_wall_time(x):
+    """Drops the keys holding wall-clock measurements (planner_ms_*)."""
+    if isinstance(x, dict):
+        return {k: strip_wall_time(v) for k, v in x.items() if not k.startswith("planner_ms")}
+    if isinstance(x, list):
+        return [strip_wall_time(v) for v in x]
+    return x
+
+
+def test_scenarios():
+    names = spot.sim.builtin_scenario_names()
+    assert names[:4] == ["street", "corner", "museum", "forest"]
+    sc = spot.sim.load_scenario("corner")
+    assert sc.name == "corner" and sc.boxes.shape[1] == 6 and len(sc.dynamics) >= 1
+    same = spot.sim.parse_scenario(spot.sim.builtin_scenario_yaml("corner"), "text")
+    assert np.array_equal(same.boxes, sc.boxes)
+
+
+def test_run_trial_matches_spot_run(cli, tmp_path):
+    cli("run", "--scenario", "corner", "--method", "spot", "--seed", 1, "--out", tmp_path)
+    expected = json.load(open(tmp_path / "corner_spot_1.json"))
+    got = spot.sim.run_trial("corner", "spot", 1)
+    assert got["outcome"] == expected["outcome"] and got["end_time"] == expected["end_time"]
+    m = dict(got["metrics"])
+    assert m.pop("outcome") == expected["outcome"]
+    assert strip_wall_time(m) == strip_wall_time(expected["metrics"])
+    log = got["log"]
+    samples = expected["samples"]
+    assert len(log["time"]) == len(samples)
+    assert log["time"].tolist() == [s["t"] for s in samples]
+    assert log["position"].tolist() == [s["p"] for s in samples]
+    assert log["velocity"].tolist() == [s["v"] for s in samples]
+    assert log["camera_yaw"].tolist() == [s["camera_yaw"] for s in samples]
+    for k, o in enumerate(log["obstacles"]):
+        assert o["position"].tolist() == [s["obstacles"][k]["p"] for s in samples]
+        assert o["detected"].tolist() == [s["obstacles"][k]["detected"] for s in samples]
+    assert len(log["planner_time"]) == len(expected["planner_time_ms"])
+
+
+def test_evaluate_matches_spot_eval(cli, tmp_path):
+    cli("eval", "--scenario", "corner", "--methods", "spot", "--trials", 1, "--no-pictures", "--quiet",
+        "--out", tmp_path)
+    expected = json.load(open(tmp_path / "results.json"))
+    got = spot.sim.evaluate(["corner"], ["spot"], trials=1)
+    assert set(got) == set(expected)
+    # The build block says whether the tree was dirty when each binary was
+    # built (the CLI and the module may be built at different times).
+    assert got["config"].pop("build")["commit"] == expected["config"].pop("build")["commit"]
+    assert strip_wall_time(got) == strip_wall_time(expected)
+
+
+def test_trial_releases_the_gil():
+    """A trial runs with the GIL released: Python threads keep running."""
+    ticks = []
+    result = {}
+
+    def work():
+        result["t"] = spot.sim.run_trial("corner", "ego", 3)
+
+    th = threading.Thread(target=work)
+    th.start()
+    while th.is_alive():
+        ticks.append(time.perf_counter())
+        time.sleep(0.005)
+    th.join()
+    assert result["t"]["outcome"] in ("success", "collision", "timeout")
+    assert len(ticks) > 20          # the main thread was not blocked for the trial
+    gaps = np.diff(ticks)
+    assert gaps.max() < 0.5
