@@ -63,7 +63,7 @@ install(FILES ${SPOT_PY_OUTPUTS} DESTINATION ${SPOT_PYTHON_INSTALL_DIR}/spot)
 if(SPOT_BUILD_TESTS)
   add_test(NAME python_tests
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})  # not python/: its spot/ lacks _core
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SPOT_CLI=$<TARGET_FILE:spot_cli>;MPLBACKEND=Agg"
     TIMEOUT 900)
