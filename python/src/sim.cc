@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -125,6 +126,93 @@ std::vector<sim::Method> methods_arg(const py::handle& obj) {
   return out;
 }
 
+// The planner's state at one replan, copied inside the trial (GIL released)
+// and turned into Python objects after it.
+struct Layer {
+  GridGeometry geometry;
+  std::vector<float> data;  // ny × nx
+};
+
+Layer copy_layer(ConstGridView v) {
+  Layer l{v.geometry(), std::vector<float>(static_cast<std::size_t>(v.nx()) * v.ny())};
+  for (int j = 0; j < v.ny(); ++j)
+    for (int i = 0; i < v.nx(); ++i) l.data[static_cast<std::size_t>(j) * v.nx() + i] = v(i, j);
+  return l;
+}
+
+struct Snapshot {
+  double time = 0.0;
+  Eigen::Vector3d position, velocity;
+  double camera_yaw = 0.0, yaw_target = 0.0, sector_value = 0.0, trajectory_start = 0.0;
+  std::string status;
+  std::vector<Eigen::Vector3d> control_points;
+  double knot_span = 0.0;
+  Layer potential_belief, recognized_belief, potential_urgency, inflated_occupancy;
+  std::vector<double> bins, visible_radius, curve;
+  double bin_width = 0.0;
+  int window_bins = 0;
+  std::vector<PathPoint> guide_path;
+  std::vector<Eigen::Vector2d> pedestrians;
+  std::vector<RecognizedObstacle> tracks;
+};
+
+py::dict layer_dict(const Layer& l) {
+  py::dict d;
+  py::array_t<float> a({static_cast<py::ssize_t>(l.geometry.ny), static_cast<py::ssize_t>(l.geometry.nx)});
+  std::copy(l.data.begin(), l.data.end(), a.mutable_data());
+  d["array"] = a;
+  d["origin"] = std::make_pair(l.geometry.origin_x, l.geometry.origin_y);
+  d["resolution"] = l.geometry.resolution;
+  return d;
+}
+
+py::dict snapshot_dict(const Snapshot& s) {
+  py::dict d;
+  d["time"] = s.time;
+  d["position"] = py::array_t<double>(3, s.position.data());
+  d["velocity"] = py::array_t<double>(3, s.velocity.data());
+  d["camera_yaw"] = s.camera_yaw;
+  d["camera_yaw_target"] = s.yaw_target;
+  d["sector_value"] = s.sector_value;
+  d["status"] = s.status;
+  d["trajectory"] = s.control_points.size() >= 4 ? py::cast(UniformBSpline(s.control_points, s.knot_span))
+                                                 : py::object(py::none());
+  d["trajectory_start"] = s.trajectory_start;
+  py::dict layers;
+  layers["potential_belief"] = layer_dict(s.potential_belief);
+  layers["recognized_belief"] = layer_dict(s.recognized_belief);
+  layers["potential_urgency"] = layer_dict(s.potential_urgency);
+  layers["inflated_occupancy"] = layer_dict(s.inflated_occupancy);
+  d["layers"] = layers;
+  py::dict sector;
+  sector["bins"] = py::array_t<double>(s.bins.size(), s.bins.data());
+  sector["visible_radius"] = py::array_t<double>(s.visible_radius.size(), s.visible_radius.data());
+  sector["curve"] = py::array_t<double>(s.curve.size(), s.curve.data());
+  sector["bin_width"] = s.bin_width;
+  sector["window_bins"] = s.window_bins;
+  d["sector"] = sector;
+  py::array_t<double> g({static_cast<py::ssize_t>(s.guide_path.size()), py::ssize_t{2}});
+  for (std::size_t k = 0; k < s.guide_path.size(); ++k) {
+    g.mutable_at(k, 0) = s.guide_path[k][0];
+    g.mutable_at(k, 1) = s.guide_path[k][1];
+  }
+  d["guide_path"] = g;
+  py::array_t<double> p({static_cast<py::ssize_t>(s.pedestrians.size()), py::ssize_t{2}});
+  for (std::size_t k = 0; k < s.pedestrians.size(); ++k) {
+    p.mutable_at(k, 0) = s.pedestrians[k].x();
+    p.mutable_at(k, 1) = s.pedestrians[k].y();
+  }
+  d["pedestrians"] = p;
+  py::array_t<double> t({static_cast<py::ssize_t>(s.tracks.size()), py::ssize_t{9}});
+  for (std::size_t k = 0; k < s.tracks.size(); ++k) {
+    const RecognizedObstacle& o = s.tracks[k];
+    const double v[9] = {o.x, o.y, o.vx, o.vy, o.cov_xx, o.cov_xy, o.cov_yy, o.age_s, o.radius};
+    for (int c = 0; c < 9; ++c) t.mutable_at(k, c) = v[c];
+  }
+  d["tracks"] = t;
+  return d;
+}
+
 }  // namespace
 
 void bind_sim(py::module_& m) {
@@ -217,24 +305,75 @@ void bind_sim(py::module_& m) {
 
   m.def(
       "run_trial",
-      [](py::object scenario, const std::string& method, std::uint64_t seed, const sim::SimConfig& cfg) {
+      [](py::object scenario, const std::string& method, std::uint64_t seed, const sim::SimConfig& cfg,
+         py::object snapshot_times) {
         const Scenario sc = scenario_arg(scenario, "scenario");
         const sim::Method mt = sim::parse_method(method, "method");
         cfg.validate();
+        std::vector<double> times;
+        if (!snapshot_times.is_none()) times = f64_vector(snapshot_times, "snapshots");
+        std::sort(times.begin(), times.end());
+        std::vector<Snapshot> snaps;
+        std::size_t next = 0;
+        const auto on_replan = [&](const sim::ReplanView& v) {
+          if (next >= times.size() || v.time < times[next]) return;
+          while (next < times.size() && v.time >= times[next]) ++next;
+          const Planner& p = *v.planner;
+          const PlannerOutput& o = *v.output;
+          Snapshot s;
+          s.time = v.time;
+          s.position = v.position;
+          s.velocity = v.velocity;
+          s.camera_yaw = v.camera_yaw;
+          s.yaw_target = o.camera_yaw_target;
+          s.sector_value = o.sector_value;
+          s.status = to_string(o.status);
+          if (o.trajectory != nullptr && !o.trajectory->empty()) {
+            s.control_points = o.trajectory->control_points();
+            s.knot_span = o.trajectory->knot_span();
+          }
+          s.trajectory_start = o.trajectory_start;
+          s.potential_belief = copy_layer(p.potential_belief());
+          s.recognized_belief = copy_layer(p.recognized_belief());
+          s.potential_urgency = copy_layer(p.potential_urgency());
+          s.inflated_occupancy = copy_layer(p.inflated_occupancy());
+          const SectorYawResult& r = p.sector();
+          s.bins = r.bins;
+          s.visible_radius = r.visible_radius;
+          s.curve = r.curve;
+          s.bin_width = r.bin_width;
+          s.window_bins = r.window_bins;
+          s.guide_path.assign(p.guide_path().begin(), p.guide_path().end());
+          s.pedestrians.assign(v.obstacles.begin(), v.obstacles.end());
+          s.tracks.assign(o.obstacles.begin(), o.obstacles.end());
+          snaps.push_back(std::move(s));
+        };
         sim::TrialLog log;
         sim::TrialMetrics metrics;
         {
           py::gil_scoped_release release;
-          log = sim::run_trial(sc, mt, seed, cfg);
+          log = times.empty() ? sim::run_trial(sc, mt, seed, cfg) : sim::run_trial(sc, mt, seed, cfg, on_replan);
           metrics = sim::compute_metrics(log, cfg.d_f);
         }
-        return trial_dict(log, metrics);
+        py::dict d = trial_dict(log, metrics);
+        if (!times.empty()) {
+          py::list l;
+          for (const Snapshot& s : snaps) l.append(snapshot_dict(s));
+          d["snapshots"] = l;
+        }
+        return d;
       },
       py::arg("scenario"), py::arg("method") = "spot", py::arg("seed") = 1, py::arg("config") = sim::SimConfig{},
+      py::kw_only(), py::arg("snapshots") = py::none(),
       "One closed-loop trial, as `spot run`. Returns a dict: scenario, method, seed, outcome, end_time, "
       "collision_with, uav_radius, goal, metrics (the keys of `spot run`'s JSON metrics, None for non-finite, plus "
       "outcome) and log (time, position (n, 3), velocity (n, 3), camera_yaw, planner_time, obstacles: list of "
-      "{radius, position (n, 2), detected (n,) bool}).");
+      "{radius, position (n, 2), detected (n,) bool}). "
+      "snapshots=[t, ...]: also the planner's state at the first replan at or after each time, as "
+      "result['snapshots']: list of dicts time, position, velocity, camera_yaw, camera_yaw_target, sector_value, "
+      "status, trajectory (UniformBSpline from trajectory_start), layers (potential_belief, recognized_belief, "
+      "potential_urgency, inflated_occupancy: {array, origin, resolution}), sector (bins, visible_radius, curve, "
+      "bin_width, window_bins), guide_path, pedestrians (true positions), tracks ((n, 9)).");
 
   m.def(
       "_evaluate_json",
