@@ -19,9 +19,11 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -33,11 +35,12 @@ namespace spot::py_bind {
 
 namespace py = pybind11;
 
-[[noreturn]] inline void type_error(const std::string& name, const std::string& what) {
-  throw py::type_error(name + ": " + what);
+// Names are string_views so that the checks allocate nothing unless they fail.
+[[noreturn]] inline void type_error(std::string_view name, const std::string& what) {
+  throw py::type_error(std::string(name) + ": " + what);
 }
-[[noreturn]] inline void value_error(const std::string& name, const std::string& what) {
-  throw spot::InvalidArgument(name + ": " + what);
+[[noreturn]] inline void value_error(std::string_view name, const std::string& what) {
+  throw spot::InvalidArgument(std::string(name) + ": " + what);
 }
 
 inline std::string describe(const py::handle& obj) {
@@ -55,12 +58,12 @@ struct F32Array {
   py::array array;
   float* data = nullptr;
   std::ptrdiff_t row_stride = 0;  // floats (2-D only)
-  std::vector<py::ssize_t> shape;
+  std::array<py::ssize_t, 2> shape{};  // the first ndim entries are used
 };
 
 // A float32 array of `ndim` dimensions whose last axis is contiguous (and
 // whose rows are `row_stride` floats apart, row_stride >= shape[-1]).
-inline F32Array f32_array(const py::handle& obj, const std::string& name, int ndim, bool writable) {
+inline F32Array f32_array(const py::handle& obj, std::string_view name, int ndim, bool writable) {
   const char* want = ndim == 2 ? "a float32 numpy array of shape (ny, nx)"
                                : "a 1-D float32 numpy array";
   if (!py::isinstance<py::array>(obj)) type_error(name, std::string("expected ") + want + ", got " + describe(obj));
@@ -72,9 +75,9 @@ inline F32Array f32_array(const py::handle& obj, const std::string& name, int nd
                          " (convert explicitly, e.g. a.astype(numpy.float32))");
   if (a.ndim() != ndim)
     value_error(name, std::string("expected ") + want + ", got " + std::to_string(a.ndim()) + " dimension(s)");
-  for (int d = 0; d < ndim; ++d) out.shape.push_back(a.shape(d));
+  for (int d = 0; d < ndim; ++d) out.shape[static_cast<std::size_t>(d)] = a.shape(d);
   const py::ssize_t item = static_cast<py::ssize_t>(sizeof(float));
-  const py::ssize_t last = out.shape[ndim - 1];
+  const py::ssize_t last = out.shape[static_cast<std::size_t>(ndim - 1)];
   if (last > 1 && a.strides(ndim - 1) != item)
     value_error(name, "elements of a row must be contiguous (C-contiguous array expected; got strides " +
                           std::string(py::str(py::cast(std::vector<py::ssize_t>(a.strides(), a.strides() + ndim)))) +
@@ -116,7 +119,7 @@ struct GridArg {
   GridView view;
 };
 
-inline GridArg grid_arg(const py::handle& obj, const std::string& name, bool writable,
+inline GridArg grid_arg(const py::handle& obj, std::string_view name, bool writable,
                         std::pair<double, double> origin, double resolution) {
   GridArg g{f32_array(obj, name, 2, writable), {}};
   try {
@@ -127,10 +130,10 @@ inline GridArg grid_arg(const py::handle& obj, const std::string& name, bool wri
   return g;
 }
 
-inline void require_same_shape(const GridArg& a, const std::string& an, const GridArg& b, const std::string& bn) {
+inline void require_same_shape(const GridArg& a, std::string_view an, const GridArg& b, std::string_view bn) {
   if (a.view.nx() != b.view.nx() || a.view.ny() != b.view.ny())
     value_error(bn, "shape (" + std::to_string(b.view.ny()) + ", " + std::to_string(b.view.nx()) +
-                        ") differs from " + an + "'s (" + std::to_string(a.view.ny()) + ", " +
+                        ") differs from " + std::string(an) + "'s (" + std::to_string(a.view.ny()) + ", " +
                         std::to_string(a.view.nx()) + ")");
 }
 
@@ -142,7 +145,7 @@ inline py::array_t<float> new_grid(int ny, int nx) {
 }
 
 // `out` if given (checked, written in place), else a new array shaped like `like`.
-inline GridArg out_grid(const py::handle& out, const std::string& name, const GridView& like) {
+inline GridArg out_grid(const py::handle& out, std::string_view name, const GridView& like) {
   const GridGeometry& g = like.geometry();
   if (out.is_none()) {
     py::array_t<float> a = new_grid(g.ny, g.nx);

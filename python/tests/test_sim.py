@@ -81,3 +81,14 @@ def test_trial_releases_the_gil():
     assert len(ticks) > 20          # the main thread was not blocked for the trial
     gaps = np.diff(ticks)
     assert gaps.max() < 0.5
+
+
+def test_trial_snapshots_do_not_change_the_trial():
+    plain = spot.sim.run_trial("corner", "spot", 2)
+    snap = spot.sim.run_trial("corner", "spot", 2, snapshots=[2.0, 5.0])
+    assert plain["log"]["position"].tolist() == snap["log"]["position"].tolist()
+    s = snap["snapshots"]
+    assert len(s) == 2 and 2.0 <= s[0]["time"] < s[1]["time"]
+    mp = s[0]["layers"]["potential_belief"]
+    assert mp["array"].dtype == np.float32 and mp["array"].ndim == 2
+    assert s[0]["trajectory"].duration() > 0 and len(s[0]["sector"]["bins"]) == 360
