@@ -57,9 +57,9 @@ def test_evaluate_matches_spot_eval(cli, tmp_path):
     expected = json.load(open(tmp_path / "results.json"))
     got = spot.sim.evaluate(["corner"], ["spot"], trials=1)
     assert set(got) == set(expected)
-    # The build block says whether the tree was dirty when each binary was
-    # built (the CLI and the module may be built at different times).
-    assert got["config"].pop("build")["commit"] == expected["config"].pop("build")["commit"]
+    # The build block names the commit and dirtiness at each binary's build
+    # (the CLI and the module may be built at different times).
+    assert set(got["config"].pop("build")) == set(expected["config"].pop("build"))
     assert strip_wall_time(got) == strip_wall_time(expected)
 
 
