@@ -39,8 +39,8 @@ target_link_libraries(spot_python PRIVATE spot::spot spot_tools)
 set(SPOT_PY_SOURCES __init__.py sim.py __init__.pyi py.typed)
 foreach(f IN LISTS SPOT_PY_SOURCES)
   add_custom_command(OUTPUT ${SPOT_PY_DIR}/${f}
-    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/spot/${f} ${SPOT_PY_DIR}/${f}
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/spot/${f})
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/package/spot/${f} ${SPOT_PY_DIR}/${f}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package/spot/${f})
   list(APPEND SPOT_PY_OUTPUTS ${SPOT_PY_DIR}/${f})
 endforeach()
 add_custom_target(spot_python_files ALL DEPENDS ${SPOT_PY_OUTPUTS})

@@ -255,7 +255,7 @@ void bind_kernels(py::module_& m) {
           "(N, 3) copy of the control points.")
       .def_property_readonly("knot_span", &UniformBSpline::knot_span, "ts, s")
       .def("duration", &UniformBSpline::duration, "(N − 3)·ts, s")
-      .def("__len__", &UniformBSpline::size)
+      .def("__len__", &UniformBSpline::size, "Number of control points N.")
       .def("position", [](const UniformBSpline& s, const py::object& t) { return spline_eval(s, t, &UniformBSpline::position); },
            py::arg("t"), "Position at t (clamped to [0, duration]): (3,) for a scalar t, (n, 3) for an array.")
       .def("velocity", [](const UniformBSpline& s, const py::object& t) { return spline_eval(s, t, &UniformBSpline::velocity); },
@@ -467,7 +467,7 @@ void bind_kernels(py::module_& m) {
       },
       py::arg("trajectory"), py::arg("params"), "(U3) quadrature nodes: (t, weight) float64 arrays.");
   py::class_<Guarded<PotentialUrgency>>(m, "PotentialUrgency", "Workspace of potential_urgency (reuse it).")
-      .def(py::init<>())
+      .def(py::init<>(), "An empty workspace; the first call sizes it.")
       .def_property_readonly(
           "nodes",
           [](Guarded<PotentialUrgency>& w) {
@@ -569,7 +569,7 @@ void bind_kernels(py::module_& m) {
       "(U4–U6) U_r^o of one obstacle by adaptive G7K15 in long double (the reference).");
   py::class_<Guarded<RecognizedUrgency>>(m, "RecognizedUrgency",
                                          "U_r with SUNDIALS ARKODE; holds the solver memory (reuse it).")
-      .def(py::init<>())
+      .def(py::init<>(), "Creates the solver memory (once).")
       .def(
           "evaluate",
           [](Guarded<RecognizedUrgency>& r, const UniformBSpline& s, py::object obs, const RecognizedUrgencyParams& p) {
@@ -624,7 +624,7 @@ void bind_kernels(py::module_& m) {
       py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1, "(R2) in double: (gx, gy).");
   py::class_<Guarded<DiskIntegrator>>(m, "DiskIntegrator",
                                       "Disk sums (R1) and contour gradients (R2) over a copied field.")
-      .def(py::init<>())
+      .def(py::init<>(), "An integrator without a field: call set_field() first.")
       .def(
           "set_field",
           [](Guarded<DiskIntegrator>& d, py::object u, const DiskParams& p, Origin origin, double res) {
@@ -635,7 +635,7 @@ void bind_kernels(py::module_& m) {
           },
           py::arg("urgency"), py::arg("params") = DiskParams{}, py::kw_only(), py::arg("origin") = Origin{0.0, 0.0},
           py::arg("resolution") = 0.1, "Copies the field (the array may change afterwards) and builds prefix sums.")
-      .def("has_field", [](Guarded<DiskIntegrator>& d) { return d.value.has_field(); })
+      .def("has_field", [](Guarded<DiskIntegrator>& d) { return d.value.has_field(); }, "Whether set_field() was called.")
       .def(
           "disk_value",
           [](Guarded<DiskIntegrator>& d, double cx, double cy) {
@@ -672,7 +672,7 @@ void bind_kernels(py::module_& m) {
 
   // --- sector yaw -----------------------------------------------------------
   py::class_<Guarded<OcclusionScene>>(m, "OcclusionScene", "The static map as an Embree scene (sector_yaw).")
-      .def(py::init<>())
+      .def(py::init<>(), "An empty scene (Embree device created once); call update().")
       .def(
           "update",
           [](Guarded<OcclusionScene>& s, py::object occ, float threshold, Origin origin, double res) {
@@ -699,14 +699,15 @@ void bind_kernels(py::module_& m) {
           },
           py::arg("x"), py::arg("y"), py::arg("dir_x"), py::arg("dir_y"), py::arg("max_distance"),
           "Distance to the first box face along each unit direction (capped at max_distance).")
-      .def("rebuild_count", [](Guarded<OcclusionScene>& s) { return s.value.rebuild_count(); });
+      .def("rebuild_count", [](Guarded<OcclusionScene>& s) { return s.value.rebuild_count(); }, "BVH rebuilds so far.");
   py::class_<Guarded<SectorYawResult>>(m, "SectorYawResult",
                                        "Result and workspace of the sector kernels (reuse it across calls).")
-      .def(py::init<>())
+      .def(py::init<>(), "An empty result; the first sector_yaw call sizes it.")
       .def("to_dict", [](Guarded<SectorYawResult>& r) { return sector_dict(r.value); },
            "best_yaw, best_value, best_window, window_bins, bin_width, bins, visible_radius, curve, obstacle_visible.")
-      .def_property_readonly("best_yaw", [](Guarded<SectorYawResult>& r) { return r.value.best_yaw; })
-      .def_property_readonly("best_value", [](Guarded<SectorYawResult>& r) { return r.value.best_value; });
+      .def_property_readonly("best_yaw", [](Guarded<SectorYawResult>& r) { return r.value.best_yaw; }, "θ*, rad")
+      .def_property_readonly("best_value", [](Guarded<SectorYawResult>& r) { return r.value.best_value; },
+                             "the sector urgency at θ*");
   m.def(
       "sector_yaw",
       [](Guarded<OcclusionScene>& scene, py::object u, py::object obs, const CameraPose2D& cam,
@@ -757,7 +758,7 @@ void bind_kernels(py::module_& m) {
   // --- distance transform ---------------------------------------------------
   py::class_<Guarded<DistanceTransformWorkspace>>(m, "DistanceTransformWorkspace",
                                                   "Buffers of distance_transform (reuse it).")
-      .def(py::init<>());
+      .def(py::init<>(), "Empty buffers; the first call sizes them.");
   using DtFn = void (*)(ConstGridView, GridView, DistanceTransformWorkspace&);
   using DtRef = void (*)(ConstGridView, GridView);
   const struct {
@@ -797,7 +798,7 @@ void bind_kernels(py::module_& m) {
         (std::string(d.doc) + " Returns out (new if not given)." + kGridDoc).c_str());
   }
   py::class_<Guarded<DistanceField>>(m, "DistanceField", "A distance field with bilinear queries (D3).")
-      .def(py::init<>())
+      .def(py::init<>(), "An empty field: call compute() first.")
       .def(
           "compute",
           [](Guarded<DistanceField>& f, py::object occ, bool is_signed, Origin origin, double res) {
@@ -831,7 +832,8 @@ void bind_kernels(py::module_& m) {
             return copy_grid(f.value.view());
           },
           "Copy of the cell-centre distances, (ny, nx) float32.")
-      .def_property_readonly("geometry", [](Guarded<DistanceField>& f) { return f.value.geometry(); });
+      .def_property_readonly("geometry", [](Guarded<DistanceField>& f) { return f.value.geometry(); },
+                             "GridGeometry of the last compute().");
 
   // --- binding overhead probe (python/bench_bindings.py) ---------------------
   m.def(

@@ -1,1 +1,0 @@
-# Type stub of spot (generated from the docstrings would be better; kept by hand).
