@@ -137,6 +137,33 @@ inline void require_same_shape(const GridArg& a, std::string_view an, const Grid
                         std::to_string(a.view.nx()) + ")");
 }
 
+// Whether the memory of two grids intersects (byte ranges first .. last cell).
+inline bool overlaps(const GridArg& a, const GridArg& b) {
+  if (a.view.empty() || b.view.empty()) return false;
+  const auto range = [](const GridArg& g) {
+    const float* first = g.view.data();
+    const float* last = g.view.row(g.view.ny() - 1) + g.view.nx();
+    return std::make_pair(reinterpret_cast<std::uintptr_t>(first), reinterpret_cast<std::uintptr_t>(last));
+  };
+  const auto [a0, a1] = range(a);
+  const auto [b0, b1] = range(b);
+  return a0 < b1 && b0 < a1;
+}
+
+inline bool same_grid(const GridArg& a, const GridArg& b) {
+  return a.view.data() == b.view.data() && a.view.stride() == b.view.stride();
+}
+
+// A Python value converted to T, or TypeError naming the argument.
+template <class T>
+T cast_arg(const py::handle& obj, std::string_view name, const char* expected) {
+  try {
+    return obj.cast<T>();
+  } catch (const py::cast_error&) {
+    type_error(name, std::string("expected ") + expected + ", got " + describe(obj));
+  }
+}
+
 // A new zero-filled C-contiguous float32 array of shape (ny, nx).
 inline py::array_t<float> new_grid(int ny, int nx) {
   py::array_t<float> a({static_cast<py::ssize_t>(ny), static_cast<py::ssize_t>(nx)});

@@ -292,7 +292,7 @@ void bind_kernels(py::module_& m) {
       [](py::object in, double sigma, float border, double trunc, py::object out) {
         GridArg a = grid_arg(in, "field", false, {0, 0}, 1.0);
         GridArg o = out_grid(out, "out", a.view);
-        if (a.a.data == o.a.data) value_error("out", "must not overlap field (diffuse_reference is not in place)");
+        if (overlaps(a, o)) value_error("out", "must not overlap field (diffuse_reference is not in place)");
         {
           py::gil_scoped_release release;
           diffuse_reference(a.view, o.view, sigma, border, trunc);
@@ -352,7 +352,7 @@ void bind_kernels(py::module_& m) {
           const std::vector<RecognizedObstacle> o = obstacles_arg(obs, "obstacles");
           if (out.is_none()) {
             if (shape.is_none()) type_error("out", "give out= (an array written in place) or shape=(ny, nx)");
-            const auto s = shape.cast<std::pair<int, int>>();
+            const auto s = cast_arg<std::pair<int, int>>(shape, "shape", "a pair (ny, nx)");
             if (s.first < 0 || s.second < 0) value_error("shape", "must be >= 0");
             out = new_grid(s.first, s.second);
           }
@@ -389,7 +389,7 @@ void bind_kernels(py::module_& m) {
                                      std::to_string(intr.height) + ", " + std::to_string(intr.width) + ")");
           if (out.is_none()) {
             if (bins.is_none()) type_error("out", "give out= (a float32 array of the bins) or bins=n");
-            const int n = bins.cast<int>();
+            const int n = cast_arg<int>(bins, "bins", "an int");
             if (n < 1 || n > kMaxAzimuthBins) value_error("bins", "must be in [1, " + std::to_string(kMaxAzimuthBins) + "]");
             out = py::array_t<float>(n);
           }
@@ -495,6 +495,7 @@ void bind_kernels(py::module_& m) {
          Origin origin, double res) {
         GridArg a = grid_arg(mp, "potential_belief", false, origin, res);
         GridArg o = out_grid(out, "out", a.view);
+        if (overlaps(a, o) && !same_grid(a, o)) value_error("out", "must be potential_belief itself or not overlap it");
         py::object ws = workspace.is_none() ? py::cast(new Guarded<PotentialUrgency>(), py::return_value_policy::take_ownership) : workspace;
         if (!py::isinstance<Guarded<PotentialUrgency>>(ws))
           type_error("workspace", "expected spot.PotentialUrgency, got " + describe(ws));
@@ -517,6 +518,7 @@ void bind_kernels(py::module_& m) {
       [](py::object mp, const UniformBSpline& s, const UrgencyParams& p, py::object out, Origin origin, double res) {
         GridArg a = grid_arg(mp, "potential_belief", false, origin, res);
         GridArg o = out_grid(out, "out", a.view);
+        if (overlaps(a, o) && !same_grid(a, o)) value_error("out", "must be potential_belief itself or not overlap it");
         {
           py::gil_scoped_release release;
           potential_urgency_reference(a.view, s, p, o.view);
@@ -532,6 +534,7 @@ void bind_kernels(py::module_& m) {
          py::object out, Origin origin, double res) {
         GridArg a = grid_arg(mp, "potential_belief", false, origin, res);
         GridArg o = out_grid(out, "out", a.view);
+        if (overlaps(a, o) && !same_grid(a, o)) value_error("out", "must be potential_belief itself or not overlap it");
         {
           py::gil_scoped_release release;
           potential_urgency_adaptive(a.view, s, p, o.view, opt);
@@ -778,7 +781,7 @@ void bind_kernels(py::module_& m) {
         [fast = d.fast, ref = d.ref](py::object occ, py::object out, py::object workspace, Origin origin, double res) {
           GridArg a = grid_arg(occ, "occupied", false, origin, res);
           GridArg o = out_grid(out, "out", a.view);
-          if (a.a.data == o.a.data) value_error("out", "must not be the input array");
+          if (overlaps(a, o)) value_error("out", "must not overlap the input array");
           if (fast) {
             py::object ws = workspace.is_none() ? py::cast(new Guarded<DistanceTransformWorkspace>(), py::return_value_policy::take_ownership) : workspace;
             if (!py::isinstance<Guarded<DistanceTransformWorkspace>>(ws))

@@ -120,3 +120,41 @@ def test_sim_errors():
         spot.sim.run_trial("corner", "nope")
     with pytest.raises(TypeError, match="scenario"):
         spot.sim.run_trial(42)
+
+
+def test_overlapping_output():
+    a = np.zeros((20, 31), np.float32)
+    with pytest.raises(ValueError, match="overlap"):
+        spot.diffuse_reference(a[:, :30], 1.0, 0.2, out=a[:, 1:])
+    with pytest.raises(ValueError, match="overlap"):
+        spot.distance_transform(a, out=a)
+    s = spot.UniformBSpline(np.c_[np.linspace(0, 1, 5), np.zeros(5), np.ones(5)], 0.2)
+    with pytest.raises(ValueError, match="overlap"):
+        spot.potential_urgency(a[:, :30], s, spot.UrgencyParams(), out=a[:, 1:])
+
+
+def test_bad_keyword_values():
+    with pytest.raises(TypeError, match="shape"):
+        spot.rasterize_recognized([], spot.BeliefParams(), shape="big")
+    with pytest.raises(TypeError, match="out"):
+        spot.rasterize_recognized([], spot.BeliefParams())
+    intr = spot.DepthIntrinsics(width=4, height=3, fx=2.0, fy=2.0, cx=2.0, cy=1.5)
+    with pytest.raises(TypeError, match="bins"):
+        spot.depth_to_azimuth_returns(np.zeros((3, 4), np.float32), intr, spot.CameraPose3D(), 0.3, 2.5,
+                                      spot.FovParams(), bins="x")
+    with pytest.raises(ValueError, match="depth"):
+        spot.depth_to_azimuth_returns(np.zeros((4, 3), np.float32), intr, spot.CameraPose3D(), 0.3, 2.5,
+                                      spot.FovParams(), bins=8)
+
+
+@pytest.mark.parametrize("shape", [(0, 0), (0, 5), (1, 7), (7, 1), (1, 1)])
+def test_degenerate_grids_do_not_crash(shape):
+    a = np.full(shape, 0.2, np.float32)
+    for call in (lambda: spot.GaussianDiffusion().apply(a, 1.0, 0.2),
+                 lambda: spot.clear_visible(a, spot.CameraPose2D(), spot.FovParams(), np.full(4, np.inf, np.float32)),
+                 lambda: spot.distance_transform(a),
+                 lambda: spot.diffuse_reference(a, 1.0, 0.2)):
+        try:
+            call()
+        except ValueError:
+            pass  # spot.InvalidArgument for an empty grid is fine; a crash is not

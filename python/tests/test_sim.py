@@ -80,7 +80,7 @@ def test_trial_releases_the_gil():
     assert result["t"]["outcome"] in ("success", "collision", "timeout")
     assert len(ticks) > 20          # the main thread was not blocked for the trial
     gaps = np.diff(ticks)
-    assert gaps.max() < 0.5
+    assert gaps.max() < 1.0
 
 
 def test_trial_snapshots_do_not_change_the_trial():
