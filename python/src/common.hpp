@@ -266,6 +266,19 @@ struct Guarded {
   std::mutex mutex;
 };
 
+// Locks a workspace's mutex from code that holds the GIL: waits with the GIL
+// released, so a thread that holds the mutex and needs the GIL cannot
+// deadlock with it. (Every mutex is taken either this way or inside a
+// gil_scoped_release.)
+inline std::unique_lock<std::mutex> lock_released(std::mutex& m) {
+  std::unique_lock<std::mutex> lock(m, std::defer_lock);
+  if (!lock.try_lock()) {
+    py::gil_scoped_release release;
+    lock.lock();
+  }
+  return lock;
+}
+
 // Parameter structs: keyword constructor, field list, __repr__, to_dict().
 template <class T>
 class Params {

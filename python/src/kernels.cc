@@ -471,14 +471,14 @@ void bind_kernels(py::module_& m) {
       .def_property_readonly(
           "nodes",
           [](Guarded<PotentialUrgency>& w) {
-            std::lock_guard<std::mutex> lock(w.mutex);
+            const auto lock = lock_released(w.mutex);
             return std::make_pair(to_array(w.value.nodes().t), to_array(w.value.nodes().weight));
           },
           "(t, weight) of the last call.")
       .def_property_readonly(
           "stats",
           [](Guarded<PotentialUrgency>& w) {
-            std::lock_guard<std::mutex> lock(w.mutex);
+            const auto lock = lock_released(w.mutex);
             const PotentialUrgencyStats& s = w.value.stats();
             py::dict d;
             d["nodes"] = s.nodes;
@@ -590,6 +590,7 @@ void bind_kernels(py::module_& m) {
       .def_property_readonly(
           "last_stats",
           [](Guarded<RecognizedUrgency>& r) {
+            const auto lock = lock_released(r.mutex);
             const RecognizedUrgencyStats& s = r.value.last_stats();
             py::dict d;
             d["steps"] = s.steps;
@@ -638,18 +639,20 @@ void bind_kernels(py::module_& m) {
           },
           py::arg("urgency"), py::arg("params") = DiskParams{}, py::kw_only(), py::arg("origin") = Origin{0.0, 0.0},
           py::arg("resolution") = 0.1, "Copies the field (the array may change afterwards) and builds prefix sums.")
-      .def("has_field", [](Guarded<DiskIntegrator>& d) { return d.value.has_field(); }, "Whether set_field() was called.")
+      .def(
+          "has_field", [](Guarded<DiskIntegrator>& d) { const auto l = lock_released(d.mutex); return d.value.has_field(); },
+          "Whether set_field() was called.")
       .def(
           "disk_value",
           [](Guarded<DiskIntegrator>& d, double cx, double cy) {
-            std::lock_guard<std::mutex> lock(d.mutex);
+            const auto lock = lock_released(d.mutex);
             return d.value.disk_value(cx, cy);
           },
           py::arg("cx"), py::arg("cy"), "(R1) at centre (cx, cy), m²·[U].")
       .def(
           "contour_gradient",
           [](Guarded<DiskIntegrator>& d, double cx, double cy) {
-            std::lock_guard<std::mutex> lock(d.mutex);
+            const auto lock = lock_released(d.mutex);
             const auto g = d.value.contour_gradient(cx, cy);
             return std::make_pair(g[0], g[1]);
           },
@@ -702,11 +705,13 @@ void bind_kernels(py::module_& m) {
           },
           py::arg("x"), py::arg("y"), py::arg("dir_x"), py::arg("dir_y"), py::arg("max_distance"),
           "Distance to the first box face along each unit direction (capped at max_distance).")
-      .def("rebuild_count", [](Guarded<OcclusionScene>& s) { return s.value.rebuild_count(); }, "BVH rebuilds so far.");
+      .def(
+          "rebuild_count", [](Guarded<OcclusionScene>& s) { const auto l = lock_released(s.mutex); return s.value.rebuild_count(); },
+          "BVH rebuilds so far.");
   py::class_<Guarded<SectorYawResult>>(m, "SectorYawResult",
                                        "Result and workspace of the sector kernels (reuse it across calls).")
       .def(py::init<>(), "An empty result; the first sector_yaw call sizes it.")
-      .def("to_dict", [](Guarded<SectorYawResult>& r) { return sector_dict(r.value); },
+      .def("to_dict", [](Guarded<SectorYawResult>& r) { const auto l = lock_released(r.mutex); return sector_dict(r.value); },
            "best_yaw, best_value, best_window, window_bins, bin_width, bins, visible_radius, curve, obstacle_visible.")
       .def_property_readonly("best_yaw", [](Guarded<SectorYawResult>& r) { return r.value.best_yaw; }, "θ*, rad")
       .def_property_readonly("best_value", [](Guarded<SectorYawResult>& r) { return r.value.best_value; },
@@ -726,6 +731,7 @@ void bind_kernels(py::module_& m) {
           std::scoped_lock lock(scene.mutex, g.mutex);
           sector_yaw(scene.value, a.view, o, cam, p, g.value);
         }
+        const auto lock = lock_released(g.mutex);
         return sector_dict(g.value);
       },
       py::arg("scene"), py::arg("urgency"), py::arg("obstacles"), py::arg("camera"), py::arg("params"), py::kw_only(),
@@ -815,14 +821,14 @@ void bind_kernels(py::module_& m) {
       .def(
           "distance",
           [](Guarded<DistanceField>& f, double x, double y) {
-            std::lock_guard<std::mutex> lock(f.mutex);
+            const auto lock = lock_released(f.mutex);
             return f.value.distance(x, y);
           },
           py::arg("x"), py::arg("y"), "(D3) bilinear distance at world (x, y), m.")
       .def(
           "distance_gradient",
           [](Guarded<DistanceField>& f, double x, double y) {
-            std::lock_guard<std::mutex> lock(f.mutex);
+            const auto lock = lock_released(f.mutex);
             double gx = 0, gy = 0;
             const double d = f.value.distance_gradient(x, y, &gx, &gy);
             return py::make_tuple(d, gx, gy);
@@ -831,7 +837,7 @@ void bind_kernels(py::module_& m) {
       .def(
           "array",
           [](Guarded<DistanceField>& f) {
-            std::lock_guard<std::mutex> lock(f.mutex);
+            const auto lock = lock_released(f.mutex);
             return copy_grid(f.value.view());
           },
           "Copy of the cell-centre distances, (ny, nx) float32.")

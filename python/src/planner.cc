@@ -293,13 +293,13 @@ void bind_planner(py::module_& m) {
             in.camera_yaw = camera_yaw;
             in.goal = goal;
             in.frames = frames;
+            // The mutex is held from the step until its output is converted.
+            const auto lock = lock_released(p.mutex);
             const PlannerOutput* out = nullptr;
             {
               py::gil_scoped_release release;
-              std::lock_guard<std::mutex> lock(p.mutex);
               out = &p.planner.step(in);
             }
-            std::lock_guard<std::mutex> lock(p.mutex);
             return output_dict(*out);
           },
           py::arg("time"), py::arg("position"), py::arg("velocity"), py::arg("acceleration"), py::arg("camera_yaw"),
@@ -309,12 +309,14 @@ void bind_planner(py::module_& m) {
           "trajectory_start, camera_yaw_target, camera_yaw_command, sector_value, ahead_yaw, guide_status, optimizer, "
           "feasibility_rounds, dodge_attempts, warm_started, candidate_* clearances, times (per stage, s), obstacles "
           "((n, 9) array: x, y, vx, vy, cov_xx, cov_xy, cov_yy, age_s, radius), obstacle_urgency ((n,)).")
-      .def("request_replan", [](PyPlanner& p) { p.planner.request_replan(); }, "Forces the next step to replan.")
+      .def(
+          "request_replan", [](PyPlanner& p) { const auto l = lock_released(p.mutex); p.planner.request_replan(); },
+          "Forces the next step to replan.")
       .def_property_readonly("params", [](PyPlanner& p) { return p.planner.params(); }, "A copy of the parameters.")
       .def(
           "layers",
           [](PyPlanner& p) {
-            std::lock_guard<std::mutex> lock(p.mutex);
+            const auto lock = lock_released(p.mutex);
             py::dict d;
             d["potential_belief"] = layer(p.planner.potential_belief());
             d["recognized_belief"] = layer(p.planner.recognized_belief());
@@ -328,15 +330,15 @@ void bind_planner(py::module_& m) {
           "potential_belief (M_p), recognized_belief (M_r), potential_urgency (U_p), inflated_occupancy, "
           "occupancy_log_odds, distance_field.")
       .def(
-          "potential_belief", [](PyPlanner& p) { std::lock_guard<std::mutex> l(p.mutex); return copy_grid(p.planner.potential_belief()); },
+          "potential_belief", [](PyPlanner& p) { const auto l = lock_released(p.mutex); return copy_grid(p.planner.potential_belief()); },
           "Copy of M_p, float32 (ny, nx) (origin: layers()).")
       .def(
-          "potential_urgency", [](PyPlanner& p) { std::lock_guard<std::mutex> l(p.mutex); return copy_grid(p.planner.potential_urgency()); },
+          "potential_urgency", [](PyPlanner& p) { const auto l = lock_released(p.mutex); return copy_grid(p.planner.potential_urgency()); },
           "Copy of the U_p map, float32 (ny, nx).")
       .def(
           "guide_path",
           [](PyPlanner& p) {
-            std::lock_guard<std::mutex> l(p.mutex);
+            const auto l = lock_released(p.mutex);
             const auto path = p.planner.guide_path();
             py::array_t<double> a({static_cast<py::ssize_t>(path.size()), py::ssize_t{2}});
             for (std::size_t k = 0; k < path.size(); ++k) {
@@ -349,7 +351,7 @@ void bind_planner(py::module_& m) {
       .def(
           "sector",
           [](PyPlanner& p) {
-            std::lock_guard<std::mutex> l(p.mutex);
+            const auto l = lock_released(p.mutex);
             const SectorYawResult& r = p.planner.sector();
             py::dict d;
             d["best_yaw"] = r.best_yaw;

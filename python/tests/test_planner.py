@@ -68,3 +68,55 @@ def test_returns_frames():
                              detections=[spot.Detection(x=2.0, y=0.5)])
     out = planner.step(0.0, [0, 0, 1], [0, 0, 0], [0, 0, 0], 0.0, [3, 0, 1], frames=[frame])
     assert out["status"] != "no_replan"
+
+
+def test_threads_share_one_workspace():
+    """Two threads calling kernels on one workspace (GIL released inside) wait
+    for each other: same results as one after the other, no crash."""
+    import threading
+
+    d = spot.GaussianDiffusion()
+    grids = [spot.grid(200, 200, 0.2) for _ in range(4)]
+    for g in grids:
+        g[100, 100] = 1.0
+    expected = spot.grid(200, 200, 0.2)
+    expected[100, 100] = 1.0
+    for _ in range(20):
+        d.apply(expected, 2.0, 0.2)
+
+    def work(g):
+        for _ in range(20):
+            d.apply(g, 2.0, 0.2)
+
+    threads = [threading.Thread(target=work, args=(g,)) for g in grids]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for g in grids:
+        assert np.array_equal(g, expected)
+
+
+def test_planner_layers_while_stepping():
+    import threading
+
+    planner, _ = run(3)
+    stop = []
+    errors = []
+
+    def reader():
+        while not stop:
+            try:
+                planner.layers()
+            except Exception as e:  # pragma: no cover - reported below
+                errors.append(e)
+
+    th = threading.Thread(target=reader)
+    th.start()
+    pos = np.array([0.0, 0.0, 1.2])
+    for k in range(3, 12):
+        t = k / 30.0
+        planner.step(t, pos, [0, 0, 0], [0, 0, 0], 0.0, [3.0, 3.0, 1.2], frames=[depth_frame(t, pos, 0.0)])
+    stop.append(1)
+    th.join()
+    assert not errors
