@@ -120,3 +120,15 @@ def test_planner_layers_while_stepping():
     stop.append(1)
     th.join()
     assert not errors
+
+
+def test_dynamic_mask():
+    planner = spot.Planner(spot.PlannerParams(window_size=10.0), [0.0, 0.0, 1.2])
+    f = depth_frame(0.0, np.array([0.0, 0.0, 1.2]), 0.0)
+    for mask in (np.zeros((90, 160), np.uint8), np.zeros((90, 160), bool)):
+        f.dynamic_mask = mask
+        planner.step(0.0, [0, 0, 1.2], [0, 0, 0], [0, 0, 0], 0.0, [3, 0, 1.2], frames=[f])
+    f.dynamic_mask = np.zeros((90, 160), np.int32)
+    import pytest
+    with pytest.raises(TypeError, match="dynamic_mask"):
+        planner.step(0.0, [0, 0, 1.2], [0, 0, 0], [0, 0, 0], 0.0, [3, 0, 1.2], frames=[f])
