@@ -20,7 +20,7 @@ packages=(
   libcli11-dev           # command line parsing (spot CLI)
   nlohmann-json3-dev     # JSON output of the tools
   libopencv-imgproc-dev  # benchmark peer only (GaussianBlur); optional for the build
-  pybind11-dev python3-pybind11  # the Python module (python/)
+  pybind11-dev python3-pybind11 python3-dev  # the Python module (python/): pybind11, Python.h
   python3-numpy python3-pytest   # the Python module and its tests
   python3-matplotlib     # examples/python/ (plots)
   chromium               # test only: headless check that spot profile's report.html draws its plots
