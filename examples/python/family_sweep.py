@@ -2,10 +2,9 @@
 
 Every world is flown by both methods with the same seed (same pedestrian
 timing and detection noise), so the per-world difference SPOT − EGO of each
-metric is a paired comparison. The worlds here are the shipped scenarios
-with several seeds each; `worlds()` is the only place that says so, and the
-generated family worlds of spot.sim.generate_world(family, index, seed) slot
-in there by swapping the marked line.
+metric is a paired comparison. The worlds are generated ones: the first
+WORLDS_PER_FAMILY worlds of each family of spot.sim.generate_world, the same
+worlds that `spot eval --family all --worlds N` flies.
 
     PYTHONPATH=build/release/python /usr/bin/python3 examples/python/family_sweep.py [out.png]
 """
@@ -20,16 +19,15 @@ import numpy as np  # noqa: E402
 import spot.sim  # noqa: E402
 
 METHODS = ["spot", "ego"]
-SCENARIOS = ["street", "corner", "museum"]  # the paper's averaged scenarios
-SEEDS_PER_SCENARIO = 3                      # trials per (world, method): seeds 1, 2, 3
+WORLDS_PER_FAMILY = 2
+SEEDS_PER_SCENARIO = 2                      # trials per (world, method): seeds 1, 2
 out_png = sys.argv[1] if len(sys.argv) > 1 else "family_sweep.png"
 
 
 def worlds():
     """The worlds of the sweep as spot.sim.Scenario objects (distinct names)."""
-    return [spot.sim.load_scenario(name) for name in SCENARIOS]
-    # Generated family worlds instead (tools/sim/family.hpp), e.g.:
-    # return [spot.sim.generate_world("corner", i, 1000 + i) for i in range(8)]
+    return [spot.sim.generate_world(family, i, 1) for family in spot.sim.family_names()
+            for i in range(WORLDS_PER_FAMILY)]
 
 
 # 1. One evaluation: every world × method × seed, the trials run in parallel
@@ -80,7 +78,7 @@ for ax, (name, title) in zip(axes, METRICS):
 axes[-1].set_xticks(x)
 axes[-1].set_xticklabels(labels, rotation=45, ha="right", fontsize=8)
 axes[-1].set_xlabel("world / trial (same seed for both methods)")
-fig.suptitle("paired differences SPOT − EGO (%d worlds × %d seeds)" % (len(SCENARIOS), SEEDS_PER_SCENARIO))
+fig.suptitle("paired differences SPOT − EGO (%d worlds × %d seeds)" % (len(worlds()), SEEDS_PER_SCENARIO))
 fig.tight_layout()
 fig.savefig(out_png, dpi=90)
 print("wrote", out_png)

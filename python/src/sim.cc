@@ -22,9 +22,7 @@
 #include "tools/sim/scenario.hpp"
 #include "tools/sim/trial.hpp"
 #include "tools/sim/trial_log.hpp"
-// Generated family worlds (another branch): when tools/sim/family.hpp is
-// merged, include it here and enable the generate_world binding below.
-// #include "tools/sim/family.hpp"
+#include "tools/sim/family.hpp"
 
 namespace spot::py_bind {
 
@@ -38,21 +36,10 @@ Scenario scenario_arg(const py::handle& obj, const std::string& name) {
   type_error(name, "expected a spot.sim.Scenario or a scenario file / builtin name, got " + describe(obj));
 }
 
-py::object num(double x) { return std::isfinite(x) ? py::object(py::float_(x)) : py::object(py::none()); }
-
 // The "metrics" object of `spot run`'s JSON (tools/cli/eval.cc log_json), key
 // for key, non-finite values as None; plus the outcome.
 py::dict metrics_dict(const sim::TrialMetrics& m) {
-  py::dict d;
-  d["success"] = m.success;
-  d["encounters"] = m.encounters;
-  d["lead_time_s"] = num(m.lead_time);
-  d["coverage_ratio"] = num(m.coverage);
-  d["path_length_m"] = num(m.path_length);
-  d["flight_time_s"] = num(m.flight_time);
-  d["min_dynamic_clearance_m"] = num(m.min_dynamic_clearance);
-  d["planner_ms_median"] = m.planner_time_median * 1e3;
-  d["planner_ms_p99"] = m.planner_time_p99 * 1e3;
+  py::dict d = py::module_::import("json").attr("loads")(sim::run_metrics_json(m).dump());
   d["outcome"] = sim::to_string(m.outcome);
   return d;
 }
@@ -228,6 +215,8 @@ void bind_sim(py::module_& m) {
       .rw("window_size", &sim::SimConfig::window_size, "m")
       .rw("optimizer_time_budget_s", &sim::SimConfig::optimizer_time_budget_s, "s")
       .rw("recognized_weight", &sim::SimConfig::recognized_weight, "NaN = the method's default")
+      .rw("camera_range", &sim::SimConfig::camera_range, "m, the camera's range for every method (spot eval --range)")
+      .rw("opportunity_bound", &sim::SimConfig::opportunity_bound, "compute the 360° opportunity bound")
       .def("validate", &sim::SimConfig::validate, "Raises spot.InvalidArgument naming a bad field.")
       .done();
 
@@ -296,12 +285,19 @@ void bind_sim(py::module_& m) {
       "for unknown names or bad files.");
   m.def("parse_scenario", &sim::parse_scenario, py::arg("yaml_text"), py::arg("source") = "python",
         py::arg("uav_radius") = 0.25, "A scenario from YAML text (SPEC §4.1 format).");
-  // Family worlds: bind spot::sim::generate_world(family, world_index, world_seed)
-  // from tools/sim/family.hpp here once it is merged (and the include above):
-  //   m.def("generate_world", &sim::generate_world, py::arg("family"), py::arg("world_index"),
-  //         py::arg("world_seed"), "A generated scenario of a family (tools/sim/family.hpp).");
-  // examples/python/family_sweep.py then switches to it in one line.
-  m.def("method_names", &sim::method_names, "spot, spot_star, ego, aasa.");
+  m.def("family_names", &sim::family_names, "Names of the generated scenario families.");
+  m.def(
+      "generate_world",
+      [](const std::string& family, int world_index, std::uint64_t world_seed) {
+        return sim::generate_world(family, world_index, world_seed, "family");
+      },
+      py::arg("family"), py::arg("world_index"), py::arg("world_seed") = 1,
+      "World `world_index` of a generated family (street, corridors, corner, forest), exactly as "
+      "`spot eval --family F --world-seed S` flies it (tools/sim/family.hpp). Raises spot.InvalidArgument "
+      "for an unknown family or a bad index.");
+  m.def("scenario_to_yaml", &sim::scenario_to_yaml, py::arg("scenario"),
+        "The scenario as YAML (SPEC §4.1); parse_scenario reads it back exactly.");
+  m.def("method_names", &sim::method_names, "spot, spot_star, ego, aasa, omni.");
 
   m.def(
       "run_trial",
@@ -401,22 +397,12 @@ void bind_sim(py::module_& m) {
           py::gil_scoped_release release;
           const sim::EvalRun run = sim::evaluate(o);
           // The config block of `spot eval` (tools/cli/eval.cc run_eval).
-          nlohmann::json config;
-          config["scenarios"] = nlohmann::json::array();
-          for (const Scenario& s : o.scenarios) config["scenarios"].push_back({{"name", s.name}, {"source", s.source}});
-          config["methods"] = nlohmann::json::array();
-          for (sim::Method mt : o.methods) config["methods"].push_back(sim::to_string(mt));
-          config["trials"] = o.trials;
-          config["seed"] = o.seed;
-          config["d_f"] = o.sim.d_f;
-          if (!std::isnan(o.sim.recognized_weight)) config["recognized_weight"] = o.sim.recognized_weight;
-          config["shard"] = "0/1";
           const tools::BuildInfo& b = tools::build_info();
-          config["build"] = {{"commit", b.commit}, {"dirty", b.dirty}, {"compiler", b.compiler}, {"build_type", b.build_type}};
-          std::vector<std::string> scenario_order, method_order;
-          for (const Scenario& s : o.scenarios) scenario_order.push_back(s.name);
-          for (sim::Method mt : o.methods) method_order.push_back(sim::to_string(mt));
-          const sim::Results results = sim::summarize(run.records, config, scenario_order, method_order);
+          const sim::Results results = sim::summarize_run(
+              o, run,
+              {{"shard", "0/1"},
+               {"build",
+                {{"commit", b.commit}, {"dirty", b.dirty}, {"compiler", b.compiler}, {"build_type", b.build_type}}}});
           text = sim::to_json(results).dump();
         }
         return text;

@@ -92,3 +92,20 @@ def test_trial_snapshots_do_not_change_the_trial():
     mp = s[0]["layers"]["potential_belief"]
     assert mp["array"].dtype == np.float32 and mp["array"].ndim == 2
     assert s[0]["trajectory"].duration() > 0 and len(s[0]["sector"]["bins"]) == 360
+
+
+def test_generated_family_worlds():
+    assert spot.sim.family_names() == ["street", "corridors", "corner", "forest"]
+    w = spot.sim.generate_world("corner", 3, 7)
+    assert w.name == "corner_003"
+    # The YAML reproduces the world exactly, and the same call the same world.
+    again = spot.sim.parse_scenario(spot.sim.scenario_to_yaml(w), "text")
+    assert np.array_equal(again.boxes, w.boxes) and again.time_limit == w.time_limit
+    assert np.array_equal(spot.sim.generate_world("corner", 3, 7).boxes, w.boxes)
+    assert not np.array_equal(spot.sim.generate_world("corner", 4, 7).boxes, w.boxes)
+    try:
+        spot.sim.generate_world("plaza", 0, 1)
+    except ValueError as e:
+        assert "plaza" in str(e)
+    else:
+        raise AssertionError("an unknown family must raise")

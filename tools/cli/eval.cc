@@ -195,28 +195,8 @@ int run_eval(const EvalArgs& a) {
   tools::make_output_dir(a.out, "--out");
   const sim::EvalRun run = sim::evaluate(o);
 
-  nlohmann::json config;
-  config["scenarios"] = nlohmann::json::array();
-  for (const sim::Scenario& s : o.scenarios) config["scenarios"].push_back({{"name", s.name}, {"source", s.source}});
-  config["methods"] = nlohmann::json::array();
-  for (sim::Method m : o.methods) config["methods"].push_back(sim::to_string(m));
-  config["trials"] = o.trials;
-  if (!o.families.empty()) {  // absent without --family: results.json unchanged
-    config["families"] = nlohmann::json::array();
-    for (const sim::FamilySpec& f : o.families)
-      config["families"].push_back({{"name", f.name}, {"worlds", f.worlds}, {"world_seed", f.world_seed}});
-  }
-  config["seed"] = o.seed;
-  config["d_f"] = o.sim.d_f;
-  config["camera_range"] = o.sim.camera_range;
-  if (!std::isnan(o.sim.recognized_weight)) config["recognized_weight"] = o.sim.recognized_weight;
-  config["shard"] = a.shard.empty() ? std::string("0/1") : a.shard;
-  config["build"] = build_json();
-  std::vector<std::string> scenario_order, method_order;
-  for (const sim::Scenario& s : o.scenarios) scenario_order.push_back(s.name);
-  for (const sim::FamilySpec& f : o.families) scenario_order.push_back(sim::family_group(f.name));
-  for (sim::Method m : o.methods) method_order.push_back(sim::to_string(m));
-  const sim::Results results = sim::summarize(run.records, config, scenario_order, method_order);
+  const sim::Results results = sim::summarize_run(
+      o, run, {{"shard", a.shard.empty() ? std::string("0/1") : a.shard}, {"build", build_json()}});
   sim::write_results(results, a.out);
   if (a.pictures) {
     for (const sim::Scenario& s : o.scenarios) {
@@ -261,19 +241,7 @@ nlohmann::json log_json(const sim::TrialLog& l, const sim::TrialMetrics& m) {
   j["outcome"] = sim::to_string(l.outcome);
   j["end_time"] = l.end_time;
   j["collision_with"] = l.collision_with;
-  const auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
-  j["metrics"] = {{"success", m.success},
-                  {"encounters", m.encounters},
-                  {"lead_time_s", num(m.lead_time)},
-                  {"coverage_ratio", num(m.coverage)},
-                  {"path_length_m", num(m.path_length)},
-                  {"flight_time_s", num(m.flight_time)},
-                  {"min_dynamic_clearance_m", num(m.min_dynamic_clearance)},
-                  {"lead_possible_s", num(m.lead_possible)},
-                  {"coverage_possible_ratio", num(m.coverage_possible)},
-                  {"missed_lead_s", num(m.missed_lead)},
-                  {"planner_ms_median", m.planner_time_median * 1e3},
-                  {"planner_ms_p99", m.planner_time_p99 * 1e3}};
+  j["metrics"] = sim::run_metrics_json(m);
   nlohmann::json samples = nlohmann::json::array();
   for (std::size_t i = 0; i < l.time.size(); ++i) {
     nlohmann::json s = {{"t", l.time[i]},

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <exception>
 #include <mutex>
@@ -100,6 +101,34 @@ EvalRun evaluate(const EvalOptions& o) {
   if (failure) std::rethrow_exception(failure);
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return run;
+}
+
+nlohmann::json evaluation_config(const EvalOptions& o, const nlohmann::json& extra) {
+  nlohmann::json config;
+  config["scenarios"] = nlohmann::json::array();
+  for (const Scenario& s : o.scenarios) config["scenarios"].push_back({{"name", s.name}, {"source", s.source}});
+  config["methods"] = nlohmann::json::array();
+  for (Method m : o.methods) config["methods"].push_back(to_string(m));
+  config["trials"] = o.trials;
+  if (!o.families.empty()) {  // absent without families: results.json as before them
+    config["families"] = nlohmann::json::array();
+    for (const FamilySpec& f : o.families)
+      config["families"].push_back({{"name", f.name}, {"worlds", f.worlds}, {"world_seed", f.world_seed}});
+  }
+  config["seed"] = o.seed;
+  config["d_f"] = o.sim.d_f;
+  config["camera_range"] = o.sim.camera_range;
+  if (!std::isnan(o.sim.recognized_weight)) config["recognized_weight"] = o.sim.recognized_weight;
+  for (const auto& [key, value] : extra.items()) config[key] = value;
+  return config;
+}
+
+Results summarize_run(const EvalOptions& o, const EvalRun& run, const nlohmann::json& extra) {
+  std::vector<std::string> scenario_order, method_order;
+  for (const Scenario& s : o.scenarios) scenario_order.push_back(s.name);
+  for (const FamilySpec& f : o.families) scenario_order.push_back(family_group(f.name));
+  for (Method m : o.methods) method_order.push_back(to_string(m));
+  return summarize(run.records, evaluation_config(o, extra), scenario_order, method_order);
 }
 
 }  // namespace spot::sim

@@ -56,4 +56,13 @@ struct EvalRun {
 // Throws spot::InvalidArgument for bad options (naming the option).
 EvalRun evaluate(const EvalOptions& options);
 
+// The "config" block of results.json for `options` (scenarios, methods,
+// trials, families, seed, d_f, camera_range, recognized_weight), with the
+// keys of `extra` (e.g. "shard", "build") added; and the run summarized with
+// the tables' orders (fixed scenarios, then family groups; methods as
+// given). What `spot eval` and spot.sim.evaluate write.
+nlohmann::json evaluation_config(const EvalOptions& options, const nlohmann::json& extra = nlohmann::json::object());
+Results summarize_run(const EvalOptions& options, const EvalRun& run,
+                      const nlohmann::json& extra = nlohmann::json::object());
+
 }  // namespace spot::sim

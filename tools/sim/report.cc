@@ -919,6 +919,21 @@ nlohmann::json to_json(const Results& results) {
   return j;
 }
 
+nlohmann::json run_metrics_json(const TrialMetrics& m) {
+  return json{{"success", m.success},
+              {"encounters", m.encounters},
+              {"lead_time_s", number(m.lead_time)},
+              {"coverage_ratio", number(m.coverage)},
+              {"path_length_m", number(m.path_length)},
+              {"flight_time_s", number(m.flight_time)},
+              {"min_dynamic_clearance_m", number(m.min_dynamic_clearance)},
+              {"lead_possible_s", number(m.lead_possible)},
+              {"coverage_possible_ratio", number(m.coverage_possible)},
+              {"missed_lead_s", number(m.missed_lead)},
+              {"planner_ms_median", number(m.planner_time_median * 1e3)},
+              {"planner_ms_p99", number(m.planner_time_p99 * 1e3)}};
+}
+
 Results results_from_json(const nlohmann::json& j, const std::string& source) {
   const JsonReader in(source);
   if (!j.is_object()) in.fail("(top level)", "must be an object");

@@ -116,6 +116,10 @@ Results summarize(std::vector<TrialRecord> trials, nlohmann::json config,
 // written as null; reading back gives NaN, except +inf for the clearances
 // (their only non-finite value).
 nlohmann::json to_json(const Results& results);
+// The "metrics" block of one trial as `spot run` writes it (and
+// spot.sim.run_trial returns it): success, encounters, the achieved and
+// possible lead and coverage, path, flight time, clearance, planner times.
+nlohmann::json run_metrics_json(const TrialMetrics& metrics);
 // Throws InvalidArgument "<source>: <key path>: <reason>" (e.g.
 // "a.json: trials[3].outcome: missing") on any missing or malformed field.
 Results results_from_json(const nlohmann::json& j, const std::string& source);

@@ -20,10 +20,9 @@ load_scenario = _sim.load_scenario
 parse_scenario = _sim.parse_scenario
 method_names = _sim.method_names
 run_trial = _sim.run_trial
-# Family worlds (tools/sim/family.hpp) are bound as _core.sim.generate_world
-# once that work is merged; then this name exists too.
-if hasattr(_sim, "generate_world"):
-    generate_world = _sim.generate_world
+family_names = _sim.family_names
+generate_world = _sim.generate_world
+scenario_to_yaml = _sim.scenario_to_yaml
 
 
 def evaluate(scenarios=None, methods="spot,spot_star,ego,aasa", trials=10, seed=1, jobs=0, d_f=3.0,
@@ -31,7 +30,7 @@ def evaluate(scenarios=None, methods="spot,spot_star,ego,aasa", trials=10, seed=
     """Runs an evaluation as ``spot eval`` does and returns its results.json document as dicts.
 
     scenarios: None (all builtins), a name/file, a Scenario, or a list of them.
-    methods: a comma-separated string or a list of names (spot, spot_star, ego, aasa).
+    methods: a comma-separated string or a list of names (spot, spot_star, ego, aasa, omni).
     trials per scenario and method; trial k uses seed + k. jobs: worker threads (0: hardware's).
     config: a SimConfig (its d_f and recognized_weight are replaced by the arguments).
     The trials run with the GIL released. Non-finite numbers appear as None, as in the file.
@@ -42,5 +41,5 @@ def evaluate(scenarios=None, methods="spot,spot_star,ego,aasa", trials=10, seed=
 
 
 __all__ = ["SimConfig", "Scenario", "builtin_scenario_names", "builtin_scenario_yaml", "load_scenario",
-           "parse_scenario", "method_names", "run_trial", "evaluate"] + (
-    ["generate_world"] if hasattr(_sim, "generate_world") else [])
+           "parse_scenario", "method_names", "run_trial", "evaluate", "family_names", "generate_world",
+           "scenario_to_yaml"]
