@@ -12,6 +12,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spot/distance_field.hpp"
@@ -317,6 +318,59 @@ TEST(DistanceTransform, OneAndTwoThreadsBitIdentical) {
   with_threads(1, [&] { one = fast(wide, true, ws); });
   with_threads(2, [&] { two = fast(wide, true, ws); });
   expect_equal(one, two);
+}
+
+// Dense and structured maps on every schedule: square grids (schedule A,
+// serial and parallel), a wide and a tall grid that take schedule B (the
+// column sweeps and the int64 row envelope), on every target and 1 and 2
+// threads. Solid blocks touching each border, a checkerboard, stripes, a
+// single free cell in a full map and a single occupied cell: the signed
+// field's free-cell sweeps (down and up) matter only where occupied runs are
+// long, which sparse random maps never have.
+std::vector<std::pair<std::string, Grid>> structured_maps(int nx, int ny) {
+  std::vector<std::pair<std::string, Grid>> maps;
+  const auto make = [&](const std::string& name, auto occupied) {
+    Grid g(geometry(nx, ny));
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) g(i, j) = occupied(i, j) ? 1.0f : 0.0f;
+    }
+    maps.emplace_back(name, std::move(g));
+  };
+  const int bx = std::max(1, nx / 3), by = std::max(1, ny / 3);
+  make("block at the bottom border", [&](int i, int j) { return j < by && i >= bx && i < 2 * bx; });
+  make("block at the top border", [&](int i, int j) { return j >= ny - by && i >= bx && i < 2 * bx; });
+  make("block at the left border", [&](int i, int j) { return i < bx && j >= by && j < 2 * by; });
+  make("block at the right border", [&](int i, int j) { return i >= nx - bx && j >= by && j < 2 * by; });
+  make("checkerboard", [](int i, int j) { return (i + j) % 2 == 0; });
+  make("horizontal stripes", [](int, int j) { return j % 4 < 2; });
+  make("vertical stripes", [](int i, int) { return i % 5 < 3; });
+  make("single free cell", [&](int i, int j) { return !(i == nx / 2 && j == ny / 2); });
+  make("single free corner", [&](int i, int j) { return !(i == nx - 1 && j == 0); });
+  make("single occupied cell", [&](int i, int j) { return i == nx / 3 && j == ny - 1; });
+  return maps;
+}
+
+TEST(DistanceTransform, StructuredMapsOnEverySchedule) {
+  // 64²: schedule A on one thread (< 16384 cells); 160×130: A split over
+  // the threads; 1300×13 and 13×1300: schedule B ((1299² + 12²)·2^k >= 2³¹),
+  // split over the threads.
+  const Size sizes[] = {{64, 64}, {160, 130}, {1300, 13}, {13, 1300}};
+  DistanceTransformWorkspace ws;
+  for (const Size s : sizes) {
+    for (const auto& [name, occ] : structured_maps(s.nx, s.ny)) {
+      const Grid ref_unsigned = reference(occ, false), ref_signed = reference(occ, true);
+      for_each_target([&](const std::string&) {
+        for (const int threads : {1, 2}) {
+          SCOPED_TRACE(std::to_string(s.nx) + "x" + std::to_string(s.ny) + " " + name + ", " +
+                       std::to_string(threads) + " threads");
+          with_threads(threads, [&] {
+            expect_close(fast(occ, false, ws), ref_unsigned);
+            expect_close(fast(occ, true, ws), ref_signed);
+          });
+        }
+      });
+    }
+  }
 }
 
 TEST(DistanceTransform, NoAllocationOnceWarm) {
