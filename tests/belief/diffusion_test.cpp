@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <new>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -323,6 +324,56 @@ TEST(Diffuse, OneObjectAcrossTeamSizes) {
     for (int j = 0; j < 200; ++j)
       for (int i = 0; i < 400; ++i) ASSERT_EQ(out(i, j), expected(i, j)) << threads << ": " << i << "," << j;
   }
+}
+
+// The object keeps state between calls (the taps of the last σ, buffers
+// that grow): one object fed a sequence of σ, truncations and grid sizes
+// gives the bits of a fresh object per call, and the reference within the
+// tolerance. The sequence holds σ of equal radius (elapsed 0.100 s, then
+// 0.095 s: σ = 4.47 and 4.36 cells, R = 18 both), σ and truncation changed
+// together at equal radius (the taps depend on σ and R only), a grid that
+// grows and shrinks again, and σ = 0 between.
+TEST(Diffuse, ReusedObjectMatchesAFreshOne) {
+  BeliefParams params;
+  const double res = 0.1;
+  const double s100 = diffusion_sigma_cells(params, 0.100, res);
+  const double s095 = diffusion_sigma_cells(params, 0.095, res);
+  ASSERT_EQ(gaussian_taps(s100, 4.0).size(), gaussian_taps(s095, 4.0).size());
+  ASSERT_NE(s100, s095);
+  // truncation 4.0 at σ = 4.5 and 4.5 at σ = 4.0: R = 18 both.
+  ASSERT_EQ(gaussian_taps(4.5, 4.0).size(), gaussian_taps(4.0, 4.5).size());
+  struct Call {
+    int nx, ny;
+    double sigma, truncation;
+  };
+  const Call calls[] = {{120, 90, s100, 4.0}, {120, 90, s095, 4.0}, {120, 90, s100, 4.0},
+                        {120, 90, 4.5, 4.0},  {120, 90, 4.0, 4.5},  {300, 170, s095, 4.0},
+                        {40, 33, s100, 4.0},  {40, 33, 0.0, 4.0},   {40, 33, s095, 4.0},
+                        {333, 201, 9.5, 4.0}, {120, 90, s100, 4.0}};
+  test::for_each_target([&](const std::string&) {
+    for (const int threads : {1, 2}) {
+      test::with_threads(threads, [&] {
+        GaussianDiffusion reused;
+        unsigned seed = 40;
+        for (const Call& c : calls) {
+          SCOPED_TRACE(std::to_string(c.nx) + "x" + std::to_string(c.ny) + " sigma " +
+                       std::to_string(c.sigma) + " truncation " + std::to_string(c.truncation) +
+                       ", " + std::to_string(threads) + " threads");
+          // A step edge and a spike: any change of the taps shows.
+          Grid in = random_grid(c.nx, c.ny, ++seed);
+          for (int j = 0; j < c.ny; ++j)
+            for (int i = 0; i < c.nx / 2; ++i) in(i, j) = 0.0f;
+          in(c.nx / 4, c.ny / 2) = 1.0f;
+          Grid out = in;
+          reused.apply(out.view(), c.sigma, 0.2f, c.truncation);
+          const Grid expected = fast(in, c.sigma, 0.2f, c.truncation);
+          for (int j = 0; j < c.ny; ++j)
+            for (int i = 0; i < c.nx; ++i) ASSERT_EQ(out(i, j), expected(i, j)) << i << "," << j;
+          ASSERT_LE(max_abs_diff(out, reference(in, c.sigma, 0.2f, c.truncation)), kTolerance);
+        }
+      });
+    }
+  });
 }
 
 TEST(Diffuse, NoAllocationAfterTheFirstCall) {
