@@ -5,6 +5,7 @@
 // no allocation after warm-up).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -376,6 +377,46 @@ TEST(Diffuse, ReusedObjectMatchesAFreshOne) {
   });
 }
 
+// Structured fields on the shapes that take the schedule's edge cases:
+// widths with 16-column strip remainders of 1 and 15, a tall and a wide
+// grid, bands split over 1, 2 and 3 threads (parts shorter than R on the
+// wide grid), a solid block touching each border, a checkerboard, a single
+// hot cell and a single cold cell in a hot field; every target against the
+// reference.
+TEST(Diffuse, StructuredFieldsOnEveryShapeAndSplit) {
+  const std::pair<int, int> shapes[] = {{17, 40}, {47, 33}, {15, 300}, {500, 9}};
+  const auto make = [](int nx, int ny, auto value) {
+    Grid g = random_grid(nx, ny, 1);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) g(i, j) = value(i, j) ? 1.0f : 0.0f;
+    return g;
+  };
+  for (const auto& [nx, ny] : shapes) {
+    const int bx = std::max(1, nx / 3), by = std::max(1, ny / 3);
+    const std::pair<const char*, Grid> fields[] = {
+        {"block at the bottom", make(nx, ny, [&](int i, int j) { return j < by && i >= bx && i < 2 * bx; })},
+        {"block at the top", make(nx, ny, [&](int i, int j) { return j >= ny - by && i >= bx && i < 2 * bx; })},
+        {"block at the left", make(nx, ny, [&](int i, int j) { return i < bx && j >= by && j < 2 * by; })},
+        {"block at the right", make(nx, ny, [&](int i, int j) { return i >= nx - bx && j >= by && j < 2 * by; })},
+        {"checkerboard", make(nx, ny, [](int i, int j) { return (i + j) % 2 == 0; })},
+        {"single hot cell", make(nx, ny, [&](int i, int j) { return i == nx - 1 && j == ny / 2; })},
+        {"single cold cell", make(nx, ny, [&](int i, int j) { return !(i == 0 && j == ny - 1); })},
+    };
+    for (const auto& [name, in] : fields) {
+      const Grid ref = reference(in, 4.47, 0.2f);
+      test::for_each_target([&](const std::string&) {
+        for (const int threads : {1, 2, 3}) {
+          SCOPED_TRACE(std::to_string(nx) + "x" + std::to_string(ny) + " " + name + ", " +
+                       std::to_string(threads) + " threads");
+          Grid out;
+          test::with_threads(threads, [&] { out = fast(in, 4.47, 0.2f); });
+          ASSERT_LE(max_abs_diff(out, ref), kTolerance);
+        }
+      });
+    }
+  }
+}
+
 TEST(Diffuse, NoAllocationAfterTheFirstCall) {
   Grid field = random_grid(400, 400, 2);
   GaussianDiffusion diffusion;
@@ -433,11 +474,16 @@ TEST(ClearOccupied, ZeroesOccupiedCellsOnly) {
   Grid occ(mp.geometry(), 0.0f);
   occ(3, 4) = 0.9f;
   occ(5, 5) = 0.49f;
+  occ(7, 2) = 0.5f;  // exactly occupied_threshold: occupied (B3: occupancy >= threshold)
+  occ(8, 2) = std::nextafter(0.5f, 0.0f);
   const Grid before = mp;
   BeliefParams params;
+  ASSERT_EQ(params.occupied_threshold, 0.5);
   clear_occupied(mp.view(), occ.view(), params);
   EXPECT_EQ(mp(3, 4), 0.0f);
   EXPECT_EQ(mp(5, 5), before(5, 5));
+  EXPECT_EQ(mp(7, 2), 0.0f);
+  EXPECT_EQ(mp(8, 2), before(8, 2));
   params.zero_occupied = false;
   Grid mp2 = before;
   clear_occupied(mp2.view(), occ.view(), params);
