@@ -106,6 +106,25 @@ TEST(OccupancyMap, WallBecomesOccupiedFreeInFrontUnknownBehind) {
   EXPECT_EQ(map.occupancy_probability(40, 80), 0.5);
 }
 
+// Free space carved by a frame adds logit(p_miss) once per frame (M1) until
+// the clamp at logit(p_min): the cells in front of the wall after 1, 2, 3
+// frames (above the clamp), then many.
+TEST(OccupancyMap, MissesAddLogitPMissPerFrame) {
+  const DepthIntrinsics in = intrinsics();
+  const std::vector<float> depth = wall_image(in, 3.0f);
+  OccupancyMap map(geometry(80, 80));
+  const OccupancyParams p = map.params();
+  ASSERT_GT(3 * logit(p.p_miss), logit(p.p_min));
+  for (int frame = 1; frame <= 3; ++frame) {
+    map.integrate_depth(depth.data(), in.width, in, camera());
+    for (const int i : {15, 25, 35}) {
+      EXPECT_NEAR(map.log_odds()(i, 40), frame * logit(p.p_miss), 1e-5) << "frame " << frame << ", cell " << i;
+      EXPECT_NEAR(map.occupancy_probability(i, 40),
+                  1.0 / (1.0 + std::exp(-frame * logit(p.p_miss))), 1e-5);
+    }
+  }
+}
+
 TEST(OccupancyMap, LogOddsStayClamped) {
   const DepthIntrinsics in = intrinsics();
   const std::vector<float> depth = wall_image(in, 3.0f);
