@@ -373,6 +373,31 @@ TEST(DistanceTransform, StructuredMapsOnEverySchedule) {
   }
 }
 
+// The workspace grows to the largest grid and thread count it has seen: one
+// workspace across sizes (both schedules), thread counts and both fields
+// gives the bits of a fresh workspace per call.
+TEST(DistanceTransform, ReusedWorkspaceMatchesAFreshOne) {
+  struct Call {
+    Size size;
+    int threads;
+    bool signed_field;
+  };
+  const Call calls[] = {{{20, 17}, 1, true},   {{300, 200}, 2, true},  {{1300, 13}, 2, true},
+                        {{64, 64}, 1, false},  {{13, 1300}, 1, true},  {{300, 200}, 1, false},
+                        {{1400, 20}, 2, false}, {{20, 17}, 2, true}};
+  DistanceTransformWorkspace reused;
+  std::uint32_t seed = 60;
+  for (const Call& c : calls) {
+    SCOPED_TRACE(std::to_string(c.size.nx) + "x" + std::to_string(c.size.ny) + ", " +
+                 std::to_string(c.threads) + " threads" + (c.signed_field ? ", signed" : ""));
+    const Grid occ = random_map(c.size.nx, c.size.ny, 0.2, ++seed);
+    with_threads(c.threads, [&] {
+      DistanceTransformWorkspace fresh;
+      expect_equal(fast(occ, c.signed_field, reused), fast(occ, c.signed_field, fresh));
+    });
+  }
+}
+
 TEST(DistanceTransform, NoAllocationOnceWarm) {
   const Grid occ = random_map(400, 400, 0.01, 5);
   Grid out(occ.geometry());

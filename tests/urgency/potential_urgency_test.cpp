@@ -478,6 +478,46 @@ TEST(PotentialUrgency, DiscountLowersUrgencyAndMatchesReference) {
   EXPECT_LT(l1(fast(mp, tr, p)), l1(plain));
 }
 
+// The workspace keeps state between calls (the node table, the trajectory
+// samples, per-row buffers that grow): one workspace fed a sequence of
+// trajectories (node counts 24 ↔ 68), grids that grow and shrink, explicit
+// node counts and a discount gives the bits of a fresh workspace per call.
+TEST(PotentialUrgency, ReusedWorkspaceMatchesAFreshOne) {
+  struct Call {
+    int n;            // grid side
+    int scene;        // index into scenes()
+    int nodes;        // UrgencyParams::nodes (0: automatic)
+    double discount;  // UrgencyParams::discount_time
+  };
+  const Call calls[] = {{40, 2, 0, 0.0}, {90, 0, 0, 0.0}, {40, 1, 0, 0.0},  {90, 2, 0, 0.0},
+                        {23, 0, 11, 0.0}, {90, 1, 0, 1.5}, {40, 3, 0, 0.0}, {40, 0, 0, 0.0}};
+  test::for_each_target([&](const std::string&) {
+    for (const int threads : {1, 2}) {
+      test::with_threads(threads, [&] {
+        PotentialUrgency reused;
+        unsigned seed = 50;
+        for (const Call& c : calls) {
+          const GridGeometry g = geometry(c.n, c.n, 0.1);
+          const auto sc = scenes(centre_of(g));
+          const Scene& s = sc[static_cast<std::size_t>(c.scene)];
+          SCOPED_TRACE(std::to_string(c.n) + "² " + s.name + " nodes " + std::to_string(c.nodes) +
+                       " discount " + std::to_string(c.discount) + ", " + std::to_string(threads) +
+                       " threads");
+          UrgencyParams p;
+          p.nodes = c.nodes;
+          p.discount_time = c.discount;
+          const Grid mp = patchy(g, 5, ++seed);
+          Grid out(g, -1.0f);
+          potential_urgency(mp.view(), s.trajectory, p, out.view(), reused);
+          const Grid expected = fast(mp, s.trajectory, p);
+          EXPECT_TRUE(identical(out, expected));
+          EXPECT_LE(relative_l1(out, reference(mp, s.trajectory, p)), 1e-5);
+        }
+      });
+    }
+  });
+}
+
 TEST(PotentialUrgency, RepeatedCallsDoNotAllocate) {
   const GridGeometry g = geometry(120, 100, 0.1);
   const Grid mp = patchy(g, 8, 4u);
