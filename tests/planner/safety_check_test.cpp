@@ -328,7 +328,8 @@ TEST(SafetyCheck, DynamicMarginBelowAtAndAboveTheTrajectorysGap) {
 
 // A fast pedestrian close ahead: no candidate clears it, and standing still
 // is the worse collision, so the candidate is flown (evasive) for any
-// dynamic_margin, its reported gap being the trajectory's less the margin.
+// dynamic_margin, its reported gap being the trajectory's less the margin —
+// unless the candidate fails the static check too.
 TEST(SafetyCheck, DynamicMarginEvasive) {
   const Eigen::Vector3d start(0, 0, 1.2), goal(6, 0, 1.2);
   std::vector<Detection> pedestrian(1);
@@ -352,6 +353,18 @@ TEST(SafetyCheck, DynamicMarginEvasive) {
     EXPECT_GE(out.candidate_static_clearance, 0.0);
     EXPECT_GE(out.candidate_failure_time, 0.0);
   }
+  // The same pedestrian, and the candidate also fails the static check (the
+  // box beside the way, safety_margin clamped at the start's distance): a
+  // trajectory too close to the map is never flown to evade: braking.
+  PlannerParams p = test_params();
+  p.dodge_clearance = -10.0;
+  p.min_safe_horizon = 100.0;
+  p.safety_margin = 5.0;
+  FirstReplan r(p, box_world(), start, goal, 8, pedestrian, {-1.5, 0.0});
+  const PlannerOutput& out = r.step();
+  EXPECT_LT(out.candidate_static_clearance, 0.0);
+  EXPECT_LT(out.candidate_dynamic_clearance, 0.0);
+  EXPECT_EQ(out.status, PlanStatus::braking);
 }
 
 // The second replan heads for a goal past a pedestrian standing on the way
