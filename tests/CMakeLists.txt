@@ -25,6 +25,13 @@ add_test(NAME tools.bench_report
          COMMAND /usr/bin/python3 -m unittest tests/tools/bench_report_test.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# The mutation check's table (tools/mutation_check.py, docs/testing.md): every
+# pattern occurs exactly once in its file, and the table printer and score on
+# a canned result. No mutant is built here (each one rebuilds the library).
+add_test(NAME tools.mutation_check
+         COMMAND /usr/bin/python3 tools/mutation_check.py --self-test
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # `spot profile` end to end: report.html's plots drawn in headless Chromium
 # (Debian package chromium; the test fails without it), trace.json valid.
 add_test(NAME cli.profile_html COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/profile_html_test.sh $<TARGET_FILE:spot_cli>)
