@@ -124,6 +124,13 @@ MUTANTS = [
            "const double k2 = params.cutoff_sigmas * params.cutoff_sigmas;",
            "const double k2 = params.cutoff_sigmas;",
            r"^(PotentialUrgency|UrgencyNodes|UrgencyParams)\.", T_POT),
+    Mutant("urgency.row_span_margin", "kernels/urgency/potential_urgency_simd.cc",
+           "const auto lo = hn::Min(hn::Max(hn::Sub(hn::Sub(centre, hw), hn::Set(d, 1.0f)), zero), nxf);",
+           "const auto lo = hn::Min(hn::Max(hn::Sub(centre, hw), zero), nxf);",
+           r"^(PotentialUrgency|UrgencyNodes|UrgencyParams)\.", T_POT,
+           equivalent="practically: the margin only covers float rounding of the span at the "
+                      "cutoff circle, where a node's Gaussian factor is exp(-cutoff_sigmas^2/2) "
+                      "= 3.7e-6 of its peak, below the kernel's 1e-5 tolerance"),
     Mutant("urgency.recognized_discount_sign", "kernels/urgency/recognized_urgency.cc",
            "if (pb.inv_discount > 0) weight *= std::exp(-t * pb.inv_discount);",
            "if (pb.inv_discount > 0) weight *= std::exp(t * pb.inv_discount);",
