@@ -310,13 +310,14 @@ def score(results) -> tuple[int, int, int, float]:
 
 
 def format_table(results) -> str:
-    rows = [("mutant", "where", "result", "s")]
+    rows = [("mutant", "where", "result", "first failing test", "s")]
     for r in results:
         status = r.status
         if status == "survived" and r.mutant.equivalent:
             status = "survived (equivalent)"
-        rows.append((r.mutant.id, location(r.mutant), status, f"{r.seconds:.0f}"))
-    widths = [max(len(row[c]) for row in rows) for c in range(4)]
+        killer = r.detail if r.status == "killed" else ""
+        rows.append((r.mutant.id, location(r.mutant), status, killer, f"{r.seconds:.0f}"))
+    widths = [max(len(row[c]) for row in rows) for c in range(len(rows[0]))]
     lines = []
     for k, row in enumerate(rows):
         lines.append("| " + " | ".join(cell.ljust(widths[c]) for c, cell in enumerate(row)) + " |")
@@ -375,10 +376,30 @@ class Restorer:
 
 
 def run(cmd, log, timeout):
+    """Runs cmd in the repository root, its output into the log; (exit status, output)."""
     log.write("$ " + " ".join(cmd) + "\n")
     log.flush()
-    p = subprocess.run(cmd, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, timeout=timeout)
-    return p.returncode
+    p = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       timeout=timeout, text=True, errors="replace")
+    log.write(p.stdout)
+    log.flush()
+    return p.returncode, p.stdout
+
+
+def ctest_command(build_dir: str, regex: str) -> list:
+    return ["ctest", "--test-dir", build_dir, "-R", regex, "--no-tests=error", "--timeout", "600",
+            "--stop-on-failure"]
+
+
+def failed_tests(output: str) -> list:
+    """Test names from ctest's "The following tests FAILED:" list."""
+    names, listing = [], False
+    for line in output.splitlines():
+        if line.startswith("The following tests FAILED"):
+            listing = True
+        elif listing and " - " in line:
+            names.append(line.split(" - ", 1)[1].rsplit(" (", 1)[0].strip())
+    return names
 
 
 def run_mutant(m: Mutant, preset: str, restorer: Restorer, log, jobs: int) -> Result:
@@ -391,13 +412,12 @@ def run_mutant(m: Mutant, preset: str, restorer: Restorer, log, jobs: int) -> Re
     try:
         restorer.mutate(path, original.replace(m.pattern, m.replacement, 1))
         log.write(f"\n===== {m.id} ({location(m)})\n")
-        rc = run(["cmake", "--build", build_dir, "-j", str(jobs), "--target", *m.targets], log, 3600)
+        rc, _ = run(["cmake", "--build", build_dir, "-j", str(jobs), "--target", *m.targets], log, 3600)
         if rc != 0:
             return Result(m, "build_error", time.monotonic() - t0, f"cmake --build exited {rc}")
-        rc = run(["ctest", "--test-dir", build_dir, "-R", m.tests, "--no-tests=error",
-                  "--timeout", "600", "--stop-on-failure", "-Q"], log, 3600)
+        rc, output = run(ctest_command(build_dir, m.tests), log, 3600)
         status = "killed" if rc != 0 else "survived"
-        return Result(m, status, time.monotonic() - t0)
+        return Result(m, status, time.monotonic() - t0, ", ".join(failed_tests(output)))
     except subprocess.TimeoutExpired:
         return Result(m, "killed", time.monotonic() - t0, "timed out")
     finally:
@@ -406,7 +426,8 @@ def run_mutant(m: Mutant, preset: str, restorer: Restorer, log, jobs: int) -> Re
 
 def self_test() -> int:
     """The table and score on a canned result (no build): ctest's smoke test."""
-    fake = [Result(MUTANTS[0], "killed", 12.0), Result(MUTANTS[1], "survived", 9.0),
+    fake = [Result(MUTANTS[0], "killed", 12.0, "Diffuse.ReusedObjectMatchesAFreshOne"),
+            Result(MUTANTS[1], "survived", 9.0),
             Result(MUTANTS[2], "survived", 8.0), Result(MUTANTS[3], "killed", 7.0),
             Result(MUTANTS[4], "build_error", 3.0, "cmake --build exited 1")]
     table = format_table(fake)
@@ -415,6 +436,10 @@ def self_test() -> int:
     ok = (killed, counted, equivalent) == (2, 3, 1) and abs(pct - 200.0 / 3.0) < 1e-9
     ok = ok and "66.7 %" in table and "SURVIVED: " + MUTANTS[2].id in table
     ok = ok and "equivalent: " + MUTANTS[1].id in table and "BUILD_ERROR" in table
+    ok = ok and "Diffuse.ReusedObjectMatchesAFreshOne" in table
+    canned = ("The following tests FAILED:\n\t 12 - SafetyCheck.DynamicMarginEvasive (Failed)\n"
+              "\t 13 - Walls/BlindCorner.Avoids/0 (SEGFAULT)\nErrors while running CTest\n")
+    ok = ok and failed_tests(canned) == ["SafetyCheck.DynamicMarginEvasive", "Walls/BlindCorner.Avoids/0"]
     if not ok:
         print("self-test: unexpected table or score", file=sys.stderr)
         return 1
@@ -431,6 +456,8 @@ def main() -> int:
     ap.add_argument("--self-test", action="store_true",
                     help="--check, then the table printer on a canned result (ctest's smoke test)")
     ap.add_argument("--jobs", type=int, default=2, help="build jobs (default 2)")
+    ap.add_argument("--no-baseline", action="store_true",
+                    help="skip the check that the unmutated tree passes the selected tests")
     ap.add_argument("--json", default="", help="also write the results to this JSON file")
     args = ap.parse_args()
 
@@ -472,6 +499,21 @@ def main() -> int:
     signal.signal(signal.SIGTERM, on_signal)
     try:
         with open(log_path, "w", encoding="utf-8") as log:
+            if not args.no_baseline:
+                # The unmutated tree must pass every selected test set, or a
+                # failure would count as a kill.
+                targets = sorted({t for m in selected for t in m.targets})
+                rc, _ = run(["cmake", "--build", str(build_dir), "-j", str(args.jobs), "--target",
+                             *targets], log, 3600)
+                for regex in sorted({m.tests for m in selected}):
+                    if rc == 0:
+                        rc, output = run(ctest_command(str(build_dir), regex), log, 3600)
+                if rc != 0:
+                    print(f"error: the unmutated tree does not build or pass its tests ({log_path})",
+                          file=sys.stderr)
+                    return 1
+                print(f"baseline: the unmutated tree passes the {len({m.tests for m in selected})} "
+                      "test sets", flush=True)
             for k, m in enumerate(selected):
                 r = run_mutant(m, args.preset, restorer, log, args.jobs)
                 results.append(r)
@@ -486,7 +528,7 @@ def main() -> int:
     if args.json:
         Path(args.json).write_text(json.dumps([
             {"id": r.mutant.id, "file": r.mutant.file, "status": r.status, "seconds": r.seconds,
-             "equivalent": r.mutant.equivalent} for r in results], indent=1))
+             "detail": r.detail, "equivalent": r.mutant.equivalent} for r in results], indent=1))
     # Leave the build tree matching the restored sources.
     targets = sorted({t for r in results for t in r.mutant.targets})
     if targets:
