@@ -461,6 +461,11 @@ def main() -> int:
     ap.add_argument("--json", default="", help="also write the results to this JSON file")
     args = ap.parse_args()
 
+    build_dir = ROOT / "build" / args.preset
+    if (build_dir / "mutation_check").is_dir():
+        # A run killed without a chance to clean up (SIGKILL, power) left a
+        # mutated file behind: put the original back first.
+        Restorer(build_dir / "mutation_check").recover_leftovers()
     errors = check_patterns(MUTANTS)
     if args.self_test:
         for e in errors:
@@ -483,12 +488,10 @@ def main() -> int:
     if args.list:
         return 0
 
-    build_dir = ROOT / "build" / args.preset
     if not (build_dir / "CMakeCache.txt").is_file():
         print(f"error: {build_dir} is not configured (cmake --preset {args.preset})", file=sys.stderr)
         return 2
     restorer = Restorer(build_dir / "mutation_check")
-    restorer.recover_leftovers()
     selected = [m for m in MUTANTS if args.only in m.id]
     log_path = build_dir / "mutation_check" / "log.txt"
     results = []
@@ -532,8 +535,11 @@ def main() -> int:
     # Leave the build tree matching the restored sources.
     targets = sorted({t for r in results for t in r.mutant.targets})
     if targets:
-        subprocess.run(["cmake", "--build", str(build_dir), "-j", str(args.jobs), "--target", *targets],
-                       cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            subprocess.run(["cmake", "--build", str(build_dir), "-j", str(args.jobs), "--target",
+                            *targets], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        except KeyboardInterrupt:
+            print("interrupted the final rebuild; run cmake --build before testing", file=sys.stderr)
     return 0
 
 
