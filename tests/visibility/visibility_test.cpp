@@ -12,6 +12,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spot/error.hpp"
@@ -253,26 +254,65 @@ TEST(Visibility, NarrowBinsAtAndBelowTheSimdGuessLimit) {
 }
 
 // A cell exactly on an inner bin edge belongs to the bin on its
-// counter-clockwise side: hfov 90°, 2 bins, yaw 0 puts edge a_1 exactly on +x.
+// counter-clockwise side: yaw 0 and a power-of-two bin count put edge
+// a_{n/2} exactly on +x. 2 bins of 45° (the SIMD bin guess) and 2048 bins
+// of 5°/2048 (below the guess's limit: the scalar row walk), on every target
+// and in the reference, each checked against the rule itself.
 TEST(Visibility, CellOnBinEdgeBelongsToCounterClockwiseBin) {
   const GridGeometry g = geometry(41, 41, 0.125, -2.5625, -2.5625);  // cell (20, 20) at 0
-  FovParams f;
-  f.hfov_deg = 90.0;
-  f.range_min = 0.0;
-  f.range_max = 1.8;
-  const CameraPose2D c{0.0, 0.0, 0.0};
-  const std::vector<float> upper_blocked = {kInf, 0.0f};
-  const std::vector<float> lower_blocked = {0.0f, kInf};
-  const Grid a = mask_fast(g, c, f, upper_blocked);
-  const Grid b = mask_fast(g, c, f, lower_blocked);
-  for (int i = 21; i <= 34; ++i) {  // the +x axis through the camera, up to r_max
-    EXPECT_EQ(a(i, 20), 0.0f) << i;
-    EXPECT_EQ(b(i, 20), 1.0f) << i;
+  for (const auto& [hfov, n] : {std::pair{90.0, 2}, std::pair{5.0, 2048}}) {
+    SCOPED_TRACE(std::to_string(n) + " bins");
+    FovParams f;
+    f.hfov_deg = hfov;
+    f.range_min = 0.0;
+    f.range_max = 1.8;
+    const CameraPose2D c{0.0, 0.0, 0.0};
+    std::vector<float> upper_blocked(n, kInf), lower_blocked(n, kInf);
+    for (int b = n / 2; b < n; ++b) upper_blocked[b] = 0.0f;
+    for (int b = 0; b < n / 2; ++b) lower_blocked[b] = 0.0f;
+    const auto check = [&](const Grid& a, const Grid& b) {
+      for (int i = 21; i <= 34; ++i) {  // the +x axis through the camera, up to r_max
+        EXPECT_EQ(a(i, 20), 0.0f) << i;
+        EXPECT_EQ(b(i, 20), 1.0f) << i;
+      }
+      if (n == 2) {
+        EXPECT_EQ(a(30, 21), 0.0f);  // just above the axis: bin 1
+        EXPECT_EQ(a(30, 19), 1.0f);  // just below: bin 0
+      }
+    };
+    check(mask_ref(g, c, f, upper_blocked), mask_ref(g, c, f, lower_blocked));
+    spot::test::for_each_target([&](const std::string&) {
+      check(mask_fast(g, c, f, upper_blocked), mask_fast(g, c, f, lower_blocked));
+    });
   }
-  EXPECT_EQ(a(30, 21), 0.0f);  // just above the axis: bin 1
-  EXPECT_EQ(a(30, 19), 1.0f);  // just below: bin 0
-  EXPECT_EQ(differing_cells(a, mask_ref(g, c, f, upper_blocked)), 0);
-  EXPECT_EQ(differing_cells(b, mask_ref(g, c, f, lower_blocked)), 0);
+}
+
+// The FoV wedge is closed on its clockwise edge and open on its
+// counter-clockwise one (cross(e_0, d) >= 0 > cross(e_n, d)): yaw = ±hfov/2
+// puts e_0, resp. e_n, exactly on +x (a power-of-two bin count keeps
+// a_n = a_0 + n·hfov/n exact). Every target and the reference.
+TEST(Visibility, CellOnFovEdgeIsInsideOnlyOnTheClockwiseEdge) {
+  const GridGeometry g = geometry(41, 41, 0.125, -2.5625, -2.5625);  // cell (20, 20) at 0
+  for (const auto& [hfov_deg, n] : {std::pair{90.0, 4}, std::pair{60.0, 1}, std::pair{5.0, 2048}}) {
+    SCOPED_TRACE(std::to_string(hfov_deg) + " deg, " + std::to_string(n) + " bins");
+    FovParams f;
+    f.hfov_deg = hfov_deg;
+    f.range_min = 0.0;
+    f.range_max = 1.8;
+    const double hfov = f.hfov_deg * kPi / 180.0;  // as the kernel computes it
+    const std::vector<float> r(n, kInf);
+    const CameraPose2D clockwise_edge{0.0, 0.0, 0.5 * hfov}, counter_clockwise_edge{0.0, 0.0, -0.5 * hfov};
+    const auto check = [&](const Grid& inside, const Grid& outside) {
+      for (int i = 21; i <= 34; ++i) {  // the +x axis through the camera, up to r_max
+        EXPECT_EQ(inside(i, 20), 1.0f) << i;
+        EXPECT_EQ(outside(i, 20), 0.0f) << i;
+      }
+    };
+    check(mask_ref(g, clockwise_edge, f, r), mask_ref(g, counter_clockwise_edge, f, r));
+    spot::test::for_each_target([&](const std::string&) {
+      check(mask_fast(g, clockwise_edge, f, r), mask_fast(g, counter_clockwise_edge, f, r));
+    });
+  }
 }
 
 // Nearest cell to a world point.
