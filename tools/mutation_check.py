@@ -18,8 +18,8 @@ killed / (mutants − survivors listed as equivalent).
     /usr/bin/python3 tools/mutation_check.py --list           # the table of mutants
     /usr/bin/python3 tools/mutation_check.py --check          # every pattern once? (no build)
 
-Not part of CI (it rebuilds once per mutant: about 20 to 40 minutes for the
-whole table on two cores); ctest runs `--self-test`: `--check` and the table
+Not part of CI (it rebuilds once per mutant: about 10 minutes for the whole
+table on two cores, a minute when ccache already holds the mutated objects); ctest runs `--self-test`: `--check` and the table
 printer on a canned result, no build. docs/testing.md describes it.
 """
 
