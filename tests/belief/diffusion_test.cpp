@@ -351,38 +351,38 @@ TEST(Diffuse, ReusedObjectMatchesAFreshOne) {
                         {120, 90, 4.5, 4.0},  {120, 90, 4.0, 4.5},  {300, 170, s095, 4.0},
                         {40, 33, s100, 4.0},  {40, 33, 0.0, 4.0},   {40, 33, s095, 4.0},
                         {333, 201, 9.5, 4.0}, {120, 90, s100, 4.0}};
+  // A step edge and a spike on random values: any change of the taps shows.
+  std::vector<Grid> inputs, references;
+  unsigned seed = 40;
+  for (const Call& c : calls) {
+    Grid in = random_grid(c.nx, c.ny, ++seed);
+    for (int j = 0; j < c.ny; ++j)
+      for (int i = 0; i < c.nx / 2; ++i) in(i, j) = 0.0f;
+    in(c.nx / 4, c.ny / 2) = 1.0f;
+    references.push_back(reference(in, c.sigma, 0.2f, c.truncation));
+    inputs.push_back(std::move(in));
+  }
   test::for_each_target([&](const std::string&) {
     for (const int threads : {1, 2}) {
       test::with_threads(threads, [&] {
         GaussianDiffusion reused;
-        unsigned seed = 40;
-        for (const Call& c : calls) {
+        for (std::size_t k = 0; k < std::size(calls); ++k) {
+          const Call& c = calls[k];
           SCOPED_TRACE(std::to_string(c.nx) + "x" + std::to_string(c.ny) + " sigma " +
                        std::to_string(c.sigma) + " truncation " + std::to_string(c.truncation) +
                        ", " + std::to_string(threads) + " threads");
-          // A step edge and a spike: any change of the taps shows.
-          Grid in = random_grid(c.nx, c.ny, ++seed);
-          for (int j = 0; j < c.ny; ++j)
-            for (int i = 0; i < c.nx / 2; ++i) in(i, j) = 0.0f;
-          in(c.nx / 4, c.ny / 2) = 1.0f;
-          Grid out = in;
+          Grid out = inputs[k];
           reused.apply(out.view(), c.sigma, 0.2f, c.truncation);
-          const Grid expected = fast(in, c.sigma, 0.2f, c.truncation);
+          const Grid expected = fast(inputs[k], c.sigma, 0.2f, c.truncation);
           for (int j = 0; j < c.ny; ++j)
             for (int i = 0; i < c.nx; ++i) ASSERT_EQ(out(i, j), expected(i, j)) << i << "," << j;
-          ASSERT_LE(max_abs_diff(out, reference(in, c.sigma, 0.2f, c.truncation)), kTolerance);
+          ASSERT_LE(max_abs_diff(out, references[k]), kTolerance);
         }
       });
     }
   });
 }
 
-// Structured fields on the shapes that take the schedule's edge cases:
-// widths with 16-column strip remainders of 1 and 15, a tall and a wide
-// grid, bands split over 1, 2 and 3 threads (parts shorter than R on the
-// wide grid), a solid block touching each border, a checkerboard, a single
-// hot cell and a single cold cell in a hot field; every target against the
-// reference.
 TEST(Diffuse, StructuredFieldsOnEveryShapeAndSplit) {
   const std::pair<int, int> shapes[] = {{17, 40}, {47, 33}, {15, 300}, {500, 9}};
   const auto make = [](int nx, int ny, auto value) {

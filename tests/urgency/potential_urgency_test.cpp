@@ -491,27 +491,36 @@ TEST(PotentialUrgency, ReusedWorkspaceMatchesAFreshOne) {
   };
   const Call calls[] = {{40, 2, 0, 0.0}, {90, 0, 0, 0.0}, {40, 1, 0, 0.0},  {90, 2, 0, 0.0},
                         {23, 0, 11, 0.0}, {90, 1, 0, 1.5}, {40, 3, 0, 0.0}, {40, 0, 0, 0.0}};
+  struct Case {
+    std::string name;
+    Grid mp, ref;
+    UniformBSpline trajectory;
+    UrgencyParams params;
+  };
+  std::vector<Case> cases;
+  unsigned seed = 50;
+  for (const Call& c : calls) {
+    const GridGeometry g = geometry(c.n, c.n, 0.1);
+    const Scene s = scenes(centre_of(g))[static_cast<std::size_t>(c.scene)];
+    UrgencyParams p;
+    p.nodes = c.nodes;
+    p.discount_time = c.discount;
+    Grid mp = patchy(g, 5, ++seed);
+    Grid ref = reference(mp, s.trajectory, p);
+    cases.push_back({std::to_string(c.n) + "² " + s.name + " nodes " + std::to_string(c.nodes) +
+                         " discount " + std::to_string(c.discount),
+                     std::move(mp), std::move(ref), s.trajectory, p});
+  }
   test::for_each_target([&](const std::string&) {
     for (const int threads : {1, 2}) {
       test::with_threads(threads, [&] {
         PotentialUrgency reused;
-        unsigned seed = 50;
-        for (const Call& c : calls) {
-          const GridGeometry g = geometry(c.n, c.n, 0.1);
-          const auto sc = scenes(centre_of(g));
-          const Scene& s = sc[static_cast<std::size_t>(c.scene)];
-          SCOPED_TRACE(std::to_string(c.n) + "² " + s.name + " nodes " + std::to_string(c.nodes) +
-                       " discount " + std::to_string(c.discount) + ", " + std::to_string(threads) +
-                       " threads");
-          UrgencyParams p;
-          p.nodes = c.nodes;
-          p.discount_time = c.discount;
-          const Grid mp = patchy(g, 5, ++seed);
-          Grid out(g, -1.0f);
-          potential_urgency(mp.view(), s.trajectory, p, out.view(), reused);
-          const Grid expected = fast(mp, s.trajectory, p);
-          EXPECT_TRUE(identical(out, expected));
-          EXPECT_LE(relative_l1(out, reference(mp, s.trajectory, p)), 1e-5);
+        for (const Case& c : cases) {
+          SCOPED_TRACE(c.name + ", " + std::to_string(threads) + " threads");
+          Grid out(c.mp.geometry(), -1.0f);
+          potential_urgency(c.mp.view(), c.trajectory, c.params, out.view(), reused);
+          EXPECT_TRUE(identical(out, fast(c.mp, c.trajectory, c.params)));
+          EXPECT_LE(relative_l1(out, c.ref), 1e-5);
         }
       });
     }
