@@ -5,11 +5,13 @@
 // no allocation after warm-up).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <new>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -325,6 +327,96 @@ TEST(Diffuse, OneObjectAcrossTeamSizes) {
   }
 }
 
+// The object keeps state between calls (the taps of the last σ, buffers
+// that grow): one object fed a sequence of σ, truncations and grid sizes
+// gives the bits of a fresh object per call, and the reference within the
+// tolerance. The sequence holds σ of equal radius (elapsed 0.100 s, then
+// 0.095 s: σ = 4.47 and 4.36 cells, R = 18 both), σ and truncation changed
+// together at equal radius (the taps depend on σ and R only), a grid that
+// grows and shrinks again, and σ = 0 between.
+TEST(Diffuse, ReusedObjectMatchesAFreshOne) {
+  BeliefParams params;
+  const double res = 0.1;
+  const double s100 = diffusion_sigma_cells(params, 0.100, res);
+  const double s095 = diffusion_sigma_cells(params, 0.095, res);
+  ASSERT_EQ(gaussian_taps(s100, 4.0).size(), gaussian_taps(s095, 4.0).size());
+  ASSERT_NE(s100, s095);
+  // truncation 4.0 at σ = 4.5 and 4.5 at σ = 4.0: R = 18 both.
+  ASSERT_EQ(gaussian_taps(4.5, 4.0).size(), gaussian_taps(4.0, 4.5).size());
+  struct Call {
+    int nx, ny;
+    double sigma, truncation;
+  };
+  const Call calls[] = {{120, 90, s100, 4.0}, {120, 90, s095, 4.0}, {120, 90, s100, 4.0},
+                        {120, 90, 4.5, 4.0},  {120, 90, 4.0, 4.5},  {300, 170, s095, 4.0},
+                        {40, 33, s100, 4.0},  {40, 33, 0.0, 4.0},   {40, 33, s095, 4.0},
+                        {333, 201, 9.5, 4.0}, {120, 90, s100, 4.0}};
+  // A step edge and a spike on random values: any change of the taps shows.
+  std::vector<Grid> inputs, references;
+  unsigned seed = 40;
+  for (const Call& c : calls) {
+    Grid in = random_grid(c.nx, c.ny, ++seed);
+    for (int j = 0; j < c.ny; ++j)
+      for (int i = 0; i < c.nx / 2; ++i) in(i, j) = 0.0f;
+    in(c.nx / 4, c.ny / 2) = 1.0f;
+    references.push_back(reference(in, c.sigma, 0.2f, c.truncation));
+    inputs.push_back(std::move(in));
+  }
+  test::for_each_target([&](const std::string&) {
+    for (const int threads : {1, 2}) {
+      test::with_threads(threads, [&] {
+        GaussianDiffusion reused;
+        for (std::size_t k = 0; k < std::size(calls); ++k) {
+          const Call& c = calls[k];
+          SCOPED_TRACE(std::to_string(c.nx) + "x" + std::to_string(c.ny) + " sigma " +
+                       std::to_string(c.sigma) + " truncation " + std::to_string(c.truncation) +
+                       ", " + std::to_string(threads) + " threads");
+          Grid out = inputs[k];
+          reused.apply(out.view(), c.sigma, 0.2f, c.truncation);
+          const Grid expected = fast(inputs[k], c.sigma, 0.2f, c.truncation);
+          for (int j = 0; j < c.ny; ++j)
+            for (int i = 0; i < c.nx; ++i) ASSERT_EQ(out(i, j), expected(i, j)) << i << "," << j;
+          ASSERT_LE(max_abs_diff(out, references[k]), kTolerance);
+        }
+      });
+    }
+  });
+}
+
+TEST(Diffuse, StructuredFieldsOnEveryShapeAndSplit) {
+  const std::pair<int, int> shapes[] = {{17, 40}, {47, 33}, {15, 300}, {500, 9}};
+  const auto make = [](int nx, int ny, auto value) {
+    Grid g = random_grid(nx, ny, 1);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) g(i, j) = value(i, j) ? 1.0f : 0.0f;
+    return g;
+  };
+  for (const auto& [nx, ny] : shapes) {
+    const int bx = std::max(1, nx / 3), by = std::max(1, ny / 3);
+    const std::pair<const char*, Grid> fields[] = {
+        {"block at the bottom", make(nx, ny, [&](int i, int j) { return j < by && i >= bx && i < 2 * bx; })},
+        {"block at the top", make(nx, ny, [&](int i, int j) { return j >= ny - by && i >= bx && i < 2 * bx; })},
+        {"block at the left", make(nx, ny, [&](int i, int j) { return i < bx && j >= by && j < 2 * by; })},
+        {"block at the right", make(nx, ny, [&](int i, int j) { return i >= nx - bx && j >= by && j < 2 * by; })},
+        {"checkerboard", make(nx, ny, [](int i, int j) { return (i + j) % 2 == 0; })},
+        {"single hot cell", make(nx, ny, [&](int i, int j) { return i == nx - 1 && j == ny / 2; })},
+        {"single cold cell", make(nx, ny, [&](int i, int j) { return !(i == 0 && j == ny - 1); })},
+    };
+    for (const auto& [name, in] : fields) {
+      const Grid ref = reference(in, 4.47, 0.2f);
+      test::for_each_target([&](const std::string&) {
+        for (const int threads : {1, 2, 3}) {
+          SCOPED_TRACE(std::to_string(nx) + "x" + std::to_string(ny) + " " + name + ", " +
+                       std::to_string(threads) + " threads");
+          Grid out;
+          test::with_threads(threads, [&] { out = fast(in, 4.47, 0.2f); });
+          ASSERT_LE(max_abs_diff(out, ref), kTolerance);
+        }
+      });
+    }
+  }
+}
+
 TEST(Diffuse, NoAllocationAfterTheFirstCall) {
   Grid field = random_grid(400, 400, 2);
   GaussianDiffusion diffusion;
@@ -382,11 +474,16 @@ TEST(ClearOccupied, ZeroesOccupiedCellsOnly) {
   Grid occ(mp.geometry(), 0.0f);
   occ(3, 4) = 0.9f;
   occ(5, 5) = 0.49f;
+  occ(7, 2) = 0.5f;  // exactly occupied_threshold: occupied (B3: occupancy >= threshold)
+  occ(8, 2) = std::nextafter(0.5f, 0.0f);
   const Grid before = mp;
   BeliefParams params;
+  ASSERT_EQ(params.occupied_threshold, 0.5);
   clear_occupied(mp.view(), occ.view(), params);
   EXPECT_EQ(mp(3, 4), 0.0f);
   EXPECT_EQ(mp(5, 5), before(5, 5));
+  EXPECT_EQ(mp(7, 2), 0.0f);
+  EXPECT_EQ(mp(8, 2), before(8, 2));
   params.zero_occupied = false;
   Grid mp2 = before;
   clear_occupied(mp2.view(), occ.view(), params);
