@@ -42,7 +42,7 @@ find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(GIF REQUIRED)
-find_package(LBFGSpp QUIET)   # header-only; see cmake/FindLBFGSpp.cmake
+find_package(LBFGSpp REQUIRED)  # header-only; see cmake/FindLBFGSpp.cmake
 find_package(OpenCVImgproc QUIET)  # benchmark peer only
 if(OpenCVImgproc_FOUND)
   message(STATUS "spot: OpenCV imgproc found, BM_Diffuse/opencv is built")

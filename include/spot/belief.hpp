@@ -13,9 +13,10 @@
 #include <span>
 #include <vector>
 
+#include "spot/export.hpp"
 #include "spot/grid.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // Parameters of the belief model (paper Table I). validate() throws
 // spot::InvalidArgument naming the field.

@@ -33,10 +33,11 @@
 #include <span>
 #include <vector>
 
+#include "spot/export.hpp"
 #include "spot/grid.hpp"
 #include "spot/visibility.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // Largest number of azimuth bins (bin_deg >= 0.01°).
 inline constexpr int kMaxSectorBins = 36000;

@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
-namespace spot {
+#include "spot/export.hpp"
+
+namespace spot SPOT_API {
 
 // Names of the targets this build contains that this CPU can run, best first.
 std::vector<std::string> available_targets();

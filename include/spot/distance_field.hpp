@@ -11,9 +11,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "spot/export.hpp"
 #include "spot/grid.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // Distance written where no occupied cell exists (empty map), and the largest
 // distance ever written, in m: every distance is min(d, kDistanceCap).

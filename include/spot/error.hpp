@@ -9,7 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-namespace spot {
+#include "spot/export.hpp"
+
+namespace spot SPOT_API {
 
 class InvalidArgument : public std::invalid_argument {
  public:

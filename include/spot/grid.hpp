@@ -12,7 +12,9 @@
 #include <cstdint>
 #include <memory>
 
-namespace spot {
+#include "spot/export.hpp"
+
+namespace spot SPOT_API {
 
 // Largest side a grid may have (cells). 8192² floats is 256 MiB.
 inline constexpr int kMaxGridSide = 8192;

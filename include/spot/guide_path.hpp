@@ -13,9 +13,10 @@
 #include <span>
 #include <vector>
 
+#include "spot/export.hpp"
 #include "spot/grid.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // A point (x, y) in world coordinates, m.
 using PathPoint = std::array<double, 2>;

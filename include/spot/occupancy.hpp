@@ -8,10 +8,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "spot/export.hpp"
 #include "spot/grid.hpp"
 #include "spot/visibility.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // Parameters of the occupancy map (EGO-Planner's defaults). validate()
 // throws spot::InvalidArgument naming the field. logit(p) = ln(p / (1 − p)).

@@ -19,8 +19,9 @@
 #include <Eigen/Core>
 
 #include "spot/belief.hpp"
+#include "spot/export.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 class DistanceField;
 class DiskIntegrator;

@@ -21,6 +21,7 @@
 
 #include "spot/belief.hpp"
 #include "spot/camera_yaw.hpp"
+#include "spot/export.hpp"
 #include "spot/guide_path.hpp"
 #include "spot/occupancy.hpp"
 #include "spot/optimizer.hpp"
@@ -31,7 +32,7 @@
 #include "spot/urgency.hpp"
 #include "spot/visibility.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // How the planner chooses the camera yaw target.
 enum class CameraPolicy {

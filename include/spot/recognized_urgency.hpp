@@ -19,9 +19,10 @@
 #include <span>
 
 #include "spot/belief.hpp"
+#include "spot/export.hpp"
 #include "spot/trajectory.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // Parameters of U_r (paper Table I; SPEC §3 readings). validate() throws
 // spot::InvalidArgument naming the field.

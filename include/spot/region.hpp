@@ -23,9 +23,10 @@
 #include <span>
 #include <vector>
 
+#include "spot/export.hpp"
 #include "spot/grid.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // Largest disk radius, in cells of the grid it is evaluated on.
 inline constexpr double kMaxDiskRadiusCells = 65536.0;

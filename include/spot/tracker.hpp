@@ -14,8 +14,9 @@
 #include <vector>
 
 #include "spot/belief.hpp"
+#include "spot/export.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // Tracker parameters. validate() throws spot::InvalidArgument naming the field.
 struct TrackerParams {

@@ -8,7 +8,9 @@
 
 #include <Eigen/Core>
 
-namespace spot {
+#include "spot/export.hpp"
+
+namespace spot SPOT_API {
 
 // Uniform cubic B-spline with control points Q_0..Q_{N-1} and knot span ts.
 // Segment k (0 <= k < N-3) covers t ∈ [k·ts, (k+1)·ts] and, with

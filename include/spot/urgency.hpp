@@ -25,10 +25,11 @@
 #include <memory>
 #include <vector>
 
+#include "spot/export.hpp"
 #include "spot/grid.hpp"
 #include "spot/trajectory.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // Gauss–Legendre points per quadrature sub-interval (U3).
 inline constexpr int kUrgencyGaussOrder = 4;

@@ -6,9 +6,10 @@
 #include <span>
 #include <vector>
 
+#include "spot/export.hpp"
 #include "spot/grid.hpp"
 
-namespace spot {
+namespace spot SPOT_API {
 
 // Largest number of azimuth bins a call accepts (ranges.size()).
 inline constexpr int kMaxAzimuthBins = 2048;
