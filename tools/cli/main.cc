@@ -2,8 +2,10 @@
 // convention (0 ok, 2 bad input, 1 internal failure).
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "spot/error.hpp"
+#include "spot/version.hpp"
 #include "tools/cli/commands.hpp"
 
 // LeakSanitizer (asan preset): fontconfig keeps its caches, filled by cairo's
@@ -12,6 +14,7 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfi
 
 int main(int argc, char** argv) {
   CLI::App app{"spot — observation-aware planning kernels for a UAV with a steerable depth camera"};
+  app.set_version_flag("--version", std::string("spot ") + spot::version());
   app.require_subcommand(1);
   spot::cli::Action action;
   spot::cli::register_info(app, action);
@@ -22,6 +25,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
