@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SPOT_WERROR "Treat warnings as errors" ON)
 option(SPOT_BUILD_TESTS "Build the tests" ON)
 option(SPOT_BUILD_BENCH "Build spot_bench" ON)
+option(SPOT_BUILD_EXAMPLES "Build examples/cpp (and test them)" ON)
 option(SPOT_SANITIZE "Build with ASan and UBSan" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -63,6 +64,10 @@ if(SPOT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(SPOT_BUILD_EXAMPLES)
+  add_subdirectory(examples/cpp)
 endif()
 
 include(cmake/install.cmake)
