@@ -5,7 +5,9 @@
 #   2. CMake, find_package(spot CONFIG REQUIRED COMPONENTS static)
 #   3. pkg-config: c++ main.cpp $(pkg-config --cflags --libs spot)
 #   4. pkg-config --static, in a static-only prefix (components devel + static)
-# and runs each consumer. Also checks the installed CLI's --version.
+#   5. CMake without components against that static-only prefix
+# and runs each consumer. Also checks that libspot.so exports spot:: symbols
+# only (nm -D) and the installed CLI's --version.
 # Usage: install_test.sh BINARY_DIR SOURCE_DIR CMAKE CXX GENERATOR
 set -euo pipefail
 bin=$1 src=$2 cmake=$3 cxx=$4 generator=$5
@@ -28,6 +30,12 @@ run_quiet "$cmake" --install "$bin" --prefix "$prefix"
 version=$("$prefix/bin/spot" --version)
 echo "$version"
 [[ $version == "spot "[0-9]*.[0-9]*.[0-9]* ]] || { echo "bad spot --version: $version" >&2; exit 1; }
+
+step "libspot.so exports only spot:: symbols"
+leaks=$(nm -D --defined-only -C "$prefix/lib/libspot.so" | cut -d' ' -f3- |
+        grep -Ev '^((typeinfo name|typeinfo|vtable|VTT) for |(non-)?virtual thunk to )?spot::' || true)
+if [[ -n $leaks ]]; then echo "libspot.so exports non-spot:: symbols:"; echo "$leaks" | head -20; exit 1; fi
+echo "$(nm -D --defined-only "$prefix/lib/libspot.so" | wc -l) symbols, all spot::"
 
 for flavour in default static; do
   step "CMake consumer, $flavour"
