@@ -32,6 +32,7 @@ if(SPOT_SANITIZE)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)  # CMAKE_INSTALL_LIBDIR etc., used by kernels/, tests/ and cmake/install.cmake
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -7,8 +7,9 @@
 #   spot        — libspot.a, exported as spot::spot_static. In this tree
 #                 spot::spot is this one: tests and tools may reach internals.
 #   spot_shared — libspot.so.<version>, exported as spot::spot_shared. Only the
-#                 spot:: API is exported (spot.map); Highway, Embree and
-#                 SUNDIALS stay private to it.
+#                 spot:: API is exported (objects compiled -fvisibility=hidden,
+#                 the headers mark the API: spot/export.hpp; spot.map drops
+#                 the rest at link time); Highway, Embree, SUNDIALS stay private.
 # The installed spot::spot (cmake/spotConfig.cmake.in) is the shared one
 # unless the user asks for COMPONENTS static.
 file(GLOB_RECURSE SPOT_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)

@@ -31,14 +31,16 @@ add_test(NAME cli.profile_html COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/pr
 set_tests_properties(cli.profile_html PROPERTIES TIMEOUT 300)
 
 # `cmake --install` into a fresh prefix, then a user's project built against
-# it with CMake (shared, static) and pkg-config (shared, --static). Needs the
-# library, the CLI and the docs built (the ALL target). Not registered with
+# it with CMake (shared, static) and pkg-config (shared, --static), and the
+# exported symbols of libspot.so checked. Needs the default target built
+# (both libraries and the CLI). Not registered with
 # SPOT_SANITIZE: the sanitizer flags are part of the installed library's link,
 # so a consumer built without them cannot link it; the release preset runs it.
 if(NOT SPOT_SANITIZE)
   add_test(NAME install.consumer
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
-                   ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR})
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR}
+                   ${CMAKE_INSTALL_LIBDIR})
   set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 300)
 else()
   message(STATUS "spot: install.consumer is not registered with SPOT_SANITIZE "

@@ -8,9 +8,9 @@
 #   5. CMake without components against that static-only prefix
 # and runs each consumer. Also checks that libspot.so exports spot:: symbols
 # only (nm -D) and the installed CLI's --version.
-# Usage: install_test.sh BINARY_DIR SOURCE_DIR CMAKE CXX GENERATOR
+# Usage: install_test.sh BINARY_DIR SOURCE_DIR CMAKE CXX GENERATOR LIBDIR (CMAKE_INSTALL_LIBDIR)
 set -euo pipefail
-bin=$1 src=$2 cmake=$3 cxx=$4 generator=$5
+bin=$1 src=$2 cmake=$3 cxx=$4 generator=$5 libdir=$6
 consumer=$src/tests/install/consumer
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/spot-install-test.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
@@ -32,10 +32,10 @@ echo "$version"
 [[ $version == "spot "[0-9]*.[0-9]*.[0-9]* ]] || { echo "bad spot --version: $version" >&2; exit 1; }
 
 step "libspot.so exports only spot:: symbols"
-leaks=$(nm -D --defined-only -C "$prefix/lib/libspot.so" | cut -d' ' -f3- |
+leaks=$(nm -D --defined-only -C "$prefix/$libdir/libspot.so" | cut -d' ' -f3- |
         grep -Ev '^((typeinfo name|typeinfo|vtable|VTT) for |(non-)?virtual thunk to )?spot::' || true)
 if [[ -n $leaks ]]; then echo "libspot.so exports non-spot:: symbols:"; echo "$leaks" | head -20; exit 1; fi
-echo "$(nm -D --defined-only "$prefix/lib/libspot.so" | wc -l) symbols, all spot::"
+echo "$(nm -D --defined-only "$prefix/$libdir/libspot.so" | wc -l) symbols, all spot::"
 
 for flavour in default static; do
   step "CMake consumer, $flavour"
@@ -53,12 +53,12 @@ for flavour in default static; do
 done
 
 step "pkg-config consumer, shared"
-export PKG_CONFIG_PATH=$prefix/lib/pkgconfig
+export PKG_CONFIG_PATH=$prefix/$libdir/pkgconfig
 flags=$(pkg-config --cflags --libs spot)
 echo "pkg-config --cflags --libs spot: $flags"
 # shellcheck disable=SC2086  # the flags are words
 run_quiet "$cxx" -std=c++20 -O2 "$consumer/main.cpp" -o "$tmp/pc-shared" $flags \
-  -Wl,-rpath,"$prefix/lib"
+  -Wl,-rpath,"$prefix/$libdir"
 "$tmp/pc-shared"
 needs_libspot_so "$tmp/pc-shared" || { echo "pkg-config consumer does not link libspot.so" >&2; exit 1; }
 
@@ -66,7 +66,7 @@ step "pkg-config consumer, static (a prefix holding only libspot.a)"
 static_prefix=$tmp/static-prefix
 run_quiet "$cmake" --install "$bin" --prefix "$static_prefix" --component devel
 run_quiet "$cmake" --install "$bin" --prefix "$static_prefix" --component static
-export PKG_CONFIG_PATH=$static_prefix/lib/pkgconfig
+export PKG_CONFIG_PATH=$static_prefix/$libdir/pkgconfig
 flags=$(pkg-config --static --cflags --libs spot)
 echo "pkg-config --static --cflags --libs spot: $flags"
 # shellcheck disable=SC2086
