@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SPOT_WERROR "Treat warnings as errors" ON)
 option(SPOT_BUILD_TESTS "Build the tests" ON)
 option(SPOT_BUILD_BENCH "Build spot_bench" ON)
+option(SPOT_BUILD_EXAMPLES "Build examples/cpp (and test them)" ON)
 option(SPOT_SANITIZE "Build with ASan and UBSan" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -31,6 +32,7 @@ if(SPOT_SANITIZE)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)  # CMAKE_INSTALL_LIBDIR etc., used by kernels/, tests/ and cmake/install.cmake
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -42,7 +44,7 @@ find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(GIF REQUIRED)
-find_package(LBFGSpp QUIET)   # header-only; see cmake/FindLBFGSpp.cmake
+find_package(LBFGSpp REQUIRED)  # header-only; see cmake/FindLBFGSpp.cmake
 find_package(OpenCVImgproc QUIET)  # benchmark peer only
 if(OpenCVImgproc_FOUND)
   message(STATUS "spot: OpenCV imgproc found, BM_Diffuse/opencv is built")
@@ -71,6 +73,10 @@ endif()
 option(SPOT_BUILD_PYTHON "Build the Python module (needs pybind11, Python 3 headers)" ON)
 if(SPOT_BUILD_PYTHON AND NOT SPOT_SANITIZE)
   add_subdirectory(python)
+endif()
+
+if(SPOT_BUILD_EXAMPLES)
+  add_subdirectory(examples/cpp)
 endif()
 
 include(cmake/install.cmake)
