@@ -231,6 +231,26 @@ TEST(OpportunityMetrics, EncountersWithoutPossibleLeadAreLeftOutOfTheEfficiency)
   EXPECT_DOUBLE_EQ(s.missed_lead_s, 0.125);
 }
 
+TEST(OpportunityMetrics, VerdictsFollowTheirRules) {
+  // t_enter = 9 s in approach_log. Per trial k: SPOT detectable from 5 s,
+  // EGO from `ego_from`; detected from `seen` (both).
+  const auto verdict_of = [](double ego_from, double seen, double spot_from = 5.0) {
+    std::vector<TrialRecord> records;
+    for (int k = 0; k < 6; ++k) {
+      const double jitter = 0.125 * k;
+      records.push_back(record(approach_log(spot_from + jitter, std::max(spot_from, seen) + jitter, 20.0), "spot", k));
+      records.push_back(record(approach_log(ego_from + jitter, std::max(ego_from, seen) + jitter, 20.0), "ego", k));
+    }
+    return verdict(summarize(records, nlohmann::json::object(), {"approach"}, {"spot", "ego"}), "approach");
+  };
+  EXPECT_EQ(verdict_of(5.0, 5.0), "none");                          // same bound, every camera gets it
+  EXPECT_EQ(verdict_of(7.0, 5.0), "trajectory-bound");              // SPOT could see 2 s earlier
+  EXPECT_EQ(verdict_of(5.125, 5.0), "none");                        // 0.125 s: below the 0.2 s floor
+  EXPECT_EQ(verdict_of(5.0, 8.0), "camera-bound");                  // both see 1 s of 4 possible
+  EXPECT_EQ(verdict_of(7.0, 8.0), "trajectory-bound, camera-bound");
+  EXPECT_EQ(verdict_of(8.75, 8.75, 8.75), "geometry-bound");        // 0.25 s possible at best
+}
+
 TEST(OpportunityTrial, OmniAchievesItsOwnBoundAndNoMethodExceedsIt) {
   Scenario corner = builtin_scenario("corner");
   corner.time_limit = 14.0;

@@ -147,6 +147,7 @@ struct EvalArgs {
   double range = 6.0;
   double recognized_weight = std::numeric_limits<double>::quiet_NaN();
   bool pictures = true;
+  bool bound = true;
   bool quiet = false;
 };
 
@@ -173,6 +174,7 @@ int run_eval(const EvalArgs& a) {
   o.jobs = a.jobs;
   o.sim.d_f = a.d_f;
   o.sim.camera_range = a.range;
+  o.sim.opportunity_bound = a.bound;
   o.sim.recognized_weight = a.recognized_weight;
   if (!a.shard.empty()) parse_shard(a.shard, o.shard_index, o.shard_count);
   o.keep_logs = a.pictures;
@@ -430,6 +432,8 @@ void register_eval(CLI::App& app, Action& action) {
   e->add_option("--recognized-weight", a->recognized_weight,
                  "SPOT/SPOT*: weight of the tracks' U_r in the camera's sector score (docs/model.md Y8)");
   e->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
+  e->add_flag("!--no-bound", a->bound,
+              "skip the opportunity bound (the 360° detectability casts); its keys are then null");
   e->add_flag("--quiet", a->quiet, "no progress lines");
   e->callback([&action, a]() { action = [a]() { return run_eval(*a); }; });
 

@@ -118,6 +118,7 @@ nlohmann::json evaluation_config(const EvalOptions& o, const nlohmann::json& ext
   config["seed"] = o.seed;
   config["d_f"] = o.sim.d_f;
   config["camera_range"] = o.sim.camera_range;
+  if (!o.sim.opportunity_bound) config["opportunity_bound"] = false;
   if (!std::isnan(o.sim.recognized_weight)) config["recognized_weight"] = o.sim.recognized_weight;
   for (const auto& [key, value] : extra.items()) config[key] = value;
   return config;

@@ -704,8 +704,8 @@ std::string report_markdown(const Results& results) {
         "achieved; camera efficiency: Σ lead / Σ possible lead over encounters with a possible "
         "lead > 0.2 s; missed s: mean possible − achieved lead per encounter. Verdict: "
         "geometry-bound (possible lead < 0.5 s for every method), trajectory-bound (a paired "
-        "interval of the possible lead excludes 0), camera-bound (a method's camera efficiency "
-        "< 0.8), or none.\n\n";
+        "difference of the possible lead of at least 0.2 s whose interval excludes 0), camera-bound "
+        "(a method's camera efficiency < 0.8), or none.\n\n";
 
   md << "## Averaged over " << joined(results.average_over, ", ") << ", next to the paper's Table II\n\n";
   {
@@ -883,7 +883,8 @@ std::string verdict(const Results& results, const std::string& scenario) {
   const auto pit = results.paired.find(scenario);
   if (pit != results.paired.end())
     for (const PairedComparison& c : pit->second)
-      trajectory = trajectory || c.lead_possible.ci.lo > 0.0 || c.lead_possible.ci.hi < 0.0;
+      trajectory = trajectory || (std::abs(c.lead_possible.mean) >= kVerdictMinDifference &&
+                                  (c.lead_possible.ci.lo > 0.0 || c.lead_possible.ci.hi < 0.0));
   if (trajectory && camera) return "trajectory-bound, camera-bound";
   if (trajectory) return "trajectory-bound";
   if (camera) return "camera-bound";
@@ -913,6 +914,9 @@ nlohmann::json to_json(const Results& results) {
     paired[scenario] = l;
   }
   j["paired"] = paired;
+  json verdicts = json::object();
+  for (const std::string& scenario : results.scenario_order) verdicts[scenario] = verdict(results, scenario);
+  j["verdicts"] = verdicts;
   json trials = json::array();
   for (const TrialRecord& r : results.trials) trials.push_back(trial_json(r));
   j["trials"] = trials;

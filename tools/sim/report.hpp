@@ -84,11 +84,13 @@ struct Results {
 
 // How much of what was possible a (scenario, method) achieved, from the
 // summaries (docs/simulator.md "Verdicts"): "geometry-bound" when the
-// possible lead is under 0.5 s for every method; else "trajectory-bound" when
-// a paired difference of the possible lead between SPOT and another method
-// has an interval that excludes 0; else "camera-bound" when some method's
-// camera efficiency is under 0.8; else "none" (every camera gets what the
+// possible lead is under 0.5 s for every method; else "trajectory-bound"
+// when a paired difference of the possible lead between SPOT and another
+// method is at least kVerdictMinDifference with an interval that excludes 0,
+// "camera-bound" when some method's (omni aside) camera efficiency is under
+// 0.8, both joined when both hold; else "none" (every camera gets what the
 // geometry allows). "n/a" without the bound.
+inline constexpr double kVerdictMinDifference = 0.2;  // s
 std::string verdict(const Results& results, const std::string& scenario);
 
 // The paper's Table II (averaged over its scenarios), for comparison.
@@ -111,8 +113,9 @@ Results summarize(std::vector<TrialRecord> trials, nlohmann::json config,
                   const std::vector<std::string>& method_order);
 
 // SPEC §7 schema ("config", "scenarios", "average", "average_over") plus
-// "scenario_order", "method_order" and "trials" (one record per trial with
-// its metrics, planner times in ms). JSON has no NaN or infinity: both are
+// "scenario_order", "method_order", "paired" (the PairedComparisons),
+// "verdicts" (verdict() per scenario) and "trials" (one record per trial
+// with its metrics, planner times in ms, its encounters). JSON has no NaN or infinity: both are
 // written as null; reading back gives NaN, except +inf for the clearances
 // (their only non-finite value).
 nlohmann::json to_json(const Results& results);
