@@ -278,6 +278,25 @@ json paired_json(const PairedComparison& c) {
               {"coverage_possible_ratio", paired_difference_json(c.coverage_possible)}};
 }
 
+}  // namespace
+
+nlohmann::json run_metrics_json(const TrialMetrics& m) {
+  return json{{"success", m.success},
+              {"encounters", m.encounters},
+              {"lead_time_s", number(m.lead_time)},
+              {"coverage_ratio", number(m.coverage)},
+              {"path_length_m", number(m.path_length)},
+              {"flight_time_s", number(m.flight_time)},
+              {"min_dynamic_clearance_m", number(m.min_dynamic_clearance)},
+              {"lead_possible_s", number(m.lead_possible)},
+              {"coverage_possible_ratio", number(m.coverage_possible)},
+              {"missed_lead_s", number(m.missed_lead)},
+              {"planner_ms_median", number(m.planner_time_median * 1e3)},
+              {"planner_ms_p99", number(m.planner_time_p99 * 1e3)}};
+}
+
+namespace {
+
 json trial_json(const TrialRecord& r) {
   const TrialMetrics& m = r.metrics;
   json encounters = json::array();
@@ -289,27 +308,17 @@ json trial_json(const TrialRecord& r) {
                           {"within_s", e.within},
                           {"within_detected_s", e.within_detected},
                           {"within_detectable_s", number(e.within_detectable)}});
-  return json{{"scenario", r.scenario},
-              {"method", r.method},
-              {"trial", r.trial},
-              {"seed", r.seed},
-              {"outcome", to_string(m.outcome)},
-              {"success", m.success},
-              {"encounters", m.encounters},
-              {"lead_time_s", number(m.lead_time)},
-              {"coverage_ratio", number(m.coverage)},
-              {"path_length_m", number(m.path_length)},
-              {"flight_time_s", number(m.flight_time)},
-              {"min_dynamic_clearance_m", number(m.min_dynamic_clearance)},
-              {"planner_ms_median", number(m.planner_time_median * 1e3)},
-              {"planner_ms_p99", number(m.planner_time_p99 * 1e3)},
-              {"planner_ms_max", number(m.planner_time_max * 1e3)},
-              {"first_detection_sample", m.first_detection_sample},
-              {"lead_possible_s", number(m.lead_possible)},
-              {"coverage_possible_ratio", number(m.coverage_possible)},
-              {"missed_lead_s", number(m.missed_lead)},
-              {"first_detectable_sample", m.first_detectable_sample},
-              {"encounter_list", encounters}};
+  json j = run_metrics_json(m);
+  j["scenario"] = r.scenario;
+  j["method"] = r.method;
+  j["trial"] = r.trial;
+  j["seed"] = r.seed;
+  j["outcome"] = to_string(m.outcome);
+  j["planner_ms_max"] = number(m.planner_time_max * 1e3);
+  j["first_detection_sample"] = m.first_detection_sample;
+  j["first_detectable_sample"] = m.first_detectable_sample;
+  j["encounter_list"] = encounters;
+  return j;
 }
 
 // Reads results.json back; every error names the source and the key path.
@@ -923,20 +932,6 @@ nlohmann::json to_json(const Results& results) {
   return j;
 }
 
-nlohmann::json run_metrics_json(const TrialMetrics& m) {
-  return json{{"success", m.success},
-              {"encounters", m.encounters},
-              {"lead_time_s", number(m.lead_time)},
-              {"coverage_ratio", number(m.coverage)},
-              {"path_length_m", number(m.path_length)},
-              {"flight_time_s", number(m.flight_time)},
-              {"min_dynamic_clearance_m", number(m.min_dynamic_clearance)},
-              {"lead_possible_s", number(m.lead_possible)},
-              {"coverage_possible_ratio", number(m.coverage_possible)},
-              {"missed_lead_s", number(m.missed_lead)},
-              {"planner_ms_median", number(m.planner_time_median * 1e3)},
-              {"planner_ms_p99", number(m.planner_time_p99 * 1e3)}};
-}
 
 Results results_from_json(const nlohmann::json& j, const std::string& source) {
   const JsonReader in(source);
