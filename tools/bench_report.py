@@ -6,6 +6,7 @@ history entry and flags regressions against the previous entry.
         [--bench build/release/bench/spot_bench] [--out docs/performance.md]
         [--svg docs/growth.svg] [--history bench/history.jsonl] [--no-history]
         [--json out/bench.json] [--from-json saved.json] [--fail-on-regression]
+        [--python-build build/release/python] [--bindings-only]
 
 Every number in the page comes from one run of spot_bench: medians of the
 repetitions (real time), speed-ups of each implementation against the `ref`
@@ -26,6 +27,11 @@ spread = (max - min) / 2 over the repetitions. The previous entry is the last
 line of the history file before this run's line is appended. The exit status
 is 0 whatever the comparison finds, unless --fail-on-regression is given
 (then 1 when something regressed); 2 for bad input (missing binary, bad JSON).
+
+Python binding overhead: when the Python module is built (--python-build),
+python/bench/bench_bindings.py runs after spot_bench and its table is the
+page's last section; --bindings-only re-runs just that and replaces that
+section of an existing page (the rest is left as it was).
 
 Growth curves: time against cells (size²) for the kernels in GROWTH_SERIES,
 with the exponent of a least-squares fit of log t against log cells, drawn as
@@ -470,6 +476,34 @@ def render_page(rows, meta, command, regressions, improvements, previous, curves
     return "\n".join(lines)
 
 
+BINDINGS_HEADING = "## Python binding overhead"
+BINDINGS_SCRIPT = "python/bench/bench_bindings.py"
+
+
+def bindings_section(python_build):
+    """The binding-overhead section (python/bench/bench_bindings.py), or None without the module."""
+    if not os.path.isdir(os.path.join(python_build, "spot")):
+        return None
+    env = dict(os.environ, PYTHONPATH=python_build)
+    out = subprocess.run(["/usr/bin/python3", BINDINGS_SCRIPT], env=env, check=True, capture_output=True,
+                         text=True).stdout
+    date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    commit = (git("rev-parse", "HEAD") or "unknown")[:12]
+    return "\n".join([BINDINGS_HEADING, "",
+                      f"Run {date}, commit `{commit}`, {cpu_model()}, by `PYTHONPATH={python_build} "
+                      f"/usr/bin/python3 {BINDINGS_SCRIPT}` (also run by this report):", "",
+                      out.strip(), ""])
+
+
+def replace_section(page, heading, section):
+    """`page` with the section starting at `heading` (up to the next "## ") replaced by `section`, or appended."""
+    start = page.find(heading + "\n")
+    if start < 0:
+        return page.rstrip("\n") + "\n\n" + section
+    end = page.find("\n## ", start + len(heading))
+    return page[:start] + section + ("" if end < 0 else page[end:])
+
+
 # -------------------------------------------------------------------- main
 def main(argv=None):
     ap = argparse.ArgumentParser(
@@ -487,7 +521,28 @@ def main(argv=None):
     ap.add_argument("--json", default="", help="also save spot_bench's raw JSON here")
     ap.add_argument("--from-json", default="", help="use this saved spot_bench JSON instead of running")
     ap.add_argument("--fail-on-regression", action="store_true", help="exit 1 when a benchmark regressed")
+    ap.add_argument("--python-build", default="build/release/python",
+                    help="the built Python module, for the binding-overhead section")
+    ap.add_argument("--bindings-only", action="store_true",
+                    help="only re-run the binding-overhead benchmark and replace its section of --out")
     args = ap.parse_args(argv)
+
+    if args.bindings_only:
+        try:
+            section = bindings_section(args.python_build)
+            if section is None:
+                print(f"bench_report: {args.python_build}: no Python module (build the spot_python target)",
+                      file=sys.stderr)
+                return 2
+            with open(args.out) as f:
+                page = f.read()
+        except (OSError, subprocess.CalledProcessError) as e:
+            print(f"bench_report: {e}", file=sys.stderr)
+            return 2
+        with open(args.out, "w") as f:
+            f.write(replace_section(page, BINDINGS_HEADING, section))
+        print(f"wrote the binding-overhead section of {args.out}")
+        return 0
 
     try:
         if args.from_json:
@@ -536,8 +591,16 @@ def main(argv=None):
     with open(args.svg, "w") as f:
         f.write(svg_growth(curves))
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
+    page = render_page(rows, meta, command, regressions, improvements, previous, curves, svg_rel)
+    try:
+        section = bindings_section(args.python_build)
+    except (OSError, subprocess.CalledProcessError) as e:
+        print(f"bench_report: {BINDINGS_SCRIPT}: {e}", file=sys.stderr)
+        return 2
+    if section is not None:
+        page = replace_section(page, BINDINGS_HEADING, section)
     with open(args.out, "w") as f:
-        f.write(render_page(rows, meta, command, regressions, improvements, previous, curves, svg_rel))
+        f.write(page)
     if not args.no_history:
         append_entry(args.history, entry)
 

@@ -108,7 +108,8 @@ class HistoryAppend(unittest.TestCase):
                     json.dump(canned(scale), f)
                 paths.append(path)
             common = ["--history", hist, "--out", os.path.join(tmp, "perf.md"),
-                      "--svg", os.path.join(tmp, "growth.svg"), "--fail-on-regression"]
+                      "--svg", os.path.join(tmp, "growth.svg"), "--fail-on-regression",
+                      "--python-build", os.path.join(tmp, "no-module")]
             self.assertEqual(bench_report.main(["--from-json", paths[0]] + common), 0)
             self.assertEqual(bench_report.main(["--from-json", paths[1]] + common), 1)  # 2× slower
             self.assertEqual(bench_report.main(["--from-json", paths[0]] + common), 0)  # back to 1×
@@ -130,6 +131,26 @@ class HistoryAppend(unittest.TestCase):
             self.assertEqual(bench_report.main(["--from-json", paths[1], "--no-history"] + common), 1)
             with open(hist) as f:
                 self.assertEqual(len(f.readlines()), 4)
+
+
+
+class BindingsSection(unittest.TestCase):
+    def test_replace_section_in_the_middle_at_the_end_and_appended(self):
+        page = "# P\n\n## A\na\n\n## Python binding overhead\nold\n\n## B\nb\n"
+        new = bench_report.replace_section(page, "## Python binding overhead", "## Python binding overhead\nnew\n")
+        self.assertEqual(new, "# P\n\n## A\na\n\n## Python binding overhead\nnew\n\n## B\nb\n")
+        last = "# P\n\n## Python binding overhead\nold\n"
+        self.assertEqual(bench_report.replace_section(last, "## Python binding overhead", "## Python binding overhead\nx\n"),
+                         "# P\n\n## Python binding overhead\nx\n")
+        self.assertEqual(bench_report.replace_section("# P\n", "## Python binding overhead", "## Python binding overhead\nx\n"),
+                         "# P\n\n## Python binding overhead\nx\n")
+
+    def test_no_module_gives_no_section_and_bindings_only_fails_cleanly(self):
+        with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stderr(io.StringIO()) as err:
+            self.assertIsNone(bench_report.bindings_section(os.path.join(tmp, "none")))
+            self.assertEqual(bench_report.main(["--bindings-only", "--python-build", os.path.join(tmp, "none"),
+                                                "--out", os.path.join(tmp, "perf.md")]), 2)
+            self.assertIn("no Python module", err.getvalue())
 
 
 if __name__ == "__main__":
