@@ -21,6 +21,19 @@
 namespace spot::sim {
 namespace {
 
+// SPOT's trials (λ_v > 0: the J_v disk sums and lattice) are bit-identical
+// for one build, not across optimisation levels: GCC contracts a·b + c into
+// an FMA inside the Highway per-target code (C++'s default
+// -ffp-contract=fast), and where it does depends on inlining, which differs
+// between the release preset's -O3 and the asan preset's -O2. The golden
+// values are the release build's; under the sanitizers SPOT is left out and
+// the other methods must still match to the last bit.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kReleaseFloatingPoint = false;
+#else
+constexpr bool kReleaseFloatingPoint = true;
+#endif
+
 TEST(Golden, DefaultEvaluationTrialZeroIsBitIdentical) {
   const std::filesystem::path file = std::filesystem::path(SPOT_SOURCE_DIR) / "tests/sim/golden/default_trial0.json";
   std::ifstream in(file);
@@ -45,6 +58,7 @@ TEST(Golden, DefaultEvaluationTrialZeroIsBitIdentical) {
   for (const nlohmann::json& want : golden["trials"]) {
     const std::string key = want["scenario"].get<std::string>() + "/" + want["method"].get<std::string>();
     ASSERT_TRUE(by_key.count(key)) << key;
+    if (!kReleaseFloatingPoint && want["method"] == "spot") continue;
     const nlohmann::json& got = *by_key.at(key);
     for (const auto& [field, value] : want.items()) {
       // JSON numbers are read and written round-trip exact: == is bitwise.
