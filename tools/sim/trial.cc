@@ -176,8 +176,10 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
   for (std::size_t i = 0; i < scenario.dynamics.size(); ++i) log.obstacles[i].radius = scenario.dynamics[i].radius;
 
   Planner planner(params, scenario.start);
-  const DepthIntrinsics intrinsics =
-      tools::intrinsics_for_hfov(params.fov.hfov_deg, config.image_width, config.image_height);
+  // The camera of every method (omni's planner has 90° frames; its rig keeps
+  // the camera's focal length, so its pixels are as dense as the camera's).
+  const DepthIntrinsics intrinsics = tools::intrinsics_for_hfov(
+      method_params(Method::spot_star, config).fov.hfov_deg, config.image_width, config.image_height);
   DepthRender render;
   std::vector<Detection> detections;
   std::vector<Eigen::Vector2d> positions(motions.size());
