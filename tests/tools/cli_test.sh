@@ -80,6 +80,16 @@ check merge_duplicate 2 "s0/results.json|twice|duplicate" -- "$spot" merge "$wor
 check eval_unknown_scenario 2 "nope" -- "$spot" eval --scenario nope --quiet
 check eval_bad_methods 2 "--methods: unknown method 'rrt'" -- "$spot" eval --methods spot,rrt --quiet
 check eval_bad_shard 2 "--shard" -- "$spot" eval --shard 3/2 --quiet
+check eval_bad_range 2 "--range" -- "$spot" eval --range 0.1 --quiet
+check run_omni_range 0 "short omni seed 1: .*possible" -- "$spot" run --scenario "$work/short.yaml" --method omni --seed 1 \
+  --range 8 --out "$work/omni"
+check eval_bound 0 "possible lead s" -- "$spot" eval --scenario "$work/short.yaml" --methods spot,ego --trials 1 --out "$work/b" --quiet
+grep -q '"lead_possible_s"' "$work/b/results.json" && grep -q '"verdicts"' "$work/b/results.json" && [ -s "$work/b/short_bound.png" ] \
+  || { echo "FAIL eval_bound: bound keys or picture missing"; fails=$((fails + 1)); }
+check eval_no_bound 0 "1 trials|2 trials" -- "$spot" eval --scenario "$work/short.yaml" --methods ego --trials 1 --no-bound \
+  --out "$work/nb" --quiet
+grep -q '"opportunity_bound": false' "$work/nb/results.json" && grep -q '"lead_possible_s": null' "$work/nb/results.json" \
+  || { echo "FAIL eval_no_bound: the bound was computed"; fails=$((fails + 1)); }
 sed 's/speed: 1.0/speed: -1/' "$work/short.yaml" >"$work/neg.yaml"
 check scenario_bad_speed 2 "neg.yaml: dynamic\[0\].speed" -- "$spot" run --scenario "$work/neg.yaml"
 sed 's/goal: \[8, 0, 1.2\]/goal: [3.5, 2, 1.2]/' "$work/short.yaml" >"$work/goal.yaml"
