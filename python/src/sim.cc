@@ -71,6 +71,10 @@ py::dict log_dict(const sim::TrialLog& l) {
     py::array_t<bool> det(static_cast<py::ssize_t>(o.detected.size()));
     for (std::size_t k = 0; k < o.detected.size(); ++k) det.mutable_at(k) = o.detected[k] != 0;
     t["detected"] = det;
+    // The opportunity bound (empty when the trial did not compute it).
+    py::array_t<bool> can(static_cast<py::ssize_t>(o.detectable.size()));
+    for (std::size_t k = 0; k < o.detectable.size(); ++k) can.mutable_at(k) = o.detectable[k] != 0;
+    t["detectable"] = can;
     obs.append(t);
   }
   d["obstacles"] = obs;

@@ -48,6 +48,8 @@ def test_run_trial_matches_spot_run(cli, tmp_path):
     for k, o in enumerate(log["obstacles"]):
         assert o["position"].tolist() == [s["obstacles"][k]["p"] for s in samples]
         assert o["detected"].tolist() == [s["obstacles"][k]["detected"] for s in samples]
+        assert o["detectable"].tolist() == [s["obstacles"][k]["detectable"] for s in samples]
+        assert not (o["detected"] & ~o["detectable"]).any()  # what was seen was detectable
     assert len(log["planner_time"]) == len(expected["planner_time_ms"])
 
 
