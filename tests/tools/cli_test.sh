@@ -74,7 +74,7 @@ check run 0 "short spot seed 4: (success|collision|timeout)" -- "$spot" run --sc
 check shard0 0 "2 trials" -- "$spot" eval --scenario "$work/short.yaml" --methods spot,ego --trials 2 --shard 0/2 --out "$work/s0" --quiet
 check shard1 0 "2 trials" -- "$spot" eval --scenario "$work/short.yaml" --methods spot,ego --trials 2 --shard 1/2 --out "$work/s1" --quiet
 check merge 0 "merged 2 shard\(s\), 4 trials" -- "$spot" merge "$work/s0/results.json" "$work/s1/results.json" --out "$work/m"
-grep -q '"trials": 2' "$work/m/results.json" && [ -s "$work/m/results.csv" ] && [ -s "$work/m/report.md" ] \
+grep -q '"trials": 2' "$work/m/results.json" && [ -s "$work/m/results.csv" ] && [ -s "$work/m/report.md" ] && [ -s "$work/m/short_bound.png" ] \
   || { echo "FAIL merge: merged results lack 2 trials per method"; fails=$((fails + 1)); }
 check merge_duplicate 2 "s0/results.json|twice|duplicate" -- "$spot" merge "$work/s0/results.json" "$work/s0/results.json" --out "$work/m2"
 check eval_unknown_scenario 2 "nope" -- "$spot" eval --scenario nope --quiet

@@ -362,6 +362,7 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
   tools::make_output_dir(out, "--out");
   sim::write_results(merged, out);
   sim::plot_table2(merged, out + "/table2.png");
+  for (const std::string& s : merged.scenario_order) sim::plot_bound(merged, s, out + "/" + s + "_bound.png");
   std::printf("%s", sim::table_text(merged).c_str());
   std::printf("merged %zu shard(s), %zu trials into %s/\n", shards.size(), merged.trials.size(), out.c_str());
   return 0;

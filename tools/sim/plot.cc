@@ -503,9 +503,12 @@ void plot_bound(const Results& results, const std::string& scenario, const std::
     c.line(px(0), py(0), px(vtop), py(vtop), kPaper, 1.5);  // achieved = possible
     const MethodSummary& s = sit->second.at(methods[k]);
     char title[96];
-    std::snprintf(title, sizeof title, "%s: efficiency %s", method_display_name(methods[k]).c_str(),
-                  std::isfinite(s.camera_efficiency.value) ? std::to_string(s.camera_efficiency.value).substr(0, 4).c_str()
-                                                           : "n/a");
+    if (std::isfinite(s.camera_efficiency.value)) {
+      std::snprintf(title, sizeof title, "%s: efficiency %.2f", method_display_name(methods[k]).c_str(),
+                    s.camera_efficiency.value);
+    } else {
+      std::snprintf(title, sizeof title, "%s: efficiency n/a", method_display_name(methods[k]).c_str());
+    }
     c.text(title, 0.5 * (left + right), top - 14, 12, 0.5, kText, true);
     c.text("possible lead s", 0.5 * (left + right), bottom + 30, 11, 0.5);
     c.text("achieved s", left + 4, top + 8, 10, 0.0);
