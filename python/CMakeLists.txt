@@ -32,7 +32,6 @@ set_target_properties(spot_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${SPOT_PY_DIR}
   CXX_VISIBILITY_PRESET hidden)
 target_compile_options(spot_python PRIVATE ${SPOT_WARNINGS})
-target_compile_definitions(spot_python PRIVATE SPOT_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(spot_python PRIVATE spot::spot spot_tools)
 
 # The pure-Python part of the package, copied next to the extension.

@@ -5,11 +5,8 @@
 #include "python/src/common.hpp"
 #include "spot/dispatch.hpp"
 #include "spot/error.hpp"
+#include "spot/version.hpp"
 #include "tools/common/build_info.hpp"
-
-#ifndef SPOT_VERSION_STRING
-#define SPOT_VERSION_STRING "unknown"
-#endif
 
 namespace py = pybind11;
 
@@ -19,14 +16,14 @@ PYBIND11_MODULE(_core, m) {
   // carrying the C++ message.
   py::register_exception<spot::InvalidArgument>(m, "InvalidArgument", PyExc_ValueError);
 
-  m.def("version", [] { return std::string(SPOT_VERSION_STRING); },
-        "The library version (the CMake project version), e.g. '0.1.0'.");
+  m.def("version", [] { return std::string(spot::version()); },
+        "The library version (spot::version(), the CMake project version), e.g. '0.1.0'.");
   m.def(
       "build_info",
       [] {
         const spot::tools::BuildInfo& b = spot::tools::build_info();
         py::dict d;
-        d["version"] = SPOT_VERSION_STRING;
+        d["version"] = spot::version();
         d["commit"] = b.commit;
         d["dirty"] = b.dirty;
         d["compiler"] = b.compiler;
