@@ -48,6 +48,13 @@ set_tests_properties(cli.profile_html PROPERTIES TIMEOUT 300)
 # SPOT_SANITIZE: the sanitizer flags are part of the installed library's link,
 # so a consumer built without them cannot link it; the release preset runs it.
 if(NOT SPOT_SANITIZE)
+  # The default evaluation's digest (tests/tools/eval_digest_test.sh): any
+  # change of behaviour is visible and must be deliberate. Release only (FMA
+  # contraction depends on the optimisation level) and ~45 s.
+  add_test(NAME sim.default_eval_digest
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/eval_digest_test.sh $<TARGET_FILE:spot_cli>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sim.default_eval_digest PROPERTIES LABELS digest TIMEOUT 600)
   add_test(NAME install.consumer
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR}
