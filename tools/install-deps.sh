@@ -23,6 +23,7 @@ packages=(
   pybind11-dev python3-pybind11 python3-dev  # the Python module (python/): pybind11, Python.h
   python3-numpy python3-pytest   # the Python module and its tests
   python3-matplotlib     # examples/python/ (plots)
+  clang-format           # tools/format.sh and its ctest format.check
   chromium               # test only: headless check that spot profile's report.html draws its plots
 )
 
