@@ -14,6 +14,8 @@ option(SPOT_BUILD_TESTS "Build the tests" ON)
 option(SPOT_BUILD_BENCH "Build spot_bench" ON)
 option(SPOT_BUILD_EXAMPLES "Build examples/cpp (and test them)" ON)
 option(SPOT_SANITIZE "Build with ASan and UBSan" OFF)
+# libFuzzer targets (tests/fuzz; the fuzz preset sets the clang flags).
+option(SPOT_FUZZ "Build the libFuzzer targets of tests/fuzz" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
@@ -65,6 +67,9 @@ if(SPOT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+elseif(SPOT_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # The Python module (python/, pybind11). Not with the sanitizers: an extension

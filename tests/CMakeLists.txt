@@ -2,6 +2,11 @@
 # with CTest test by test.
 include(GoogleTest)
 file(GLOB_RECURSE SPOT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# The domains whose tests also carry the label `tsan` (the tsan preset runs
+# only those; docs/testing.md, "ThreadSanitizer"): the kernels with OpenMP
+# loops (belief, mapping, urgency, visibility) and the planner.
+set(SPOT_TSAN_DOMAINS belief mapping urgency visibility planner)
+set(SPOT_TSAN_TEST_TARGETS spot_cli)
 foreach(src IN LISTS SPOT_TEST_SOURCES)
   get_filename_component(stem ${src} NAME_WE)
   get_filename_component(dir ${src} DIRECTORY)
@@ -14,9 +19,30 @@ foreach(src IN LISTS SPOT_TEST_SOURCES)
   target_compile_definitions(${name} PRIVATE SPOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE spot::spot spot_tools GTest::gtest GTest::gtest_main
                         SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial embree)
+  set(labels "")
+  if(domain IN_LIST SPOT_TSAN_DOMAINS)
+    set(labels tsan)
+    list(APPEND SPOT_TSAN_TEST_TARGETS ${name})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-                       PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+                       PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" LABELS "${labels}")
 endforeach()
+# What the tsan preset builds (its build preset's only target): the tests
+# labelled tsan and the CLI for sim.eval_tsan.
+add_custom_target(spot_tsan_tests DEPENDS ${SPOT_TSAN_TEST_TARGETS})
+
+# Under ThreadSanitizer only (the tsan preset): a short closed-loop evaluation,
+# every shipped scenario and method, one trial each, on two worker threads
+# (tools/sim/evaluate.cc's pool) with the planner's OpenMP loops inside.
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=thread")
+  add_test(NAME sim.eval_tsan
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/eval_tsan_test.sh $<TARGET_FILE:spot_cli>)
+  set_tests_properties(sim.eval_tsan PROPERTIES LABELS tsan TIMEOUT 900)
+endif()
+
+# The fuzz targets (tests/fuzz): their corpora and regressions replayed here;
+# the libFuzzer executables with SPOT_FUZZ (fuzz preset).
+add_subdirectory(fuzz)
 
 # End-to-end checks of the spot CLI (exit codes, outputs, error messages).
 add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:spot_cli>)

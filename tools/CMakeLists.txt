@@ -51,11 +51,18 @@ target_include_directories(spot_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spot_tools PUBLIC spot::spot yaml-cpp PNG::PNG nlohmann_json::nlohmann_json
                       PkgConfig::CAIRO GIF::GIF embree OpenMP::OpenMP_CXX)
 
+# The CLI's commands (everything of tools/cli but main.cc) as a library, so
+# that the fuzz target and replay test of the argument parser
+# (tests/fuzz/fuzz_cli.cc) link the same code as `spot`.
 file(GLOB_RECURSE SPOT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
-add_executable(spot_cli ${SPOT_CLI_SOURCES})
+list(REMOVE_ITEM SPOT_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cc)
+add_library(spot_cli_commands STATIC ${SPOT_CLI_SOURCES})
+target_compile_options(spot_cli_commands PRIVATE ${SPOT_WARNINGS})
+target_link_libraries(spot_cli_commands PUBLIC spot_tools CLI11::CLI11)
+add_executable(spot_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cc)
 set_target_properties(spot_cli PROPERTIES OUTPUT_NAME spot)
 target_compile_options(spot_cli PRIVATE ${SPOT_WARNINGS})
-target_link_libraries(spot_cli PRIVATE spot_tools CLI11::CLI11)
+target_link_libraries(spot_cli PRIVATE spot_cli_commands)
 
 # The planner example of docs/planner.md: the planner in a user's own loop.
 add_executable(spot_planner_example ${CMAKE_CURRENT_SOURCE_DIR}/examples/planner_example.cc)

@@ -18,4 +18,9 @@ void register_kernels(CLI::App& app, Action& action);
 void register_eval(CLI::App& app, Action& action);  // eval, run, merge, generate
 void register_profile(CLI::App& app, Action& action);
 
+// The whole CLI on `app`: description, --version, one required subcommand,
+// every register_* above. Parsing sets `action` and runs nothing else
+// (main.cc runs it; tests/fuzz/fuzz_cli.cc only parses).
+void build_app(CLI::App& app, Action& action);
+
 }  // namespace spot::cli

@@ -5,7 +5,6 @@
 #include <string>
 
 #include "spot/error.hpp"
-#include "spot/version.hpp"
 #include "tools/cli/commands.hpp"
 
 // LeakSanitizer (asan preset): fontconfig keeps its caches, filled by cairo's
@@ -13,15 +12,9 @@
 extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
 
 int main(int argc, char** argv) {
-  CLI::App app{"spot — observation-aware planning kernels for a UAV with a steerable depth camera"};
-  app.set_version_flag("--version", std::string("spot ") + spot::version());
-  app.require_subcommand(1);
+  CLI::App app;
   spot::cli::Action action;
-  spot::cli::register_info(app, action);
-  spot::cli::register_demo(app, action);
-  spot::cli::register_kernels(app, action);
-  spot::cli::register_eval(app, action);
-  spot::cli::register_profile(app, action);
+  spot::cli::build_app(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
