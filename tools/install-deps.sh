@@ -24,6 +24,8 @@ packages=(
   python3-numpy python3-pytest   # the Python module and its tests
   python3-matplotlib     # examples/python/ (plots)
   chromium               # test only: headless check that spot profile's report.html draws its plots
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev  # the fuzz preset (libFuzzer, ASan + UBSan) and the tsan preset
+  libomp-14-dev          # the tsan preset: LLVM's OpenMP and its Archer tool (GCC's libgomp gives TSan false positives)
 )
 
 missing=()

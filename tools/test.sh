@@ -1,21 +1,27 @@
 #!/usr/bin/env bash
 # Sets everything up and runs all tests: installs the dependencies (Debian
 # packages), builds the `release` preset and runs CTest, then does the same
-# under AddressSanitizer + UndefinedBehaviorSanitizer (`asan` preset).
-#   tools/test.sh           release + asan
-#   tools/test.sh release   one preset only (release | debug | asan)
+# under AddressSanitizer + UndefinedBehaviorSanitizer (`asan` preset), then
+# the bounded libFuzzer runs (`fuzz` preset: the fuzz targets only, ctest
+# label fuzz, SPOT_FUZZ_SECONDS per target) and ThreadSanitizer (`tsan`
+# preset: the parallel kernels' and the planner's tests and a one-trial
+# `spot eval`, ctest label tsan). docs/testing.md has each preset's time.
+#   tools/test.sh           release + asan + fuzz + tsan
+#   tools/test.sh release   one preset only (release | debug | asan | fuzz | tsan)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 bash tools/install-deps.sh
 
 presets=("$@")
-[ ${#presets[@]} -gt 0 ] || presets=(release asan)
+[ ${#presets[@]} -gt 0 ] || presets=(release asan fuzz tsan)
 jobs=$(nproc)
 for preset in "${presets[@]}"; do
+  start=$SECONDS
   echo "=== ${preset}: configure and build"
   cmake --preset "${preset}" >/dev/null
   cmake --build --preset "${preset}" -j "${jobs}"
   echo "=== ${preset}: tests"
   ctest --preset "${preset}" -j "${jobs}" --timeout 600
+  echo "=== ${preset}: $((SECONDS - start)) s (build + tests)"
 done

@@ -43,6 +43,9 @@ check diffuse 0 "diffused" -- "$spot" kernels diffuse --grid "$work/mp.npy" --re
 check missing_grid 2 "nope.npy" -- "$spot" kernels diffuse --grid "$work/nope.npy"
 printf 'not numpy' >"$work/bad.npy"
 check bad_grid 2 "bad.npy: not a .npy" -- "$spot" kernels diffuse --grid "$work/bad.npy"
+# Found by fuzzing (tests/fuzz/regressions/npy): a float64 beyond float32's range.
+check f8_beyond_float32 2 "f8_beyond_float_range.npy: value out of float32 range at row 0, column 1" -- \
+  "$spot" kernels diffuse --grid "$(dirname "$0")/../fuzz/regressions/npy/f8_beyond_float_range.npy"
 printf 'knot_span: -1\ncontrol_points: [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]\n' >"$work/t1.yaml"
 check bad_knot_span 2 "t1.yaml: knot_span" -- "$spot" kernels urgency --grid "$work/mp.npy" --trajectory "$work/t1.yaml"
 printf 'knot_span: 0.2\ncontrol_points: [[0,0,0],[1,0,.nan],[2,0,0],[3,0,0]]\n' >"$work/t2.yaml"
@@ -94,6 +97,9 @@ sed 's/speed: 1.0/speed: -1/' "$work/short.yaml" >"$work/neg.yaml"
 check scenario_bad_speed 2 "neg.yaml: dynamic\[0\].speed" -- "$spot" run --scenario "$work/neg.yaml"
 sed 's/goal: \[8, 0, 1.2\]/goal: [3.5, 2, 1.2]/' "$work/short.yaml" >"$work/goal.yaml"
 check scenario_goal_in_box 2 "goal.yaml: goal" -- "$spot" run --scenario "$work/goal.yaml"
+# Found by fuzzing (tests/fuzz/regressions/scenario): a sequence as a map's key.
+sed 's/max: \[4, 3, 2.5\]/max:, [4, 3, 2.5]/' "$work/short.yaml" >"$work/seqkey.yaml"
+check scenario_sequence_key 2 "seqkey.yaml: .*a key is a sequence or map" -- "$spot" run --scenario "$work/seqkey.yaml"
 
 printf 'x' >"$work/afile"
 check eval_out_is_a_file 2 "--out: cannot create" -- "$spot" eval --scenario "$work/short.yaml" --trials 1 --out "$work/afile/sub" --quiet

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <cctype>
 #include <stdexcept>
 
@@ -48,12 +49,16 @@ Grid read_npy_grid(const std::string& path, double origin_x, double origin_y, do
   };
   std::string descr = value_after("'descr'");
   const std::size_t q0 = descr.find('\''), q1 = descr.find('\'', q0 + 1);
-  if (q0 == std::string::npos || q1 == std::string::npos) bad(path, "header: 'descr' is not a string");
+  if (q0 == std::string::npos || q1 == std::string::npos)
+    bad(path, "header: 'descr' is not a string");
   descr = descr.substr(q0 + 1, q1 - q0 - 1);
   int item = 0;
-  if (descr == "<f4" || descr == "=f4") item = 4;
-  else if (descr == "<f8" || descr == "=f8") item = 8;
-  else bad(path, "dtype '" + descr + "' unsupported (need little-endian float32 or float64)");
+  if (descr == "<f4" || descr == "=f4")
+    item = 4;
+  else if (descr == "<f8" || descr == "=f8")
+    item = 8;
+  else
+    bad(path, "dtype '" + descr + "' unsupported (need little-endian float32 or float64)");
   const std::string order = value_after("'fortran_order'");
   if (order.find_first_not_of(" ") != order.find("False")) {
     bad(path, "Fortran order unsupported (save with np.ascontiguousarray)");
@@ -63,7 +68,8 @@ Grid read_npy_grid(const std::string& path, double origin_x, double origin_y, do
   int rank = 0;
   {
     const std::size_t open = shape.find('('), close = shape.find(')');
-    if (open == std::string::npos || close == std::string::npos || close < open) bad(path, "header: bad 'shape'");
+    if (open == std::string::npos || close == std::string::npos || close < open)
+      bad(path, "header: bad 'shape'");
     std::string inner = shape.substr(open + 1, close - open - 1);
     std::size_t pos = 0;
     while (pos < inner.size()) {
@@ -105,6 +111,11 @@ Grid read_npy_grid(const std::string& path, double origin_x, double origin_y, do
       if (!std::isfinite(v)) {
         bad(path, "non-finite value at row " + std::to_string(j) + ", column " + std::to_string(i));
       }
+      // A float64 beyond float's range would become ±inf in the grid.
+      if (std::fabs(v) > std::numeric_limits<float>::max()) {
+        bad(path, "value out of float32 range at row " + std::to_string(j) + ", column " +
+                      std::to_string(i));
+      }
       grid(static_cast<int>(i), static_cast<int>(j)) = static_cast<float>(v);
     }
   }
@@ -125,7 +136,8 @@ void write_npy(const std::string& path, ConstGridView grid) {
   out.write(lb, 2);
   out.write(header.data(), static_cast<std::streamsize>(header.size()));
   for (int j = 0; j < grid.ny(); ++j) {
-    out.write(reinterpret_cast<const char*>(grid.row(j)), static_cast<std::streamsize>(grid.nx() * 4));
+    out.write(reinterpret_cast<const char*>(grid.row(j)),
+              static_cast<std::streamsize>(grid.nx() * 4));
   }
   if (!out) throw std::runtime_error(path + ": write failed");
 }

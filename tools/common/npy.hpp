@@ -14,7 +14,7 @@ namespace spot::tools {
 // origin and resolution. float64 input is converted to float32. Throws
 // spot::InvalidArgument "<path>: <reason>" for a missing file, a header it
 // cannot parse, another dtype or rank, Fortran order, truncation, or
-// non-finite values.
+// non-finite values or float64 values beyond float32's range.
 Grid read_npy_grid(const std::string& path, double origin_x, double origin_y, double resolution);
 
 // Writes `grid` as float32 of shape (ny, nx). Throws std::runtime_error

@@ -10,7 +10,8 @@
 namespace spot::tools {
 
 void YamlNode::fail(const std::string& why) const {
-  throw InvalidArgument(file + ": " + (key.empty() ? std::string("(top level)") : key) + ": " + why);
+  throw InvalidArgument(file + ": " + (key.empty() ? std::string("(top level)") : key) + ": " +
+                        why);
 }
 
 bool YamlNode::has(const std::string& name) const { return node.IsMap() && node[name]; }
@@ -24,7 +25,8 @@ YamlNode YamlNode::operator[](const std::string& name) const {
 }
 
 YamlNode YamlNode::at(std::size_t index) const {
-  if (!node.IsSequence() || index >= node.size()) fail("expected a sequence element " + std::to_string(index));
+  if (!node.IsSequence() || index >= node.size())
+    fail("expected a sequence element " + std::to_string(index));
   return {node[index], file, key + "[" + std::to_string(index) + "]"};
 }
 
@@ -45,7 +47,8 @@ double YamlNode::number() const {
 double YamlNode::number(double lo, double hi) const {
   const double v = number();
   if (v < lo || v > hi) {
-    fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + node.Scalar() + ")");
+    fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " +
+         node.Scalar() + ")");
   }
   return v;
 }
@@ -70,7 +73,8 @@ std::string YamlNode::string() const {
 }
 
 std::vector<double> YamlNode::numbers(std::size_t count) const {
-  if (!node.IsSequence() || node.size() != count) fail("expected " + std::to_string(count) + " numbers");
+  if (!node.IsSequence() || node.size() != count)
+    fail("expected " + std::to_string(count) + " numbers");
   std::vector<double> out;
   for (std::size_t k = 0; k < count; ++k) out.push_back(at(k).number());
   return out;
@@ -79,21 +83,26 @@ std::vector<double> YamlNode::numbers(std::size_t count) const {
 void YamlNode::only_keys(const std::vector<std::string>& allowed) const {
   if (!node.IsMap()) fail("expected a map");
   for (const auto& kv : node) {
-    const std::string name = kv.first.as<std::string>();
+    // A key that is itself a sequence or map (`{[a]: 1}`) has no name.
+    if (!kv.first.IsScalar()) fail("a key is a sequence or map (keys must be names)");
+    const std::string name = kv.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      YamlNode{kv.second, file, key.empty() ? name : key + "." + name}.fail("unknown key (allowed: " + list + ")");
+      YamlNode{kv.second, file, key.empty() ? name : key + "." + name}.fail(
+          "unknown key (allowed: " + list + ")");
     }
   }
 }
 
 YamlNode load_yaml(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InvalidArgument(path + ": cannot open (missing or not a file)");
+  if (!std::filesystem::is_regular_file(path))
+    throw InvalidArgument(path + ": cannot open (missing or not a file)");
   try {
     return {YAML::LoadFile(path), path, ""};
   } catch (const YAML::ParserException& e) {
-    throw InvalidArgument(path + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw InvalidArgument(path + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) +
+                          ": " + e.msg);
   } catch (const YAML::Exception& e) {
     throw InvalidArgument(path + ": " + e.what());
   }
