@@ -2,10 +2,14 @@
 # with CTest test by test.
 include(GoogleTest)
 file(GLOB_RECURSE SPOT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-# The domains whose tests also carry the label `tsan` (the tsan preset runs
-# only those; docs/testing.md, "ThreadSanitizer"): the kernels with OpenMP
-# loops (belief, mapping, urgency, visibility) and the planner.
-set(SPOT_TSAN_DOMAINS belief mapping urgency visibility planner)
+# The tests that also carry the label `tsan` (the tsan preset builds and runs
+# only those; docs/testing.md, "ThreadSanitizer"). Meant: every test of the
+# kernels with OpenMP loops (belief, mapping, urgency, visibility) and of the
+# planner; the others do not build with clang 14 yet (lambdas capturing
+# structured bindings; tests/common/allocation_counter.hpp's operator new
+# against TSan's own), listed in docs/testing.md.
+set(SPOT_TSAN_TESTS belief/recognized_raster_test planner/blind_corner_test
+                    planner/optimizer_test planner/safety_check_test planner/trajectory_test)
 set(SPOT_TSAN_TEST_TARGETS spot_cli)
 foreach(src IN LISTS SPOT_TEST_SOURCES)
   get_filename_component(stem ${src} NAME_WE)
@@ -20,7 +24,7 @@ foreach(src IN LISTS SPOT_TEST_SOURCES)
   target_link_libraries(${name} PRIVATE spot::spot spot_tools GTest::gtest GTest::gtest_main
                         SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial embree)
   set(labels "")
-  if(domain IN_LIST SPOT_TSAN_DOMAINS)
+  if("${domain}/${stem}" IN_LIST SPOT_TSAN_TESTS)
     set(labels tsan)
     list(APPEND SPOT_TSAN_TEST_TARGETS ${name})
   endif()
