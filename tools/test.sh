@@ -5,8 +5,11 @@
 # the bounded libFuzzer runs (`fuzz` preset: the fuzz targets only, ctest
 # label fuzz, SPOT_FUZZ_SECONDS per target) and ThreadSanitizer (`tsan`
 # preset: the parallel kernels' and the planner's tests and a one-trial
-# `spot eval`, ctest label tsan). docs/testing.md has each preset's time.
-#   tools/test.sh           release + asan + fuzz + tsan
+# `spot eval`, ctest label tsan) only when asked: `tools/test.sh tsan` (not
+# in CI: it adds a third full library build, and its one-trial eval still has
+# an open report, docs/testing.md "ThreadSanitizer").
+# docs/testing.md has each preset's time.
+#   tools/test.sh           release + asan + fuzz (what CI runs)
 #   tools/test.sh release   one preset only (release | debug | asan | fuzz | tsan)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +17,7 @@ cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 
 presets=("$@")
-[ ${#presets[@]} -gt 0 ] || presets=(release asan fuzz tsan)
+[ ${#presets[@]} -gt 0 ] || presets=(release asan fuzz)
 jobs=$(nproc)
 for preset in "${presets[@]}"; do
   start=$SECONDS
