@@ -23,6 +23,19 @@ add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_
 # The generated families: spot generate, spot eval --family and their errors.
 add_test(NAME cli.family COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/family_cli_test.sh $<TARGET_FILE:spot_cli>)
 
+# spot_soak (docs/performance.md "Soak"): option errors, a 2000-cycle soak's
+# report, bounded RSS growth after warm-up (properties, never timings).
+add_test(NAME tools.soak COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/soak_test.sh $<TARGET_FILE:spot_soak>)
+# The same with 0 steady-state heap allocations per cycle required. Disabled:
+# in closed loop the planner allocates in steady state (docs/performance.md
+# "Soak" lists the calls: LBFGSpp's add_correction temporaries in
+# TrajectoryOptimizer::optimize, libgomp's team for every parallel region at 1
+# thread and for nested ones at 2, Embree's geometry on each occlusion-scene
+# rebuild). Enable once those are fixed: ctest -R tools.soak_strict.
+add_test(NAME tools.soak_strict
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/soak_test.sh $<TARGET_FILE:spot_soak> --strict)
+set_tests_properties(tools.soak_strict PROPERTIES DISABLED TRUE)
+
 # The benchmark report's logic (regression rule, exponent fit, history) on
 # canned JSON: no benchmark runs.
 add_test(NAME tools.bench_report

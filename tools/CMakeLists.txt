@@ -61,3 +61,10 @@ target_link_libraries(spot_cli PRIVATE spot_tools CLI11::CLI11)
 add_executable(spot_planner_example ${CMAKE_CURRENT_SOURCE_DIR}/examples/planner_example.cc)
 target_compile_options(spot_planner_example PRIVATE ${SPOT_WARNINGS})
 target_link_libraries(spot_planner_example PRIVATE spot_tools)
+
+# spot_soak (docs/performance.md "Soak"): the planner for many cycles over
+# generated worlds, counting heap allocations inside Planner::step. Its own
+# executable because it replaces the process's malloc entry points.
+add_executable(spot_soak ${CMAKE_CURRENT_SOURCE_DIR}/soak/soak_main.cc)
+target_compile_options(spot_soak PRIVATE ${SPOT_WARNINGS})
+target_link_libraries(spot_soak PRIVATE spot_tools CLI11::CLI11)

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# spot_soak (tools/soak/soak_main.cc): option errors (exit 2, one line), a
+# short soak's JSON report, and its properties — bounded RSS growth after
+# warm-up, a working allocation counter — never its timings. Usage:
+# soak_test.sh SPOT_SOAK [--strict] (--strict: also require 0 steady-state
+# allocations per cycle; see tests/CMakeLists.txt for why that one is
+# registered disabled).
+set -u
+soak="$1"
+strict="${2:-}"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/cli_check.sh"
+
+check cycles_zero 2 "--cycles" -- "$soak" --cycles 0 --out "$work/x.json"
+check cycles_text 2 "--cycles" -- "$soak" --cycles many --out "$work/x.json"
+check worlds_zero 2 "--worlds" -- "$soak" --worlds 0 --out "$work/x.json"
+check warmup_negative 2 "--warmup" -- "$soak" --warmup -1 --out "$work/x.json"
+check rss_every_zero 2 "--rss-every" -- "$soak" --rss-every 0 --out "$work/x.json"
+check threads_zero 2 "--threads" -- "$soak" --threads 0 --out "$work/x.json"
+check episode_nan 2 "--episode-time" -- "$soak" --episode-time nan --out "$work/x.json"
+check no_out 2 "--out" -- "$soak" --cycles 10
+check unknown_option 2 "bogus" -- "$soak" --bogus 1 --out "$work/x.json"
+check out_dir_missing 2 "no/such/dir/x.json: cannot write" -- "$soak" --cycles 5 --out "$work/no/such/dir/x.json"
+
+# 2000 cycles over two worlds flown in turn (episodes of 10 s: each world
+# twice or more), so RSS after warm-up covers new Planner instances on worlds
+# already seen.
+check short_soak 0 "2000 cycles" -- "$soak" --cycles 2000 --worlds 2 --episode-time 10 --out "$work/soak.json"
+# A failing run (bad option found after the report path is known) leaves
+# the earlier report byte-identical and no temporary file.
+cp "$work/soak.json" "$work/before.json"
+check failing_run_keeps_report 2 "--warmup" -- "$soak" --cycles 10 --warmup -5 --out "$work/soak.json"
+if cmp -s "$work/soak.json" "$work/before.json" && [ -z "$(ls "$work" | grep '\.tmp-')" ]; then
+  echo "ok   report_untouched"; pass=$((pass + 1))
+else
+  echo "FAIL report_untouched"; fails=$((fails + 1))
+fi
+
+/usr/bin/python3 - "$work/soak.json" "$strict" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+strict = sys.argv[2] == "--strict"
+fails = []
+a, r = j["allocations"], j["rss"]
+if j["cycles"] != 2000: fails.append(f"cycles {j['cycles']} != 2000")
+if j["episodes"] < 3: fails.append(f"{j['episodes']} episodes: expected each of 2 worlds flown, one twice")
+if a["steady_steps"] + 60 * j["episodes"] < 2000: fails.append("steady steps + warm-up steps < cycles")
+# The counter works: a Planner's first steps allocate (the tracks, Embree's
+# first BVH), so 0 here would mean the hook counts nothing.
+if a["warmup_total"] <= 0: fails.append("no warm-up allocations counted: the counter is broken")
+# Bounded RSS growth after warm-up: 32 MiB is ~4 planners' worth of
+# 40 m windows; a leak of one grid per step (~640 KiB) would pass it in < 60 steps.
+if r["max_growth_bytes"] > 32 << 20: fails.append(f"RSS grew {r['max_growth_bytes'] >> 10} KiB after warm-up")
+for key in ("step_time", "replan_time"):
+    t = j[key]
+    if t["count"] <= 0 or not (t["p50_s"] <= t["p99_s"] <= t["p999_s"] <= t["max_s"]):
+        fails.append(f"{key}: percentiles out of order or empty")
+    if sum(b["count"] for b in t["histogram"]) != t["count"]: fails.append(f"{key}: histogram does not sum")
+if j["step_time"]["count"] != 2000: fails.append("step_time count != cycles")
+if strict and a["steady_total"] != 0:
+    fails.append(f"{a['steady_total']} steady-state allocations in {a['steady_steps']} steps")
+for f in fails: print("FAIL soak.json:", f)
+if not fails: print("ok   soak.json properties")
+sys.exit(1 if fails else 0)
+PY
+[ $? -eq 0 ] && pass=$((pass + 1)) || fails=$((fails + 1))
+echo "$pass passed, $fails failed"
+[ "$fails" -eq 0 ]

@@ -1,0 +1,493 @@
+// spot_soak — a long run of the planner in closed loop over generated worlds
+// (issue #17 item 4; docs/performance.md "Soak"). It flies method SPOT
+// (tools/sim/trial.hpp's method_params at the simulator's defaults) through
+// the worlds of tools/sim/family.hpp, one Planner per episode, until
+// --cycles planner steps have run, and writes a JSON report:
+//
+//  - heap allocations per step: every malloc/calloc/realloc/memalign/
+//    posix_memalign/aligned_alloc/valloc (so operator new too) of any
+//    thread — the OpenMP and TBB helpers included — counted while a
+//    Planner::step is running on the main thread, nowhere else. Steady
+//    state = steps with index >= --warmup (default 60, 2 s of frames) of
+//    each Planner instance; the first --warmup steps of each instance are
+//    reported apart as warm-up allocations.
+//  - RSS (/proc/self/statm) sampled every --rss-every steps; the baseline is
+//    the sample at the end of the warm-up phase (the first 10 % of the
+//    cycles, and at least the first episode's warm-up); growth = last −
+//    baseline, max_growth = max − baseline.
+//  - the wall time of each step (steady_clock around Planner::step), all
+//    steps and replanning steps apart: p50, p99, p99.9, max and a histogram
+//    on log-spaced bins (10 per decade from 1 µs). Timings only inform; the
+//    test of this tool asserts the allocation and RSS properties, never a
+//    time.
+//
+// It is a separate executable, not a `spot` subcommand, because it replaces
+// the process's allocator entry points (below) to count; the `spot` CLI keeps
+// the plain allocator. Under AddressSanitizer (which owns malloc) only
+// operator new/delete are replaced, so C-level allocations are not counted
+// there; the JSON says which ("counter").
+//
+// Exit status: 0 ok, 2 bad option (one line naming it), 1 internal failure.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <omp.h>
+#include <unistd.h>
+
+#include "spot/error.hpp"
+#include "spot/planner.hpp"
+#include "spot/version.hpp"
+#include "tools/common/atomic_file.hpp"
+#include "tools/common/box_world.hpp"
+#include "tools/sim/family.hpp"
+#include "tools/sim/rng.hpp"
+#include "tools/sim/trial.hpp"
+#include "tools/sim/world.hpp"
+
+// ------------------------------------------------------------ allocation hook
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+std::atomic<long> g_bytes{0};
+std::atomic<bool> g_steady{false};
+}  // namespace
+// Called for each allocation counted in steady state: a place for a
+// debugger's breakpoint (gdb -ex 'break spot_soak_steady_allocation') to
+// find which call allocates.
+extern "C" __attribute__((noinline)) void spot_soak_steady_allocation() { asm volatile(""); }
+namespace {
+inline void count(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+    g_bytes.fetch_add(static_cast<long>(n), std::memory_order_relaxed);
+    if (g_steady.load(std::memory_order_relaxed)) spot_soak_steady_allocation();
+  }
+}
+}  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr const char* kCounter = "operator new (AddressSanitizer build: malloc not hooked)";
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  count(n);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+#else
+constexpr const char* kCounter = "malloc family (glibc __libc_* forwarding), every thread";
+// glibc's own entry points; the definitions below replace the public names
+// for the whole process (libstdc++'s operator new, Embree, TBB, OpenMP).
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+void* malloc(std::size_t n) {
+  count(n);
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t k, std::size_t n) {
+  count(k * n);
+  return __libc_calloc(k, n);
+}
+void* realloc(void* p, std::size_t n) {
+  count(n);
+  return __libc_realloc(p, n);
+}
+void free(void* p) { __libc_free(p); }
+void* memalign(std::size_t a, std::size_t n) {
+  count(n);
+  return __libc_memalign(a, n);
+}
+void* aligned_alloc(std::size_t a, std::size_t n) {
+  count(n);
+  return __libc_memalign(a, n);
+}
+int posix_memalign(void** out, std::size_t a, std::size_t n) {
+  if (a % sizeof(void*) != 0 || (a & (a - 1)) != 0) return EINVAL;
+  count(n);
+  void* p = __libc_memalign(a, n);
+  if (p == nullptr && n != 0) return ENOMEM;
+  *out = p;
+  return 0;
+}
+void* valloc(std::size_t n) {
+  count(n);
+  return __libc_memalign(static_cast<std::size_t>(sysconf(_SC_PAGESIZE)), n);
+}
+}
+#endif
+
+namespace {
+
+using spot::InvalidArgument;
+using Clock = std::chrono::steady_clock;
+
+long rss_bytes() {
+  long pages = 0, resident = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return resident * sysconf(_SC_PAGESIZE);
+}
+
+double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+// Step wall times: exact percentiles from the stored samples (reserved up
+// front) and a log-spaced histogram, 10 bins per decade from 1 µs to 100 s.
+struct Times {
+  std::vector<double> samples;
+  static constexpr int kPerDecade = 10, kDecades = 8;
+  std::vector<long> bins = std::vector<long>(kPerDecade * kDecades + 2, 0);  // [under, ..., over]
+  void add(double s) {
+    samples.push_back(s);
+    const double b = std::floor(std::log10(std::max(s, 1e-300) / 1e-6) * kPerDecade);
+    const int i = b < 0                        ? 0
+                  : b >= kPerDecade * kDecades ? kPerDecade * kDecades + 1
+                                               : 1 + static_cast<int>(b);
+    ++bins[static_cast<std::size_t>(i)];
+  }
+  nlohmann::json json() const {
+    nlohmann::json j;
+    j["count"] = samples.size();
+    if (samples.empty()) return j;
+    std::vector<double> s = samples;
+    std::sort(s.begin(), s.end());
+    const auto q = [&](double p) {  // nearest rank
+      const std::size_t k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(s.size())));
+      return s[std::min(s.size() - 1, k == 0 ? 0 : k - 1)];
+    };
+    j["p50_s"] = q(0.5);
+    j["p99_s"] = q(0.99);
+    j["p999_s"] = q(0.999);
+    j["max_s"] = s.back();
+    double sum = 0;
+    for (double x : s) sum += x;
+    j["mean_s"] = sum / static_cast<double>(s.size());
+    nlohmann::json h = nlohmann::json::array();
+    for (std::size_t i = 0; i < bins.size(); ++i) {
+      if (bins[i] == 0) continue;
+      const double lo =
+          i == 0 ? 0.0 : 1e-6 * std::pow(10.0, (static_cast<double>(i) - 1) / kPerDecade);
+      const double hi = i + 1 == bins.size()
+                            ? INFINITY
+                            : 1e-6 * std::pow(10.0, static_cast<double>(i) / kPerDecade);
+      h.push_back({{"lo_s", lo},
+                   {"hi_s", std::isinf(hi) ? nlohmann::json(nullptr) : nlohmann::json(hi)},
+                   {"count", bins[i]}});
+    }
+    j["histogram"] = h;
+    return j;
+  }
+};
+
+struct Options {
+  long cycles = 100000;
+  int worlds = 8;  // distinct worlds, flown in turn (world i: family i mod 4, index i)
+  std::uint64_t world_seed = 1;
+  std::uint64_t seed = 1;
+  int warmup = 60;
+  int rss_every = 100;
+  int threads = 1;
+  double episode_time = 20.0;  // s of simulated time per episode at most
+  std::string out;
+};
+
+struct Episode {
+  std::string world;
+  long steps = 0, replans = 0, warmup_allocations = 0, steady_allocations = 0;
+  std::string end;
+};
+
+int run(const Options& o) {
+  if (o.cycles < 1) throw InvalidArgument("--cycles: must be >= 1");
+  if (o.worlds < 1 || o.worlds > 10000) throw InvalidArgument("--worlds: must be in [1, 10000]");
+  if (o.warmup < 0) throw InvalidArgument("--warmup: must be >= 0");
+  if (o.rss_every < 1) throw InvalidArgument("--rss-every: must be >= 1");
+  if (o.threads < 1 || o.threads > 256) throw InvalidArgument("--threads: must be in [1, 256]");
+  if (!(std::isfinite(o.episode_time) && o.episode_time > 0.0))
+    throw InvalidArgument("--episode-time: must be finite and > 0");
+  if (o.out.empty()) throw InvalidArgument("--out: required (the JSON report)");
+
+  spot::sim::SimConfig config;
+  config.planner_threads = o.threads;
+  config.validate();
+  omp_set_num_threads(o.threads);
+  const spot::PlannerParams params = spot::sim::method_params(spot::sim::Method::spot, config);
+  const spot::DepthIntrinsics intrinsics = spot::tools::intrinsics_for_hfov(
+      params.fov.hfov_deg, config.image_width, config.image_height);
+  std::vector<spot::sim::Scenario> worlds;
+  const std::vector<std::string>& families = spot::sim::family_names();
+  for (int i = 0; i < o.worlds; ++i)
+    worlds.push_back(spot::sim::generate_world(
+        families[static_cast<std::size_t>(i) % families.size()], i, o.world_seed));
+
+  Times all, replans;
+  all.samples.reserve(static_cast<std::size_t>(o.cycles));
+  replans.samples.reserve(static_cast<std::size_t>(o.cycles));
+  std::vector<long> rss;
+  rss.reserve(static_cast<std::size_t>(o.cycles / o.rss_every + 2));
+  std::vector<Episode> episodes;
+  long warmup_allocs = 0, steady_allocs = 0, warmup_bytes = 0, steady_bytes = 0, steady_steps = 0;
+  long steps_with_alloc = 0, max_step_allocs = 0;
+  long baseline_at = std::max(o.cycles / 10, 1L);
+  long baseline = -1;
+  long cycle = 0;
+  spot::sim::Rng rng(spot::sim::splitmix64_mix(o.seed));
+  const double frame_dt = 1.0 / config.frame_rate, h = frame_dt / config.substeps;
+
+  for (int e = 0; cycle < o.cycles; ++e) {
+    const spot::sim::Scenario& scenario = worlds[static_cast<std::size_t>(e % o.worlds)];
+    spot::sim::SimWorld world(scenario);
+    std::vector<spot::sim::DynamicMotion> motions =
+        spot::sim::make_motions(scenario, o.seed + static_cast<std::uint64_t>(e));
+    std::vector<Eigen::Vector2d> positions(motions.size());
+    spot::sim::DepthRender render;
+    std::vector<spot::Detection> detections;
+    detections.reserve(motions.size());
+    Episode ep;
+    ep.world = scenario.name;
+    ep.end = "cycles";
+    spot::Planner planner(params, scenario.start);
+    Eigen::Vector3d p = scenario.start, v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
+    double yaw = std::atan2(scenario.goal.y() - p.y(), scenario.goal.x() - p.x()), yaw_target = yaw;
+    const spot::UniformBSpline* trajectory = nullptr;
+    double trajectory_start = 0.0;
+    const int frames =
+        static_cast<int>(std::ceil(std::min(o.episode_time, scenario.time_limit) / frame_dt));
+    for (int k = 0; k <= frames && cycle < o.cycles; ++k) {
+      const double t = k * frame_dt;
+      bool collided = false;
+      for (int s = 1; k > 0 && s <= config.substeps; ++s) {  // the trial's tracking controller
+        Eigen::Vector3d pr = p, vr = Eigen::Vector3d::Zero(), ar = Eigen::Vector3d::Zero();
+        if (trajectory != nullptr) {
+          const double tl = std::clamp((k - 1) * frame_dt + s * h - trajectory_start, 0.0,
+                                       trajectory->duration());
+          pr = trajectory->position(tl);
+          vr = trajectory->velocity(tl);
+          ar = trajectory->acceleration(tl);
+        }
+        Eigen::Vector3d acc = ar + config.tracking_kp * (pr - p) + config.tracking_kd * (vr - v);
+        if (acc.norm() > config.accel_limit) acc *= config.accel_limit / acc.norm();
+        const Eigen::Vector3d p0 = p;
+        v += h * acc;
+        if (v.norm() > config.speed_limit) v *= config.speed_limit / v.norm();
+        p += h * v;
+        a = acc;
+        yaw = wrap(yaw + std::clamp(wrap(yaw_target - yaw), -config.servo_rate * h,
+                                    config.servo_rate * h));
+        for (std::size_t i = 0; i < motions.size(); ++i)
+          positions[i] = motions[i].update((k - 1) * frame_dt + s * h, p);
+        world.set_dynamic_positions(positions);
+        if (world.swept_clearance(p0.head<2>(), p.head<2>(), config.uav_radius) < 0.0)
+          collided = true;
+      }
+      if (k == 0) {
+        for (std::size_t i = 0; i < motions.size(); ++i) positions[i] = motions[i].update(0.0, p);
+        world.set_dynamic_positions(positions);
+      }
+      if (collided) {
+        ep.end = "collision";
+        break;
+      }
+      if ((p.head<2>() - scenario.goal.head<2>()).norm() < params.goal_tolerance) {
+        ep.end = "goal";
+        break;
+      }
+      const spot::CameraPose3D camera{p.x(), p.y(), p.z() + params.camera_height, yaw};
+      world.render(camera, intrinsics, params.fov.range_min, params.fov.range_max, render);
+      detections.clear();
+      for (std::size_t i = 0; i < motions.size(); ++i) {
+        if (render.dynamic_hits[i] < config.min_hits) continue;
+        const Eigen::Vector3d c = render.hit_sum[i] / render.dynamic_hits[i];
+        spot::Detection d;
+        d.x = c.x() + config.detection_noise * rng.normal();
+        d.y = c.y() + config.detection_noise * rng.normal();
+        d.cov_xx = d.cov_yy = std::max(config.detection_noise * config.detection_noise, 1e-6);
+        d.radius = scenario.dynamics[i].radius;
+        detections.push_back(d);
+      }
+      spot::SensorFrame frame;
+      frame.time = t;
+      frame.camera = camera;
+      frame.depth = render.depth.data();
+      frame.depth_stride = config.image_width;
+      frame.intrinsics = intrinsics;
+      frame.dynamic_mask = render.dynamic_mask.data();
+      frame.detections = detections;
+      spot::PlannerInput in;
+      in.time = t;
+      in.position = p;
+      in.velocity = v;
+      in.acceleration = a;
+      in.camera_yaw = yaw;
+      in.goal = scenario.goal;
+      in.frames = std::span(&frame, 1);
+
+      const long a0 = g_allocations.load(), b0 = g_bytes.load();
+      const auto t0 = Clock::now();
+      g_steady.store(ep.steps >= o.warmup);
+      g_counting.store(true);
+      const spot::PlannerOutput& out = planner.step(in);
+      g_counting.store(false);
+      const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+      const long n = g_allocations.load() - a0, bytes = g_bytes.load() - b0;
+
+      all.add(dt);
+      if (out.status != spot::PlanStatus::no_replan) {
+        replans.add(dt);
+        ++ep.replans;
+      }
+      if (ep.steps < o.warmup) {
+        warmup_allocs += n;
+        warmup_bytes += bytes;
+        ep.warmup_allocations += n;
+      } else {
+        steady_allocs += n;
+        steady_bytes += bytes;
+        ep.steady_allocations += n;
+        ++steady_steps;
+        if (n > 0) ++steps_with_alloc;
+        max_step_allocs = std::max(max_step_allocs, n);
+      }
+      ++ep.steps;
+      ++cycle;
+      trajectory = out.trajectory;
+      trajectory_start = out.trajectory_start;
+      if (out.status != spot::PlanStatus::no_replan) yaw_target = out.camera_yaw_target;
+      if (cycle % o.rss_every == 0) rss.push_back(rss_bytes());
+      if (baseline < 0 && cycle >= baseline_at && (e > 0 || ep.steps >= o.warmup)) {
+        baseline = rss_bytes();
+        baseline_at = cycle;
+      }
+      if (k == frames) ep.end = "time";
+    }
+    episodes.push_back(ep);
+  }
+  const long last = rss_bytes();
+  rss.push_back(last);
+  if (baseline < 0) {  // fewer cycles than the warm-up of the first episode
+    baseline = rss.front();
+    baseline_at = 0;
+  }
+  const long rss_max = *std::max_element(rss.begin(), rss.end());
+
+  nlohmann::json j;
+  j["tool"] = "spot_soak";
+  j["version"] = spot::version();
+  j["method"] = "spot";
+  j["options"] = {{"cycles", o.cycles},         {"worlds", o.worlds},
+                  {"world_seed", o.world_seed}, {"seed", o.seed},
+                  {"warmup", o.warmup},         {"rss_every", o.rss_every},
+                  {"threads", o.threads},       {"episode_time", o.episode_time}};
+  j["cycles"] = cycle;
+  j["episodes"] = episodes.size();
+  j["definitions"] = {
+      {"cycle", "one Planner::step (one 30 Hz depth frame; a replan every replan_period)"},
+      {"steady_state", "steps with index >= warmup of each Planner instance (one per episode)"},
+      {"counter", kCounter},
+      {"rss_baseline", "RSS after the first 10 % of the cycles (and the first episode's warm-up)"}};
+  j["allocations"] = {
+      {"warmup_total", warmup_allocs},
+      {"warmup_bytes", warmup_bytes},
+      {"warmup_per_episode",
+       episodes.empty() ? 0.0 : static_cast<double>(warmup_allocs) / episodes.size()},
+      {"steady_steps", steady_steps},
+      {"steady_total", steady_allocs},
+      {"steady_bytes", steady_bytes},
+      {"steady_per_cycle",
+       steady_steps == 0 ? 0.0 : static_cast<double>(steady_allocs) / steady_steps},
+      {"steady_steps_with_allocations", steps_with_alloc},
+      {"steady_max_per_step", max_step_allocs}};
+  j["rss"] = {{"baseline_bytes", baseline},
+              {"baseline_cycle", baseline_at},
+              {"last_bytes", last},
+              {"max_bytes", rss_max},
+              {"growth_bytes", last - baseline},
+              {"max_growth_bytes", rss_max - baseline},
+              {"samples_every", o.rss_every},
+              {"samples", rss}};
+  j["step_time"] = all.json();
+  j["replan_time"] = replans.json();
+  nlohmann::json eps = nlohmann::json::array();
+  for (const Episode& ep : episodes)
+    eps.push_back({{"world", ep.world},
+                   {"steps", ep.steps},
+                   {"replans", ep.replans},
+                   {"end", ep.end},
+                   {"warmup_allocations", ep.warmup_allocations},
+                   {"steady_allocations", ep.steady_allocations}});
+  j["episode_list"] = eps;
+  spot::tools::write_file_atomic(o.out, j.dump(1) + "\n");
+  std::printf(
+      "%ld cycles, %zu episodes: steady-state allocations %.3g per cycle (%ld in %ld steps; "
+      "warm-up %ld), RSS growth %+ld KiB (max %+ld KiB), replan p50 %.2f ms p99 %.2f ms max %.2f "
+      "ms; %s\n",
+      cycle, episodes.size(),
+      steady_steps == 0 ? 0.0 : static_cast<double>(steady_allocs) / steady_steps, steady_allocs,
+      steady_steps, warmup_allocs, (last - baseline) / 1024, (rss_max - baseline) / 1024,
+      replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["p50_s"].get<double>(),
+      replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["p99_s"].get<double>(),
+      replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["max_s"].get<double>(), o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "spot_soak — the planner (method SPOT) for many cycles in closed loop over generated worlds: "
+      "steady-state heap allocations, RSS growth and step-time percentiles as JSON"};
+  Options o;
+  app.add_option("--cycles", o.cycles, "planner steps in all (default 100000)");
+  app.add_option("--worlds", o.worlds,
+                 "distinct generated worlds, flown in turn (default 8; world i is "
+                 "family i mod 4, index i)");
+  app.add_option("--world-seed", o.world_seed, "seed of the generated worlds (default 1)");
+  app.add_option("--seed", o.seed, "seed of pedestrian motion and detection noise (default 1)");
+  app.add_option("--warmup", o.warmup,
+                 "steps per Planner instance counted as warm-up (default 60)");
+  app.add_option("--rss-every", o.rss_every, "RSS sample period in steps (default 100)");
+  app.add_option("--threads", o.threads, "OpenMP threads of the planner (default 1)");
+  app.add_option("--episode-time", o.episode_time,
+                 "simulated seconds per episode at most (default 20)");
+  app.add_option("--out", o.out, "the JSON report (required)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "spot_soak: %s\n", e.what());
+    return 2;
+  }
+  try {
+    return run(o);
+  } catch (const InvalidArgument& e) {
+    std::fprintf(stderr, "spot_soak: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "spot_soak: internal error: %s\n", e.what());
+    return 1;
+  }
+}
