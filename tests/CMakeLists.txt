@@ -23,6 +23,10 @@ add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_
 # The generated families: spot generate, spot eval --family and their errors.
 add_test(NAME cli.family COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/family_cli_test.sh $<TARGET_FILE:spot_cli>)
 
+# Every CLI output is written to a temporary file and renamed: failing runs
+# (a bad scenario found late, --out that cannot be created after the trial, a
+# bad shard, a bad option) keep the earlier outputs byte-identical (~10 s).
+add_test(NAME cli.atomic_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/atomic_output_test.sh $<TARGET_FILE:spot_cli>)
 # spot_soak (docs/performance.md "Soak"): option errors, a 2000-cycle soak's
 # report, bounded RSS growth after warm-up (properties, never timings).
 add_test(NAME tools.soak COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/soak_test.sh $<TARGET_FILE:spot_soak>)

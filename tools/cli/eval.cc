@@ -20,6 +20,7 @@
 
 #include "spot/error.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/build_info.hpp"
 #include "tools/common/output_dir.hpp"
 #include "tools/sim/animation.hpp"
@@ -287,12 +288,28 @@ int run_one(const RunArgs& a) {
     if (!parent.empty()) tools::make_output_dir(parent.string(), "--animate");
     animation = std::make_unique<sim::Animation>(sc, a.animate);
   }
-  std::FILE* trace = nullptr;
+  // The trace goes to a temporary file, renamed over --trace only once the
+  // run's other outputs are written: a run that fails keeps an earlier trace.
+  std::string trace_temp;
+  std::unique_ptr<std::FILE, void (*)(std::FILE*)> trace_file(nullptr, [](std::FILE* f) { std::fclose(f); });
+  struct RemoveTemp {
+    const std::string& path;
+    ~RemoveTemp() {
+      if (!path.empty()) std::remove(path.c_str());
+    }
+  } remove_trace_temp{trace_temp};
   if (!a.trace.empty()) {
     const std::filesystem::path parent = std::filesystem::path(a.trace).parent_path();
     if (!parent.empty()) tools::make_output_dir(parent.string(), "--trace");
-    trace = std::fopen(a.trace.c_str(), "w");
-    if (trace == nullptr) throw InvalidArgument("--trace: cannot write " + a.trace);
+    trace_temp = tools::temp_path_for(a.trace);
+    trace_file.reset(std::fopen(trace_temp.c_str(), "w"));
+    if (trace_file == nullptr) {
+      trace_temp.clear();
+      throw InvalidArgument("--trace: cannot write " + a.trace);
+    }
+  }
+  std::FILE* trace = trace_file.get();
+  if (trace != nullptr) {
     std::fprintf(trace,
                  "t,x,y,speed,camera_yaw,yaw_target,sector_value,status,guide,optimizer,iterations,J_initial,J_final,"
                  "J_collision,J_smoothness,J_feasibility,J_urgency,duration,static_clearance,dynamic_clearance,"
@@ -314,18 +331,19 @@ int run_one(const RunArgs& a) {
                    o.obstacle_urgency.empty() ? NAN : o.obstacle_urgency[0], o.times.total * 1e3);
     }
   });
-  if (trace != nullptr) std::fclose(trace);
-  if (animation) animation->finish();
+  if (trace != nullptr && std::fclose(trace_file.release()) != 0)
+    throw InvalidArgument("--trace: cannot write " + a.trace);
   const sim::TrialMetrics metrics = sim::compute_metrics(log, cfg.d_f);
   tools::make_output_dir(a.out, "--out");
   const std::string stem = a.out + "/" + sc.name + "_" + sim::to_string(m) + "_" + std::to_string(a.seed);
-  {
-    std::ofstream f(stem + ".json");
-    if (!f) throw std::runtime_error("cannot write " + stem + ".json");
-    f << log_json(log, metrics).dump() << "\n";
-  }
+  tools::write_file_atomic(stem + ".json", log_json(log, metrics).dump() + "\n");
   sim::plot_trials(sc, {&log}, cfg.d_f, sc.name + " — " + sim::to_string(m) + ", seed " + std::to_string(a.seed),
                    stem + ".png");
+  if (animation) animation->finish();
+  if (!trace_temp.empty()) {
+    tools::commit_temp_file(trace_temp, a.trace);
+    trace_temp.clear();
+  }
   std::printf("%s %s seed %llu: %s after %.2f s", sc.name.c_str(), sim::to_string(m),
               static_cast<unsigned long long>(a.seed), sim::to_string(log.outcome), log.end_time);
   if (!log.collision_with.empty()) std::printf(" (%s)", log.collision_with.c_str());
@@ -386,18 +404,10 @@ int run_generate(const GenerateArgs& a) {
   if (fs::exists(a.out, ec) && !a.force) throw InvalidArgument("--out: " + a.out + " exists (--force overwrites it)");
   const fs::path parent = fs::path(a.out).parent_path();
   if (!parent.empty()) tools::make_output_dir(parent.string(), "--out");
-  const std::string tmp = a.out + ".tmp" + std::to_string(getpid());
-  {
-    std::ofstream f(tmp);
-    if (!f) throw InvalidArgument("--out: cannot write " + tmp);
-    f << sim::scenario_to_yaml(s);
-    f.close();
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-  }
-  fs::rename(tmp, a.out, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InvalidArgument("--out: cannot write " + a.out);
+  try {
+    tools::write_file_atomic(a.out, sim::scenario_to_yaml(s));  // temporary file + rename
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(std::string("--out: ") + e.what());
   }
   std::printf("wrote %s: %s (%zu boxes, %zu cylinders, %zu pedestrians, time limit %.0f s)\n", a.out.c_str(),
               s.name.c_str(), s.boxes.size(), s.cylinders.size(), s.dynamics.size(), s.time_limit);

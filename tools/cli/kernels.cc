@@ -22,6 +22,7 @@
 #include "spot/trajectory.hpp"
 #include "spot/urgency.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/npy.hpp"
 #include "tools/common/output_dir.hpp"
 #include "tools/common/yaml_input.hpp"
@@ -106,9 +107,7 @@ nlohmann::json grid_json(const GridGeometry& g) {
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open for writing");
-  f << j.dump(2) << "\n";
+  tools::write_file_atomic(path, j.dump(2) + "\n");  // temporary file + rename
 }
 
 double grid_sum(const Grid& g) {

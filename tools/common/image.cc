@@ -1,6 +1,8 @@
 // PNG output and simple raster drawing for the tools (tools/common/image.hpp).
 #include "tools/common/image.hpp"
 
+#include "tools/common/atomic_file.hpp"
+
 #include <png.h>
 
 #include <algorithm>
@@ -86,13 +88,16 @@ void Image::paste(const Image& other, int x, int y) {
 }
 
 void Image::write_png(const std::string& path) const {
-  FILE* f = std::fopen(path.c_str(), "wb");
+  // Temporary file + rename (tools/common/atomic_file.hpp).
+  const std::string temp = temp_path_for(path);
+  FILE* f = std::fopen(temp.c_str(), "wb");
   if (f == nullptr) throw std::runtime_error(path + ": cannot open for writing");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (png == nullptr || info == nullptr || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
     std::fclose(f);
+    std::remove(temp.c_str());
     throw std::runtime_error(path + ": PNG encoding failed");
   }
   png_init_io(png, f);
@@ -104,7 +109,11 @@ void Image::write_png(const std::string& path) const {
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fclose(f) != 0) throw std::runtime_error(path + ": write failed");
+  if (std::fclose(f) != 0) {
+    std::remove(temp.c_str());
+    throw std::runtime_error(path + ": write failed");
+  }
+  commit_temp_file(temp, path);
 }
 
 Image heat_map(ConstGridView grid, double lo, double hi, int scale) {

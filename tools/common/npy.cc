@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "spot/error.hpp"
+#include "tools/common/atomic_file.hpp"
 
 namespace spot::tools {
 namespace {
@@ -112,8 +113,8 @@ Grid read_npy_grid(const std::string& path, double origin_x, double origin_y, do
 }
 
 void write_npy(const std::string& path, ConstGridView grid) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  AtomicFile file(path, std::ios::binary);  // temporary file + rename
+  std::ofstream& out = file.stream();
   std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" +
                        std::to_string(grid.ny()) + ", " + std::to_string(grid.nx()) + "), }";
   const std::size_t total = 10 + header.size() + 1;
@@ -127,7 +128,7 @@ void write_npy(const std::string& path, ConstGridView grid) {
   for (int j = 0; j < grid.ny(); ++j) {
     out.write(reinterpret_cast<const char*>(grid.row(j)), static_cast<std::streamsize>(grid.nx() * 4));
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  file.commit();
 }
 
 }  // namespace spot::tools

@@ -1,6 +1,7 @@
 // Animated GIF of a trial (tools/sim/animation.hpp).
 #include "tools/sim/animation.hpp"
 
+#include <cstdio>
 #include <gif_lib.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/image.hpp"
 
 namespace spot::sim {
@@ -126,7 +128,9 @@ void Animation::finish() {
   const std::string& path = impl_->path;
   if (impl_->frames.empty()) throw std::runtime_error(path + ": no frames to write");
   int err = 0;
-  GifFileType* gif = EGifOpenFileName(path.c_str(), false, &err);
+  // Temporary file + rename (tools/common/atomic_file.hpp).
+  const std::string temp = tools::temp_path_for(path);
+  GifFileType* gif = EGifOpenFileName(temp.c_str(), false, &err);
   if (gif == nullptr) throw std::runtime_error(path + ": cannot write (" + std::string(GifErrorString(err)) + ")");
   std::vector<GifColorType> colours(256);
   for (int r = 0; r < 6; ++r)
@@ -159,7 +163,11 @@ void Animation::finish() {
   }
   GifFreeMapObject(map);
   const int close = EGifCloseFile(gif, &err);
-  if (!ok || close != GIF_OK) throw std::runtime_error(path + ": GIF encoding failed");
+  if (!ok || close != GIF_OK) {
+    std::remove(temp.c_str());
+    throw std::runtime_error(path + ": GIF encoding failed");
+  }
+  tools::commit_temp_file(temp, path);
 }
 
 }  // namespace spot::sim

@@ -11,6 +11,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "tools/common/atomic_file.hpp"
+
 namespace spot::sim {
 
 namespace {
@@ -121,9 +123,14 @@ class Canvas {
 
   void write_png() const {
     cairo_surface_flush(surface_.get());
-    const cairo_status_t status = cairo_surface_write_to_png(surface_.get(), path_.c_str());
-    if (status != CAIRO_STATUS_SUCCESS)
+    // Temporary file + rename: an earlier picture survives a failed write.
+    const std::string temp = tools::temp_path_for(path_);
+    const cairo_status_t status = cairo_surface_write_to_png(surface_.get(), temp.c_str());
+    if (status != CAIRO_STATUS_SUCCESS) {
+      std::remove(temp.c_str());
       throw std::runtime_error("cannot write PNG " + path_ + ": " + cairo_status_to_string(status));
+    }
+    tools::commit_temp_file(temp, path_);
   }
 
  private:

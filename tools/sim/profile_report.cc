@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tools/common/atomic_file.hpp"
 #include "tools/sim/profile.hpp"
 
 namespace spot::sim {
@@ -307,11 +308,6 @@ void write_html_table(std::ostream& f, const Table& t) {
   f << "</tbody></table>\n";
 }
 
-std::ofstream open_out(const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  return f;
-}
 
 nlohmann::json plot_data(const ProfileResult& r, const Samples& main) {
   nlohmann::json d;
@@ -528,7 +524,8 @@ svg .legend { fill: #fff; fill-opacity: 0.85; stroke: #ccc; }
 )css";
 
 void write_trace(const ProfileResult& r, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
+  const std::string temp = tools::temp_path_for(path);  // temporary file + rename
+  std::FILE* f = std::fopen(temp.c_str(), "w");
   if (f == nullptr) throw std::runtime_error("cannot write " + path);
   std::fprintf(f, "{\"traceEvents\": [\n");
   std::fprintf(f, "{\"name\": \"process_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": 0, \"ts\": 0, \"args\": {\"name\": \"spot profile\"}}");
@@ -563,7 +560,11 @@ void write_trace(const ProfileResult& r, const std::string& path) {
     }
   }
   std::fprintf(f, "\n],\n\"displayTimeUnit\": \"ms\"}\n");
-  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+  if (std::fclose(f) != 0) {
+    std::remove(temp.c_str());
+    throw std::runtime_error("cannot write " + path);
+  }
+  tools::commit_temp_file(temp, path);
 }
 
 }  // namespace
@@ -576,13 +577,15 @@ void write_profile(const ProfileResult& r, const std::string& out_dir) {
       "Plots (histogram of the cycle time, cycle time over simulated time, mean time per stage, map-size scaling) "
       "are in report.html; the per-step timeline is trace.json (open it in https://ui.perfetto.dev).";
   {
-    std::ofstream f = open_out(out_dir + "/report.md");
+    tools::AtomicFile file(out_dir + "/report.md");  // temporary file + rename
+    std::ofstream& f = file.stream();
     f << "# SPOT planner profile\n\n" << plots_md << "\n\n";
     for (const Table& t : tables) write_md_table(f, t);
-    if (!f) throw std::runtime_error("cannot write " + out_dir + "/report.md");
+    file.commit();
   }
   {
-    std::ofstream f = open_out(out_dir + "/report.html");
+    tools::AtomicFile file(out_dir + "/report.html");
+    std::ofstream& f = file.stream();
     std::string data = plot_data(r, main).dump();
     // The JSON sits in a <script> element: "</" must not close it.
     std::string safe;
@@ -607,7 +610,7 @@ void write_profile(const ProfileResult& r, const std::string& out_dir) {
     if (r.window_runs.empty()) f << "<svg id=\"map-scaling\" role=\"img\"></svg>\n";
     f << "<script type=\"application/json\" id=\"profile-data\">" << safe << "</script>\n<script>" << kScript
       << "</script>\n</body></html>\n";
-    if (!f) throw std::runtime_error("cannot write " + out_dir + "/report.html");
+    file.commit();
   }
   write_trace(r, out_dir + "/trace.json");
 }

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "spot/error.hpp"
+#include "tools/common/atomic_file.hpp"
 
 namespace spot::sim {
 
@@ -632,12 +633,10 @@ std::string csv_text(const std::string& s) {
   return out + "\"";
 }
 
+// Temporary file + rename (tools/common/atomic_file.hpp): a failing run
+// never leaves a half-written file nor touches an earlier one.
 void write_file(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot write " + path.string());
-  f << text;
-  f.close();
-  if (!f) throw std::runtime_error("cannot write " + path.string());
+  tools::write_file_atomic(path.string(), text);
 }
 
 std::string results_csv(const Results& results) {
