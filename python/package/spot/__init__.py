@@ -23,6 +23,14 @@ InvalidArgument.__module__ = "spot"
 __version__ = _core.version()
 
 
+def _dimension(name, v):
+    """int(v), or TypeError naming the argument (None, text, NaN, inf: not a size)."""
+    try:
+        return int(v)
+    except (TypeError, ValueError, OverflowError):
+        raise TypeError("grid: %s: expected an integer, got %r" % (name, v)) from None
+
+
 def grid(ny, nx, value=0.0):
     """A new (ny, nx) float32 grid laid out as spot::Grid: rows 64-byte aligned
     and padded to padded_stride(nx) floats (padding 0), returned as the
@@ -30,7 +38,7 @@ def grid(ny, nx, value=0.0):
     kernels; this layout is the one on which the fast kernels give exactly the
     C++ tools' results (GaussianDiffusion's SIMD path for aligned rows and the
     one for unaligned rows can differ in the last bit)."""
-    ny, nx = int(ny), int(nx)
+    ny, nx = _dimension("ny", ny), _dimension("nx", nx)
     if ny < 0 or nx < 0:
         raise InvalidArgument("grid: ny, nx must be >= 0 (got (%d, %d))" % (ny, nx))
     stride = _core.padded_stride(nx)
