@@ -33,6 +33,10 @@ python/bench/bench_bindings.py runs after spot_bench and its table is the
 page's last section; --bindings-only re-runs just that and replaces that
 section of an existing page (the rest is left as it was).
 
+Soak: the "## Soak" section (spot_soak's numbers, tools/soak/soak_main.cc)
+is not produced here; a regenerated page carries it over from the page it
+replaces, as it was.
+
 Growth curves: time against cells (size²) for the kernels in GROWTH_SERIES,
 with the exponent of a least-squares fit of log t against log cells, drawn as
 a log-log SVG. Standard library only (Python 3.11).
@@ -504,6 +508,26 @@ def replace_section(page, heading, section):
     return page[:start] + section + ("" if end < 0 else page[end:])
 
 
+SOAK_HEADING = "## Soak"
+
+
+def section_of(page, heading):
+    """The section of `page` starting at `heading` (up to the next "## "), or None."""
+    start = page.find(heading + "\n")
+    if start < 0:
+        return None
+    end = page.find("\n## ", start + len(heading))
+    return page[start:] if end < 0 else page[start:end + 1]
+
+
+def carry_over(new_page, old_page, heading):
+    """`new_page` with `old_page`'s section at `heading` put in (replacing or appended), if it had one."""
+    section = section_of(old_page or "", heading)
+    if section is None:
+        return new_page
+    return replace_section(new_page, heading, section.rstrip("\n") + "\n")
+
+
 # -------------------------------------------------------------------- main
 def main(argv=None):
     ap = argparse.ArgumentParser(
@@ -599,6 +623,11 @@ def main(argv=None):
         return 2
     if section is not None:
         page = replace_section(page, BINDINGS_HEADING, section)
+    try:
+        with open(args.out) as f:
+            page = carry_over(page, f.read(), SOAK_HEADING)
+    except OSError:
+        pass  # no earlier page: nothing to carry over
     with open(args.out, "w") as f:
         f.write(page)
     if not args.no_history:

@@ -153,5 +153,20 @@ class BindingsSection(unittest.TestCase):
             self.assertIn("no Python module", err.getvalue())
 
 
+class SoakSection(unittest.TestCase):
+    def test_regenerated_page_keeps_the_soak_section(self):
+        old = "# Performance\n\n## A\n\nold a\n\n## Soak\n\nsoak numbers\n\n## B\n\nold b\n"
+        new = "# Performance\n\n## A\n\nnew a\n\n## B\n\nnew b\n"
+        page = bench_report.carry_over(new, old, bench_report.SOAK_HEADING)
+        self.assertIn("## Soak\n\nsoak numbers\n", page)
+        self.assertIn("new a", page)
+        self.assertIn("new b", page)
+        self.assertNotIn("old", page)
+        # A page with a Soak section of its own gets the old one; none: unchanged.
+        self.assertEqual(bench_report.carry_over(page, old, bench_report.SOAK_HEADING).count("## Soak"), 1)
+        self.assertEqual(bench_report.carry_over(new, "# Performance\n", bench_report.SOAK_HEADING), new)
+        self.assertEqual(bench_report.carry_over(new, None, bench_report.SOAK_HEADING), new)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -27,6 +27,11 @@
 // operator new/delete are replaced, so C-level allocations are not counted
 // there; the JSON says which ("counter").
 //
+// SPOT_SOAK_SITES=FILE also records the call stack of every steady-state
+// allocation and writes them to FILE, resolved to file:line by addr2line
+// (build with -g for lines, docs/performance.md "Soak"),
+// grouped by the innermost frame in kernels/ or include/spot/.
+//
 // Exit status: 0 ok, 2 bad option (one line naming it), 1 internal failure.
 #include <CLI/CLI.hpp>
 
@@ -38,12 +43,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 #include <omp.h>
+#include <dlfcn.h>
+#include <execinfo.h>
 #include <unistd.h>
 
 #include "spot/error.hpp"
@@ -68,11 +76,62 @@ std::atomic<bool> g_steady{false};
 // find which call allocates.
 extern "C" __attribute__((noinline)) void spot_soak_steady_allocation() { asm volatile(""); }
 namespace {
+// Allocation sites (SPOT_SOAK_SITES=FILE): each steady-state allocation's
+// call stack (backtrace(3), kSiteDepth frames) is counted in a fixed table
+// (no allocation inside the hook); at the end the sites are resolved with
+// addr2line (file:line, inlined frames too; a -g build gives lines) and
+// written to FILE, most frequent first, with counts per steady-state cycle.
+constexpr int kSiteDepth = 14, kSiteSlots = 4096;
+struct Site {
+  std::atomic<std::uint64_t> key{0};
+  void* frames[kSiteDepth] = {};
+  int depth = 0;
+  std::atomic<long> count{0};
+};
+Site g_sites[kSiteSlots];
+std::atomic<bool> g_record_sites{false};
+std::atomic<long> g_sites_dropped{0};
+thread_local bool t_in_hook = false;
+
+__attribute__((noinline)) void record_site() {
+  if (t_in_hook) return;
+  t_in_hook = true;
+  void* frames[kSiteDepth + 2];
+  const int n = backtrace(frames, kSiteDepth + 2);
+  const int skip = std::min(n, 2);  // record_site and count's caller (the hooked entry point)
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  for (int i = skip; i < n; ++i)
+    h = (h ^ reinterpret_cast<std::uintptr_t>(frames[i])) * 0x100000001b3ULL;
+  if (h == 0) h = 1;
+  for (int probe = 0; probe < kSiteSlots; ++probe) {
+    Site& s = g_sites[(h + static_cast<std::uint64_t>(probe)) % kSiteSlots];
+    std::uint64_t expected = 0;
+    if (s.key.load(std::memory_order_acquire) == h) {
+      s.count.fetch_add(1, std::memory_order_relaxed);
+      t_in_hook = false;
+      return;
+    }
+    if (s.key.compare_exchange_strong(expected, ~std::uint64_t{0})) {  // claim, then fill
+      s.depth = n - skip;
+      for (int i = skip; i < n; ++i) s.frames[i - skip] = frames[i];
+      s.count.store(1, std::memory_order_relaxed);
+      s.key.store(h, std::memory_order_release);
+      t_in_hook = false;
+      return;
+    }
+  }
+  g_sites_dropped.fetch_add(1, std::memory_order_relaxed);
+  t_in_hook = false;
+}
+
 inline void count(std::size_t n) {
   if (g_counting.load(std::memory_order_relaxed)) {
     g_allocations.fetch_add(1, std::memory_order_relaxed);
     g_bytes.fetch_add(static_cast<long>(n), std::memory_order_relaxed);
-    if (g_steady.load(std::memory_order_relaxed)) spot_soak_steady_allocation();
+    if (g_steady.load(std::memory_order_relaxed)) {
+      spot_soak_steady_allocation();
+      if (g_record_sites.load(std::memory_order_relaxed)) record_site();
+    }
   }
 }
 }  // namespace
@@ -220,6 +279,123 @@ struct Episode {
   std::string end;
 };
 
+// The steady-state allocation sites recorded by record_site(), resolved with
+// addr2line (one call per module) and written to `path`, most frequent first.
+// "project frame" is the innermost frame in kernels/ or include/spot/: the
+// line of the library that made the allocating call.
+void write_sites(const std::string& path, long steady_steps) {
+  std::vector<const Site*> sites;
+  for (const Site& s : g_sites)
+    if (s.key.load() != 0 && s.count.load() > 0) sites.push_back(&s);
+  std::sort(sites.begin(), sites.end(),
+            [](const Site* a, const Site* b) { return a->count.load() > b->count.load(); });
+  Dl_info self{};
+  dladdr(reinterpret_cast<void*>(&write_sites), &self);
+  char exe[4096] =
+      {};  // this executable's path for addr2line (not /proc/self/exe: that is addr2line's)
+  if (readlink("/proc/self/exe", exe, sizeof exe - 1) <= 0)
+    std::snprintf(exe, sizeof exe, "%s", self.dli_fname);
+  // module -> offsets; (module, offset) -> resolved lines.
+  std::map<std::string, std::vector<std::uintptr_t>> wanted;
+  const auto locate = [&](void* frame) {
+    Dl_info info{};
+    // A return address: the call is the byte before it.
+    void* at = reinterpret_cast<void*>(reinterpret_cast<std::uintptr_t>(frame) - 1);
+    if (dladdr(at, &info) == 0 || info.dli_fname == nullptr)
+      return std::make_pair(std::string("?"), std::uintptr_t{0});
+    std::string module = info.dli_fbase == self.dli_fbase ? std::string(exe) : info.dli_fname;
+    return std::make_pair(module, reinterpret_cast<std::uintptr_t>(at) -
+                                      reinterpret_cast<std::uintptr_t>(info.dli_fbase));
+  };
+  for (const Site* s : sites)
+    for (int i = 0; i < s->depth; ++i) {
+      const auto [module, offset] = locate(s->frames[i]);
+      if (module != "?") wanted[module].push_back(offset);
+    }
+  std::map<std::pair<std::string, std::uintptr_t>, std::string> resolved;
+  for (auto& [module, offsets] : wanted) {
+    std::sort(offsets.begin(), offsets.end());
+    offsets.erase(std::unique(offsets.begin(), offsets.end()), offsets.end());
+    for (std::size_t b = 0; b < offsets.size(); b += 200) {
+      std::string cmd = "addr2line -C -f -i -p -e '" + module + "'";
+      const std::size_t e = std::min(offsets.size(), b + 200);
+      char hex[32];
+      for (std::size_t i = b; i < e; ++i) {
+        std::snprintf(hex, sizeof hex, " 0x%lx", static_cast<unsigned long>(offsets[i]));
+        cmd += hex;
+      }
+      std::FILE* p = popen(cmd.c_str(), "r");
+      if (p == nullptr) continue;
+      std::size_t i = b - 1;
+      char line[4096];
+      while (std::fgets(line, sizeof line, p) != nullptr) {
+        std::string l(line);
+        if (!l.empty() && l.back() == '\n') l.pop_back();
+        if (l.rfind(" (inlined by) ", 0) != 0) ++i;
+        if (i >= e) break;
+        std::string& r = resolved[{module, offsets[i]}];
+        r += (r.empty() ? "" : "\n        ") + l;
+      }
+      pclose(p);
+    }
+  }
+  std::string text;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "# spot_soak steady-state allocation sites: %zu call stacks, %ld steady steps%s\n",
+                sites.size(), steady_steps,
+                g_sites_dropped.load() > 0 ? " (table full: some dropped)" : "");
+  text += buf;
+  // Per project frame (the library line that allocates), then every stack.
+  std::map<std::string, long> by_line;
+  std::vector<std::string> project(sites.size());
+  for (std::size_t k = 0; k < sites.size(); ++k) {
+    for (int i = 0; i < sites[k]->depth && project[k].empty(); ++i) {
+      const auto key = locate(sites[k]->frames[i]);
+      const std::string& r = resolved[key];
+      std::size_t pos = 0;
+      while (pos < r.size()) {
+        std::size_t end = r.find('\n', pos);
+        if (end == std::string::npos) end = r.size();
+        const std::string l = r.substr(pos, end - pos);
+        if (l.find("/kernels/") != std::string::npos ||
+            l.find("/include/spot/") != std::string::npos) {
+          project[k] = l.substr(l.find_first_not_of(' '));
+          if (project[k].rfind("(inlined by) ", 0) == 0) project[k] = project[k].substr(13);
+          break;
+        }
+        pos = end + 1;
+      }
+    }
+    if (project[k].empty()) project[k] = "(no kernels/ frame)";
+    by_line[project[k]] += sites[k]->count.load();
+  }
+  std::vector<std::pair<long, std::string>> lines;
+  for (const auto& [l, c] : by_line) lines.emplace_back(c, l);
+  std::sort(lines.rbegin(), lines.rend());
+  text += "\n## by project frame (allocations per steady cycle, total)\n";
+  for (const auto& [c, l] : lines) {
+    std::snprintf(buf, sizeof buf, "%10.4f %10ld  ",
+                  steady_steps ? static_cast<double>(c) / steady_steps : 0.0, c);
+    text += buf + l + "\n";
+  }
+  text += "\n## call stacks\n";
+  for (std::size_t k = 0; k < sites.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "\n[%zu] %.4f per steady cycle (%ld)  ", k,
+                  steady_steps ? static_cast<double>(sites[k]->count.load()) / steady_steps : 0.0,
+                  sites[k]->count.load());
+    text += buf + project[k] + "\n";
+    for (int i = 0; i < sites[k]->depth; ++i) {
+      const auto key = locate(sites[k]->frames[i]);
+      const auto it = resolved.find(key);
+      std::snprintf(buf, sizeof buf, "  #%-2d %s+0x%lx  ", i, key.first.c_str(),
+                    static_cast<unsigned long>(key.second));
+      text += buf + (it == resolved.end() ? std::string("??") : it->second) + "\n";
+    }
+  }
+  spot::tools::write_file_atomic(path, text);
+}
+
 int run(const Options& o) {
   if (o.cycles < 1) throw InvalidArgument("--cycles: must be >= 1");
   if (o.worlds < 1 || o.worlds > 10000) throw InvalidArgument("--worlds: must be in [1, 10000]");
@@ -230,6 +406,12 @@ int run(const Options& o) {
     throw InvalidArgument("--episode-time: must be finite and > 0");
   if (o.out.empty()) throw InvalidArgument("--out: required (the JSON report)");
 
+  const char* sites_path = std::getenv("SPOT_SOAK_SITES");
+  if (sites_path != nullptr && *sites_path != '\0') {
+    void* prime[4];
+    backtrace(prime, 4);  // loads libgcc_s's unwinder (which allocates) before counting
+    g_record_sites.store(true);
+  }
   spot::sim::SimConfig config;
   config.planner_threads = o.threads;
   config.validate();
@@ -440,6 +622,10 @@ int run(const Options& o) {
                    {"steady_allocations", ep.steady_allocations}});
   j["episode_list"] = eps;
   spot::tools::write_file_atomic(o.out, j.dump(1) + "\n");
+  if (g_record_sites.load()) {
+    g_record_sites.store(false);
+    write_sites(sites_path, steady_steps);
+  }
   std::printf(
       "%ld cycles, %zu episodes: steady-state allocations %.3g per cycle (%ld in %ld steps; "
       "warm-up %ld), RSS growth %+ld KiB (max %+ld KiB), replan p50 %.2f ms p99 %.2f ms max %.2f "
