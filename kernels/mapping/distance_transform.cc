@@ -25,8 +25,6 @@
 
 #include <omp.h>
 
-#include "kernels/common/parallel.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -451,9 +449,8 @@ void DistanceTransformImpl(const float* occ, std::ptrdiff_t os, float* out, std:
   const std::ptrdiff_t hs = (gs + 31) / 32 * 32;
   std::int16_t* h = reinterpret_cast<std::int16_t*>(columns);
   std::int16_t* h_free = signed_field ? h + hs * ny : nullptr;
-  // No region at one thread (libgomp allocates a team for each one entered):
-  // the body runs as is, its worksharing loops orphaned (serial).
-  const auto team = [&]() {
+#pragma omp parallel if (parallel)
+  {
     const int thread = omp_get_thread_num();
     std::int32_t* env = envelope + thread * envelope_stride;
     if (lockstep) {
@@ -529,12 +526,6 @@ void DistanceTransformImpl(const float* occ, std::ptrdiff_t os, float* out, std:
         }
       }
     }
-  };
-  if (parallel && detail::team_worthwhile()) {
-#pragma omp parallel
-    team();
-  } else {
-    team();
   }
 }
 

@@ -26,8 +26,6 @@
 
 #include <omp.h>
 
-#include "kernels/common/parallel.hpp"
-
 #include <algorithm>
 #include <cstddef>
 #include <limits>
@@ -92,9 +90,8 @@ void InflateImpl(const float* log_odds, std::ptrdiff_t ls, float l_occupied, flo
                  int radius_cells, const float* width, const float** row_pointers,
                  std::ptrdiff_t zeros_offset, bool parallel) {
   const int R = radius_cells;
-  // No region at one thread (libgomp allocates a team for each one entered):
-  // the body runs as is, its worksharing loops orphaned (serial).
-  const auto team = [&]() {
+#pragma omp parallel if (parallel)
+  {
     const int thread = omp_get_thread_num();
     float* gv = rows + thread * rs;
     const float* zeros = gv + zeros_offset;
@@ -116,12 +113,6 @@ void InflateImpl(const float* log_odds, std::ptrdiff_t ls, float l_occupied, flo
         default: InflateRow<-1>(lrow, l_occupied, gv, columns, out, nx, R, width); break;
       }
     }
-  };
-  if (parallel && detail::team_worthwhile()) {
-#pragma omp parallel
-    team();
-  } else {
-    team();
   }
 }
 
@@ -179,6 +170,7 @@ HWY_AFTER_NAMESPACE();
 #include <limits>
 #include <sstream>
 
+#include "kernels/common/parallel.hpp"
 #include "kernels/common/dispatch_internal.hpp"
 #include "kernels/mapping/ray_traversal.hpp"
 #include "spot/error.hpp"

@@ -20,8 +20,6 @@
 
 #include <omp.h>
 
-#include "kernels/common/parallel.hpp"
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -239,9 +237,8 @@ int PotentialUrgencyKernel(const float* mp_data, std::ptrdiff_t mp_stride, float
   const int nodes = static_cast<int>(w.nodes.size());
   w.chunk_active.resize(static_cast<std::size_t>(ny) * chunks);
   std::atomic<bool> any_bad{false};
-  // No region at one thread (libgomp allocates a team for each one entered):
-  // the body runs as is, its worksharing loops orphaned (serial).
-  const auto team = [&]() {
+#pragma omp parallel
+  {
 #pragma omp for schedule(static) nowait
     for (int j = 0; j < ny; ++j) {
       ScanRow(d, mp_data + static_cast<std::ptrdiff_t>(j) * mp_stride, nx, chunks, w.threshold,
@@ -267,12 +264,6 @@ int PotentialUrgencyKernel(const float* mp_data, std::ptrdiff_t mp_stride, float
                    w.row_evals[j], w.row_cells[j]);
       }
     }
-  };
-  if (detail::team_worthwhile()) {
-#pragma omp parallel
-    team();
-  } else {
-    team();
   }
   if (!any_bad.load()) return -1;
   for (int j = 0; j < ny; ++j) {
