@@ -18,7 +18,6 @@
 #include <numbers>
 #include <span>
 
-#include "kernels/common/parallel.hpp"
 #include "spot/belief.hpp"
 #include "spot/grid.hpp"
 
@@ -227,17 +226,11 @@ void RasterizeRecognizedImpl(float* data, std::ptrdiff_t stride, const GridGeome
                              const rr::Gaussian* gaussians, std::size_t count, bool zero_first) {
   const int ny = geometry.ny;
   const int nx = geometry.nx;
-  const auto one = [&](int j) {
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < ny; ++j) {
     float* row = data + static_cast<std::ptrdiff_t>(j) * stride;
     if (zero_first) std::fill_n(row, nx, 0.0f);
     for (std::size_t o = 0; o < count; ++o) AccumulateRow(row, j, gaussians[o], geometry);
-  };
-  // No region at one thread (libgomp allocates a team for each one entered).
-  if (detail::team_worthwhile()) {
-#pragma omp parallel for schedule(static)
-    for (int j = 0; j < ny; ++j) one(j);
-  } else {
-    for (int j = 0; j < ny; ++j) one(j);
   }
 }
 

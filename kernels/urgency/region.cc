@@ -30,7 +30,6 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "kernels/common/parallel.hpp"
 #include "kernels/urgency/region_internal.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -435,7 +434,8 @@ HWY_INLINE std::array<double, 2> ContourOne(const detail::DiskKernelArgs& a, dou
 
 void DiskEvaluateImpl(const detail::DiskKernelArgs& a, const std::array<double, 2>* centres,
                       std::int64_t n, double* values, std::array<double, 2>* gradients) {
-  const auto one = [&](std::int64_t k) {
+#pragma omp parallel for schedule(static) if (n >= kParallelMinCentres)
+  for (std::int64_t k = 0; k < n; ++k) {
     const double cx = centres[k][0], cy = centres[k][1];
     const GridGeometry g{a.origin_x, a.origin_y, a.resolution, a.nx, a.ny};
     const bool miss = detail::disk_misses_window(g, cx, cy, a.radius);
@@ -448,15 +448,6 @@ void DiskEvaluateImpl(const detail::DiskKernelArgs& a, const std::array<double, 
                      : clip ? ContourOne<true>(a, cx, cy)
                             : ContourOne<false>(a, cx, cy);
     }
-  };
-  // Centres are independent: the same values serial or in a team. A region
-  // that would run on one thread is not entered (libgomp allocates its team
-  // for every such region: the planner's steady-state allocations).
-  if (n >= kParallelMinCentres && detail::team_worthwhile()) {
-#pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k < n; ++k) one(k);
-  } else {
-    for (std::int64_t k = 0; k < n; ++k) one(k);
   }
 }
 
@@ -540,19 +531,14 @@ void DiskIntegrator::set_field(ConstGridView urgency, const DiskParams& params) 
   double* prefix = prefix_.data();
   float* field = field_.data();
   const std::ptrdiff_t ps = prefix_stride_, fs = field_stride_;
-  const auto rows = [&](int group) {
+#pragma omp parallel for schedule(static) if (g.cells() >= 65536)
+  for (int group = 0; group < groups; ++group) {
     const int j = group * kInterleave;
     if (j + kInterleave <= g.ny) {
       PrefixRows<kInterleave>(urgency, j, prefix, ps, field, fs);
     } else {
       for (int jj = j; jj < g.ny; ++jj) PrefixRows<1>(urgency, jj, prefix, ps, field, fs);
     }
-  };
-  if (g.cells() >= 65536 && detail::team_worthwhile()) {  // groups are independent
-#pragma omp parallel for schedule(static)
-    for (int group = 0; group < groups; ++group) rows(group);
-  } else {
-    for (int group = 0; group < groups; ++group) rows(group);
   }
   // Border rows replicate the first and last rows (corners included).
   std::copy_n(field + fs, fs, field);
