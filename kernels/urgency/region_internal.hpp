@@ -2,7 +2,9 @@
 // shared by the scalar references and the fast DiskIntegrator.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 
 #include "spot/grid.hpp"
 
@@ -28,7 +30,7 @@ double rect_disk_overlap(double x0, double x1, double y0, double y1, double radi
 // indices clamped to the grid inside the window, 0 outside the window.
 double bilinear_reference(ConstGridView urgency, double x, double y);
 
-// What the SIMD kernels of kernels/urgency/region.cc read: the integrator's
+// What the SIMD kernels of kernels/urgency/region_simd.cc read: the integrator's
 // buffers and geometry, plain pointers.
 struct DiskKernelArgs {
   const double* prefix = nullptr;  // row prefix sums, prefix_stride doubles per row
@@ -50,5 +52,11 @@ struct DiskKernelArgs {
 // Contour arrays are padded with zeros to a multiple of this many floats (the
 // widest vector), so the SIMD loop needs no tail.
 inline constexpr std::ptrdiff_t kContourPad = 16;
+
+// Values (R1) and/or contour gradients (R2) of n centres on the best SIMD
+// target (region_simd.cc, HWY_DYNAMIC_DISPATCH of DiskEvaluateImpl); a null
+// values or gradients pointer skips that output.
+void disk_evaluate_fast(const DiskKernelArgs& a, const std::array<double, 2>* centres,
+                        std::int64_t n, double* values, std::array<double, 2>* gradients);
 
 }  // namespace spot::detail
