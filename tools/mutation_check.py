@@ -143,7 +143,7 @@ MUTANTS = [
            equivalent="practically: the margin only covers float rounding of the span at the "
                       "cutoff circle, where a node's Gaussian factor is exp(-cutoff_sigmas^2/2) "
                       "= 3.7e-6 of its peak, below the kernel's 1e-5 tolerance"),
-    Mutant("urgency.recognized_discount_sign", "kernels/urgency/recognized_urgency.cc",
+    Mutant("urgency.recognized_discount_sign", "kernels/urgency/recognized_urgency_sundials.cc",
            "if (pb.inv_discount > 0) weight *= std::exp(-t * pb.inv_discount);",
            "if (pb.inv_discount > 0) weight *= std::exp(t * pb.inv_discount);",
            r"^(RecognizedUrgency|RecognizedUrgencyValidation)\.", T_REC),

@@ -1,8 +1,8 @@
 // U_p by SUNDIALS adaptive quadrature per cell (include/spot/urgency.hpp,
 // docs/model.md U1): ARKODE's explicit Runge–Kutta integrator on the
 // quadrature ODE dq/ds = f(e^s)·e^s, s = ln t ∈ [ln t_min, ln T], with the
-// trajectory evaluated exactly at every stage time. The only file that
-// includes SUNDIALS headers for U_p.
+// trajectory evaluated exactly at every stage time. Only *_sundials.cc files
+// include SUNDIALS (this one and recognized_urgency_sundials.cc).
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
 #include <omp.h>

@@ -2,7 +2,9 @@
 // docs/model.md U4–U8): the integrand in double with an inline xy B-spline
 // evaluation, a cheap scan that places breakpoints and step limits (U7, U8),
 // and SUNDIALS ARKODE ERKStep (Dormand–Prince 5(4)) whose memory is created
-// once and re-initialised per obstacle. The only file that includes SUNDIALS.
+// once and re-initialised per obstacle. Validation is recognized_urgency.cc,
+// the definition recognized_urgency_reference.cc. Only *_sundials.cc files
+// include SUNDIALS (this one and potential_urgency_sundials.cc).
 #include "spot/recognized_urgency.hpp"
 
 #include <arkode/arkode_erkstep.h>
