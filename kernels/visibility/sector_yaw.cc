@@ -139,6 +139,7 @@ HWY_AFTER_NAMESPACE();
 #include <vector>
 
 #include "kernels/common/dispatch_internal.hpp"
+#include "kernels/common/grid_ray_walk.hpp"
 #include "spot/camera_yaw.hpp"
 #include "spot/error.hpp"
 
@@ -372,48 +373,19 @@ void best_window(SectorYawResult& r) {
 
 // --------------------------------------------------------- grid ray marching
 
-bool clip_slab(double p, double u, double lo, double hi, double& t0, double& t1) {
-  if (u == 0.0) return p >= lo && p <= hi;
-  double ta = (lo - p) / u, tb = (hi - p) / u;
-  if (ta > tb) std::swap(ta, tb);
-  t0 = std::max(t0, ta);
-  t1 = std::min(t1, tb);
-  return t0 <= t1;
-}
-
 // Visits, in order, the cells of grid g that the ray (x0, y0) + t·(ux, uy),
-// t ∈ [0, tmax], passes through, with the t at which it enters each
-// (Amanatides–Woo, boundaries recomputed from the cell index each step, so no
-// drift). Stops when visit(i, j, t) returns true.
+// t ∈ [0, tmax], passes through, with the t at which it enters each, on the
+// one grid walk (kernels/common/grid_ray_walk.hpp: diagonal step at an exact
+// corner, accumulated boundaries). Stops when visit(i, j, t) returns true, or
+// before the first cell entered after min(tmax, the grid's exit).
 template <typename Visit>
 void march(const GridGeometry& g, double x0, double y0, double ux, double uy, double tmax,
            Visit&& visit) {
-  if (g.nx == 0 || g.ny == 0) return;
-  const double res = g.resolution;
-  double t0 = 0.0, t1 = tmax;
-  if (!clip_slab(x0, ux, g.origin_x, g.origin_x + g.nx * res, t0, t1)) return;
-  if (!clip_slab(y0, uy, g.origin_y, g.origin_y + g.ny * res, t0, t1)) return;
-  int i = std::clamp(static_cast<int>(std::floor((x0 + t0 * ux - g.origin_x) / res)), 0, g.nx - 1);
-  int j = std::clamp(static_cast<int>(std::floor((y0 + t0 * uy - g.origin_y) / res)), 0, g.ny - 1);
-  const int si = ux > 0.0 ? 1 : (ux < 0.0 ? -1 : 0);
-  const int sj = uy > 0.0 ? 1 : (uy < 0.0 ? -1 : 0);
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  double t = t0;
-  while (true) {
-    if (visit(i, j, t)) return;
-    const double tx =
-        si == 0 ? kInf : (g.origin_x + (si > 0 ? i + 1 : i) * res - x0) / ux;
-    const double ty =
-        sj == 0 ? kInf : (g.origin_y + (sj > 0 ? j + 1 : j) * res - y0) / uy;
-    if (tx < ty) {
-      t = tx;
-      i += si;
-    } else {
-      t = ty;
-      j += sj;
-    }
-    if (!(t <= t1) || i < 0 || j < 0 || i >= g.nx || j >= g.ny) return;
-  }
+  const detail::RayClip clip = detail::clip_ray_to_grid(g, x0, y0, ux, uy, tmax);
+  if (!clip.hit) return;
+  detail::walk_grid_ray(g, x0, y0, ux, uy, clip, [&](int i, int j, double t_in, double) {
+    return !(t_in <= clip.t1) || visit(i, j, t_in);
+  });
 }
 
 bool occupied_cell(ConstGridView occupancy, float threshold, int i, int j) {
