@@ -16,22 +16,13 @@
 #include "spot/error.hpp"
 #include "spot/grid.hpp"
 #include "tests/common/targets.hpp"
+#include "tests/common/test_geometry.hpp"
 
 namespace spot {
 namespace {
 
 using test::for_each_target;
 using test::with_threads;
-
-GridGeometry geometry(double ox, double oy, double res, int nx, int ny) {
-  GridGeometry g;
-  g.origin_x = ox;
-  g.origin_y = oy;
-  g.resolution = res;
-  g.nx = nx;
-  g.ny = ny;
-  return g;
-}
 
 RecognizedObstacle obstacle(double x, double y, double cxx, double cxy, double cyy,
                             double age = 0.0) {
@@ -62,8 +53,8 @@ std::vector<RecognizedObstacle> random_obstacles(std::mt19937& rng, const GridGe
     const double angle = std::numbers::pi * unit(rng);
     const double c = std::cos(angle), s = std::sin(angle);
     const double l1 = s1 * s1, l2 = s2 * s2;
-    RecognizedObstacle o = obstacle(x, y, c * c * l1 + s * s * l2, c * s * (l1 - l2),
-                                    s * s * l1 + c * c * l2, 0.0);
+    RecognizedObstacle o =
+        obstacle(x, y, c * c * l1 + s * s * l2, c * s * (l1 - l2), s * s * l1 + c * c * l2, 0.0);
     if (unit(rng) < 0.2) o.cov_xx = o.cov_xy = o.cov_yy = 0.0;
     if (unit(rng) < 0.5) o.age_s = 0.2 * unit(rng);
     out.push_back(o);
@@ -123,14 +114,15 @@ void check_all_targets(const GridGeometry& geo, const std::vector<RecognizedObst
 }
 
 TEST(RecognizedRaster, MatchesReferenceOnEveryTargetRandom) {
-  const int sizes[][2] = {{0, 0}, {1, 1}, {17, 3}, {15, 15}, {33, 1}, {16, 16},
-                          {31, 2}, {32, 5}, {1, 40}, {97, 61}};
+  const int sizes[][2] = {{0, 0},   {1, 1},  {17, 3}, {15, 15}, {33, 1},
+                          {16, 16}, {31, 2}, {32, 5}, {1, 40},  {97, 61}};
   std::mt19937 rng(12345);
   for (const auto& s : sizes) {
     for (int trial = 0; trial < 4; ++trial) {
       SCOPED_TRACE("grid " + std::to_string(s[0]) + "x" + std::to_string(s[1]) + " trial " +
                    std::to_string(trial));
-      const GridGeometry geo = geometry(-1.0, -0.5, 0.1, s[0], s[1]);
+      const GridGeometry geo =
+          test::geometry().with_cells(s[0], s[1]).with_resolution(0.1).with_origin(-1.0, -0.5);
       check_all_targets(geo, random_obstacles(rng, geo, 1 + trial * 2), small_growth_params());
     }
   }
@@ -140,22 +132,24 @@ TEST(RecognizedRaster, MatchesReferenceFarFromOrigin) {
   std::mt19937 rng(7);
   for (const double origin : {1000.0, -20000.0, 1e6}) {
     SCOPED_TRACE("origin " + std::to_string(origin));
-    const GridGeometry geo = geometry(origin, -origin / 2, 0.1, 83, 47);
+    const GridGeometry geo =
+        test::geometry().with_cells(83, 47).with_resolution(0.1).with_origin(origin, -origin / 2);
     check_all_targets(geo, random_obstacles(rng, geo, 6), small_growth_params());
   }
 }
 
 TEST(RecognizedRaster, MatchesReferenceWithAgeAndDefaultParams) {
-  const GridGeometry geo = geometry(1000.0, 1000.0, 0.1, 400, 400);
-  const std::vector<RecognizedObstacle> obs = {
-      obstacle(1020.0, 1020.0, 0.05, 0.0, 0.05, 0.5),
-      obstacle(1015.0, 1025.0, 0.05, 0.0, 0.05, 2.0),
-      obstacle(1030.3, 1002.1, 0.8, -0.7, 0.7, 0.0)};
+  const GridGeometry geo =
+      test::geometry().with_cells(400, 400).with_resolution(0.1).with_origin(1000.0, 1000.0);
+  const std::vector<RecognizedObstacle> obs = {obstacle(1020.0, 1020.0, 0.05, 0.0, 0.05, 0.5),
+                                               obstacle(1015.0, 1025.0, 0.05, 0.0, 0.05, 2.0),
+                                               obstacle(1030.3, 1002.1, 0.8, -0.7, 0.7, 0.0)};
   check_all_targets(geo, obs, BeliefParams{});
 }
 
 TEST(RecognizedRaster, ZeroObstaclesGivesAllZeros) {
-  const GridGeometry geo = geometry(0.0, 0.0, 0.1, 19, 7);
+  const GridGeometry geo =
+      test::geometry().with_cells(19, 7).with_resolution(0.1).with_origin(0.0, 0.0);
   Grid ref(geo, 5.0f);
   rasterize_recognized_reference(ref.view(), {}, BeliefParams{});
   EXPECT_EQ(max_value(ref), 0.0f);
@@ -170,8 +164,10 @@ TEST(RecognizedRaster, ZeroObstaclesGivesAllZeros) {
 
 TEST(RecognizedRaster, EmptyGridIsANoOp) {
   const std::vector<RecognizedObstacle> obs = {obstacle(0, 0, 1, 0, 1)};
-  for (const auto& geo : {geometry(0, 0, 0.1, 0, 0), geometry(0, 0, 0.1, 5, 0),
-                          geometry(0, 0, 0.1, 0, 5)}) {
+  for (const auto& geo :
+       {test::geometry().with_cells(0, 0).with_resolution(0.1).with_origin(0, 0),
+        test::geometry().with_cells(5, 0).with_resolution(0.1).with_origin(0, 0),
+        test::geometry().with_cells(0, 5).with_resolution(0.1).with_origin(0, 0)}) {
     Grid g(geo);
     EXPECT_NO_THROW(rasterize_recognized_reference(g.view(), obs, BeliefParams{}));
     EXPECT_NO_THROW(rasterize_recognized(g.view(), obs, BeliefParams{}));
@@ -179,7 +175,8 @@ TEST(RecognizedRaster, EmptyGridIsANoOp) {
 }
 
 TEST(RecognizedRaster, OverlappingObstaclesAdd) {
-  const GridGeometry geo = geometry(0.0, 0.0, 0.1, 45, 38);
+  const GridGeometry geo =
+      test::geometry().with_cells(45, 38).with_resolution(0.1).with_origin(0.0, 0.0);
   const RecognizedObstacle a = obstacle(2.2, 1.9, 0.2, 0.05, 0.1);
   const RecognizedObstacle b = obstacle(2.3, 1.8, 0.05, -0.02, 0.3);
   check_all_targets(geo, {a, b, a}, BeliefParams{});
@@ -193,7 +190,8 @@ TEST(RecognizedRaster, OverlappingObstaclesAdd) {
 }
 
 TEST(RecognizedRaster, ObstaclesPartlyAndFullyOutside) {
-  const GridGeometry geo = geometry(0.0, 0.0, 0.1, 40, 30);
+  const GridGeometry geo =
+      test::geometry().with_cells(40, 30).with_resolution(0.1).with_origin(0.0, 0.0);
   const std::vector<RecognizedObstacle> outside = {
       obstacle(-3.0, 1.5, 0.1, 0.0, 0.1), obstacle(10.0, 1.0, 0.2, 0.1, 0.2),
       obstacle(2.0, -5.0, 0.1, 0.0, 0.3), obstacle(2.0, 9.0, 0.3, 0.0, 0.1)};
@@ -202,9 +200,9 @@ TEST(RecognizedRaster, ObstaclesPartlyAndFullyOutside) {
   EXPECT_EQ(max_value(ref), 0.0f);
   check_all_targets(geo, outside, BeliefParams{});
 
-  const std::vector<RecognizedObstacle> partly = {
-      obstacle(-0.3, 1.5, 0.1, 0.0, 0.1), obstacle(4.2, 3.1, 0.2, 0.1, 0.2),
-      obstacle(2.0, -0.5, 0.1, 0.0, 0.3)};
+  const std::vector<RecognizedObstacle> partly = {obstacle(-0.3, 1.5, 0.1, 0.0, 0.1),
+                                                  obstacle(4.2, 3.1, 0.2, 0.1, 0.2),
+                                                  obstacle(2.0, -0.5, 0.1, 0.0, 0.3)};
   rasterize_recognized_reference(ref.view(), partly, BeliefParams{});
   EXPECT_GT(max_value(ref), 0.1f);
   check_all_targets(geo, partly, BeliefParams{});
@@ -212,7 +210,8 @@ TEST(RecognizedRaster, ObstaclesPartlyAndFullyOutside) {
 
 TEST(RecognizedRaster, MoreObstaclesThanOneChunk) {
   std::mt19937 rng(99);
-  const GridGeometry geo = geometry(5.0, 5.0, 0.1, 70, 50);
+  const GridGeometry geo =
+      test::geometry().with_cells(70, 50).with_resolution(0.1).with_origin(5.0, 5.0);
   check_all_targets(geo, random_obstacles(rng, geo, 75), small_growth_params());
 }
 
@@ -220,7 +219,8 @@ TEST(RecognizedRaster, MoreObstaclesThanOneChunk) {
 // vector length and an unaligned start: the floats between rows stay as they
 // were.
 TEST(RecognizedRaster, UnalignedViewLeavesGapsAlone) {
-  const GridGeometry geo = geometry(0.0, 0.0, 0.1, 21, 9);
+  const GridGeometry geo =
+      test::geometry().with_cells(21, 9).with_resolution(0.1).with_origin(0.0, 0.0);
   const std::ptrdiff_t stride = 23;
   const std::vector<RecognizedObstacle> obs = {obstacle(1.0, 0.4, 0.3, 0.1, 0.2),
                                                obstacle(2.05, 0.9, 0.01, 0.0, 0.01)};
@@ -246,7 +246,8 @@ TEST(RecognizedRaster, UnalignedViewLeavesGapsAlone) {
 // e^{-8} ≈ 3.4e-4 of the peak, far above the tolerance).
 TEST(RecognizedRaster, CellsOnTheCutMatchTheReference) {
   for (const double origin : {0.0, 1000.0}) {
-    const GridGeometry geo = geometry(origin, origin, 0.125, 41, 41);
+    const GridGeometry geo =
+        test::geometry().with_cells(41, 41).with_resolution(0.125).with_origin(origin, origin);
     // Mean at the centre of cell (20, 20); Σ = 0.25 I: cells (20 ± 16, 20)
     // and (20, 20 ± 16) are at Mahalanobis distance exactly 4.
     const std::vector<RecognizedObstacle> obs = {
@@ -275,7 +276,10 @@ TEST(RecognizedRaster, CellsOnTheCutMatchTheReference) {
     for (const double res : {0.1, 0.07}) {
       for (const int n : {5, 7, 11, 13, 17, 19}) {
         const int c = 24;
-        const GridGeometry geo = geometry(origin, origin, res, 2 * c + 1, 2 * c + 1);
+        const GridGeometry geo = test::geometry()
+                                     .with_cells(2 * c + 1, 2 * c + 1)
+                                     .with_resolution(res)
+                                     .with_origin(origin, origin);
         const double s = (n * res) * (n * res) / 16.0;
         const std::vector<RecognizedObstacle> obs = {
             obstacle(geo.cell_centre_x(c), geo.cell_centre_y(c), s, 0.0, s)};
@@ -299,7 +303,8 @@ TEST(RecognizedRaster, CellsOnTheCutMatchTheReference) {
 
 // Nonzero exactly where the Mahalanobis distance is within the cut.
 TEST(RecognizedRaster, ZeroBeyondTheCut) {
-  const GridGeometry geo = geometry(0.0, 0.0, 0.1, 120, 110);
+  const GridGeometry geo =
+      test::geometry().with_cells(120, 110).with_resolution(0.1).with_origin(0.0, 0.0);
   const double sxx = 0.5, sxy = 0.3, syy = 0.4;
   const double det = sxx * syy - sxy * sxy;
   BeliefParams params;
@@ -332,12 +337,12 @@ TEST(RecognizedRaster, ZeroBeyondTheCut) {
 // cells).
 TEST(RecognizedRaster, MassIsOne) {
   const double res = 0.1;
-  const GridGeometry geo = geometry(0.0, 0.0, res, 90, 80);
+  const GridGeometry geo =
+      test::geometry().with_cells(90, 80).with_resolution(res).with_origin(0.0, 0.0);
   struct Case {
     double cxx, cxy, cyy;
   };
-  const Case cases[] = {{0.09, 0.0, 0.09}, {0.25, 0.0, 0.25}, {0.3, 0.2, 0.25},
-                        {0.5, -0.2, 0.12}};
+  const Case cases[] = {{0.09, 0.0, 0.09}, {0.25, 0.0, 0.25}, {0.3, 0.2, 0.25}, {0.5, -0.2, 0.12}};
   for (const Case& c : cases) {
     const std::vector<RecognizedObstacle> obs = {obstacle(4.53, 3.98, c.cxx, c.cxy, c.cyy)};
     Grid ref(geo);
@@ -356,10 +361,10 @@ TEST(RecognizedRaster, MassIsOne) {
 // symmetry is exact.
 TEST(RecognizedRaster, FlipSymmetric) {
   for (const double res : {0.125, 0.1}) {
-    const GridGeometry geo = geometry(0.0, 0.0, res, 41, 40);
-    const std::vector<RecognizedObstacle> obs = {
-        obstacle(geo.width() / 2, geo.height() / 2, 0.3 * res * res * 100, 0.0,
-                 0.5 * res * res * 100)};
+    const GridGeometry geo =
+        test::geometry().with_cells(41, 40).with_resolution(res).with_origin(0.0, 0.0);
+    const std::vector<RecognizedObstacle> obs = {obstacle(
+        geo.width() / 2, geo.height() / 2, 0.3 * res * res * 100, 0.0, 0.5 * res * res * 100)};
     auto check = [&](const Grid& g) {
       const double tol = res == 0.125 ? 0.0 : 1e-6 * max_value(g);
       EXPECT_GT(max_value(g), 0.0f);
@@ -385,7 +390,8 @@ TEST(RecognizedRaster, FlipSymmetric) {
 // spread grows with the age t_o.
 TEST(RecognizedRaster, AgeGrowsTheSpread) {
   const double res = 0.1;
-  const GridGeometry geo = geometry(-10.0, -10.0, res, 200, 200);
+  const GridGeometry geo =
+      test::geometry().with_cells(200, 200).with_resolution(res).with_origin(-10.0, -10.0);
   BeliefParams params;
   params.sigma_a = 2.0;
   double previous_trace = 0.0;
@@ -437,14 +443,15 @@ TEST(RecognizedRaster, AgeGrowsTheSpread) {
 // (res/2)² gives a finite raster of mass ~1.
 TEST(RecognizedRaster, SingularCovarianceIsRegularised) {
   const double res = 0.1;
-  const GridGeometry geo = geometry(0.0, 0.0, res, 50, 50);
+  const GridGeometry geo =
+      test::geometry().with_cells(50, 50).with_resolution(res).with_origin(0.0, 0.0);
   BeliefParams no_growth;
   no_growth.sigma_a = 0.0;
   const std::vector<std::vector<RecognizedObstacle>> cases = {
       {obstacle(2.5, 2.5, 0.0, 0.0, 0.0)},
-      {obstacle(2.44, 2.51, 0.0, 0.0, 0.0, 3.0)},     // aged, but σ_a = 0
-      {obstacle(2.5, 2.5, 0.5, 0.5, 0.5)},            // rank 1, along the diagonal
-      {obstacle(2.5, 2.5, 0.4, 0.0, 0.0)},            // rank 1, along x
+      {obstacle(2.44, 2.51, 0.0, 0.0, 0.0, 3.0)},  // aged, but σ_a = 0
+      {obstacle(2.5, 2.5, 0.5, 0.5, 0.5)},         // rank 1, along the diagonal
+      {obstacle(2.5, 2.5, 0.4, 0.0, 0.0)},         // rank 1, along x
       {obstacle(2.5, 2.5, 1e-30, 0.0, 1e-30)}};
   for (const auto& obs : cases) {
     Grid ref(geo);
@@ -467,13 +474,15 @@ TEST(RecognizedRaster, SingularCovarianceIsRegularised) {
 
 // Extreme but valid inputs: huge covariance, huge age, tiny cells.
 TEST(RecognizedRaster, ExtremeValidInputsStayFinite) {
-  const std::vector<RecognizedObstacle> obs = {
-      obstacle(0.0, 0.0, 1e12, 1e12 * 0.999999, 1e12, 1e6), obstacle(1e9, -1e9, 0, 0, 0),
-      obstacle(0.0, 0.0, 1e12, 0.0, 0.0)};
+  const std::vector<RecognizedObstacle> obs = {obstacle(0.0, 0.0, 1e12, 1e12 * 0.999999, 1e12, 1e6),
+                                               obstacle(1e9, -1e9, 0, 0, 0),
+                                               obstacle(0.0, 0.0, 1e12, 0.0, 0.0)};
   BeliefParams params;
   params.sigma_a = 1e6;
-  for (const auto& geo : {geometry(-1.0, -1.0, 1e-6, 30, 30), geometry(-1e7, -1e7, 1e6, 30, 30),
-                          geometry(-1e300, 1e300, 0.1, 30, 30)}) {
+  for (const auto& geo :
+       {test::geometry().with_cells(30, 30).with_resolution(1e-6).with_origin(-1.0, -1.0),
+        test::geometry().with_cells(30, 30).with_resolution(1e6).with_origin(-1e7, -1e7),
+        test::geometry().with_cells(30, 30).with_resolution(0.1).with_origin(-1e300, 1e300)}) {
     Grid ref(geo), fast(geo);
     rasterize_recognized_reference(ref.view(), obs, params);
     rasterize_recognized(fast.view(), obs, params);
@@ -523,20 +532,22 @@ TEST(RecognizedRaster, ValidationNamesTheField) {
   add("age_s", [&](RecognizedObstacle& o) { o.age_s = inf; });
   add("radius", [&](RecognizedObstacle& o) { o.radius = -1.0; });
   add("radius", [&](RecognizedObstacle& o) { o.radius = nan; });
-  const GridGeometry geo = geometry(0.0, 0.0, 0.1, 8, 8);
+  const GridGeometry geo =
+      test::geometry().with_cells(8, 8).with_resolution(0.1).with_origin(0.0, 0.0);
   for (const auto& [fragment, bad] : cases) {
     SCOPED_TRACE(fragment);
     std::vector<RecognizedObstacle> obs(4, obstacle(0.5, 0.5, 0.1, 0.0, 0.1));
     obs[3] = bad;
     Grid g(geo, 7.0f);
     expect_invalid([&] { validate_obstacles(obs); }, fragment);
-    expect_invalid([&] { rasterize_recognized_reference(g.view(), obs, BeliefParams{}); }, fragment);
+    expect_invalid([&] { rasterize_recognized_reference(g.view(), obs, BeliefParams{}); },
+                   fragment);
     expect_invalid([&] { rasterize_recognized(g.view(), obs, BeliefParams{}); }, fragment);
     EXPECT_EQ(g(0, 0), 7.0f);  // nothing written before validation fails
   }
   // A covariance that is PSD up to rounding is accepted.
-  EXPECT_NO_THROW(validate_obstacles(std::vector<RecognizedObstacle>{
-      obstacle(0, 0, 1.0, 1.0 + 1e-12, 1.0)}));
+  EXPECT_NO_THROW(
+      validate_obstacles(std::vector<RecognizedObstacle>{obstacle(0, 0, 1.0, 1.0 + 1e-12, 1.0)}));
 
   std::vector<RecognizedObstacle> ok = {obstacle(0.5, 0.5, 0.1, 0.0, 0.1)};
   Grid g(geo);
@@ -549,7 +560,8 @@ TEST(RecognizedRaster, ValidationNamesTheField) {
   bad_params = BeliefParams{};
   bad_params.sigma_a = -1.0;
   expect_invalid([&] { rasterize_recognized(g.view(), ok, bad_params); }, "BeliefParams.sigma_a");
-  GridView bad_view(g.data(), g.stride(), geometry(0.0, 0.0, -0.1, 8, 8));
+  GridView bad_view(g.data(), g.stride(),
+                    test::geometry().with_cells(8, 8).with_resolution(-0.1).with_origin(0.0, 0.0));
   expect_invalid([&] { rasterize_recognized(bad_view, ok, BeliefParams{}); }, "resolution");
   GridView null_view(nullptr, 16, geo);
   expect_invalid([&] { rasterize_recognized(null_view, ok, BeliefParams{}); }, "recognized_belief");
@@ -560,7 +572,8 @@ TEST(RecognizedRaster, ValidationNamesTheField) {
 
 TEST(RecognizedRaster, OneAndTwoThreadsBitIdentical) {
   std::mt19937 rng(4242);
-  const GridGeometry geo = geometry(1000.0, 2000.0, 0.1, 301, 203);
+  const GridGeometry geo =
+      test::geometry().with_cells(301, 203).with_resolution(0.1).with_origin(1000.0, 2000.0);
   const auto obs = random_obstacles(rng, geo, 40);
   const BeliefParams params = small_growth_params();
   for_each_target([&](const std::string&) {

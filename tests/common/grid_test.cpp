@@ -7,22 +7,16 @@
 
 #include "spot/dispatch.hpp"
 #include "spot/error.hpp"
+#include "tests/common/test_geometry.hpp"
 
 namespace spot {
 namespace {
 
-GridGeometry geometry(int nx, int ny) {
-  GridGeometry g;
-  g.origin_x = -2.0;
-  g.origin_y = 1.0;
-  g.resolution = 0.5;
-  g.nx = nx;
-  g.ny = ny;
-  return g;
-}
+// The window most tests here use; a test names what it changes.
+const test::Geometry kWindow = test::geometry().with_resolution(0.5).with_origin(-2.0, 1.0);
 
 TEST(Grid, RowsArePaddedAndAligned) {
-  Grid grid(geometry(17, 3), 1.5f);
+  Grid grid(kWindow.with_cells(17, 3), 1.5f);
   EXPECT_EQ(grid.stride(), 32);
   for (int j = 0; j < 3; ++j) {
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(grid.row(j)) % kGridAlignment, 0u);
@@ -31,7 +25,7 @@ TEST(Grid, RowsArePaddedAndAligned) {
 }
 
 TEST(Grid, WorldCellTransforms) {
-  const GridGeometry g = geometry(10, 10);
+  const GridGeometry g = kWindow.with_cells(10, 10);
   EXPECT_DOUBLE_EQ(g.cell_centre_x(0), -1.75);
   EXPECT_DOUBLE_EQ(g.cell_centre_y(3), 2.75);
   EXPECT_EQ(g.cell_x(-1.75), 0);
@@ -41,7 +35,7 @@ TEST(Grid, WorldCellTransforms) {
 }
 
 TEST(Grid, ValidateNamesTheField) {
-  GridGeometry g = geometry(4, 4);
+  GridGeometry g = kWindow.with_cells(4, 4);
   g.resolution = 0.0;
   try {
     g.validate();
@@ -49,12 +43,12 @@ TEST(Grid, ValidateNamesTheField) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
   }
-  g = geometry(kMaxGridSide + 1, 4);
+  g = kWindow.with_cells(kMaxGridSide + 1, 4);
   EXPECT_THROW(g.validate(), InvalidArgument);
-  g = geometry(4, 4);
+  g = kWindow.with_cells(4, 4);
   g.origin_x = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(g.validate(), InvalidArgument);
-  EXPECT_THROW(Grid(geometry(-1, 3)), InvalidArgument);
+  EXPECT_THROW(Grid(kWindow.with_cells(-1, 3)), InvalidArgument);
 }
 
 // Shifting must equal reading the old grid at (i + di, j + dj), with the
@@ -63,7 +57,7 @@ TEST(Grid, ShiftMovesContentAndFillsEnteringCells) {
   const int nx = 7, ny = 5;
   for (int di = -8; di <= 8; ++di) {
     for (int dj = -6; dj <= 6; ++dj) {
-      Grid grid(geometry(nx, ny));
+      Grid grid(kWindow.with_cells(nx, ny));
       for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) grid(i, j) = static_cast<float>(100 * j + i);
       const Grid old = grid;
@@ -85,7 +79,7 @@ TEST(Grid, ShiftMovesContentAndFillsEnteringCells) {
 
 TEST(Grid, ShiftKeepsWorldContent) {
   // A cell's value stays attached to the same world point after a shift.
-  Grid grid(geometry(20, 20), 0.0f);
+  Grid grid(kWindow.with_cells(20, 20), 0.0f);
   grid(12, 9) = 7.0f;
   const double x = grid.geometry().cell_centre_x(12), y = grid.geometry().cell_centre_y(9);
   grid.shift(window_shift_to_centre(grid.geometry(), x, y), 0.0f);
@@ -96,7 +90,7 @@ TEST(Grid, ShiftKeepsWorldContent) {
 }
 
 TEST(Grid, WindowShiftHysteresis) {
-  const GridGeometry g = geometry(20, 20);
+  const GridGeometry g = kWindow.with_cells(20, 20);
   const double cx = g.cell_centre_x(10), cy = g.cell_centre_y(10);
   EXPECT_TRUE(window_shift_to_centre(g, cx, cy).none());
   EXPECT_TRUE(window_shift_to_centre(g, cx + 1.0, cy, 2).none());  // 2 cells
@@ -106,7 +100,7 @@ TEST(Grid, WindowShiftHysteresis) {
 }
 
 TEST(Grid, EmptyGridIsFine) {
-  Grid grid(geometry(0, 0));
+  Grid grid(kWindow.with_cells(0, 0));
   grid.shift({3, -2}, 1.0f);
   grid.fill(2.0f);
   EXPECT_TRUE(grid.view().empty());

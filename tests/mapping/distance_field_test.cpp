@@ -20,6 +20,7 @@
 #include "spot/grid.hpp"
 #include "tests/common/allocation_counter.hpp"
 #include "tests/common/targets.hpp"
+#include "tests/common/test_geometry.hpp"
 
 namespace spot {
 namespace {
@@ -27,20 +28,10 @@ namespace {
 using test::for_each_target;
 using test::with_threads;
 
-GridGeometry geometry(int nx, int ny, double res = 0.1, double ox = 0.0, double oy = 0.0) {
-  GridGeometry g;
-  g.origin_x = ox;
-  g.origin_y = oy;
-  g.resolution = res;
-  g.nx = nx;
-  g.ny = ny;
-  return g;
-}
-
 // Occupied (1) with probability `density`; a few cells hold other values on
 // either side of the 0.5 threshold (and NaN: free).
 Grid random_map(int nx, int ny, double density, std::uint32_t seed, double res = 0.1) {
-  Grid grid(geometry(nx, ny, res));
+  Grid grid(test::geometry().with_cells(nx, ny).with_resolution(res));
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int j = 0; j < ny; ++j) {
@@ -137,7 +128,7 @@ void expect_close(const Grid& fast_out, const Grid& ref) {
 struct Size {
   int nx, ny;
 };
-const Size kSizes[] = {{0, 0}, {0, 7}, {7, 0}, {1, 1},  {1, 9},  {9, 1},   {17, 5},
+const Size kSizes[] = {{0, 0},  {0, 7},  {7, 0},  {1, 1},  {1, 9},   {9, 1},   {17, 5},
                        {5, 17}, {15, 3}, {16, 4}, {17, 6}, {33, 31}, {64, 64}, {100, 37}};
 const double kDensities[] = {0.0, 0.002, 0.05, 0.3, 0.9, 1.0};
 
@@ -197,7 +188,7 @@ TEST(DistanceTransform, SquaredCellDistancesAreExact) {
 
 TEST(DistanceTransform, SingleObstacleGivesRadialDistance) {
   const double res = 0.25;
-  Grid occ(geometry(41, 29, res), 0.0f);
+  Grid occ(test::geometry().with_cells(41, 29).with_resolution(res), 0.0f);
   occ(13, 20) = 1.0f;
   DistanceTransformWorkspace ws;
   for_each_target([&](const std::string&) {
@@ -220,8 +211,8 @@ TEST(DistanceTransform, AllOccupiedAndNoneOccupied) {
   DistanceTransformWorkspace ws;
   for_each_target([&](const std::string&) {
     for (const Size s : {Size{1, 1}, Size{17, 5}, Size{200, 150}}) {
-      const Grid full(geometry(s.nx, s.ny), 1.0f);
-      const Grid none(geometry(s.nx, s.ny), 0.0f);
+      const Grid full(test::geometry().with_cells(s.nx, s.ny), 1.0f);
+      const Grid none(test::geometry().with_cells(s.nx, s.ny), 0.0f);
       const Grid f_full = fast(full, false, ws), f_none = fast(none, false, ws);
       const Grid s_full = fast(full, true, ws), s_none = fast(none, true, ws);
       for (int j = 0; j < s.ny; ++j) {
@@ -241,7 +232,7 @@ TEST(DistanceTransform, AllOccupiedAndNoneOccupied) {
 TEST(DistanceTransform, SignedFieldInsideAThickWall) {
   // A wall 7 cells thick (i = 10..16): inside values 0, −res, −2res, −3res, …
   const double res = 0.1;
-  Grid occ(geometry(30, 12, res), 0.0f);
+  Grid occ(test::geometry().with_cells(30, 12).with_resolution(res), 0.0f);
   for (int j = 0; j < 12; ++j)
     for (int i = 10; i <= 16; ++i) occ(i, j) = 1.0f;
   DistanceTransformWorkspace ws;
@@ -330,7 +321,7 @@ TEST(DistanceTransform, OneAndTwoThreadsBitIdentical) {
 std::vector<std::pair<std::string, Grid>> structured_maps(int nx, int ny) {
   std::vector<std::pair<std::string, Grid>> maps;
   const auto make = [&](const std::string& name, auto occupied) {
-    Grid g(geometry(nx, ny));
+    Grid g(test::geometry().with_cells(nx, ny));
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) g(i, j) = occupied(i, j) ? 1.0f : 0.0f;
     }
@@ -338,9 +329,11 @@ std::vector<std::pair<std::string, Grid>> structured_maps(int nx, int ny) {
   };
   const int bx = std::max(1, nx / 3), by = std::max(1, ny / 3);
   make("block at the bottom border", [&](int i, int j) { return j < by && i >= bx && i < 2 * bx; });
-  make("block at the top border", [&](int i, int j) { return j >= ny - by && i >= bx && i < 2 * bx; });
+  make("block at the top border",
+       [&](int i, int j) { return j >= ny - by && i >= bx && i < 2 * bx; });
   make("block at the left border", [&](int i, int j) { return i < bx && j >= by && j < 2 * by; });
-  make("block at the right border", [&](int i, int j) { return i >= nx - bx && j >= by && j < 2 * by; });
+  make("block at the right border",
+       [&](int i, int j) { return i >= nx - bx && j >= by && j < 2 * by; });
   make("checkerboard", [](int i, int j) { return (i + j) % 2 == 0; });
   make("horizontal stripes", [](int, int j) { return j % 4 < 2; });
   make("vertical stripes", [](int i, int) { return i % 5 < 3; });
@@ -382,8 +375,8 @@ TEST(DistanceTransform, ReusedWorkspaceMatchesAFreshOne) {
     int threads;
     bool signed_field;
   };
-  const Call calls[] = {{{20, 17}, 1, true},   {{300, 200}, 2, true},  {{1300, 13}, 2, true},
-                        {{64, 64}, 1, false},  {{13, 1300}, 1, true},  {{300, 200}, 1, false},
+  const Call calls[] = {{{20, 17}, 1, true},    {{300, 200}, 2, true}, {{1300, 13}, 2, true},
+                        {{64, 64}, 1, false},   {{13, 1300}, 1, true}, {{300, 200}, 1, false},
                         {{1400, 20}, 2, false}, {{20, 17}, 2, true}};
   DistanceTransformWorkspace reused;
   std::uint32_t seed = 60;
@@ -419,7 +412,9 @@ TEST(DistanceTransform, NoAllocationOnceWarm) {
 
 TEST(DistanceTransform, BadInputsThrowNamingTheArgument) {
   DistanceTransformWorkspace ws;
-  Grid a(geometry(10, 8)), b(geometry(10, 9)), c(geometry(11, 8)), d(geometry(10, 8, 0.2));
+  Grid a(test::geometry().with_cells(10, 8)), b(test::geometry().with_cells(10, 9)),
+      c(test::geometry().with_cells(11, 8)),
+      d(test::geometry().with_cells(10, 8).with_resolution(0.2));
   const auto message = [](auto&& fn) {
     try {
       fn();
@@ -428,29 +423,34 @@ TEST(DistanceTransform, BadInputsThrowNamingTheArgument) {
     }
     return std::string("no throw");
   };
-  EXPECT_NE(message([&] { distance_transform(a.view(), b.view(), ws); })
-                .find("distance_transform.distance: ny must equal"),
+  EXPECT_NE(message([&] {
+              distance_transform(a.view(), b.view(), ws);
+            }).find("distance_transform.distance: ny must equal"),
             std::string::npos);
-  EXPECT_NE(message([&] { distance_transform_reference(a.view(), c.view()); })
-                .find("distance_transform_reference.distance: nx must equal"),
+  EXPECT_NE(message([&] {
+              distance_transform_reference(a.view(), c.view());
+            }).find("distance_transform_reference.distance: nx must equal"),
             std::string::npos);
-  EXPECT_NE(message([&] { signed_distance_transform(a.view(), d.view(), ws); })
-                .find("signed_distance_transform.distance: resolution"),
+  EXPECT_NE(message([&] {
+              signed_distance_transform(a.view(), d.view(), ws);
+            }).find("signed_distance_transform.distance: resolution"),
             std::string::npos);
   const GridView null_view(nullptr, 10, a.geometry());
-  EXPECT_NE(message([&] { distance_transform(null_view, a.view(), ws); })
-                .find("distance_transform.occupied: data must not be null"),
+  EXPECT_NE(message([&] {
+              distance_transform(null_view, a.view(), ws);
+            }).find("distance_transform.occupied: data must not be null"),
             std::string::npos);
   const GridView short_stride(a.data(), 5, a.geometry());
-  EXPECT_NE(message([&] { distance_transform(a.view(), short_stride, ws); })
-                .find("distance_transform.distance: stride"),
+  EXPECT_NE(message([&] {
+              distance_transform(a.view(), short_stride, ws);
+            }).find("distance_transform.distance: stride"),
             std::string::npos);
   GridGeometry bad = a.geometry();
   bad.resolution = -1.0;
   const GridView bad_view(a.data(), a.stride(), bad);
-  EXPECT_NE(message([&] { distance_transform(bad_view, bad_view, ws); })
-                .find("GridGeometry.resolution"),
-            std::string::npos);
+  EXPECT_NE(
+      message([&] { distance_transform(bad_view, bad_view, ws); }).find("GridGeometry.resolution"),
+      std::string::npos);
 
   DistanceField field;
   double gx, gy;
@@ -459,11 +459,13 @@ TEST(DistanceTransform, BadInputsThrowNamingTheArgument) {
   field.compute(a.view());
   EXPECT_NE(message([&] { (void)field.distance(std::nan(""), 0.0); }).find("DistanceField.x"),
             std::string::npos);
-  EXPECT_NE(message([&] { (void)field.distance_gradient(0.0, INFINITY, &gx, &gy); })
-                .find("DistanceField.y"),
+  EXPECT_NE(message([&] {
+              (void)field.distance_gradient(0.0, INFINITY, &gx, &gy);
+            }).find("DistanceField.y"),
             std::string::npos);
-  EXPECT_NE(message([&] { (void)field.distance_gradient(0.0, 0.0, nullptr, &gy); })
-                .find("DistanceField.gradient"),
+  EXPECT_NE(message([&] {
+              (void)field.distance_gradient(0.0, 0.0, nullptr, &gy);
+            }).find("DistanceField.gradient"),
             std::string::npos);
 }
 
@@ -472,7 +474,7 @@ TEST(DistanceField, BilinearIsExactOnALinearField) {
   // interpolant reproduces x − x_0 and its gradient (1, 0) between the cell
   // centres, and clamps beyond them.
   const double res = 0.1, ox = -3.0, oy = 2.0;
-  Grid occ(geometry(50, 20, res, ox, oy), 0.0f);
+  Grid occ(test::geometry().with_cells(50, 20).with_resolution(res).with_origin(ox, oy), 0.0f);
   for (int j = 0; j < 20; ++j) occ(0, j) = 1.0f;
   DistanceField field;
   field.compute(occ.view(), false);
@@ -536,7 +538,7 @@ TEST(DistanceField, SignedFieldPointsOutOfObstacles) {
   // Inside a solid block the signed field's gradient points towards the
   // nearest free space (the cost h(d_safe − d) pushes control points out).
   const double res = 0.1;
-  Grid occ(geometry(40, 40, res), 0.0f);
+  Grid occ(test::geometry().with_cells(40, 40).with_resolution(res), 0.0f);
   for (int j = 10; j < 30; ++j)
     for (int i = 10; i < 30; ++i) occ(i, j) = 1.0f;
   DistanceField field;
@@ -549,7 +551,7 @@ TEST(DistanceField, SignedFieldPointsOutOfObstacles) {
 }
 
 TEST(DistanceField, OneCellWideGrid) {
-  Grid occ(geometry(1, 6, 0.5), 0.0f);
+  Grid occ(test::geometry().with_cells(1, 6).with_resolution(0.5), 0.0f);
   occ(0, 0) = 1.0f;
   DistanceField field;
   field.compute(occ.view(), false);

@@ -21,6 +21,7 @@
 #include "spot/occupancy.hpp"
 #include "tests/common/allocation_counter.hpp"
 #include "tests/common/targets.hpp"
+#include "tests/common/test_geometry.hpp"
 
 namespace spot {
 namespace {
@@ -32,16 +33,6 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 double logit(double p) { return std::log(p / (1.0 - p)); }
-
-GridGeometry geometry(int nx, int ny, double res = 0.1, double ox = 0.0, double oy = 0.0) {
-  GridGeometry g;
-  g.origin_x = ox;
-  g.origin_y = oy;
-  g.resolution = res;
-  g.nx = nx;
-  g.ny = ny;
-  return g;
-}
 
 // 160×90, HFOV 87°, square pixels.
 DepthIntrinsics intrinsics() {
@@ -76,7 +67,7 @@ CameraPose3D camera() {
 TEST(OccupancyMap, WallBecomesOccupiedFreeInFrontUnknownBehind) {
   const DepthIntrinsics in = intrinsics();
   const std::vector<float> depth = wall_image(in, 3.0f);
-  OccupancyMap map(geometry(80, 80));
+  OccupancyMap map(test::geometry().with_cells(80, 80));
   const OccupancyParams p = map.params();
   for (int frame = 1; frame <= 3; ++frame) {
     map.integrate_depth(depth.data(), in.width, in, camera());
@@ -112,13 +103,14 @@ TEST(OccupancyMap, WallBecomesOccupiedFreeInFrontUnknownBehind) {
 TEST(OccupancyMap, MissesAddLogitPMissPerFrame) {
   const DepthIntrinsics in = intrinsics();
   const std::vector<float> depth = wall_image(in, 3.0f);
-  OccupancyMap map(geometry(80, 80));
+  OccupancyMap map(test::geometry().with_cells(80, 80));
   const OccupancyParams p = map.params();
   ASSERT_GT(3 * logit(p.p_miss), logit(p.p_min));
   for (int frame = 1; frame <= 3; ++frame) {
     map.integrate_depth(depth.data(), in.width, in, camera());
     for (const int i : {15, 25, 35}) {
-      EXPECT_NEAR(map.log_odds()(i, 40), frame * logit(p.p_miss), 1e-5) << "frame " << frame << ", cell " << i;
+      EXPECT_NEAR(map.log_odds()(i, 40), frame * logit(p.p_miss), 1e-5)
+          << "frame " << frame << ", cell " << i;
       EXPECT_NEAR(map.occupancy_probability(i, 40),
                   1.0 / (1.0 + std::exp(-frame * logit(p.p_miss))), 1e-5);
     }
@@ -128,7 +120,7 @@ TEST(OccupancyMap, MissesAddLogitPMissPerFrame) {
 TEST(OccupancyMap, LogOddsStayClamped) {
   const DepthIntrinsics in = intrinsics();
   const std::vector<float> depth = wall_image(in, 3.0f);
-  OccupancyMap map(geometry(80, 80));
+  OccupancyMap map(test::geometry().with_cells(80, 80));
   const OccupancyParams p = map.params();
   for (int frame = 0; frame < 20; ++frame) {
     map.integrate_depth(depth.data(), in.width, in, camera());
@@ -148,7 +140,8 @@ TEST(OccupancyMap, RandomFramesKeepLogOddsInBoundsAndMatchReference) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   OccupancyParams params;
   params.max_range = 5.0;
-  OccupancyMap fast(geometry(61, 47, 0.1, -2.0, 1.0), params);
+  OccupancyMap fast(test::geometry().with_cells(61, 47).with_resolution(0.1).with_origin(-2.0, 1.0),
+                    params);
   OccupancyMap ref = fast;
   const double lo = logit(params.p_min), hi = logit(params.p_max);
   const int stride = in.width + 3;
@@ -197,7 +190,7 @@ TEST(OccupancyMap, ExcludedPixelsDoNotMarkHits) {
   const std::vector<float> depth = wall_image(in, 3.0f);
   // Everything excluded: nothing changes.
   {
-    OccupancyMap map(geometry(80, 80));
+    OccupancyMap map(test::geometry().with_cells(80, 80));
     const std::vector<std::uint8_t> all(static_cast<std::size_t>(in.width) * in.height, 1);
     for (int k = 0; k < 3; ++k) {
       map.integrate_depth(depth.data(), in.width, in, camera(), all.data());
@@ -208,7 +201,7 @@ TEST(OccupancyMap, ExcludedPixelsDoNotMarkHits) {
   // The central 20 columns (a pedestrian straight ahead) excluded: the wall
   // cell straight ahead gets no hit and the cells before it no miss, while
   // the rest of the wall is occupied.
-  OccupancyMap map(geometry(80, 80));
+  OccupancyMap map(test::geometry().with_cells(80, 80));
   std::vector<std::uint8_t> mask(static_cast<std::size_t>(in.width) * in.height, 0);
   for (int v = 0; v < in.height; ++v)
     for (int u = 70; u < 90; ++u) mask[static_cast<std::size_t>(v) * in.width + u] = 1;
@@ -228,7 +221,7 @@ TEST(OccupancyMap, PointsOutsideTheHeightBandAreIgnored) {
     OccupancyParams p;
     p.z_min = 5.0;
     p.z_max = 6.0;
-    OccupancyMap map(geometry(80, 80), p);
+    OccupancyMap map(test::geometry().with_cells(80, 80), p);
     const std::vector<float> depth = wall_image(in, 3.0f);
     map.integrate_depth(depth.data(), in.width, in, camera());
     for (int j = 0; j < 80; ++j)
@@ -247,7 +240,7 @@ TEST(OccupancyMap, PointsOutsideTheHeightBandAreIgnored) {
     }
   }
   ASSERT_GT(low_rows, 3);
-  OccupancyMap map(geometry(80, 80));
+  OccupancyMap map(test::geometry().with_cells(80, 80));
   for (int k = 0; k < 5; ++k) map.integrate_depth(depth.data(), in.width, in, camera());
   EXPECT_TRUE(map.is_occupied(40, 40));
   for (int j = 30; j <= 50; ++j) {
@@ -261,7 +254,7 @@ TEST(OccupancyMap, ReturnsBeyondMaxRangeCarveWithoutHit) {
   OccupancyParams p;
   p.max_range = 2.0;
   for (const float d : {3.0f, kInf}) {
-    OccupancyMap map(geometry(80, 80), p);
+    OccupancyMap map(test::geometry().with_cells(80, 80), p);
     const std::vector<float> depth = wall_image(in, d);
     for (int k = 0; k < 3; ++k) map.integrate_depth(depth.data(), in.width, in, camera());
     // Straight ahead: free up to 2 m (x = 3.05, i = 30), unknown beyond.
@@ -275,7 +268,7 @@ TEST(OccupancyMap, ReturnsBeyondMaxRangeCarveWithoutHit) {
 TEST(OccupancyMap, WindowShiftKeepsWorldAnchoredContent) {
   const DepthIntrinsics in = intrinsics();
   const std::vector<float> depth = wall_image(in, 3.0f);
-  OccupancyMap map(geometry(80, 80));
+  OccupancyMap map(test::geometry().with_cells(80, 80));
   for (int k = 0; k < 3; ++k) map.integrate_depth(depth.data(), in.width, in, camera());
   const OccupancyMap before = map;
   const WindowShift s{7, -5};
@@ -310,7 +303,7 @@ TEST(OccupancyMap, WindowShiftKeepsWorldAnchoredContent) {
 // frames per pose so that the returns become occupied.
 OccupancyMap random_map(int nx, int ny, double occupied_share, std::uint32_t seed,
                         const OccupancyParams& params = {}) {
-  OccupancyMap map(geometry(nx, ny), params);
+  OccupancyMap map(test::geometry().with_cells(nx, ny), params);
   const DepthIntrinsics in = intrinsics();
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -425,7 +418,8 @@ TEST(OccupancyMap, OneAndTwoThreadsBitIdentical) {
   std::vector<float> log1, log2;
   for (const int threads : {1, 2}) {
     with_threads(threads, [&] {
-      OccupancyMap map(geometry(400, 400, 0.1, -19.0, -16.0));
+      OccupancyMap map(
+          test::geometry().with_cells(400, 400).with_resolution(0.1).with_origin(-19.0, -16.0));
       for (int k = 0; k < 4; ++k) map.integrate_depth(depth.data(), in.width, in, camera());
       Grid out(map.geometry());
       map.inflate(out.view());
@@ -447,7 +441,8 @@ TEST(OccupancyMap, OneAndTwoThreadsBitIdentical) {
 TEST(OccupancyMap, NoAllocationOnceWarm) {
   const DepthIntrinsics in = intrinsics();
   const std::vector<float> depth = wall_image(in, 3.0f);
-  OccupancyMap map(geometry(400, 400, 0.1, -19.0, -16.0));
+  OccupancyMap map(
+      test::geometry().with_cells(400, 400).with_resolution(0.1).with_origin(-19.0, -16.0));
   Grid out(map.geometry());
   map.integrate_depth(depth.data(), in.width, in, camera());
   map.inflate(out.view());
@@ -495,14 +490,15 @@ TEST(OccupancyParams, BadValuesThrowNamingTheField) {
 
   OccupancyParams bad;
   bad.p_hit = 2.0;
-  EXPECT_THROW(OccupancyMap(geometry(10, 10), bad), InvalidArgument);
-  EXPECT_THROW(OccupancyMap(geometry(10, 10, -0.1)), InvalidArgument);
+  EXPECT_THROW(OccupancyMap(test::geometry().with_cells(10, 10), bad), InvalidArgument);
+  EXPECT_THROW(OccupancyMap(test::geometry().with_cells(10, 10).with_resolution(-0.1)),
+               InvalidArgument);
 }
 
 TEST(OccupancyMap, BadInputsThrow) {
   const DepthIntrinsics in = intrinsics();
   const std::vector<float> depth = wall_image(in, 3.0f);
-  OccupancyMap map(geometry(20, 20));
+  OccupancyMap map(test::geometry().with_cells(20, 20));
   const auto message = [](auto&& fn) {
     try {
       fn();
@@ -511,23 +507,27 @@ TEST(OccupancyMap, BadInputsThrow) {
     }
     return std::string("no throw");
   };
-  EXPECT_NE(message([&] { map.integrate_depth(nullptr, in.width, in, camera()); })
-                .find("OccupancyMap::integrate_depth.depth"),
+  EXPECT_NE(message([&] {
+              map.integrate_depth(nullptr, in.width, in, camera());
+            }).find("OccupancyMap::integrate_depth.depth"),
             std::string::npos);
-  EXPECT_NE(message([&] { map.integrate_depth_reference(depth.data(), 10, in, camera()); })
-                .find("OccupancyMap::integrate_depth_reference.row_stride"),
+  EXPECT_NE(message([&] {
+              map.integrate_depth_reference(depth.data(), 10, in, camera());
+            }).find("OccupancyMap::integrate_depth_reference.row_stride"),
             std::string::npos);
   DepthIntrinsics bad = in;
   bad.fx = 0.0;
-  EXPECT_NE(message([&] { map.integrate_depth(depth.data(), in.width, bad, camera()); })
-                .find("DepthIntrinsics.fx"),
+  EXPECT_NE(message([&] {
+              map.integrate_depth(depth.data(), in.width, bad, camera());
+            }).find("DepthIntrinsics.fx"),
             std::string::npos);
   CameraPose3D pose = camera();
   pose.yaw = std::nan("");
-  EXPECT_NE(message([&] { map.integrate_depth(depth.data(), in.width, in, pose); })
-                .find("CameraPose3D.yaw"),
+  EXPECT_NE(message([&] {
+              map.integrate_depth(depth.data(), in.width, in, pose);
+            }).find("CameraPose3D.yaw"),
             std::string::npos);
-  Grid wrong(geometry(21, 20));
+  Grid wrong(test::geometry().with_cells(21, 20));
   EXPECT_NE(message([&] { map.inflate(wrong.view()); }).find("OccupancyMap::inflate.out: nx"),
             std::string::npos);
   EXPECT_NE(message([&] { map.unknown_mask(wrong.view()); }).find("unknown_mask.out"),
@@ -535,9 +535,9 @@ TEST(OccupancyMap, BadInputsThrow) {
   EXPECT_NE(message([&] { map.recentre(std::nan(""), 0.0); }).find("recentre.x"),
             std::string::npos);
   // An empty map accepts frames and does nothing.
-  OccupancyMap empty(geometry(0, 0));
+  OccupancyMap empty(test::geometry().with_cells(0, 0));
   empty.integrate_depth(depth.data(), in.width, in, camera());
-  Grid none(geometry(0, 0));
+  Grid none(test::geometry().with_cells(0, 0));
   empty.inflate(none.view());
 }
 

@@ -19,6 +19,7 @@
 #include "spot/urgency.hpp"
 #include "tests/common/allocation_counter.hpp"
 #include "tests/common/targets.hpp"
+#include "tests/common/test_geometry.hpp"
 
 namespace spot {
 namespace {
@@ -72,15 +73,8 @@ std::vector<Scene> scenes(Eigen::Vector2d c) {
           {"drift 0.05 m/s", line(c, Eigen::Vector2d(0.05, 0.0))}};
 }
 
-GridGeometry geometry(int nx, int ny, double res, double ox = -3.0, double oy = 2.0) {
-  GridGeometry g;
-  g.nx = nx;
-  g.ny = ny;
-  g.resolution = res;
-  g.origin_x = ox;
-  g.origin_y = oy;
-  return g;
-}
+// The window most tests here use; a test names what it changes.
+const test::Geometry kWindow = test::geometry().with_origin(-3.0, 2.0);
 
 Eigen::Vector2d centre_of(const GridGeometry& g) {
   // Slightly off the cell centres, so no sample sits exactly on one.
@@ -245,7 +239,7 @@ TEST(PotentialUrgency, MatchesAdaptiveQuadratureWithin1e3) {
   const std::vector<Case> grids = kSanitized ? std::vector<Case>{{24, 0.5}, {32, 0.1}}
                                              : std::vector<Case>{{48, 0.25}, {64, 0.1}};
   for (const Case& c : grids) {
-    const GridGeometry g = geometry(c.n, c.n, c.res);
+    const GridGeometry g = kWindow.with_cells(c.n, c.n).with_resolution(c.res);
     const Grid uniform(g, kPrior);
     const Grid blocks = patchy(g, 4, 7u);
     for (const Scene& s : scenes(centre_of(g))) {
@@ -257,8 +251,8 @@ TEST(PotentialUrgency, MatchesAdaptiveQuadratureWithin1e3) {
         potential_urgency(mp->view(), s.trajectory, {}, out.view(), ws);
         const double err = relative_l1(out, ref);
         const char* kind = mp == &uniform ? "uniform" : "patchy";
-        std::printf("  %-15s %2d² at %.2f m, %-7s M_p: %3d nodes, rel. L1 %.2e\n",
-                    s.name.c_str(), c.n, c.res, kind, ws.stats().nodes, err);
+        std::printf("  %-15s %2d² at %.2f m, %-7s M_p: %3d nodes, rel. L1 %.2e\n", s.name.c_str(),
+                    c.n, c.res, kind, ws.stats().nodes, err);
         EXPECT_LE(err, 1e-3) << kind << " M_p, " << ws.stats().nodes << " nodes";
         EXPECT_GT(l1(ref), 0.0);
       }
@@ -276,7 +270,8 @@ TEST(PotentialUrgency, AdaptiveMatchesClosedFormWhenHovering) {
     const double u0 = dist * dist / (2 * s * 3.0), u1 = dist * dist / (2 * s * 0.1);
     const auto prim = [](double u) { return -(u + 1) * std::exp(-u); };
     const double exact = 2 * s / (std::numbers::pi * dist * dist * dist) * (prim(u1) - prim(u0));
-    const double got = potential_urgency_integral_adaptive(1.0 + dist * 0.6, -2.0 + dist * 0.8, tr, p);
+    const double got =
+        potential_urgency_integral_adaptive(1.0 + dist * 0.6, -2.0 + dist * 0.8, tr, p);
     EXPECT_NEAR(got, exact, 1e-7 * exact + 1e-14) << "d = " << dist;
   }
 }
@@ -285,7 +280,7 @@ TEST(PotentialUrgency, AdaptiveMatchesClosedFormWhenHovering) {
 // nodes and cut): rel. L1 ≤ 1e-5 and max-abs ≤ 1e-5 of the peak.
 TEST(PotentialUrgency, MatchesReferenceOnEveryTarget) {
   const int n = kSanitized ? 64 : 200;
-  const GridGeometry g = geometry(n, n, 0.1);
+  const GridGeometry g = kWindow.with_cells(n, n).with_resolution(0.1);
   const Grid uniform(g, kPrior);
   const Grid blocks = patchy(g, 7, 3u);
   const auto sc = scenes(centre_of(g));
@@ -307,7 +302,8 @@ TEST(PotentialUrgency, OddSizesMatchReference) {
   const std::vector<std::pair<int, int>> sizes = {{1, 1},  {3, 2},  {15, 5}, {16, 3},
                                                   {17, 4}, {33, 7}, {31, 9}, {7, 40}};
   for (auto [nx, ny] : sizes) {
-    const GridGeometry g = geometry(nx, ny, 0.2, -0.5 * nx * 0.2, -0.5 * ny * 0.2);
+    const GridGeometry g = kWindow.with_cells(nx, ny).with_resolution(0.2).with_origin(
+        -0.5 * nx * 0.2, -0.5 * ny * 0.2);
     // M_p in caller memory with stride nx (no padding), random values.
     std::vector<float> mp(static_cast<std::size_t>(nx) * ny), out(mp.size(), -1.0f);
     std::mt19937 rng(nx * 100 + ny);
@@ -336,7 +332,7 @@ TEST(PotentialUrgency, OddSizesMatchReference) {
 
 // An explicit node count and a discount go through the same nodes in both.
 TEST(PotentialUrgency, ExplicitNodesMatchReference) {
-  const GridGeometry g = geometry(50, 46, 0.1);
+  const GridGeometry g = kWindow.with_cells(50, 46).with_resolution(0.1);
   const Grid mp = patchy(g, 5, 8u);
   const UniformBSpline tr = turn(centre_of(g) - Eigen::Vector2d(1.0, 1.0));
   for (int nodes : {4, 16, 100}) {
@@ -356,7 +352,7 @@ TEST(PotentialUrgency, ExplicitNodesMatchReference) {
 // Hovering exactly over a cell centre: ‖τ − p‖ = 0 there at every node, where
 // J_vel = 0; the map stays finite and the kernels agree.
 TEST(PotentialUrgency, HoverOverCellCentreIsFinite) {
-  const GridGeometry g = geometry(31, 31, 0.1, 0.0, 0.0);
+  const GridGeometry g = kWindow.with_cells(31, 31).with_resolution(0.1).with_origin(0.0, 0.0);
   const Grid mp(g, kPrior);
   const UniformBSpline tr = line({g.cell_centre_x(15), g.cell_centre_y(15)}, {0, 0});
   const Grid out = fast(mp, tr), ref = reference(mp, tr);
@@ -369,7 +365,7 @@ TEST(PotentialUrgency, HoverOverCellCentreIsFinite) {
 
 // ---------------------------------------------------------------- properties
 TEST(PotentialUrgency, ZeroBeliefGivesZeroMap) {
-  const GridGeometry g = geometry(37, 21, 0.1);
+  const GridGeometry g = kWindow.with_cells(37, 21).with_resolution(0.1);
   const Grid zero(g, 0.0f);
   const UniformBSpline tr = line(centre_of(g), {2, 0});
   for (const Grid& out : {fast(zero, tr), reference(zero, tr), adaptive(zero, tr)}) {
@@ -383,7 +379,7 @@ TEST(PotentialUrgency, ZeroBeliefGivesZeroMap) {
 }
 
 TEST(PotentialUrgency, OutputPositiveOnlyWhereBeliefPositive) {
-  const GridGeometry g = geometry(90, 70, 0.1);
+  const GridGeometry g = kWindow.with_cells(90, 70).with_resolution(0.1);
   const Grid mp = patchy(g, 5, 11u);
   const Grid out = fast(mp, turn(centre_of(g) - Eigen::Vector2d(1.5, 1.2)));
   int positive = 0;
@@ -406,7 +402,7 @@ TEST(PotentialUrgency, OutputPositiveOnlyWhereBeliefPositive) {
 }
 
 TEST(PotentialUrgency, SkipThresholdZeroesLowBelief) {
-  const GridGeometry g = geometry(40, 40, 0.1);
+  const GridGeometry g = kWindow.with_cells(40, 40).with_resolution(0.1);
   Grid mp(g, kPrior);
   for (int i = 0; i < 40; ++i) mp(i, 20) = 1e-4f;
   UrgencyParams p;
@@ -421,7 +417,7 @@ TEST(PotentialUrgency, SkipThresholdZeroesLowBelief) {
 }
 
 TEST(PotentialUrgency, TranslationInvariant) {
-  const GridGeometry g = geometry(77, 53, 0.1, -3.0, 2.0);
+  const GridGeometry g = kWindow.with_cells(77, 53).with_resolution(0.1).with_origin(-3.0, 2.0);
   GridGeometry moved = g;
   const Eigen::Vector2d shift(123.4, -56.7);
   moved.origin_x += shift.x();
@@ -439,7 +435,7 @@ TEST(PotentialUrgency, TranslationInvariant) {
 }
 
 TEST(PotentialUrgency, OneAndTwoThreadsBitIdentical) {
-  const GridGeometry g = geometry(150, 131, 0.1);
+  const GridGeometry g = kWindow.with_cells(150, 131).with_resolution(0.1);
   const Grid mp = patchy(g, 9, 2u);
   const UniformBSpline tr = turn(centre_of(g) - Eigen::Vector2d(1.5, 1.2));
   Grid one(g), two(g);
@@ -450,7 +446,7 @@ TEST(PotentialUrgency, OneAndTwoThreadsBitIdentical) {
 }
 
 TEST(PotentialUrgency, InPlaceEqualsOutOfPlace) {
-  const GridGeometry g = geometry(45, 38, 0.1);
+  const GridGeometry g = kWindow.with_cells(45, 38).with_resolution(0.1);
   Grid mp = patchy(g, 3, 9u);
   const UniformBSpline tr = line(centre_of(g), {1.0, 1.0});
   const Grid expected = fast(mp, tr), expected_ref = reference(mp, tr);
@@ -464,7 +460,7 @@ TEST(PotentialUrgency, InPlaceEqualsOutOfPlace) {
 }
 
 TEST(PotentialUrgency, DiscountLowersUrgencyAndMatchesReference) {
-  const GridGeometry g = geometry(60, 60, 0.1);
+  const GridGeometry g = kWindow.with_cells(60, 60).with_resolution(0.1);
   const Grid mp(g, kPrior);
   const UniformBSpline tr = line(centre_of(g), {2, 0});
   UrgencyParams p;
@@ -489,7 +485,7 @@ TEST(PotentialUrgency, ReusedWorkspaceMatchesAFreshOne) {
     int nodes;        // UrgencyParams::nodes (0: automatic)
     double discount;  // UrgencyParams::discount_time
   };
-  const Call calls[] = {{40, 2, 0, 0.0}, {90, 0, 0, 0.0}, {40, 1, 0, 0.0},  {90, 2, 0, 0.0},
+  const Call calls[] = {{40, 2, 0, 0.0},  {90, 0, 0, 0.0}, {40, 1, 0, 0.0}, {90, 2, 0, 0.0},
                         {23, 0, 11, 0.0}, {90, 1, 0, 1.5}, {40, 3, 0, 0.0}, {40, 0, 0, 0.0}};
   struct Case {
     std::string name;
@@ -500,7 +496,7 @@ TEST(PotentialUrgency, ReusedWorkspaceMatchesAFreshOne) {
   std::vector<Case> cases;
   unsigned seed = 50;
   for (const Call& c : calls) {
-    const GridGeometry g = geometry(c.n, c.n, 0.1);
+    const GridGeometry g = kWindow.with_cells(c.n, c.n).with_resolution(0.1);
     const Scene s = scenes(centre_of(g))[static_cast<std::size_t>(c.scene)];
     UrgencyParams p;
     p.nodes = c.nodes;
@@ -528,7 +524,7 @@ TEST(PotentialUrgency, ReusedWorkspaceMatchesAFreshOne) {
 }
 
 TEST(PotentialUrgency, RepeatedCallsDoNotAllocate) {
-  const GridGeometry g = geometry(120, 100, 0.1);
+  const GridGeometry g = kWindow.with_cells(120, 100).with_resolution(0.1);
   const Grid mp = patchy(g, 8, 4u);
   const UniformBSpline tr = turn(centre_of(g));
   Grid out(g);
@@ -540,7 +536,7 @@ TEST(PotentialUrgency, RepeatedCallsDoNotAllocate) {
 }
 
 TEST(PotentialUrgency, StatsCountTheWork) {
-  const GridGeometry g = geometry(400, 400, 0.1);
+  const GridGeometry g = kWindow.with_cells(400, 400).with_resolution(0.1);
   const Grid mp(g, kPrior);
   Grid out(g);
   PotentialUrgency ws;
@@ -562,12 +558,12 @@ TEST(PotentialUrgency, StatsCountTheWork) {
 
 // ---------------------------------------------------------------- bad inputs
 TEST(PotentialUrgency, BadInputsThrowNamingTheField) {
-  const GridGeometry g = geometry(20, 20, 0.1);
+  const GridGeometry g = kWindow.with_cells(20, 20).with_resolution(0.1);
   const Grid mp(g, kPrior);
   const UniformBSpline tr = line(centre_of(g), {1, 0});
   PotentialUrgency ws;
-  const auto all = [&](ConstGridView m, const UniformBSpline& t, const UrgencyParams& p,
-                       GridView o, const std::string& field) {
+  const auto all = [&](ConstGridView m, const UniformBSpline& t, const UrgencyParams& p, GridView o,
+                       const std::string& field) {
     expect_throws_naming([&] { potential_urgency(m, t, p, o, ws); }, field);
     expect_throws_naming([&] { potential_urgency_reference(m, t, p, o); }, field);
     expect_throws_naming([&] { potential_urgency_adaptive(m, t, p, o); }, field);
@@ -583,14 +579,14 @@ TEST(PotentialUrgency, BadInputsThrowNamingTheField) {
   all(mp.view(), tr, p, out.view(), "t_min");
   all(mp.view(), UniformBSpline(), {}, out.view(), "trajectory");
   // Empty and mismatched grids.
-  const Grid empty(geometry(0, 0, 0.1));
-  Grid empty_out(geometry(0, 0, 0.1));
+  const Grid empty(kWindow.with_cells(0, 0).with_resolution(0.1));
+  Grid empty_out(kWindow.with_cells(0, 0).with_resolution(0.1));
   all(empty.view(), tr, {}, empty_out.view(), "potential_belief");
-  Grid other(geometry(21, 20, 0.1));
+  Grid other(kWindow.with_cells(21, 20).with_resolution(0.1));
   all(mp.view(), tr, {}, other.view(), "out");
   // Negative, NaN and infinite M_p name the cell; `out` stays untouched.
-  for (float v : {-0.1f, std::numeric_limits<float>::quiet_NaN(),
-                  std::numeric_limits<float>::infinity()}) {
+  for (float v :
+       {-0.1f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
     Grid bad = mp;
     bad(17, 5) = v;
     Grid o(g, 7.0f);
@@ -607,8 +603,7 @@ TEST(PotentialUrgency, BadInputsThrowNamingTheField) {
   o.rtol = 0;
   expect_throws_naming([&] { potential_urgency_adaptive(mp.view(), tr, {}, out.view(), o); },
                        "rtol");
-  expect_throws_naming(
-      [&] { potential_urgency_integral_adaptive(std::nan(""), 0, tr, {}); }, "x");
+  expect_throws_naming([&] { potential_urgency_integral_adaptive(std::nan(""), 0, tr, {}); }, "x");
 }
 
 // Not a check: prints the error against the adaptive reference for a range
@@ -616,7 +611,7 @@ TEST(PotentialUrgency, BadInputsThrowNamingTheField) {
 TEST(PotentialUrgency, DISABLED_NodeConvergenceTable) {
   for (double res : {0.25, 0.1}) {
     const int n = res > 0.2 ? 48 : 64;
-    const GridGeometry g = geometry(n, n, res);
+    const GridGeometry g = kWindow.with_cells(n, n).with_resolution(res);
     const Grid mp(g, kPrior);
     auto cases = scenes(centre_of(g));
     cases.push_back({"line 5 m/s", line(centre_of(g) - Eigen::Vector2d(4.0, 3.0), {4.0, 3.0})});

@@ -21,6 +21,7 @@
 #include "spot/error.hpp"
 #include "tests/common/allocation_counter.hpp"
 #include "tests/common/targets.hpp"
+#include "tests/common/test_geometry.hpp"
 
 namespace spot {
 namespace {
@@ -29,15 +30,8 @@ constexpr double kPi = std::numbers::pi;
 using Centre = std::array<double, 2>;
 using Field = std::function<double(double, double)>;
 
-GridGeometry geometry(int nx, int ny, double res = 0.1, double ox = -20.0, double oy = -20.0) {
-  GridGeometry g;
-  g.origin_x = ox;
-  g.origin_y = oy;
-  g.resolution = res;
-  g.nx = nx;
-  g.ny = ny;
-  return g;
-}
+// The window most tests here use; a test names what it changes.
+const test::Geometry kWindow = test::geometry().with_origin(-20.0, -20.0);
 
 // Cell values f(cell centre).
 Grid sample(const GridGeometry& g, const Field& f) {
@@ -249,19 +243,19 @@ TEST(DiskIntegrator, BadInputsThrow) {
   expect_throw_naming([&] { integ.contour_gradient(0, 0); }, "set_field");
   expect_throw_naming([&] { integ.set_params(DiskParams{}); }, "set_field");
 
-  Grid empty(geometry(0, 5));
+  Grid empty(kWindow.with_cells(0, 5));
   expect_throw_naming([&] { integ.set_field(empty.cview()); }, "empty");
-  Grid bad(geometry(8, 8), 1.0f);
+  Grid bad(kWindow.with_cells(8, 8), 1.0f);
   bad(3, 5) = std::nanf("");
   expect_throw_naming([&] { integ.set_field(bad.cview()); }, "finite");
   bad(3, 5) = INFINITY;
   expect_throw_naming([&] { integ.set_field(bad.cview()); }, "finite");
   EXPECT_FALSE(integ.has_field());
-  Grid fine(geometry(8, 8, 1e-5), 1.0f);
+  Grid fine(kWindow.with_cells(8, 8).with_resolution(1e-5), 1.0f);
   expect_throw_naming([&] { integ.set_field(fine.cview()); }, "DiskParams.radius");
   DiskParams bad_params;
   bad_params.radius = -2;
-  Grid ok(geometry(8, 8), 1.0f);
+  Grid ok(kWindow.with_cells(8, 8), 1.0f);
   expect_throw_naming([&] { integ.set_field(ok.cview(), bad_params); }, "DiskParams.radius");
 
   integ.set_field(ok.cview());
@@ -290,7 +284,7 @@ TEST(DiskIntegrator, BadInputsThrow) {
 }
 
 TEST(DiskIntegrator, EmptyAndPartialOutputs) {
-  const GridGeometry g = geometry(64, 48, 0.1, -3.2, -2.4);
+  const GridGeometry g = kWindow.with_cells(64, 48).with_resolution(0.1).with_origin(-3.2, -2.4);
   const Grid field = sample(g, smooth_field());
   DiskParams p;
   p.radius = 1.1;
@@ -319,7 +313,8 @@ TEST(DiskIntegrator, EmptyAndPartialOutputs) {
 // (the band areas are exact), including radii below one cell and centres on
 // cell corners; (R2) is 0.
 TEST(DiskRegion, ConstantFieldIsExact) {
-  const GridGeometry g = geometry(300, 300, 0.1, -15.0, -15.0);
+  const GridGeometry g =
+      kWindow.with_cells(300, 300).with_resolution(0.1).with_origin(-15.0, -15.0);
   const Grid field(g, 0.75f);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> pos(-3.0, 3.0);
@@ -351,7 +346,7 @@ TEST(DiskRegion, ConstantFieldIsExact) {
 // (R1) integrates the cell-sampled (piecewise-constant) field: measured
 // relative error <= 1.8e-5 at r = 0.37 m, 1.3e-6 at 2 m; tolerance 4e-5.
 TEST(DiskRegion, LinearFieldAnalytic) {
-  const GridGeometry g = geometry(400, 400);
+  const GridGeometry g = kWindow.with_cells(400, 400);
   const double a = 3.0, b = 0.05, c = -0.07;
   const Grid field = sample(g, [&](double x, double y) { return a + b * x + c * y; });
   std::mt19937 rng(5);
@@ -386,7 +381,7 @@ TEST(DiskRegion, LinearFieldAnalytic) {
 // relative errors: value <= 1.6e-4, gradient <= 7.1e-4 (cell sampling and
 // bilinear interpolation, O(res²/σ²)). Tolerances 1e-3 and 1.5e-3.
 TEST(DiskRegion, GaussianFieldAnalytic) {
-  const GridGeometry g = geometry(400, 400);
+  const GridGeometry g = kWindow.with_cells(400, 400);
   const Field f = gaussian(0.3, -0.7, 2.0);
   const Grid field = sample(g, f);
   DiskIntegrator integ;
@@ -417,7 +412,7 @@ TEST(DiskRegion, GaussianFieldAnalytic) {
 // (mean level ~1.5, small |∇| at places) |FD − R2| <= 7e-5·∮|U|ds.
 // Tolerance: 1.5e-3·|∇| + 1e-4·∮|U|ds.
 TEST(DiskRegion, GradientMatchesFiniteDifferences) {
-  const GridGeometry g = geometry(400, 400);
+  const GridGeometry g = kWindow.with_cells(400, 400);
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> pos(-8.0, 8.0);
   for (const Field& f : {gaussian(0.3, -0.7, 2.0), smooth_field()}) {
@@ -458,7 +453,8 @@ TEST(DiskRegion, MatchesReferencesOnEveryTarget) {
       {17, 15, 0.1, 0.0, 0.0, 0.8},    {33, 31, 0.2, -3.3, -3.1, 6.0},
       {120, 90, 0.1, -6.0, -4.5, 6.0}, {401, 399, 0.1, -20.05, -19.95, 6.0}};
   for (const Case& cs : cases) {
-    const GridGeometry g = geometry(cs.nx, cs.ny, cs.res, cs.ox, cs.oy);
+    const GridGeometry g =
+        kWindow.with_cells(cs.nx, cs.ny).with_resolution(cs.res).with_origin(cs.ox, cs.oy);
     SCOPED_TRACE(std::to_string(cs.nx) + "x" + std::to_string(cs.ny) + " r " +
                  std::to_string(cs.radius));
     for (int kind = 0; kind < 2; ++kind) {
@@ -521,7 +517,7 @@ TEST(DiskRegion, MatchesReferencesOnEveryTarget) {
 // differences (the field jumps to 0 at the edge, which the contour resolves
 // to one point spacing; measured FD error <= 4.8e-3 of |∇|, tolerance 1e-2).
 TEST(DiskRegion, DisksLeavingTheWindow) {
-  const GridGeometry g = geometry(160, 120, 0.1, -8.0, -6.0);
+  const GridGeometry g = kWindow.with_cells(160, 120).with_resolution(0.1).with_origin(-8.0, -6.0);
   const Grid field = sample(g, smooth_field());
   DiskIntegrator integ;
   integ.set_field(field.cview(), DiskParams{});
@@ -573,7 +569,8 @@ TEST(DiskRegion, DisksLeavingTheWindow) {
 // it) the value changes by at most its Lipschitz bound 4 r·max|U|·|Δc|
 // (|∂V/∂cx| = |Σ_bands η (U(chord end) − U(other end))| <= 2·max|U|·Σ η, Σ η = 2r).
 TEST(DiskRegion, ContinuousAcrossCellBoundaries) {
-  const GridGeometry g = geometry(200, 200, 0.1, -10.0, -10.0);
+  const GridGeometry g =
+      kWindow.with_cells(200, 200).with_resolution(0.1).with_origin(-10.0, -10.0);
   const Grid field = noise_grid(g, 3);
   const double umax = max_abs(field.cview());
   for (double r : {0.04, 0.3, 6.0}) {
@@ -604,7 +601,7 @@ TEST(DiskRegion, ContinuousAcrossCellBoundaries) {
 // its own cells: (R1) is then exact (band areas are exact), also when it
 // straddles a row boundary.
 TEST(DiskRegion, RadiusSmallerThanACell) {
-  const GridGeometry g = geometry(20, 20, 0.1, 0.0, 0.0);
+  const GridGeometry g = kWindow.with_cells(20, 20).with_resolution(0.1).with_origin(0.0, 0.0);
   const Grid field = noise_grid(g, 9);
   DiskParams p;
   p.radius = 0.03;
@@ -626,7 +623,7 @@ TEST(DiskRegion, RadiusSmallerThanACell) {
 }
 
 TEST(DiskRegion, ExplicitContourPoints) {
-  const GridGeometry g = geometry(100, 100, 0.1, -5.0, -5.0);
+  const GridGeometry g = kWindow.with_cells(100, 100).with_resolution(0.1).with_origin(-5.0, -5.0);
   const Grid field = sample(g, smooth_field());
   DiskParams p;
   p.radius = 2.0;
@@ -647,8 +644,10 @@ TEST(DiskRegion, ExplicitContourPoints) {
 // Reuse: set_field with another grid, and set_params, give what a fresh
 // integrator gives.
 TEST(DiskIntegrator, ReuseMatchesFresh) {
-  const Grid big = sample(geometry(300, 280, 0.1, -15.0, -14.0), smooth_field());
-  const Grid small = noise_grid(geometry(50, 70, 0.2, -5.0, -7.0), 4);
+  const Grid big = sample(
+      kWindow.with_cells(300, 280).with_resolution(0.1).with_origin(-15.0, -14.0), smooth_field());
+  const Grid small =
+      noise_grid(kWindow.with_cells(50, 70).with_resolution(0.2).with_origin(-5.0, -7.0), 4);
   DiskParams p1, p2;
   p2.radius = 2.5;
   DiskIntegrator reused;
@@ -666,7 +665,7 @@ TEST(DiskIntegrator, ReuseMatchesFresh) {
 
 // Results do not depend on the thread count (each centre is one thread's).
 TEST(DiskIntegrator, ThreadCountIndependent) {
-  const Grid field = sample(geometry(400, 400), smooth_field());
+  const Grid field = sample(kWindow.with_cells(400, 400), smooth_field());
   DiskIntegrator integ;
   integ.set_field(field.cview(), DiskParams{});
   std::vector<Centre> centres;
@@ -692,8 +691,9 @@ TEST(DiskIntegrator, ThreadCountIndependent) {
 // Steady state allocates nothing: set_field on a grid no larger than before,
 // set_params with no more contour points, and evaluate.
 TEST(DiskIntegrator, NoAllocationsInSteadyState) {
-  const Grid big = sample(geometry(400, 400), smooth_field());
-  const Grid small = sample(geometry(300, 200, 0.1, -15.0, -10.0), smooth_field());
+  const Grid big = sample(kWindow.with_cells(400, 400), smooth_field());
+  const Grid small = sample(
+      kWindow.with_cells(300, 200).with_resolution(0.1).with_origin(-15.0, -10.0), smooth_field());
   std::vector<Centre> centres;
   for (int k = 0; k < 20; ++k) centres.push_back({-3.0 + 0.4 * k, 0.5 * std::sin(0.3 * k)});
   std::vector<double> values(20);
@@ -720,7 +720,7 @@ TEST(DiskIntegrator, NoAllocationsInSteadyState) {
 
 // A field on the 400² window, its integrator and a lattice of spacing h.
 struct LatticeScene {
-  GridGeometry g = geometry(400, 400);
+  GridGeometry g = kWindow.with_cells(400, 400);
   Grid field;
   DiskIntegrator integ;
   DiskLattice lattice;
@@ -736,7 +736,8 @@ TEST(DiskLattice, ExactAtNodes) {
   const GridGeometry& g = scene.g;
   const DiskIntegrator& integ = scene.integ;
   DiskLattice& lattice = scene.lattice;
-  for (const auto& [k, l] : {std::pair{40, 60}, std::pair{100, 100}, std::pair{0, 0}, std::pair{199, 3}}) {
+  for (const auto& [k, l] :
+       {std::pair{40, 60}, std::pair{100, 100}, std::pair{0, 0}, std::pair{199, 3}}) {
     const double x = g.origin_x + 0.2 * k, y = g.origin_y + 0.2 * l;
     double gx = 0.0, gy = 0.0;
     const double f = lattice.query(x, y, &gx, &gy);
@@ -761,8 +762,12 @@ TEST(DiskLattice, GradientIsTheDerivativeOfTheValueAndContinuous) {
     const double x = pos(rng), y = pos(rng);
     double gx = 0.0, gy = 0.0, unused = 0.0;
     lattice.query(x, y, &gx, &gy);
-    const double fdx = (lattice.query(x + step, y, &unused, &unused) - lattice.query(x - step, y, &unused, &unused)) / (2 * step);
-    const double fdy = (lattice.query(x, y + step, &unused, &unused) - lattice.query(x, y - step, &unused, &unused)) / (2 * step);
+    const double fdx = (lattice.query(x + step, y, &unused, &unused) -
+                        lattice.query(x - step, y, &unused, &unused)) /
+                       (2 * step);
+    const double fdy = (lattice.query(x, y + step, &unused, &unused) -
+                        lattice.query(x, y - step, &unused, &unused)) /
+                       (2 * step);
     const double scale = std::max(1.0, std::hypot(gx, gy));
     EXPECT_NEAR(gx, fdx, 1e-5 * scale) << x << " " << y;
     EXPECT_NEAR(gy, fdy, 1e-5 * scale) << x << " " << y;
@@ -798,14 +803,16 @@ TEST(DiskLattice, CloseToTheExactSumsBetweenNodes) {
   std::uniform_real_distribution<double> pos(-9.0, 9.0);
   const double peak = integ.disk_value(0.3, -0.7);
   double max_grad = 0.0;
-  for (int k = 0; k < 200; ++k) max_grad = std::max(max_grad, norm(integ.contour_gradient(pos(rng), pos(rng))));
+  for (int k = 0; k < 200; ++k)
+    max_grad = std::max(max_grad, norm(integ.contour_gradient(pos(rng), pos(rng))));
   double worst_value = 0.0, worst_grad = 0.0;
   for (int k = 0; k < 300; ++k) {
     const double x = pos(rng), y = pos(rng);
     double gx = 0.0, gy = 0.0;
     const double f = lattice.query(x, y, &gx, &gy);
     worst_value = std::max(worst_value, std::abs(f - integ.disk_value(x, y)) / peak);
-    worst_grad = std::max(worst_grad, norm(diff({gx, gy}, integ.contour_gradient(x, y))) / max_grad);
+    worst_grad =
+        std::max(worst_grad, norm(diff({gx, gy}, integ.contour_gradient(x, y))) / max_grad);
   }
   EXPECT_LE(worst_value, 5e-5);
   EXPECT_LE(worst_grad, 6e-3);
@@ -815,7 +822,7 @@ TEST(DiskLattice, CloseToTheExactSumsBetweenNodes) {
 
 // Beyond the window the lattice answers with the integrator itself.
 TEST(DiskLattice, OutsideTheWindowIsExact) {
-  const GridGeometry g = geometry(200, 200);
+  const GridGeometry g = kWindow.with_cells(200, 200);
   const Grid field = sample(g, smooth_field());
   DiskIntegrator integ;
   integ.set_field(field.cview());
@@ -834,7 +841,7 @@ TEST(DiskLattice, OutsideTheWindowIsExact) {
 
 // reset() forgets the nodes: after a new field, queries see the new field.
 TEST(DiskLattice, ResetForgetsNodesAndAllocatesOnce) {
-  const GridGeometry g = geometry(400, 400);
+  const GridGeometry g = kWindow.with_cells(400, 400);
   const Grid a = sample(g, gaussian(0.0, 0.0, 2.0));
   const Grid b = sample(g, gaussian(3.0, 1.0, 1.0, 2.0));
   DiskIntegrator integ;
@@ -860,9 +867,9 @@ TEST(DiskLattice, BadInputsThrow) {
   DiskIntegrator integ;
   DiskLattice lattice;
   double gx = 0.0, gy = 0.0;
-  EXPECT_THROW(lattice.reset(integ, 0.2), InvalidArgument);  // no field
+  EXPECT_THROW(lattice.reset(integ, 0.2), InvalidArgument);          // no field
   EXPECT_THROW(lattice.query(0.0, 0.0, &gx, &gy), InvalidArgument);  // not reset
-  const Grid field = sample(geometry(100, 100), smooth_field());
+  const Grid field = sample(kWindow.with_cells(100, 100), smooth_field());
   integ.set_field(field.cview());
   for (const double h : {0.0, 0.01, -1.0, 7.0, std::nan("")}) {
     try {

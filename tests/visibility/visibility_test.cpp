@@ -18,22 +18,13 @@
 #include "spot/error.hpp"
 #include "spot/visibility.hpp"
 #include "tests/common/targets.hpp"
+#include "tests/common/test_geometry.hpp"
 
 namespace spot {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-GridGeometry geometry(int nx, int ny, double res = 0.1, double ox = 0.0, double oy = 0.0) {
-  GridGeometry g;
-  g.nx = nx;
-  g.ny = ny;
-  g.resolution = res;
-  g.origin_x = ox;
-  g.origin_y = oy;
-  return g;
-}
 
 // A grid of distinct values in (0, 1) so that "unchanged" is observable.
 Grid patterned(const GridGeometry& g, unsigned seed) {
@@ -117,12 +108,15 @@ struct Case {
 
 Case random_case(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  static const int sizes[][2] = {{0, 0}, {1, 1},  {17, 5},  {1, 33},  {33, 1},
+  static const int sizes[][2] = {{0, 0}, {1, 1},   {17, 5},  {1, 33},   {33, 1},
                                  {0, 7}, {15, 17}, {64, 48}, {121, 97}, {200, 150}};
   Case c;
   const auto& s = sizes[rng() % (sizeof sizes / sizeof sizes[0])];
   const double res = std::array<double, 4>{0.1, 0.05, 0.37, 0.013}[rng() % 4];
-  c.g = geometry(s[0], s[1], res, -5.0 + 10.0 * u(rng), -5.0 + 10.0 * u(rng));
+  c.g = test::geometry()
+            .with_cells(s[0], s[1])
+            .with_resolution(res)
+            .with_origin(-5.0 + 10.0 * u(rng), -5.0 + 10.0 * u(rng));
   c.fov.hfov_deg = u(rng) < 0.2 ? 179.9 : 1.0 + 178.0 * u(rng);
   c.fov.range_min = u(rng) < 0.3 ? 0.0 : 0.5 * u(rng) * s[0] * res;
   c.fov.range_max = c.fov.range_min + 0.01 + u(rng) * 0.8 * std::max(s[0], s[1]) * res;
@@ -180,9 +174,8 @@ TEST(Visibility, ReferenceMatchesAtan2OracleAwayFromBoundaries) {
   for (int k = 0; k < 200; ++k) {
     const Case c = random_case(rng);
     SCOPED_TRACE("case " + std::to_string(k));
-    EXPECT_EQ(oracle_mismatches(mask_ref(c.g, c.camera, c.fov, c.ranges), c.camera, c.fov,
-                                c.ranges),
-              0);
+    EXPECT_EQ(
+        oracle_mismatches(mask_ref(c.g, c.camera, c.fov, c.ranges), c.camera, c.fov, c.ranges), 0);
   }
 }
 
@@ -196,7 +189,8 @@ TEST(Visibility, SpansAreTheMarkedCells) {
     int last_row = -1, last_end = -1;
     for (const VisibleSpan& s : spans) {
       ASSERT_LT(s.begin, s.end);
-      ASSERT_TRUE(s.row > last_row || (s.row == last_row && s.begin > last_end));  // maximal, sorted
+      ASSERT_TRUE(s.row > last_row ||
+                  (s.row == last_row && s.begin > last_end));  // maximal, sorted
       for (int i = s.begin; i < s.end; ++i) from_spans(i, s.row) = 1.0f;
       last_row = s.row;
       last_end = s.end;
@@ -210,7 +204,8 @@ TEST(Visibility, SpansAreTheMarkedCells) {
 // exactly through rows/columns/diagonals of cell centres.
 TEST(Visibility, EdgesThroughCellCentres) {
   // Exact binary fractions: cell (20, 20) is centred exactly on the camera.
-  const GridGeometry g = geometry(41, 41, 0.125, -2.5625, -2.5625);
+  const GridGeometry g =
+      test::geometry().with_cells(41, 41).with_resolution(0.125).with_origin(-2.5625, -2.5625);
   for (double yaw : {0.0, kPi / 2, kPi, -kPi, -kPi / 2, kPi / 4, -3 * kPi / 4}) {
     for (int n : {1, 2, 4, 8, 9, 90}) {
       for (double hfov : {90.0, 60.0, 87.0, 45.0}) {
@@ -233,7 +228,8 @@ TEST(Visibility, EdgesThroughCellCentres) {
 // Narrow bins: just above the SIMD guess's limit (1e-4 rad) and below it
 // (the scalar row walk), with many bins and occluders.
 TEST(Visibility, NarrowBinsAtAndBelowTheSimdGuessLimit) {
-  const GridGeometry g = geometry(301, 301, 0.01, -1.505, -1.505);
+  const GridGeometry g =
+      test::geometry().with_cells(301, 301).with_resolution(0.01).with_origin(-1.505, -1.505);
   std::mt19937 rng(13);
   for (double hfov : {11.8, 11.4, 5.0, 0.5}) {  // 2048 bins: 1.006e-4, 9.7e-5, ... rad
     FovParams f;
@@ -259,7 +255,8 @@ TEST(Visibility, NarrowBinsAtAndBelowTheSimdGuessLimit) {
 // of 5°/2048 (below the guess's limit: the scalar row walk), on every target
 // and in the reference, each checked against the rule itself.
 TEST(Visibility, CellOnBinEdgeBelongsToCounterClockwiseBin) {
-  const GridGeometry g = geometry(41, 41, 0.125, -2.5625, -2.5625);  // cell (20, 20) at 0
+  const GridGeometry g = test::geometry().with_cells(41, 41).with_resolution(0.125).with_origin(
+      -2.5625, -2.5625);  // cell (20, 20) at 0
   for (const auto& [hfov, n] : {std::pair{90.0, 2}, std::pair{5.0, 2048}}) {
     SCOPED_TRACE(std::to_string(n) + " bins");
     FovParams f;
@@ -292,7 +289,8 @@ TEST(Visibility, CellOnBinEdgeBelongsToCounterClockwiseBin) {
 // puts e_0, resp. e_n, exactly on +x (a power-of-two bin count keeps
 // a_n = a_0 + n·hfov/n exact). Every target and the reference.
 TEST(Visibility, CellOnFovEdgeIsInsideOnlyOnTheClockwiseEdge) {
-  const GridGeometry g = geometry(41, 41, 0.125, -2.5625, -2.5625);  // cell (20, 20) at 0
+  const GridGeometry g = test::geometry().with_cells(41, 41).with_resolution(0.125).with_origin(
+      -2.5625, -2.5625);  // cell (20, 20) at 0
   for (const auto& [hfov_deg, n] : {std::pair{90.0, 4}, std::pair{60.0, 1}, std::pair{5.0, 2048}}) {
     SCOPED_TRACE(std::to_string(hfov_deg) + " deg, " + std::to_string(n) + " bins");
     FovParams f;
@@ -301,7 +299,8 @@ TEST(Visibility, CellOnFovEdgeIsInsideOnlyOnTheClockwiseEdge) {
     f.range_max = 1.8;
     const double hfov = f.hfov_deg * kPi / 180.0;  // as the kernel computes it
     const std::vector<float> r(n, kInf);
-    const CameraPose2D clockwise_edge{0.0, 0.0, 0.5 * hfov}, counter_clockwise_edge{0.0, 0.0, -0.5 * hfov};
+    const CameraPose2D clockwise_edge{0.0, 0.0, 0.5 * hfov},
+        counter_clockwise_edge{0.0, 0.0, -0.5 * hfov};
     const auto check = [&](const Grid& inside, const Grid& outside) {
       for (int i = 21; i <= 34; ++i) {  // the +x axis through the camera, up to r_max
         EXPECT_EQ(inside(i, 20), 1.0f) << i;
@@ -324,7 +323,8 @@ std::pair<int, int> cell_at(const GridGeometry& g, double x, double y) {
 // cells in front of it are cleared, cells behind it stay, cells beside it (same
 // distance, other bins) are cleared.
 TEST(Visibility, OccludersInEveryOctant) {
-  const GridGeometry g = geometry(121, 121, 0.1, -6.05, -6.05);
+  const GridGeometry g =
+      test::geometry().with_cells(121, 121).with_resolution(0.1).with_origin(-6.05, -6.05);
   FovParams f;
   f.hfov_deg = 87.0;
   f.range_min = 0.2;
@@ -347,9 +347,9 @@ TEST(Visibility, OccludersInEveryOctant) {
         const auto [i, j] = cell_at(g, dist * std::cos(a), dist * std::sin(a));
         return belief(i, j);
       };
-      EXPECT_EQ(at(1.0, 0.0), 0.0f);   // in front of the occluder
+      EXPECT_EQ(at(1.0, 0.0), 0.0f);  // in front of the occluder
       EXPECT_EQ(at(1.9, 2.0), 0.0f);
-      EXPECT_EQ(at(2.3, 0.0), 0.2f);   // behind it
+      EXPECT_EQ(at(2.3, 0.0), 0.2f);  // behind it
       EXPECT_EQ(at(4.0, -3.0), 0.2f);
       EXPECT_EQ(at(3.0, 20.0), 0.0f);  // beside it, same range: free bins
       EXPECT_EQ(at(3.0, -20.0), 0.0f);
@@ -362,7 +362,8 @@ TEST(Visibility, OccludersInEveryOctant) {
 // Cells just inside the FoV edges and r_max are visible, just outside are not;
 // the r_min hole stays.
 TEST(Visibility, FovEdgesAndRangeLimits) {
-  const GridGeometry g = geometry(401, 401, 0.02, -4.01, -4.01);
+  const GridGeometry g =
+      test::geometry().with_cells(401, 401).with_resolution(0.02).with_origin(-4.01, -4.01);
   FovParams f;
   f.hfov_deg = 60.0;
   f.range_min = 0.5;
@@ -400,7 +401,7 @@ TEST(Visibility, DegenerateGridsAndCameraOutside) {
   FovParams f;
   const std::vector<float> r(100, kInf);
   for (const auto& [nx, ny] : std::vector<std::pair<int, int>>{{0, 0}, {0, 3}, {4, 0}}) {
-    Grid m(geometry(nx, ny), 0.0f);
+    Grid m(test::geometry().with_cells(nx, ny), 0.0f);
     mark_visible(m.view(), {}, f, r);
     clear_visible(m.view(), {}, f, r);
     std::vector<VisibleSpan> spans{{1, 2, 3}};
@@ -408,12 +409,12 @@ TEST(Visibility, DegenerateGridsAndCameraOutside) {
     EXPECT_TRUE(spans.empty());
   }
   // 1×1 grid: cell centre at (0.05, 0.05); camera 1 m away looking at it.
-  const GridGeometry one = geometry(1, 1);
+  const GridGeometry one = test::geometry().with_cells(1, 1);
   const CameraPose2D looking{-0.95, 0.05, 0.0}, away{-0.95, 0.05, kPi};
   EXPECT_EQ(mask_fast(one, looking, f, r)(0, 0), 1.0f);
   EXPECT_EQ(mask_fast(one, away, f, r)(0, 0), 0.0f);
   // Camera far outside the grid, facing it and facing away.
-  const GridGeometry g = geometry(50, 50);
+  const GridGeometry g = test::geometry().with_cells(50, 50);
   const CameraPose2D outside{-3.0, 2.5, 0.0}, far{-30.0, 2.5, 0.0};
   const Grid m = mask_fast(g, outside, f, r);
   EXPECT_GT(count_value(m, 1.0f), 100);
@@ -425,8 +426,10 @@ TEST(Visibility, DegenerateGridsAndCameraOutside) {
 // bit-identical for 1 and 2 threads, on a small and a large sector.
 TEST(Visibility, ThreadCountDoesNotChangeResults) {
   std::mt19937 rng(5);
-  const GridGeometry small = geometry(400, 400, 0.1, -20.0, -20.0);
-  const GridGeometry large = geometry(1000, 1000, 0.012, -6.0, -6.0);
+  const GridGeometry small =
+      test::geometry().with_cells(400, 400).with_resolution(0.1).with_origin(-20.0, -20.0);
+  const GridGeometry large =
+      test::geometry().with_cells(1000, 1000).with_resolution(0.012).with_origin(-6.0, -6.0);
   for (const GridGeometry& g : {small, large}) {
     for (int k = 0; k < 3; ++k) {
       FovParams f;
@@ -447,8 +450,9 @@ TEST(Visibility, ThreadCountDoesNotChangeResults) {
 
 // Unaligned views (a sub-window of a larger grid) and huge/odd yaw values.
 TEST(Visibility, SubViewAndLargeYaw) {
-  Grid big(geometry(70, 40), 0.5f);
-  const GridGeometry sub = geometry(37, 23, 0.1, 0.3, 0.2);
+  Grid big(test::geometry().with_cells(70, 40), 0.5f);
+  const GridGeometry sub =
+      test::geometry().with_cells(37, 23).with_resolution(0.1).with_origin(0.3, 0.2);
   FovParams f;
   f.range_min = 0.0;
   const std::vector<float> r(33, kInf);
@@ -469,7 +473,7 @@ TEST(Visibility, SubViewAndLargeYaw) {
 using test::expect_throws_naming;
 
 TEST(Visibility, BadInputsThrowNamingTheField) {
-  Grid m(geometry(10, 10), 0.0f);
+  Grid m(test::geometry().with_cells(10, 10), 0.0f);
   const std::vector<float> r(10, kInf);
   const CameraPose2D c;
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -480,30 +484,48 @@ TEST(Visibility, BadInputsThrowNamingTheField) {
     f.range_max = rmax;
     return f;
   };
-  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(0.0, 0.2, 6), r); }, "FovParams.hfov_deg");
-  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(180.0, 0.2, 6), r); }, "FovParams.hfov_deg");
-  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(nan, 0.2, 6), r); }, "FovParams.hfov_deg");
-  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(87, -0.1, 6), r); }, "FovParams.range_min");
-  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(87, 2.0, 2.0), r); }, "FovParams.range_max");
-  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(87, 0.2, nan), r); }, "FovParams.range_max");
-  expect_throws_naming([&] { clear_visible(m.view(), {nan, 0, 0}, FovParams{}, r); }, "CameraPose2D.x");
-  expect_throws_naming([&] { clear_visible(m.view(), {0, 0, nan}, FovParams{}, r); }, "CameraPose2D.yaw");
-  expect_throws_naming([&] { clear_visible(m.view(), c, FovParams{}, {}); }, "clear_visible.ranges");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(0.0, 0.2, 6), r); },
+                       "FovParams.hfov_deg");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(180.0, 0.2, 6), r); },
+                       "FovParams.hfov_deg");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(nan, 0.2, 6), r); },
+                       "FovParams.hfov_deg");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(87, -0.1, 6), r); },
+                       "FovParams.range_min");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(87, 2.0, 2.0), r); },
+                       "FovParams.range_max");
+  expect_throws_naming([&] { mark_visible(m.view(), c, with_fov(87, 0.2, nan), r); },
+                       "FovParams.range_max");
+  expect_throws_naming(
+      [&] {
+        clear_visible(m.view(), {nan, 0, 0}, FovParams{}, r);
+      },
+      "CameraPose2D.x");
+  expect_throws_naming(
+      [&] {
+        clear_visible(m.view(), {0, 0, nan}, FovParams{}, r);
+      },
+      "CameraPose2D.yaw");
+  expect_throws_naming([&] { clear_visible(m.view(), c, FovParams{}, {}); },
+                       "clear_visible.ranges");
   std::vector<float> bad = r;
   bad[3] = std::numeric_limits<float>::quiet_NaN();
   expect_throws_naming([&] { clear_visible(m.view(), c, FovParams{}, bad); }, "ranges[3]");
-  expect_throws_naming([&] { clear_visible_reference(m.view(), c, FovParams{}, bad); }, "ranges[3]");
+  expect_throws_naming([&] { clear_visible_reference(m.view(), c, FovParams{}, bad); },
+                       "ranges[3]");
   bad[3] = -1.0f;
   expect_throws_naming([&] { mark_visible(m.view(), c, FovParams{}, bad); }, "ranges[3]");
   expect_throws_naming([&] { mark_visible_reference(m.view(), c, FovParams{}, bad); }, "ranges[3]");
   const std::vector<float> too_many(kMaxAzimuthBins + 1, kInf);
-  expect_throws_naming([&] { mark_visible(m.view(), c, FovParams{}, too_many); }, "mark_visible.ranges");
+  expect_throws_naming([&] { mark_visible(m.view(), c, FovParams{}, too_many); },
+                       "mark_visible.ranges");
   GridView null_view(nullptr, 16, m.geometry());
   expect_throws_naming([&] { clear_visible(null_view, c, FovParams{}, r); }, "potential_belief");
   GridView narrow(m.data(), 5, m.geometry());
   expect_throws_naming([&] { mark_visible(narrow, c, FovParams{}, r); }, "mask.stride");
   std::vector<VisibleSpan> spans;
-  expect_throws_naming([&] { visible_spans(m.geometry(), c, FovParams{}, bad, spans); }, "ranges[3]");
+  expect_throws_naming([&] { visible_spans(m.geometry(), c, FovParams{}, bad, spans); },
+                       "ranges[3]");
   // Infinity and zero are valid returns.
   std::vector<float> ok(10, 0.0f);
   ok[0] = kInf;
@@ -530,7 +552,8 @@ std::vector<float> wall_image(const DepthIntrinsics& k, double distance, double 
   for (int v = 0; v < k.height; ++v)
     for (int u = 0; u < k.width; ++u) {
       const double xn = (u + 0.5 - k.cx) / k.fx;
-      img[v * k.width + u] = static_cast<float>(distance / (std::sin(alpha) * xn + std::cos(alpha)));
+      img[v * k.width + u] =
+          static_cast<float>(distance / (std::sin(alpha) * xn + std::cos(alpha)));
     }
   return img;
 }
@@ -586,8 +609,8 @@ TEST(DepthToReturns, IgnoresPointsOutsideBandWedgeAndInvalid) {
   std::vector<float> img = wall;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int u = 0; u < k.width; ++u) {
-    for (int v = 0; v < 20; ++v) img[v * k.width + u] = 1.0f;    // height >= 1.32 > 1.3
-    for (int v = 80; v < 90; ++v) img[v * k.width + u] = 2.0f;   // height <= 0.12 < 0.2
+    for (int v = 0; v < 20; ++v) img[v * k.width + u] = 1.0f;   // height >= 1.32 > 1.3
+    for (int v = 80; v < 90; ++v) img[v * k.width + u] = 2.0f;  // height <= 0.12 < 0.2
   }
   for (int v = 20; v < 80; ++v) {
     for (int u = 0; u < 20; ++u) img[v * k.width + u] = 0.5f;     // azimuth > 30°: outside
@@ -596,7 +619,8 @@ TEST(DepthToReturns, IgnoresPointsOutsideBandWedgeAndInvalid) {
   // Columns 75..84 (centre bins): invalid everywhere except one valid row.
   const float invalid[] = {0.0f, -1.0f, nan, kInf};
   for (int v = 0; v < 90; ++v)
-    for (int u = 75; u < 85; ++u) img[v * k.width + u] = v == 50 ? wall[v * k.width + u] : invalid[v % 4];
+    for (int u = 75; u < 85; ++u)
+      img[v * k.width + u] = v == 50 ? wall[v * k.width + u] : invalid[v % 4];
   std::vector<float> clean(bins), clean_ref(bins), dirty(bins), ref(bins);
   depth_to_azimuth_returns(wall.data(), k.width, k, pose, 0.2, 1.3, f, clean);
   depth_to_azimuth_returns_reference(wall.data(), k.width, k, pose, 0.2, 1.3, f, clean_ref);
@@ -639,9 +663,9 @@ TEST(DepthToReturns, FastMatchesReference) {
       std::vector<float> img(static_cast<std::size_t>(stride) * k.height);
       for (float& z : img) {
         const double p = u(rng);
-        z = p < 0.05 ? 0.0f
-                     : p < 0.08 ? std::numeric_limits<float>::quiet_NaN()
-                                : static_cast<float>(0.1 + 8.0 * u(rng));
+        z = p < 0.05   ? 0.0f
+            : p < 0.08 ? std::numeric_limits<float>::quiet_NaN()
+                       : static_cast<float>(0.1 + 8.0 * u(rng));
       }
       FovParams f;
       f.hfov_deg = 20.0 + 150.0 * u(rng);
@@ -676,7 +700,8 @@ TEST(DepthToReturns, PipelineClearsInFrontOfWall) {
   const std::vector<float> img = wall_image(k, 3.0, 0.0);
   std::vector<float> returns(96);
   depth_to_azimuth_returns(img.data(), k.width, k, pose, 0.2, 2.0, f, returns);
-  const GridGeometry g = geometry(121, 121, 0.1, -6.05, -6.05);
+  const GridGeometry g =
+      test::geometry().with_cells(121, 121).with_resolution(0.1).with_origin(-6.05, -6.05);
   Grid belief(g, 0.2f);
   clear_visible(belief.view(), {pose.x, pose.y, pose.yaw}, f, returns);
   const auto at = [&](double d, double off) {
@@ -718,26 +743,31 @@ TEST(DepthToReturns, BadInputsThrowNamingTheField) {
   k.cy = std::numeric_limits<double>::infinity();
   expect_throws_naming(call(k), "DepthIntrinsics.cy");
   expect_throws_naming([&] { depth_to_azimuth_returns(nullptr, 160, good, pose, 0, 2, f, out); },
-                 "depth_to_azimuth_returns.depth");
+                       "depth_to_azimuth_returns.depth");
   expect_throws_naming([&] { depth_to_azimuth_returns(img.data(), 159, good, pose, 0, 2, f, out); },
-                 "depth_to_azimuth_returns.row_stride");
+                       "depth_to_azimuth_returns.row_stride");
   expect_throws_naming([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 2, 1, f, out); },
-                 "depth_to_azimuth_returns.z_max");
-  expect_throws_naming([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, nan, 1, f, out); },
-                 "depth_to_azimuth_returns.z_min");
+                       "depth_to_azimuth_returns.z_max");
   expect_throws_naming(
-      [&] { depth_to_azimuth_returns(img.data(), 160, good, {0, 0, nan, 0}, 0, 2, f, out); },
+      [&] { depth_to_azimuth_returns(img.data(), 160, good, pose, nan, 1, f, out); },
+      "depth_to_azimuth_returns.z_min");
+  expect_throws_naming(
+      [&] {
+        depth_to_azimuth_returns(img.data(), 160, good, {0, 0, nan, 0}, 0, 2, f, out);
+      },
       "CameraPose3D.z");
   std::vector<float> none;
-  expect_throws_naming([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 0, 2, f, none); },
-                 "depth_to_azimuth_returns.ranges");
+  expect_throws_naming(
+      [&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 0, 2, f, none); },
+      "depth_to_azimuth_returns.ranges");
   expect_throws_naming(
       [&] { depth_to_azimuth_returns_reference(img.data(), 160, good, pose, 0, 2, f, none); },
       "depth_to_azimuth_returns_reference.ranges");
   FovParams bad_fov;
   bad_fov.hfov_deg = 200.0;
-  expect_throws_naming([&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 0, 2, bad_fov, out); },
-                 "FovParams.hfov_deg");
+  expect_throws_naming(
+      [&] { depth_to_azimuth_returns(img.data(), 160, good, pose, 0, 2, bad_fov, out); },
+      "FovParams.hfov_deg");
 }
 
 }  // namespace
