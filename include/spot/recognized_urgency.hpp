@@ -1,5 +1,5 @@
 // spot/recognized_urgency.hpp — observation urgency of recognized dynamic
-// obstacles (docs/model.md §3.2, U_r): the time integral of the density of the
+// obstacles (docs/model.md §6, U4–U8): the time integral of the density of the
 // acceleration an obstacle needs to meet the planned trajectory, per obstacle.
 //
 //   U_r^o = ∫_{t_min}^{T} λ_r(t) · N(p_o + v_o t; τ(t), Σ(t)) · |J_acc(t)| dt     (U4)
@@ -43,7 +43,7 @@ struct RecognizedUrgencyParams {
   // σ_min/v_rel is the shortest time over which the Gaussian factor can rise
   // and fall, so no step can jump over a peak of the integrand. Near close
   // approaches and where the integrand rises steeply the step is bounded
-  // further (see recognized_urgency.cc).
+  // further (see kernels/urgency/recognized_urgency_sundials.cc).
   double peak_fraction = 1.5;  // in (0, 4]
   double max_step = 0.5;       // s, > 0
   void validate() const;

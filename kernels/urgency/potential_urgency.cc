@@ -1,6 +1,8 @@
 // U_p of potential obstacles (include/spot/urgency.hpp, docs/model.md U1–U3):
-// parameter and input validation, the fixed quadrature nodes (U3), the
-// workspace, and the scalar double-precision reference of the discretisation.
+// parameter and input validation, the fixed quadrature nodes (U3) and the
+// workspace. The reference is potential_urgency_reference.cc, the Highway
+// kernel potential_urgency_simd.cc, the adaptive quadrature
+// potential_urgency_sundials.cc (docs/kernels.md, "Layout of a kernel").
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -40,8 +42,8 @@ double check_trajectory(const UniformBSpline& trajectory, const UrgencyParams& p
   const double T = urgency_horizon(trajectory, params);
   if (!(T > params.t_min)) {
     std::ostringstream os;
-    os << "UrgencyParams.t_min: must be < T = min(horizon, trajectory duration) = " << T
-       << " (got " << params.t_min << ")";
+    os << "UrgencyParams.t_min: must be < T = min(horizon, trajectory duration) = " << T << " (got "
+       << params.t_min << ")";
     throw InvalidArgument(os.str());
   }
   return T;
@@ -72,8 +74,7 @@ double check_inputs(ConstGridView potential_belief, const UniformBSpline& trajec
 
 void fail_belief_value(int i, int j, float value) {
   std::ostringstream os;
-  os << "potential_belief(" << i << ", " << j << "): must be finite and >= 0 (got " << value
-     << ")";
+  os << "potential_belief(" << i << ", " << j << "): must be finite and >= 0 (got " << value << ")";
   throw InvalidArgument(os.str());
 }
 
@@ -198,34 +199,26 @@ PotentialUrgency& PotentialUrgency::operator=(PotentialUrgency&&) noexcept = def
 const UrgencyNodes& PotentialUrgency::nodes() const { return impl_->nodes; }
 const PotentialUrgencyStats& PotentialUrgency::stats() const { return impl_->stats; }
 
-void potential_urgency_reference(ConstGridView potential_belief, const UniformBSpline& trajectory,
-                                 const UrgencyParams& params, GridView out) {
+void potential_urgency(ConstGridView potential_belief, const UniformBSpline& trajectory,
+                       const UrgencyParams& params, GridView out, PotentialUrgency& workspace) {
   urgency_detail::check_inputs(potential_belief, trajectory, params, out);
-  urgency_detail::check_belief_values(potential_belief);
-  UrgencyNodes nodes;
-  urgency_nodes(trajectory, params, nodes);
-  TrajectorySamples tau;
-  sample_xy(trajectory, nodes.t, tau);
+  PotentialUrgency::Impl& w = *workspace.impl_;
+  urgency_nodes(trajectory, params, w.nodes);
+  sample_xy(trajectory, w.nodes.t, w.samples);
   const GridGeometry& g = potential_belief.geometry();
-  const double k2 = params.cutoff_sigmas * params.cutoff_sigmas;
+  const int bad_row = urgency_detail::potential_urgency_fast(potential_belief, params, out, w);
+  if (bad_row >= 0) {
+    const int i = w.row_bad[bad_row];
+    urgency_detail::fail_belief_value(i, bad_row, potential_belief.row(bad_row)[i]);
+  }
+  PotentialUrgencyStats& st = w.stats;
+  st.nodes = static_cast<int>(w.nodes.size());
+  st.cells = g.cells();
+  st.cells_evaluated = 0;
+  st.cell_node_evaluations = 0;
   for (int j = 0; j < g.ny; ++j) {
-    const float* mp = potential_belief.row(j);
-    // A separate row buffer keeps in-place calls (out == potential_belief) exact.
-    std::vector<float> row(static_cast<std::size_t>(g.nx));
-    for (int i = 0; i < g.nx; ++i) {
-      if (!(mp[i] > params.skip_threshold)) continue;
-      const double px = g.cell_centre_x(i), py = g.cell_centre_y(j);
-      double sum = 0.0;
-      for (std::size_t n = 0; n < nodes.size(); ++n) {
-        const double dx = tau.x[n] - px, dy = tau.y[n] - py;
-        if (dx * dx + dy * dy > k2 * params.sigma_v * nodes.t[n]) continue;  // U2
-        sum += nodes.weight[n] * urgency_detail::integrand(params.sigma_v, nodes.t[n], px, py,
-                                                           tau.x[n], tau.y[n], tau.vx[n],
-                                                           tau.vy[n]);
-      }
-      row[static_cast<std::size_t>(i)] = static_cast<float>(mp[i] * sum);
-    }
-    std::copy(row.begin(), row.end(), out.row(j));
+    st.cells_evaluated += w.row_cells[j];
+    st.cell_node_evaluations += w.row_evals[j];
   }
 }
 

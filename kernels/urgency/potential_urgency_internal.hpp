@@ -1,5 +1,6 @@
 // Internal to kernels/urgency/potential_urgency*.cc: input validation shared
-// by the three U_p implementations, and the fast kernel's workspace layout.
+// by the three U_p implementations, the fast kernel's workspace layout, and
+// the entry of its Highway body (potential_urgency_fast).
 #pragma once
 
 #include <cstdint>
@@ -87,8 +88,20 @@ struct PotentialUrgency::Impl {
   std::vector<int> row_c_lo, row_c_hi, row_full, row_bad;
   std::vector<std::uint8_t> chunk_active;  // ny × chunks
   std::vector<std::int64_t> row_evals, row_cells;
-  std::vector<float> acc;  // per-thread row accumulators, sx floats each
+  std::vector<float> acc;                  // per-thread row accumulators, sx floats each
   std::vector<UrgencyRowNodes> row_nodes;  // per thread
 };
 
 }  // namespace spot
+
+namespace spot::urgency_detail {
+
+// The fast kernel (potential_urgency_simd.cc) on inputs the public entry
+// (potential_urgency.cc) has checked and with w.nodes, w.samples filled: the
+// node constants and buffers for this grid, then the Highway body on the best
+// SIMD target. Returns the first row with a bad M_p value (its cell in
+// w.row_bad[row]), or -1; fills w.row_cells, w.row_evals.
+int potential_urgency_fast(ConstGridView potential_belief, const UrgencyParams& params,
+                           GridView out, PotentialUrgency::Impl& w);
+
+}  // namespace spot::urgency_detail

@@ -1,4 +1,5 @@
-// The fast U_p kernel (include/spot/urgency.hpp, docs/model.md U1–U3):
+// The Highway body of the fast U_p kernel (public entry potential_urgency.cc;
+// include/spot/urgency.hpp, docs/model.md U1–U3):
 // fixed nodes shared by all cells, the trajectory sampled once per node, the
 // Gaussian factor separated, exp(−(dx² + dy²)/2σt) = exp(−dx²/2σt)·exp(−dy²/2σt),
 // into a per-node table along x and a per-row factor (so no exp per cell and
@@ -357,32 +358,19 @@ void prepare(PotentialUrgency::Impl& w, const GridGeometry& g, const UrgencyPara
 
 }  // namespace
 
-void potential_urgency(ConstGridView potential_belief, const UniformBSpline& trajectory,
-                       const UrgencyParams& params, GridView out, PotentialUrgency& workspace) {
-  urgency_detail::check_inputs(potential_belief, trajectory, params, out);
-  PotentialUrgency::Impl& w = *workspace.impl_;
-  urgency_nodes(trajectory, params, w.nodes);
-  sample_xy(trajectory, w.nodes.t, w.samples);
+namespace urgency_detail {
+
+int potential_urgency_fast(ConstGridView potential_belief, const UrgencyParams& params,
+                           GridView out, PotentialUrgency::Impl& w) {
   const GridGeometry& g = potential_belief.geometry();
   prepare(w, g, params);
   detail::apply_target_from_env();
-  const int bad_row = HWY_DYNAMIC_DISPATCH(PotentialUrgencyKernel)(
-      potential_belief.data(), potential_belief.stride(), out.data(), out.stride(), g.nx, g.ny,
-      &w);
-  if (bad_row >= 0) {
-    const int i = w.row_bad[bad_row];
-    urgency_detail::fail_belief_value(i, bad_row, potential_belief.row(bad_row)[i]);
-  }
-  PotentialUrgencyStats& st = w.stats;
-  st.nodes = static_cast<int>(w.nodes.size());
-  st.cells = g.cells();
-  st.cells_evaluated = 0;
-  st.cell_node_evaluations = 0;
-  for (int j = 0; j < g.ny; ++j) {
-    st.cells_evaluated += w.row_cells[j];
-    st.cell_node_evaluations += w.row_evals[j];
-  }
+  return HWY_DYNAMIC_DISPATCH(PotentialUrgencyKernel)(potential_belief.data(),
+                                                      potential_belief.stride(), out.data(),
+                                                      out.stride(), g.nx, g.ny, &w);
 }
+
+}  // namespace urgency_detail
 
 }  // namespace spot
 #endif  // HWY_ONCE
