@@ -10,7 +10,7 @@
 // the per-pixel work is two compares, a multiply and a min into per-column
 // minima (SIMD over columns); the columns are folded into bins at the end.
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "kernels/visibility/depth_returns.cc"
+#define HWY_TARGET_INCLUDE "kernels/visibility/depth_returns_simd.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
 #include "hwy/contrib/math/math-inl.h"
