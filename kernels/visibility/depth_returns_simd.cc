@@ -1,5 +1,7 @@
 // Depth image → per-azimuth returns (include/spot/visibility.hpp,
-// docs/model.md V1): the per-pixel double reference and the factored kernel.
+// docs/model.md V1): the factored kernel — its Highway body and the schedule
+// around it (public entry depth_returns.cc, definition
+// depth_returns_reference.cc).
 //
 // The maths, per pixel (u, v) with depth z: x_c = x_n(u)·z, y_c = t(v)·z with
 // x_n = (u + ½ − c_x)/f_x, t = (v + ½ − c_y)/f_y; keep the point when
@@ -88,60 +90,18 @@ HWY_AFTER_NAMESPACE();
 #include <array>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "kernels/common/dispatch_internal.hpp"
-#include "spot/error.hpp"
+#include "kernels/visibility/depth_returns_internal.hpp"
 #include "spot/visibility.hpp"
 
 namespace spot {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using visibility_detail::kPi;
 constexpr int kColumnChunk = 1024;  // columns per pass (stack buffers)
 constexpr int kRowBlock = 256;      // rows whose depth bands are computed at once
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-[[noreturn]] void fail(const char* owner, const char* field, const char* rule, double value) {
-  std::ostringstream os;
-  os << owner << "." << field << ": " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
-}
-
-void validate_inputs(const char* function, const float* depth, int row_stride,
-                     const DepthIntrinsics& intrinsics, const CameraPose3D& pose, double z_min,
-                     double z_max, const FovParams& fov, std::span<float> ranges) {
-  intrinsics.validate();
-  fov.validate();
-  if (depth == nullptr) fail(function, "depth", "must not be null", 0.0);
-  if (row_stride < intrinsics.width) {
-    fail(function, "row_stride", "must be >= intrinsics.width", row_stride);
-  }
-  detail::require_finite("CameraPose3D", "x", pose.x);
-  detail::require_finite("CameraPose3D", "y", pose.y);
-  detail::require_finite("CameraPose3D", "z", pose.z);
-  detail::require_finite("CameraPose3D", "yaw", pose.yaw);
-  detail::require_finite(function, "z_min", z_min);
-  if (!(std::isfinite(z_max) && z_max >= z_min)) {
-    fail(function, "z_max", "must be finite and >= z_min", z_max);
-  }
-  const auto n = static_cast<double>(ranges.size());
-  if (ranges.empty() || ranges.size() > static_cast<std::size_t>(kMaxAzimuthBins)) {
-    std::ostringstream rule;
-    rule << "size() must be in [1, " << kMaxAzimuthBins << "]";
-    fail(function, "ranges", rule.str().c_str(), n);
-  }
-  if (!(fov.hfov_deg * kPi / 180.0 / n >= kMinAzimuthBinWidth)) {
-    fail(function, "ranges", "size() must leave bins of hfov/size() >= 1e-9 rad", n);
-  }
-}
-
-// Bin of relative azimuth phi (rad, counter-clockwise from the yaw), or −1
-// outside [−hfov/2, hfov/2).
-int azimuth_bin(double phi, double hfov, double bin_width, int bins) {
-  const double b = std::floor((phi + 0.5 * hfov) / bin_width);
-  return b >= 0.0 && b < bins ? static_cast<int>(b) : -1;
-}
 
 // Smallest float >= x, largest float <= x.
 float float_at_or_above(double x) {
@@ -178,47 +138,11 @@ void row_depth_band(double t, double pose_z, double z_min, double z_max, float& 
 HWY_EXPORT(DepthColumnMinima);
 HWY_EXPORT(DepthColumns);
 
-void DepthIntrinsics::validate() const {
-  detail::require_range("DepthIntrinsics", "width", width, 1, 65536);
-  detail::require_range("DepthIntrinsics", "height", height, 1, 65536);
-  detail::require_positive("DepthIntrinsics", "fx", fx);
-  detail::require_positive("DepthIntrinsics", "fy", fy);
-  detail::require_finite("DepthIntrinsics", "cx", cx);
-  detail::require_finite("DepthIntrinsics", "cy", cy);
-}
+namespace visibility_detail {
 
-void depth_to_azimuth_returns_reference(const float* depth, int row_stride,
-                                        const DepthIntrinsics& intrinsics,
-                                        const CameraPose3D& pose, double z_min, double z_max,
-                                        const FovParams& fov, std::span<float> ranges) {
-  validate_inputs("depth_to_azimuth_returns_reference", depth, row_stride, intrinsics, pose, z_min,
-                  z_max, fov, ranges);
-  std::fill(ranges.begin(), ranges.end(), kInf);
-  const int bins = static_cast<int>(ranges.size());
-  const double hfov = fov.hfov_deg * kPi / 180.0;
-  const double bin_width = hfov / bins;
-  for (int v = 0; v < intrinsics.height; ++v) {
-    const float* row = depth + static_cast<std::ptrdiff_t>(v) * row_stride;
-    const double t = (v + 0.5 - intrinsics.cy) / intrinsics.fy;
-    for (int u = 0; u < intrinsics.width; ++u) {
-      const double z = row[u];
-      if (!(z > 0.0) || !std::isfinite(z)) continue;
-      const double x_c = (u + 0.5 - intrinsics.cx) / intrinsics.fx * z;
-      const double height = pose.z - t * z;
-      if (!(height >= z_min && height <= z_max)) continue;
-      const int b = azimuth_bin(std::atan2(-x_c, z), hfov, bin_width, bins);
-      if (b < 0) continue;
-      const auto dist = static_cast<float>(std::sqrt(z * z + x_c * x_c));
-      ranges[b] = std::min(ranges[b], dist);
-    }
-  }
-}
-
-void depth_to_azimuth_returns(const float* depth, int row_stride, const DepthIntrinsics& intrinsics,
-                              const CameraPose3D& pose, double z_min, double z_max,
-                              const FovParams& fov, std::span<float> ranges) {
-  validate_inputs("depth_to_azimuth_returns", depth, row_stride, intrinsics, pose, z_min, z_max,
-                  fov, ranges);
+void depth_returns_fast(const float* depth, int row_stride, const DepthIntrinsics& intrinsics,
+                        const CameraPose3D& pose, double z_min, double z_max,
+                        const FovParams& fov, std::span<float> ranges) {
   detail::apply_target_from_env();
   std::fill(ranges.begin(), ranges.end(), kInf);
   const int bins = static_cast<int>(ranges.size());
@@ -254,6 +178,8 @@ void depth_to_azimuth_returns(const float* depth, int row_stride, const DepthInt
     }
   }
 }
+
+}  // namespace visibility_detail
 
 }  // namespace spot
 #endif  // HWY_ONCE
