@@ -1,5 +1,5 @@
 // spot/visibility.hpp — what the depth camera sees in the horizontal plane
-// (docs/model.md §1, V1–V3): per-azimuth return distances from a depth frame,
+// (docs/model.md §2, V1–V3): per-azimuth return distances from a depth frame,
 // the set of visible cells, and the belief update M_p ← M_p·(1 − δ_vis).
 #pragma once
 

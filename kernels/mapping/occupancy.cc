@@ -515,8 +515,8 @@ double OccupancyMap::occupancy_probability(int i, int j) const {
 void OccupancyMap::occupied_mask(GridView out) const {
   validate_output("OccupancyMap::occupied_mask", out, geometry());
   // Row by row with restrict pointers, so that the compiler vectorises it
-  // (cell by cell through is_occupied it took ~250 µs at 400², now ~45 µs
-  // on one thread).
+  // (cell by cell through is_occupied it was much slower: docs/performance.md,
+  // "History").
   const float threshold = l_occupied_;
   // Bandwidth-bound: both threads' memory bandwidth for a large grid.
 #pragma omp parallel for schedule(static) if (geometry().cells() >= kParallelMinCells)

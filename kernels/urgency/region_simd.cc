@@ -43,8 +43,8 @@ constexpr int kBandChunk = 128;
 // Below this many centres the disks run on one thread. The optimizer calls
 // evaluate() once per cost evaluation (~150 times per solve) with ~20
 // centres: a parallel region per call made each solve wait on the other core
-// 150 times, which on a loaded machine cost 10-300x (BM_Optimize/spot/20:
-// 2.7 ms serial, 40 ms to 1 s with 2 threads under load).
+// 150 times, which on a loaded machine is far slower than one thread
+// (docs/performance.md, "History").
 constexpr std::int64_t kParallelMinCentres = 64;
 // Band angles Δφ = asin(w) use the Taylor series below this w (where 12
 // terms are exact to ~2e-17 relative), Highway's full Asin above it; below
