@@ -4,56 +4,15 @@
 // occupied cells are merged with identical runs of the next rows into boxes,
 // each box becomes four vertical quads (z ∈ [−1, 1]) in coordinates relative
 // to the grid origin, and the BVH is rebuilt. Rays are cast in the plane z = 0
-// in 16-ray packets.
-#undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "kernels/visibility/occlusion_scene.cc"
-#include "hwy/foreach_target.h"  // IWYU pragma: keep
-#include "hwy/highway.h"
-
-#include <cstddef>
-#include <cstdint>
-#include <cstring>
-
-HWY_BEFORE_NAMESPACE();
-namespace spot {
-namespace HWY_NAMESPACE {
-namespace hn = hwy::HWY_NAMESPACE;
-
-// bits[j·words + q] bit b is set iff cell (64q + b, j) holds a value >=
-// threshold. Lanes (1, 4, 8 or 16) divide 64, so a vector's mask never
-// straddles two words.
-void OccupancyBitsImpl(const float* HWY_RESTRICT data, std::ptrdiff_t stride, int nx, int ny,
-                       float threshold, std::uint64_t* HWY_RESTRICT bits, int words) {
-  const hn::ScalableTag<float> d;
-  const int lanes = static_cast<int>(hn::Lanes(d));
-  const auto thr = hn::Set(d, threshold);
-  for (int j = 0; j < ny; ++j) {
-    const float* row = data + static_cast<std::ptrdiff_t>(j) * stride;
-    std::uint64_t* w = bits + static_cast<std::ptrdiff_t>(j) * words;
-    std::memset(w, 0, sizeof(std::uint64_t) * static_cast<std::size_t>(words));
-    int i = 0;
-    for (; i + lanes <= nx; i += lanes) {
-      const auto occupied = hn::LoadU(d, row + i) >= thr;
-      std::uint64_t b = 0;
-      hn::StoreMaskBits(d, occupied, reinterpret_cast<std::uint8_t*>(&b));
-      w[i >> 6] |= b << (i & 63);
-    }
-    for (; i < nx; ++i) {
-      if (row[i] >= threshold) w[i >> 6] |= std::uint64_t{1} << (i & 63);
-    }
-  }
-}
-
-}  // namespace HWY_NAMESPACE
-}  // namespace spot
-HWY_AFTER_NAMESPACE();
-
-#if HWY_ONCE
+// in 16-ray packets. The scan's Highway body is occlusion_scene_simd.cc.
 #include <embree3/rtcore.h>
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -61,12 +20,11 @@ HWY_AFTER_NAMESPACE();
 #include <vector>
 
 #include "kernels/common/dispatch_internal.hpp"
+#include "kernels/visibility/occlusion_scene_internal.hpp"
 #include "spot/camera_yaw.hpp"
 #include "spot/error.hpp"
 
 namespace spot {
-
-HWY_EXPORT(OccupancyBitsImpl);
 
 namespace {
 
@@ -249,8 +207,8 @@ bool OcclusionScene::update(ConstGridView occupancy, float occupied_threshold) {
   s.fresh.resize(size);
   if (size > 0) {
     detail::apply_target_from_env();
-    HWY_DYNAMIC_DISPATCH(OccupancyBitsImpl)(occupancy.data(), occupancy.stride(), g.nx, g.ny,
-                                            occupied_threshold, s.fresh.data(), words);
+    visibility_detail::occupancy_bits(occupancy.data(), occupancy.stride(), g.nx, g.ny,
+                                      occupied_threshold, s.fresh.data(), words);
   }
   const bool same_shape = s.built && s.geometry.nx == g.nx && s.geometry.ny == g.ny &&
                           s.geometry.resolution == g.resolution;
@@ -287,10 +245,11 @@ void OcclusionScene::cast_rays(double x, double y, std::span<const double> dir_x
                                std::span<const double> dir_y, double max_distance,
                                std::span<double> distance) const {
   if (dir_x.size() != distance.size() || dir_y.size() != distance.size()) {
-    throw InvalidArgument("OcclusionScene.cast_rays: dir_x, dir_y and distance must have equal "
-                          "sizes (got " + std::to_string(dir_x.size()) + ", " +
-                          std::to_string(dir_y.size()) + ", " + std::to_string(distance.size()) +
-                          ")");
+    throw InvalidArgument(
+        "OcclusionScene.cast_rays: dir_x, dir_y and distance must have equal "
+        "sizes (got " +
+        std::to_string(dir_x.size()) + ", " + std::to_string(dir_y.size()) + ", " +
+        std::to_string(distance.size()) + ")");
   }
   detail::require_finite("OcclusionScene.cast_rays", "x", x);
   detail::require_finite("OcclusionScene.cast_rays", "y", y);
@@ -356,4 +315,3 @@ bool OcclusionScene::occupied(int i, int j) const { return impl_->is_occupied(i,
 std::int64_t OcclusionScene::rebuild_count() const { return impl_->rebuilds; }
 
 }  // namespace spot
-#endif  // HWY_ONCE
