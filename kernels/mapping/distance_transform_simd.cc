@@ -19,7 +19,7 @@
 // square roots. Per-thread scratch is cache-line aligned (false sharing
 // between the two threads' scratch cost more than the whole transform).
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "kernels/mapping/distance_transform.cc"
+#define HWY_TARGET_INCLUDE "kernels/mapping/distance_transform_simd.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
 
