@@ -1,13 +1,29 @@
-// Internal to the fast distance transform (docs/model.md (D1)): the scratch
-// layout and schedule choice, and the exact integer lower envelope of one row
-// (phase 2 of schedule B, shared by every SIMD target).
+// Internal to kernels/mapping/distance_transform*.cc (docs/model.md (D1)):
+// the input checks shared by the public entry and the reference, the fast
+// body's entry, the scratch layout and schedule choice, and the exact integer
+// lower envelope of one row (phase 2 of schedule B, shared by every SIMD
+// target).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 
+#include "spot/distance_field.hpp"
+#include "spot/grid.hpp"
+
 namespace spot::detail {
+
+// Throws InvalidArgument (prefixed with `function`) unless both views have a
+// valid geometry, non-null data and stride >= nx (when not empty), and
+// distance matches occupied in nx, ny and resolution.
+void validate_distance_pair(const char* function, ConstGridView occupied, GridView distance);
+
+// (D1) (signed_field: (D2)) by the fast kernel on checked, non-empty inputs:
+// the workspace grown for this grid, then both phases on the best SIMD target
+// (HWY_DYNAMIC_DISPATCH of DistanceTransformImpl, distance_transform_simd.cc).
+void distance_transform_fast(ConstGridView occupied, GridView distance,
+                             DistanceTransformWorkspace& workspace, bool signed_field);
 
 // Column distance (cells) of a column that holds no site; larger than any
 // real one (kMaxGridSide) and far from int32 overflow after a few +1.
@@ -38,12 +54,12 @@ inline constexpr int kBlocksPerStep = 2;
 
 // Per-thread scratch sizes of the fast transform and the schedule it takes.
 struct DistanceTransformLayout {
-  std::ptrdiff_t bits_stride = 0;      // uint64 words: one row's occupancy bits (schedule A)
+  std::ptrdiff_t bits_stride = 0;  // uint64 words: one row's occupancy bits (schedule A)
   // int32: kBlocksPerStep link arrays of 2^shift·kMaxLanes (schedule A) or
   // the scalar envelope's v, f of nx + 1 each (B).
   std::ptrdiff_t envelope_stride = 0;
-  std::ptrdiff_t scratch_stride = 0;   // floats: one row of d²_free (B)
-  int lockstep_shift = -1;             // >= 0: schedule A with this packing shift
+  std::ptrdiff_t scratch_stride = 0;  // floats: one row of d²_free (B)
+  int lockstep_shift = -1;            // >= 0: schedule A with this packing shift
 };
 
 // Schedule A packs F << shift | site into an int32 with 2^shift > ny (site
@@ -62,8 +78,8 @@ inline DistanceTransformLayout distance_transform_layout(int nx, int ny) {
       l.lockstep_shift >= 0 ? (std::ptrdiff_t{kBlocksPerStep} << shift) * kMaxLanes : 0;
   const std::ptrdiff_t b = 2 * (static_cast<std::ptrdiff_t>(nx) + 1);
   l.envelope_stride = a > b ? a : b;
-  l.envelope_stride = (l.envelope_stride + 16 * kBlocksPerStep - 1) / (16 * kBlocksPerStep) *
-                      (16 * kBlocksPerStep);
+  l.envelope_stride =
+      (l.envelope_stride + 16 * kBlocksPerStep - 1) / (16 * kBlocksPerStep) * (16 * kBlocksPerStep);
   l.scratch_stride = (static_cast<std::ptrdiff_t>(nx) + 15) / 16 * 16;
   return l;
 }

@@ -1,6 +1,7 @@
 // Euclidean distance transforms (include/spot/distance_field.hpp,
-// docs/model.md (D1), (D2)): the double-precision Felzenszwalb–Huttenlocher
-// reference and the fast kernel.
+// docs/model.md (D1), (D2)): the fast kernel — its Highway body and, in the
+// HWY_ONCE part, the dispatch behind detail::distance_transform_fast (public
+// entry distance_transform.cc, reference distance_transform_reference.cc).
 //
 // The maths (FH 2012, §2–3): the squared distance is separable,
 // d²(i, j) = min_q h(i, q)² + (j − q)² with h(i, q) = |i − p| to the nearest
@@ -561,121 +562,6 @@ namespace {
 // Grids this small run on one thread (an OpenMP region costs ~3 µs here).
 constexpr std::int64_t kParallelMinCells = 16384;
 
-[[noreturn]] void fail(const char* function, const char* field, const char* rule, double value) {
-  std::ostringstream os;
-  os << function << "." << field << ": " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
-}
-
-template <typename T>
-void validate_view(const char* function, const char* name, const BasicGridView<T>& view) {
-  view.geometry().validate();
-  if (view.empty()) return;
-  if (view.data() == nullptr) fail(function, name, "data must not be null", 0.0);
-  if (view.stride() < view.nx()) fail(function, name, "stride must be >= nx", view.stride());
-}
-
-void validate_pair(const char* function, ConstGridView occupied, GridView distance) {
-  validate_view(function, "occupied", occupied);
-  validate_view(function, "distance", distance);
-  if (distance.nx() != occupied.nx()) {
-    fail(function, "distance", "nx must equal occupied.nx", distance.nx());
-  }
-  if (distance.ny() != occupied.ny()) {
-    fail(function, "distance", "ny must equal occupied.ny", distance.ny());
-  }
-  if (distance.resolution() != occupied.resolution()) {
-    fail(function, "distance", "resolution must equal occupied.resolution", distance.resolution());
-  }
-}
-
-constexpr double kInfD = std::numeric_limits<double>::infinity();
-
-// FH 1-D transform in double: d[x] = min_q f[q] + (x − q)², over finite f[q]
-// (+inf everywhere when none is finite). v, z: n and n + 1 entries.
-void transform_1d(const double* f, int n, double* d, int* v, double* z) {
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    if (!std::isfinite(f[q])) continue;
-    if (k < 0) {
-      k = 0;
-      v[0] = q;
-      z[0] = -kInfD;
-      z[1] = kInfD;
-      continue;
-    }
-    double s;
-    for (;;) {
-      const int p = v[k];
-      s = ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * q - 2.0 * p);
-      if (s <= z[k]) {
-        --k;  // z[0] = −∞, so k stays >= 0
-        continue;
-      }
-      break;
-    }
-    ++k;
-    v[k] = q;
-    z[k] = s;
-    z[k + 1] = kInfD;
-  }
-  if (k < 0) {
-    std::fill(d, d + n, kInfD);
-    return;
-  }
-  k = 0;
-  for (int x = 0; x < n; ++x) {
-    while (z[k + 1] < x) ++k;
-    const double dx = x - v[k];
-    d[x] = dx * dx + f[v[k]];
-  }
-}
-
-// Squared distances (cells²) to the nearest cell with occupied == target
-// (+inf if none), reference phases 1 and 2 in double. Row-major nx × ny.
-std::vector<double> squared_distances_reference(ConstGridView occupied, bool target) {
-  const int nx = occupied.nx(), ny = occupied.ny();
-  const auto cells = static_cast<std::size_t>(nx) * ny;
-  std::vector<double> g(cells), d2(cells);
-  std::vector<double> col(ny), col_out(ny), f(nx), row_out(nx), z(std::max(nx, ny) + 1);
-  std::vector<int> v(std::max(nx, ny));
-  for (int i = 0; i < nx; ++i) {
-    for (int j = 0; j < ny; ++j) {
-      col[j] = ((occupied(i, j) >= kOccupiedThreshold) == target) ? 0.0 : kInfD;
-    }
-    transform_1d(col.data(), ny, col_out.data(), v.data(), z.data());
-    for (int j = 0; j < ny; ++j) g[static_cast<std::size_t>(j) * nx + i] = col_out[j];
-  }
-  for (int j = 0; j < ny; ++j) {
-    const double* grow = g.data() + static_cast<std::size_t>(j) * nx;
-    transform_1d(grow, nx, d2.data() + static_cast<std::size_t>(j) * nx, v.data(), z.data());
-  }
-  return d2;
-}
-
-void reference_impl(const char* function, ConstGridView occupied, GridView distance,
-                    bool signed_field) {
-  validate_pair(function, occupied, distance);
-  if (occupied.empty()) return;
-  const int nx = occupied.nx(), ny = occupied.ny();
-  const double res = occupied.resolution();
-  const std::vector<double> d2_occ = squared_distances_reference(occupied, true);
-  std::vector<double> d2_free;
-  if (signed_field) d2_free = squared_distances_reference(occupied, false);
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      const std::size_t c = static_cast<std::size_t>(j) * nx + i;
-      double value;
-      if (signed_field && d2_occ[c] == 0.0) {
-        value = -std::min(kDistanceCap, res * (std::sqrt(d2_free[c]) - 1.0));
-      } else {
-        value = std::min(kDistanceCap, res * std::sqrt(d2_occ[c]));
-      }
-      distance(i, j) = static_cast<float>(value);
-    }
-  }
-}
-
 // Whether the memory of the two views' cells overlaps.
 bool overlaps(ConstGridView a, GridView b) {
   const auto span = [](const float* p, std::ptrdiff_t stride, int nx, int ny) {
@@ -688,10 +574,10 @@ bool overlaps(ConstGridView a, GridView b) {
   return a0 < b1 && b0 < a1;
 }
 
-void fast_impl(const char* function, ConstGridView occupied, GridView distance,
-               DistanceTransformWorkspace& workspace, bool signed_field) {
-  validate_pair(function, occupied, distance);
-  if (occupied.empty()) return;
+}  // namespace
+
+void detail::distance_transform_fast(ConstGridView occupied, GridView distance,
+                                     DistanceTransformWorkspace& workspace, bool signed_field) {
   detail::apply_target_from_env();
   const int nx = occupied.nx(), ny = occupied.ny();
   const bool parallel = occupied.geometry().cells() >= kParallelMinCells;
@@ -707,47 +593,6 @@ void fast_impl(const char* function, ConstGridView occupied, GridView distance,
    detail::align64(DistanceTransformAccess::envelope(workspace).data()), layout.envelope_stride,
    detail::align64(DistanceTransformAccess::scratch(workspace).data()), layout.scratch_stride,
    layout.lockstep_shift, overlaps(occupied, distance), parallel);
-}
-
-}  // namespace
-
-DistanceTransformWorkspace::DistanceTransformWorkspace(int max_nx, int max_ny, int threads) {
-  reserve(max_nx, max_ny, threads);
-}
-
-void DistanceTransformWorkspace::reserve(int nx, int ny, int threads) {
-  detail::require_range("DistanceTransformWorkspace", "nx", nx, 0, kMaxGridSide);
-  detail::require_range("DistanceTransformWorkspace", "ny", ny, 0, kMaxGridSide);
-  detail::require_range("DistanceTransformWorkspace", "threads", threads, 0, 4096);
-  if (threads == 0) threads = omp_get_max_threads();
-  // Every buffer has 64 bytes of slack for detail::align64.
-  const auto need_columns = static_cast<std::size_t>(2 * padded_stride(nx)) * ny + 16;
-  if (column_distance_.size() < need_columns) column_distance_.resize(need_columns);
-  const detail::DistanceTransformLayout layout = detail::distance_transform_layout(nx, ny);
-  const auto per = [threads](std::ptrdiff_t stride) {
-    return static_cast<std::size_t>(stride) * threads + 16;
-  };
-  if (bits_.size() < per(layout.bits_stride)) bits_.resize(per(layout.bits_stride));
-  if (envelope_.size() < per(layout.envelope_stride)) envelope_.resize(per(layout.envelope_stride));
-  if (scratch_.size() < per(layout.scratch_stride)) scratch_.resize(per(layout.scratch_stride));
-}
-
-void distance_transform_reference(ConstGridView occupied, GridView distance) {
-  reference_impl("distance_transform_reference", occupied, distance, false);
-}
-
-void signed_distance_transform_reference(ConstGridView occupied, GridView distance) {
-  reference_impl("signed_distance_transform_reference", occupied, distance, true);
-}
-
-void distance_transform(ConstGridView occupied, GridView distance,
-                        DistanceTransformWorkspace& workspace) {
-  fast_impl("distance_transform", occupied, distance, workspace, false);
-}
-
-void signed_distance_transform(ConstGridView occupied, GridView distance,
-                               DistanceTransformWorkspace& workspace) {
-  fast_impl("signed_distance_transform", occupied, distance, workspace, true);
 }
 
 }  // namespace spot
