@@ -129,4 +129,4 @@ class RecognizedUrgency {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace spot
+}  // namespace SPOT_API

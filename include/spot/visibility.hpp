@@ -76,9 +76,9 @@ struct CameraPose3D {
 // (~1e-15 relative) of a band or bin edge may fall on the other side.
 // Cost: O(width·height).
 void depth_to_azimuth_returns_reference(const float* depth, int row_stride,
-                                        const DepthIntrinsics& intrinsics,
-                                        const CameraPose3D& pose, double z_min, double z_max,
-                                        const FovParams& fov, std::span<float> ranges);
+                                        const DepthIntrinsics& intrinsics, const CameraPose3D& pose,
+                                        double z_min, double z_max, const FovParams& fov,
+                                        std::span<float> ranges);
 void depth_to_azimuth_returns(const float* depth, int row_stride, const DepthIntrinsics& intrinsics,
                               const CameraPose3D& pose, double z_min, double z_max,
                               const FovParams& fov, std::span<float> ranges);
@@ -129,7 +129,7 @@ struct VisibleSpan {
 // The visible cells of V2 as spans: `spans` is cleared, then filled with
 // maximal runs, by increasing row then column. Exactly the cells
 // mark_visible marks. Allocates only when `spans` has to grow (reuse it).
-void visible_spans(const GridGeometry& geometry, const CameraPose2D& camera,
-                   const FovParams& fov, AzimuthReturns ranges, std::vector<VisibleSpan>& spans);
+void visible_spans(const GridGeometry& geometry, const CameraPose2D& camera, const FovParams& fov,
+                   AzimuthReturns ranges, std::vector<VisibleSpan>& spans);
 
-}  // namespace spot
+}  // namespace SPOT_API

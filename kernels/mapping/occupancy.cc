@@ -104,13 +104,27 @@ void InflateImpl(const float* log_odds, std::ptrdiff_t ls, float l_occupied, flo
       }
       float* out = inflated + j * os;
       switch (R) {
-        case 0: InflateRow<0>(lrow, l_occupied, gv, columns, out, nx, R, width); break;
-        case 1: InflateRow<1>(lrow, l_occupied, gv, columns, out, nx, R, width); break;
-        case 2: InflateRow<2>(lrow, l_occupied, gv, columns, out, nx, R, width); break;
-        case 3: InflateRow<3>(lrow, l_occupied, gv, columns, out, nx, R, width); break;
-        case 4: InflateRow<4>(lrow, l_occupied, gv, columns, out, nx, R, width); break;
-        case 5: InflateRow<5>(lrow, l_occupied, gv, columns, out, nx, R, width); break;
-        default: InflateRow<-1>(lrow, l_occupied, gv, columns, out, nx, R, width); break;
+        case 0:
+          InflateRow<0>(lrow, l_occupied, gv, columns, out, nx, R, width);
+          break;
+        case 1:
+          InflateRow<1>(lrow, l_occupied, gv, columns, out, nx, R, width);
+          break;
+        case 2:
+          InflateRow<2>(lrow, l_occupied, gv, columns, out, nx, R, width);
+          break;
+        case 3:
+          InflateRow<3>(lrow, l_occupied, gv, columns, out, nx, R, width);
+          break;
+        case 4:
+          InflateRow<4>(lrow, l_occupied, gv, columns, out, nx, R, width);
+          break;
+        case 5:
+          InflateRow<5>(lrow, l_occupied, gv, columns, out, nx, R, width);
+          break;
+        default:
+          InflateRow<-1>(lrow, l_occupied, gv, columns, out, nx, R, width);
+          break;
       }
     }
   }

@@ -149,9 +149,8 @@ struct SpanTerms {
 // inactive ones if kCheck), U2 applied per lane. Returns the lanes evaluated.
 template <bool kCheck, class D>
 HWY_INLINE std::int64_t AccumulateSpan(D d, const SpanTerms<D>& s, const float* HWY_RESTRICT xs,
-                                       const float* HWY_RESTRICT gx,
-                                       const std::uint8_t* active, int ca, int cb,
-                                       float* HWY_RESTRICT acc) {
+                                       const float* HWY_RESTRICT gx, const std::uint8_t* active,
+                                       int ca, int cb, float* HWY_RESTRICT acc) {
   const std::ptrdiff_t L = static_cast<std::ptrdiff_t>(hn::Lanes(d));
   // ‖τ − p‖² below which the first J_vel term is 0 (and 1/d is not formed).
   const auto tiny = hn::Set(d, 1e-12f);
@@ -165,8 +164,8 @@ HWY_INLINE std::int64_t AccumulateSpan(D d, const SpanTerms<D>& s, const float* 
     const auto q = hn::MulAdd(d2, s.ginv_t, hn::MulAdd(dx, s.gvx, s.gay));
     const auto e = hn::Abs(hn::Mul(q, TwiceReciprocalSqrt(d, d2)));
     const auto keep = hn::And(hn::Ge(d2, tiny), hn::Le(d2, s.r2));
-    const auto sum = hn::MulAdd(hn::IfThenElseZero(keep, e), hn::LoadU(d, gx + i),
-                                hn::LoadU(d, acc + i));
+    const auto sum =
+        hn::MulAdd(hn::IfThenElseZero(keep, e), hn::LoadU(d, gx + i), hn::LoadU(d, acc + i));
     hn::StoreU(sum, d, acc + i);
     lanes += L;
   }
@@ -197,7 +196,7 @@ void ComputeRow(D d, const Impl& w, int j, int nx, int chunks, const float* mp, 
       if (ca >= cb) continue;
       touch_lo = std::min(touch_lo, ca);
       touch_hi = std::max(touch_hi, cb);
-      const SpanTerms<D> terms{hn::Set(d, w.tx[n]),  hn::Set(d, w.r2[n]),
+      const SpanTerms<D> terms{hn::Set(d, w.tx[n]),   hn::Set(d, w.r2[n]),
                                hn::Set(d, rn.dy2[n]), hn::Set(d, rn.gvx[n]),
                                hn::Set(d, rn.gay[n]), hn::Set(d, rn.ginv_t[n])};
       const float* gx = w.gx.data() + static_cast<std::ptrdiff_t>(n) * w.sx;
@@ -261,8 +260,8 @@ int PotentialUrgencyKernel(const float* mp_data, std::ptrdiff_t mp_stride, float
 #pragma omp for schedule(dynamic, 4)
       for (int j = 0; j < ny; ++j) {
         ComputeRow(d, w, j, nx, chunks, mp_data + static_cast<std::ptrdiff_t>(j) * mp_stride,
-                   out_data + static_cast<std::ptrdiff_t>(j) * out_stride, acc, rn,
-                   w.row_evals[j], w.row_cells[j]);
+                   out_data + static_cast<std::ptrdiff_t>(j) * out_stride, acc, rn, w.row_evals[j],
+                   w.row_cells[j]);
       }
     }
   }
@@ -342,8 +341,8 @@ void prepare(PotentialUrgency::Impl& w, const GridGeometry& g, const UrgencyPara
     w.expo[n] = static_cast<float>(-0.5 / s);
     w.coef[n] = static_cast<float>(w.nodes.weight[n] / (4 * std::numbers::pi * s * t));
     // Clamped so that a trajectory far outside the grid stays finite in float.
-    w.centre_i[n] = static_cast<float>(
-        std::clamp((w.samples.x[n] - g.origin_x) / res - 0.5, -1e7, 1e7));
+    w.centre_i[n] =
+        static_cast<float>(std::clamp((w.samples.x[n] - g.origin_x) / res - 0.5, -1e7, 1e7));
     const double radius = std::sqrt(k2 * s);
     range(w.samples.x[n], radius, g.origin_x, g.nx, w.i_lo[n], w.i_hi[n]);
   }
@@ -365,9 +364,8 @@ int potential_urgency_fast(ConstGridView potential_belief, const UrgencyParams& 
   const GridGeometry& g = potential_belief.geometry();
   prepare(w, g, params);
   detail::apply_target_from_env();
-  return HWY_DYNAMIC_DISPATCH(PotentialUrgencyKernel)(potential_belief.data(),
-                                                      potential_belief.stride(), out.data(),
-                                                      out.stride(), g.nx, g.ny, &w);
+  return HWY_DYNAMIC_DISPATCH(PotentialUrgencyKernel)(
+      potential_belief.data(), potential_belief.stride(), out.data(), out.stride(), g.nx, g.ny, &w);
 }
 
 }  // namespace urgency_detail

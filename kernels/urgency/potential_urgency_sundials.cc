@@ -44,10 +44,9 @@ int quadrature_rhs(sunrealtype s, N_Vector /*q*/, N_Vector dq, void* user_data) 
   const auto& p = *static_cast<const PointProblem*>(user_data);
   const double t = std::exp(s);
   const Eigen::Vector3d x = p.trajectory->position(t), v = p.trajectory->velocity(t);
-  NV_Ith_S(dq, 0) = urgency_detail::discount(*p.params, t) *
-                    urgency_detail::integrand(p.params->sigma_v, t, p.px, p.py, x.x(), x.y(),
-                                              v.x(), v.y()) *
-                    t;
+  NV_Ith_S(dq, 0) =
+      urgency_detail::discount(*p.params, t) *
+      urgency_detail::integrand(p.params->sigma_v, t, p.px, p.py, x.x(), x.y(), v.x(), v.y()) * t;
   return 0;
 }
 
@@ -115,8 +114,7 @@ class AdaptiveIntegrator {
     context_ = nullptr;
   }
   [[noreturn]] static void fail(const char* what) {
-    throw InvalidArgument(std::string("potential_urgency_adaptive: SUNDIALS ") + what +
-                          " failed");
+    throw InvalidArgument(std::string("potential_urgency_adaptive: SUNDIALS ") + what + " failed");
   }
   static void check(int flag, const char* what) {
     if (flag < 0) {

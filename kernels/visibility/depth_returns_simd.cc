@@ -28,8 +28,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 // colmin[u] ← min(colmin[u], z·k[u]) over rows r < rows of `depth` (row r at
 // depth + r·stride) whose z lies in [z_lo[r], z_hi[r]], for u < count.
 void DepthColumnMinima(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int rows, int count,
-                  const float* HWY_RESTRICT k, const float* HWY_RESTRICT z_lo,
-                  const float* HWY_RESTRICT z_hi, float* HWY_RESTRICT colmin) {
+                       const float* HWY_RESTRICT k, const float* HWY_RESTRICT z_lo,
+                       const float* HWY_RESTRICT z_hi, float* HWY_RESTRICT colmin) {
   const hn::ScalableTag<float> d;
   const int N = static_cast<int>(hn::Lanes(d));
   const auto inf = hn::Inf(d);
@@ -141,8 +141,8 @@ HWY_EXPORT(DepthColumns);
 namespace visibility_detail {
 
 void depth_returns_fast(const float* depth, int row_stride, const DepthIntrinsics& intrinsics,
-                        const CameraPose3D& pose, double z_min, double z_max,
-                        const FovParams& fov, std::span<float> ranges) {
+                        const CameraPose3D& pose, double z_min, double z_max, const FovParams& fov,
+                        std::span<float> ranges) {
   detail::apply_target_from_env();
   std::fill(ranges.begin(), ranges.end(), kInf);
   const int bins = static_cast<int>(ranges.size());
@@ -168,8 +168,8 @@ void depth_returns_fast(const float* depth, int row_stride, const DepthIntrinsic
         row_depth_band(t, pose.z, z_min, z_max, z_lo[r], z_hi[r]);
       }
       HWY_DYNAMIC_DISPATCH(DepthColumnMinima)
-      (depth + static_cast<std::ptrdiff_t>(v0) * row_stride + u0, row_stride, rows, count,
-       k.data(), z_lo.data(), z_hi.data(), colmin.data());
+      (depth + static_cast<std::ptrdiff_t>(v0) * row_stride + u0, row_stride, rows, count, k.data(),
+       z_lo.data(), z_hi.data(), colmin.data());
     }
     for (int c = 0; c < count; ++c) {
       if (!(column_bin[c] >= 0.0 && column_bin[c] < bins)) continue;  // outside the wedge

@@ -83,16 +83,14 @@ HWY_INLINE hn::Vec<DI> CellBins(D d, DI di, const detail::SectorRowArgs& a, V i,
   const auto adx = hn::Abs(dx);
   const auto negative = hn::Lt(dx, zero);
   // q numerator: the coordinate that grows from 0 across the quadrant.
-  const auto num =
-      upper ? hn::IfThenElse(negative, adx, ady) : hn::IfThenElse(negative, ady, adx);
+  const auto num = upper ? hn::IfThenElse(negative, adx, ady) : hn::IfThenElse(negative, ady, adx);
   const auto sum = hn::Add(adx, ady);
   const auto at_camera = hn::Eq(sum, zero);  // dx = dy = 0: bin 0 by definition
   const auto q = hn::Add(hn::IfThenElse(negative, base_neg, base_pos),
                          hn::Div(num, hn::IfThenElse(at_camera, one, sum)));
   // q >= 0, so truncation is floor.
-  const auto cell =
-      hn::ConvertTo(di, hn::Min(hn::Mul(q, hn::Set(d, a.guess_scale)),
-                                hn::Set(d, static_cast<double>(a.guess_size - 1))));
+  const auto cell = hn::ConvertTo(di, hn::Min(hn::Mul(q, hn::Set(d, a.guess_scale)),
+                                              hn::Set(d, static_cast<double>(a.guess_size - 1))));
   const auto guess = hn::GatherIndex(di, a.guess, cell);
   const auto left = hn::Ge(hn::Sub(hn::Mul(hn::GatherIndex(d, a.next_cos, cell), vdy),
                                    hn::Mul(hn::GatherIndex(d, a.next_sin, cell), dx)),
@@ -305,9 +303,8 @@ void obstacle_directions(std::span<const ObstacleUrgency> obstacles, const Camer
 // r_o ≤ reach[o] (the free distance toward it; empty: no occlusion test), in
 // span order (Y3); records which ones counted.
 void add_obstacles(std::span<const ObstacleUrgency> obstacles, const CameraPose2D& camera,
-                   double rmin2, double range, std::span<const double> reach,
-                   const BinEdges& edges, std::span<double> bins,
-                   std::vector<std::uint8_t>& counted) {
+                   double rmin2, double range, std::span<const double> reach, const BinEdges& edges,
+                   std::span<double> bins, std::vector<std::uint8_t>& counted) {
   counted.resize(obstacles.size());
   for (std::size_t o = 0; o < obstacles.size(); ++o) {
     const double dx = obstacles[o].x - camera.x, dy = obstacles[o].y - camera.y;
@@ -321,8 +318,9 @@ void add_obstacles(std::span<const ObstacleUrgency> obstacles, const CameraPose2
 void require_finite_bins(std::span<const double> bins) {
   for (double b : bins) {
     if (!std::isfinite(b)) {
-      throw InvalidArgument("urgency: the sector sums are not finite (non-finite or huge U_p "
-                            "values in range of the camera)");
+      throw InvalidArgument(
+          "urgency: the sector sums are not finite (non-finite or huge U_p "
+          "values in range of the camera)");
     }
   }
 }
@@ -556,8 +554,8 @@ void bin_cells_disk(ConstGridView urgency, const CameraPose2D& camera, double ra
 #pragma omp parallel for schedule(static) if (total >= kParallelCells)
   for (int r = 0; r < rows; ++r) {
     const double dy = g.cell_centre_y(spans[3 * r]) - camera.y;
-    HWY_DYNAMIC_DISPATCH(RowBinsImpl)(args, spans[3 * r + 1], spans[3 * r + 2], dy, dy * dy,
-                                      cell_bins + offsets[r]);
+    HWY_DYNAMIC_DISPATCH(RowBinsImpl)
+    (args, spans[3 * r + 1], spans[3 * r + 2], dy, dy * dy, cell_bins + offsets[r]);
   }
   double* accum = s.accum.data();
   for (int r = 0; r < rows; ++r) {
@@ -587,8 +585,10 @@ void SectorYawParams::validate() const {
   detail::require_range("SectorYawParams", "bin_deg", bin_deg, 0.01, 1.0);
   detail::require_non_negative("SectorYawParams", "range", range);
   if (range != 0.0 && !(range > fov.range_min)) {
-    throw InvalidArgument("SectorYawParams.range: must be 0 (= fov.range_max) or > "
-                          "fov.range_min (got " + std::to_string(range) + ")");
+    throw InvalidArgument(
+        "SectorYawParams.range: must be 0 (= fov.range_max) or > "
+        "fov.range_min (got " +
+        std::to_string(range) + ")");
   }
 }
 
@@ -691,8 +691,7 @@ void sector_yaw_fan_reference(ConstGridView occupancy, float occupied_threshold,
   result.visible_radius.resize(result.scratch.bins);
   march_fan(occupancy, occupied_threshold, camera, params.sensing_range(), obstacles,
             result.scratch, result.visible_radius);
-  brute_force_from_radii(urgency, obstacles, camera, params, result.scratch.obstacle_reach,
-                         result);
+  brute_force_from_radii(urgency, obstacles, camera, params, result.scratch.obstacle_reach, result);
 }
 
 void sector_yaw_reference(ConstGridView occupancy, float occupied_threshold, ConstGridView urgency,
@@ -712,18 +711,16 @@ void sector_yaw_reference(ConstGridView occupancy, float occupied_threshold, Con
     bin_cells_brute_force(
         urgency, camera, edges, range * range,
         [&](int i, int j, double d2, int) {
-          return within(d2, rmin2, range) &&
-                 line_of_sight(occupancy, occupied_threshold, camera, g.cell_centre_x(i),
-                               g.cell_centre_y(j));
+          return within(d2, rmin2, range) && line_of_sight(occupancy, occupied_threshold, camera,
+                                                           g.cell_centre_x(i), g.cell_centre_y(j));
         },
         result.bins);
   }
   obstacle_directions(obstacles, camera, s);
   for (std::size_t o = 0; o < obstacles.size(); ++o) {
-    s.obstacle_reach[o] =
-        blind ? 0.0
-              : ray_reach(occupancy, occupied_threshold, camera, s.obstacle_cos[o],
-                          s.obstacle_sin[o], range);
+    s.obstacle_reach[o] = blind ? 0.0
+                                : ray_reach(occupancy, occupied_threshold, camera,
+                                            s.obstacle_cos[o], s.obstacle_sin[o], range);
   }
   add_obstacles(obstacles, camera, rmin2, range, s.obstacle_reach, edges, result.bins,
                 result.obstacle_visible);
