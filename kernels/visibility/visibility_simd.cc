@@ -27,7 +27,7 @@
 #endif
 
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "kernels/visibility/visibility.cc"
+#define HWY_TARGET_INCLUDE "kernels/visibility/visibility_simd.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
 
