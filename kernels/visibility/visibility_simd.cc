@@ -1,7 +1,8 @@
-// Visibility of grid cells from the camera wedge, and the belief clearing
-// (include/spot/visibility.hpp, docs/model.md V2, V3): the per-cell
-// reference, and the fast kernel that visits, per row, only the span of
-// columns inside the wedge and the disc and classifies it with SIMD.
+// The fast kernel of the visibility of grid cells from the camera wedge
+// (include/spot/visibility.hpp, docs/model.md V2, V3): the Highway row body
+// and its dispatch behind visibility_detail::classify_row. The public entries
+// and the validation are in visibility.cc, the per-cell reference in
+// visibility_reference.cc.
 //
 // The maths is the predicate of V2 (class Sector, visibility_sector.hpp).
 // The schedule:
@@ -19,7 +20,9 @@
 //
 // Exact agreement needs every a·b ± c·d rounded the same way here and in the
 // reference: forbid FMA contraction (GCC contracts by default when the target
-// has FMA, as the AVX2/AVX-512 targets do).
+// has FMA, as the AVX2/AVX-512 targets do). visibility.cc and
+// visibility_reference.cc carry the same pragma: Sector's inline arithmetic
+// (visibility_sector.hpp) is compiled in each of them.
 #if defined(__clang__)
 #pragma clang fp contract(off)
 #elif defined(__GNUC__)
@@ -110,8 +113,8 @@ void SectorRow(const visibility_internal::Sector& s, double dy, int i0, int i1,
     const auto below = hn::GatherIndex(d, range2, g);      // bin g − 1
     const auto at = hn::GatherIndex(d, range2 + 1, g);     // bin g
     const auto above = hn::GatherIndex(d, range2 + 2, g);  // bin g + 1
-    const auto range2_bin = hn::IfThenElse(
-        hn::Lt(cross_g, zero), below, hn::IfThenElse(hn::Ge(cross_g1, zero), above, at));
+    const auto range2_bin = hn::IfThenElse(hn::Lt(cross_g, zero), below,
+                                           hn::IfThenElse(hn::Ge(cross_g1, zero), above, at));
 
     const auto visible = hn::And(valid, hn::And(hn::Ge(r2, r_min2), hn::Lt(r2, range2_bin)));
     uint8_t lane_bits[8] = {0};
@@ -126,17 +129,10 @@ void SectorRow(const visibility_internal::Sector& s, double dy, int i0, int i1,
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include <omp.h>
+#include <algorithm>
+#include <cstdint>
 
-#include <bit>
-#include <cmath>
-#include <sstream>
-#include <string>
-#include <vector>
-
-#include "kernels/common/dispatch_internal.hpp"
-#include "spot/error.hpp"
-#include "spot/visibility.hpp"
+#include "kernels/visibility/visibility_internal.hpp"
 
 namespace spot {
 
@@ -149,62 +145,6 @@ using visibility_internal::Sector;
 // Narrowest bin for which the SIMD kernel's atan guess is within one bin
 // (its error is 1.2e-5 rad); narrower bins take the scalar row walk.
 constexpr double kGuessBinWidth = 1e-4;
-// Above this many cells in the sector (~80 µs of work) the fast kernel uses
-// OpenMP over rows. The standard problem (6 m, 87°, 0.1 m: ~2.7k cells) takes
-// ~15 µs on one thread and ~10.5 µs on two with hot threads, but a 2-thread
-// region on a loaded 2-core machine sometimes waits milliseconds for its
-// second thread, so small sectors stay on the calling thread.
-constexpr double kParallelSectorCells = 16384.0;
-constexpr int kRowWords = (kMaxGridSide + 63) / 64;
-
-[[noreturn]] void fail(const std::string& owner, const std::string& field, const char* rule,
-                       double value) {
-  std::ostringstream os;
-  os << owner << "." << field << ": " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
-}
-
-void validate_camera(const CameraPose2D& camera) {
-  detail::require_finite("CameraPose2D", "x", camera.x);
-  detail::require_finite("CameraPose2D", "y", camera.y);
-  detail::require_finite("CameraPose2D", "yaw", camera.yaw);
-}
-
-void validate_ranges(const char* function, const FovParams& fov, AzimuthReturns ranges) {
-  const auto n = static_cast<double>(ranges.size());
-  if (ranges.empty() || ranges.size() > static_cast<std::size_t>(kMaxAzimuthBins)) {
-    std::ostringstream rule;
-    rule << "size() must be in [1, " << kMaxAzimuthBins << "]";
-    fail(function, "ranges", rule.str().c_str(), n);
-  }
-  if (!(fov.hfov_deg * visibility_internal::kPi / 180.0 / n >= kMinAzimuthBinWidth)) {
-    fail(function, "ranges", "size() must leave bins of hfov/size() >= 1e-9 rad", n);
-  }
-  for (std::size_t k = 0; k < ranges.size(); ++k) {
-    const float r = ranges[k];
-    if (std::isnan(r) || r < 0.0f) {
-      fail(function, "ranges[" + std::to_string(k) + "]", "must be >= 0 or +inf", r);
-    }
-  }
-}
-
-void validate_view(const char* function, const char* name, GridView view) {
-  view.geometry().validate();
-  if (view.empty()) return;
-  if (view.data() == nullptr) fail(function, name, "data must not be null", 0.0);
-  if (view.stride() < view.nx()) {
-    fail(function, std::string(name) + ".stride", "must be >= nx",
-         static_cast<double>(view.stride()));
-  }
-}
-
-void validate_all(const char* function, const char* view_name, GridView view,
-                  const CameraPose2D& camera, const FovParams& fov, AzimuthReturns ranges) {
-  fov.validate();
-  validate_camera(camera);
-  validate_ranges(function, fov, ranges);
-  validate_view(function, view_name, view);
-}
 
 // The scalar equivalent of SectorRow for any bin width: the bin settled from
 // an atan2 guess (Sector::settle_bin is exact from any start).
@@ -223,9 +163,10 @@ void scalar_row(const Sector& s, double dy, int i0, int i1, float* row, float va
   }
 }
 
-// Classifies the sector columns of row j: sets visible cells of `row` (if not
-// null) to `value`, or writes their bits. Returns the first column; count
-// (columns) in `count`.
+}  // namespace
+
+namespace visibility_detail {
+
 int classify_row(const Sector& s, int j, float* row, float value, uint64_t* bits, int& count) {
   const double dy = s.dy(j);
   int i0 = 0, i1 = -1;
@@ -240,111 +181,7 @@ int classify_row(const Sector& s, int j, float* row, float value, uint64_t* bits
   return i0;
 }
 
-// First position >= pos in [0, count) whose bit equals `set`, or count.
-int next_bit(const uint64_t* bits, int count, int pos, bool set) {
-  int w = pos >> 6;
-  uint64_t x = (set ? bits[w] : ~bits[w]) & (~uint64_t{0} << (pos & 63));
-  while (x == 0) {
-    if (++w * 64 >= count) return count;
-    x = set ? bits[w] : ~bits[w];
-  }
-  return std::min(count, w * 64 + std::countr_zero(x));
-}
-
-// The fast kernel: sets every visible cell of `view` to `value`. Rows are
-// independent, so the result does not depend on the thread count.
-void fill_visible(GridView view, const Sector& s, float value) {
-  int j0 = 0, j1 = -1;
-  s.candidate_rows(j0, j1);
-  const bool parallel = s.sector_cells() > kParallelSectorCells && omp_get_max_threads() > 1;
-#pragma omp parallel for schedule(static) if (parallel)
-  for (int j = j0; j <= j1; ++j) {
-    int count = 0;
-    classify_row(s, j, view.row(j), value, nullptr, count);
-  }
-}
-
-// The reference: every cell of the grid through Sector::visible().
-void fill_visible_reference(GridView view, const Sector& s, float value) {
-  for (int j = 0; j < view.ny(); ++j) {
-    const double dy = s.dy(j);
-    float* row = view.row(j);
-    for (int i = 0; i < view.nx(); ++i) {
-      if (s.visible(s.dx(i), dy)) row[i] = value;
-    }
-  }
-}
-
-}  // namespace
-
-void FovParams::validate() const {
-  if (!(std::isfinite(hfov_deg) && hfov_deg > 0.0 && hfov_deg < 180.0)) {
-    fail("FovParams", "hfov_deg", "must be finite and in (0, 180)", hfov_deg);
-  }
-  detail::require_non_negative("FovParams", "range_min", range_min);
-  if (!(std::isfinite(range_max) && range_max > range_min && range_max <= kMaxCameraRange)) {
-    fail("FovParams", "range_max", "must be finite, > range_min and <= 1e6", range_max);
-  }
-}
-
-void mark_visible_reference(GridView mask, const CameraPose2D& camera, const FovParams& fov,
-                            AzimuthReturns ranges) {
-  validate_all("mark_visible_reference", "mask", mask, camera, fov, ranges);
-  if (mask.empty()) return;
-  const Sector sector(mask.geometry(), camera, fov, ranges);
-  fill_visible_reference(mask, sector, 1.0f);
-}
-
-void mark_visible(GridView mask, const CameraPose2D& camera, const FovParams& fov,
-                  AzimuthReturns ranges) {
-  validate_all("mark_visible", "mask", mask, camera, fov, ranges);
-  if (mask.empty()) return;
-  detail::apply_target_from_env();
-  const Sector sector(mask.geometry(), camera, fov, ranges);
-  fill_visible(mask, sector, 1.0f);
-}
-
-void clear_visible_reference(GridView potential_belief, const CameraPose2D& camera,
-                             const FovParams& fov, AzimuthReturns ranges) {
-  validate_all("clear_visible_reference", "potential_belief", potential_belief, camera, fov,
-               ranges);
-  if (potential_belief.empty()) return;
-  const Sector sector(potential_belief.geometry(), camera, fov, ranges);
-  fill_visible_reference(potential_belief, sector, 0.0f);
-}
-
-void clear_visible(GridView potential_belief, const CameraPose2D& camera, const FovParams& fov,
-                   AzimuthReturns ranges) {
-  validate_all("clear_visible", "potential_belief", potential_belief, camera, fov, ranges);
-  if (potential_belief.empty()) return;
-  detail::apply_target_from_env();
-  const Sector sector(potential_belief.geometry(), camera, fov, ranges);
-  fill_visible(potential_belief, sector, 0.0f);
-}
-
-void visible_spans(const GridGeometry& geometry, const CameraPose2D& camera,
-                   const FovParams& fov, AzimuthReturns ranges, std::vector<VisibleSpan>& spans) {
-  fov.validate();
-  validate_camera(camera);
-  validate_ranges("visible_spans", fov, ranges);
-  geometry.validate();
-  spans.clear();
-  if (geometry.nx == 0 || geometry.ny == 0) return;
-  detail::apply_target_from_env();
-  const Sector sector(geometry, camera, fov, ranges);
-  int j0 = 0, j1 = -1;
-  sector.candidate_rows(j0, j1);
-  uint64_t bits[kRowWords];
-  for (int j = j0; j <= j1; ++j) {
-    int count = 0;
-    const int i0 = classify_row(sector, j, nullptr, 0.0f, bits, count);
-    for (int pos = count > 0 ? next_bit(bits, count, 0, true) : count; pos < count;) {
-      const int end = next_bit(bits, count, pos, false);
-      spans.push_back({j, i0 + pos, i0 + end});
-      pos = end < count ? next_bit(bits, count, end, true) : count;
-    }
-  }
-}
+}  // namespace visibility_detail
 
 }  // namespace spot
 #endif  // HWY_ONCE
