@@ -1,7 +1,7 @@
 // Internal: the one exact 2-D grid walk of a ray (Amanatides–Woo DDA, "A fast
 // voxel traversal algorithm", Eurographics 1987), used by the occupancy map's
 // depth integration (kernels/mapping/ray_traversal.hpp) and by the sector
-// yaw's line-of-sight and reach marches (kernels/visibility/sector_yaw.cc).
+// yaw's line-of-sight and reach marches (kernels/visibility/sector_yaw_reference.cc).
 //
 // The walk visits the cells of `g` that the line (x0, y0) + t·(dx, dy) passes
 // through from the parameter t0 at which it enters the clip interval (the

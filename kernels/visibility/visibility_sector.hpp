@@ -1,4 +1,4 @@
-// Internal to kernels/visibility/visibility.cc: the V2 visibility predicate
+// Internal to kernels/visibility/visibility*.cc: the V2 visibility predicate
 // for one call (class Sector), shared by the reference, the scalar row walk
 // and the SIMD row kernel, so that all of them evaluate the same double
 // expressions. Plain C++ (no Highway). The includer must forbid FMA
