@@ -20,7 +20,7 @@
 // 2R + 1 shifted loads. The log-odds rows stay in cache between neighbouring
 // rows, so the map is read about once and the output written once.
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "kernels/mapping/occupancy.cc"
+#define HWY_TARGET_INCLUDE "kernels/mapping/occupancy_simd.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
 
