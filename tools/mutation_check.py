@@ -156,11 +156,11 @@ MUTANTS = [
            "if (n.generation == 0) {",
            r"^(DiskIntegrator|DiskLattice|DiskParams|DiskRegion)\.", T_REG),
     # --- mapping: occupancy (M1–M3), distance transforms (D1–D3)
-    Mutant("mapping.log_odds_miss", "kernels/mapping/occupancy_simd.cc",
+    Mutant("mapping.log_odds_miss", "kernels/mapping/occupancy.cc",
            "l_miss_ = static_cast<float>(logit(params.p_miss));",
            "l_miss_ = static_cast<float>(logit(params.p_min));",
            r"^(OccupancyMap|OccupancyInflate|OccupancyParams)\.", T_OCC),
-    Mutant("mapping.inflation_radius", "kernels/mapping/occupancy_simd.cc",
+    Mutant("mapping.inflation_radius", "kernels/mapping/occupancy.cc",
            "const double r = p.inflation_radius / res;",
            "const double r = p.inflation_radius / res + 1.0;",
            r"^(OccupancyMap|OccupancyInflate|OccupancyParams)\.", T_OCC),
