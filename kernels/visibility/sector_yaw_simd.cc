@@ -131,7 +131,7 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 // The scalar pass after the SIMD one must round like the references too: no
 // FMA contraction here either (the pragma in the Highway part above is popped
-// with its target attributes by HWY_AFTER_NAMESPACE).
+// with its target attributes by HWY_AFTER_NAMESPACE under GCC).
 #if defined(__clang__)
 #pragma clang fp contract(off)
 #elif defined(__GNUC__)
