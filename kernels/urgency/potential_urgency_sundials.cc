@@ -1,8 +1,8 @@
 // U_p by SUNDIALS adaptive quadrature per cell (include/spot/urgency.hpp,
 // docs/model.md U1): ARKODE's explicit Runge–Kutta integrator on the
 // quadrature ODE dq/ds = f(e^s)·e^s, s = ln t ∈ [ln t_min, ln T], with the
-// trajectory evaluated exactly at every stage time. The only file that
-// includes SUNDIALS headers for U_p.
+// trajectory evaluated exactly at every stage time. Only *_sundials.cc files
+// include SUNDIALS (this one and recognized_urgency_sundials.cc).
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
 #include <omp.h>
@@ -44,10 +44,9 @@ int quadrature_rhs(sunrealtype s, N_Vector /*q*/, N_Vector dq, void* user_data) 
   const auto& p = *static_cast<const PointProblem*>(user_data);
   const double t = std::exp(s);
   const Eigen::Vector3d x = p.trajectory->position(t), v = p.trajectory->velocity(t);
-  NV_Ith_S(dq, 0) = urgency_detail::discount(*p.params, t) *
-                    urgency_detail::integrand(p.params->sigma_v, t, p.px, p.py, x.x(), x.y(),
-                                              v.x(), v.y()) *
-                    t;
+  NV_Ith_S(dq, 0) =
+      urgency_detail::discount(*p.params, t) *
+      urgency_detail::integrand(p.params->sigma_v, t, p.px, p.py, x.x(), x.y(), v.x(), v.y()) * t;
   return 0;
 }
 
@@ -115,8 +114,7 @@ class AdaptiveIntegrator {
     context_ = nullptr;
   }
   [[noreturn]] static void fail(const char* what) {
-    throw InvalidArgument(std::string("potential_urgency_adaptive: SUNDIALS ") + what +
-                          " failed");
+    throw InvalidArgument(std::string("potential_urgency_adaptive: SUNDIALS ") + what + " failed");
   }
   static void check(int flag, const char* what) {
     if (flag < 0) {
