@@ -146,6 +146,7 @@ struct EvalArgs {
   double d_f = 3.0;
   double range = 6.0;
   double recognized_weight = std::numeric_limits<double>::quiet_NaN();
+  std::string faults;  // --faults; empty: none
   bool pictures = true;
   bool bound = true;
   bool quiet = false;
@@ -176,6 +177,7 @@ int run_eval(const EvalArgs& a) {
   o.sim.camera_range = a.range;
   o.sim.opportunity_bound = a.bound;
   o.sim.recognized_weight = a.recognized_weight;
+  if (!a.faults.empty()) o.sim.faults = sim::parse_faults(a.faults, "--faults");
   if (!a.shard.empty()) parse_shard(a.shard, o.shard_index, o.shard_count);
   o.keep_logs = a.pictures;
   const bool tty = isatty(fileno(stderr)) != 0;
@@ -230,6 +232,19 @@ int run_eval(const EvalArgs& a) {
       sim::plot_bound(results, s, a.out + "/" + s + "_bound.png");
   }
   std::printf("%s", sim::table_text(results).c_str());
+  int exceptions = 0, nonfinite = 0, failed_trials = 0;
+  double gap = 0.0;
+  for (const sim::TrialRecord& r : run.records) {
+    const sim::RobustnessCounters& c = r.metrics.robustness;
+    exceptions += c.planner_exceptions;
+    nonfinite += c.nonfinite_outputs;
+    failed_trials += c.any_failure() ? 1 : 0;
+    gap = std::max(gap, c.max_replan_gap);
+  }
+  if (o.sim.faults.enabled || failed_trials > 0)
+    std::printf("faults %s: %d planner exception(s), %d non-finite output(s) in %d trial(s); longest gap "
+                "between replans %.2f s\n",
+                o.sim.faults.name.c_str(), exceptions, nonfinite, failed_trials, gap);
   std::printf("%zu trials in %s (wall); results in %s/ (results.json, results.csv, report.md%s)\n", run.records.size(),
               format_duration(run.wall_time_s).c_str(), a.out.c_str(), a.pictures ? ", pictures" : "");
   return 0;
@@ -432,6 +447,12 @@ void register_eval(CLI::App& app, Action& action) {
       ->capture_default_str();
   e->add_option("--recognized-weight", a->recognized_weight,
                  "SPOT/SPOT*: weight of the tracks' U_r in the camera's sector score (docs/model.md Y8)");
+  e->add_option("--faults", a->faults,
+                "faults in the planner's inputs, alike for every method: nominal, NAME:LEVEL[,...] "
+                "(LEVEL mild, moderate or severe; NAME drops, bursts, latency, depth_noise, depth_holes, "
+                "depth_invalid, pose_noise, pose_jump, missed_detections, false_positives, "
+                "detection_noise, replan_jitter, servo_lag, servo_stick) or a YAML file "
+                "(docs/simulator.md, Faults)");
   e->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
   e->add_flag("!--no-bound", a->bound,
               "skip the opportunity bound (the 360° detectability casts); its keys are then null");

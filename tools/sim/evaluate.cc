@@ -120,6 +120,7 @@ nlohmann::json evaluation_config(const EvalOptions& o, const nlohmann::json& ext
   config["camera_range"] = o.sim.camera_range;
   if (!o.sim.opportunity_bound) config["opportunity_bound"] = false;
   if (!std::isnan(o.sim.recognized_weight)) config["recognized_weight"] = o.sim.recognized_weight;
+  if (o.sim.faults.enabled) config["faults"] = o.sim.faults.to_json();  // absent without --faults
   for (const auto& [key, value] : extra.items()) config[key] = value;
   return config;
 }

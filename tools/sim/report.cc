@@ -318,6 +318,15 @@ json trial_json(const TrialRecord& r) {
   j["first_detection_sample"] = m.first_detection_sample;
   j["first_detectable_sample"] = m.first_detectable_sample;
   j["encounter_list"] = encounters;
+  if (m.report_robustness) {  // spot eval --faults, or a planner failure (tools/sim/faults.hpp)
+    const RobustnessCounters& c = m.robustness;
+    j["robustness"] = {{"planner_exceptions", c.planner_exceptions},
+                       {"nonfinite_outputs", c.nonfinite_outputs},
+                       {"max_replan_gap_s", c.max_replan_gap},
+                       {"frames_dropped", c.frames_dropped},
+                       {"frames_delivered", c.frames_delivered},
+                       {"first_exception", c.first_exception}};
+  }
   return j;
 }
 
@@ -490,6 +499,18 @@ class JsonReader {
     m.lead_possible = optional_real(j, path, "lead_possible_s");
     m.coverage_possible = optional_real(j, path, "coverage_possible_ratio");
     m.missed_lead = optional_real(j, path, "missed_lead_s");
+    if (j.contains("robustness")) {  // optional: runs with --faults
+      const json& c = j["robustness"];
+      const std::string rp = join(path, "robustness");
+      if (!c.is_object()) fail(rp, "must be an object");
+      m.report_robustness = true;
+      m.robustness.planner_exceptions = integer(c, rp, "planner_exceptions");
+      m.robustness.nonfinite_outputs = integer(c, rp, "nonfinite_outputs");
+      m.robustness.max_replan_gap = real(c, rp, "max_replan_gap_s");
+      m.robustness.frames_dropped = integer(c, rp, "frames_dropped");
+      m.robustness.frames_delivered = integer(c, rp, "frames_delivered");
+      m.robustness.first_exception = string(c, rp, "first_exception");
+    }
     if (j.contains("first_detectable_sample")) {
       const json& fd = array(j, path, "first_detectable_sample");
       for (std::size_t i = 0; i < fd.size(); ++i) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <numbers>
 #include <omp.h>
 
@@ -117,6 +118,7 @@ void SimConfig::validate() const {
   if (image_width < 8 || image_height < 8 || image_width > 4096 || image_height > 4096)
     throw InvalidArgument("SimConfig.image_width/image_height: must be in [8, 4096]");
   if (planner_threads < 1 || planner_threads > 256) throw InvalidArgument("SimConfig.planner_threads: must be in [1, 256]");
+  faults.validate();
 }
 
 PlannerParams method_params(Method method, const SimConfig& config) {
@@ -164,12 +166,17 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
   SimWorld world(scenario);
   std::vector<DynamicMotion> motions = make_motions(scenario, seed);
   Rng rng(mix(seed, hash_name(scenario.name)));
+  // The faults' own streams (nothing is drawn without a fault).
+  FaultInjector faults(config.faults, mix(mix(seed, hash_name(scenario.name)), 0xfa0175ULL),
+                       1.0 / config.frame_rate);
+  const bool faulty = faults.active();
   AasaPolicy aasa;
 
   TrialLog log;
   log.scenario = scenario.name;
   log.method = to_string(method);
   log.seed = seed;
+  log.faults = config.faults.enabled;
   log.uav_radius = config.uav_radius;
   log.goal = scenario.goal;
   log.obstacles.resize(scenario.dynamics.size());
@@ -186,6 +193,9 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
   Eigen::Vector3d p = scenario.start, v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
   double camera_yaw = std::atan2(scenario.goal.y() - p.y(), scenario.goal.x() - p.x());
   double yaw_target = camera_yaw;
+  if (faulty) faults.command(-1e9, yaw_target);
+  double last_good_replan = 0.0;  // the robustness counters' replan gap
+  bool failed = false;            // since the planner's last failure: brake until a good replan
   const double frame_dt = 1.0 / config.frame_rate;
   const double h = frame_dt / config.substeps;
   const UniformBSpline* trajectory = nullptr;
@@ -218,15 +228,23 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
           vr = trajectory->velocity(tl);
           ar = trajectory->acceleration(tl);
         }
-        Eigen::Vector3d acc = ar + config.tracking_kp * (pr - p) + config.tracking_kd * (vr - v);
+        // The controller tracks with the pose estimate (faults: noisy, jumped).
+        const Eigen::Vector3d pe = faulty ? Eigen::Vector3d(p + faults.position_error()) : p;
+        Eigen::Vector3d acc = ar + config.tracking_kp * (pr - pe) + config.tracking_kd * (vr - v);
         if (acc.norm() > config.accel_limit) acc *= config.accel_limit / acc.norm();
         const Eigen::Vector3d p0 = p;
         v += h * acc;  // semi-implicit Euler
         if (v.norm() > config.speed_limit) v *= config.speed_limit / v.norm();
         p += h * v;
         a = acc;
-        const double err = wrap(yaw_target - camera_yaw);
-        camera_yaw = wrap(camera_yaw + std::clamp(err, -config.servo_rate * h, config.servo_rate * h));
+        if (!faulty) {
+          const double err = wrap(yaw_target - camera_yaw);
+          camera_yaw = wrap(camera_yaw + std::clamp(err, -config.servo_rate * h, config.servo_rate * h));
+        } else if (!faults.servo_stuck(ts)) {  // a lagging, slow or stuck servo
+          const double err = wrap(faults.servo_target(ts, yaw_target) - camera_yaw);
+          const double step = faults.servo_rate(config.servo_rate) * h;
+          camera_yaw = wrap(camera_yaw + std::clamp(err, -step, step));
+        }
         move_obstacles(ts);
         const Eigen::Vector2d q0 = p0.head<2>(), q1 = p.head<2>();
         if (world.swept_clearance(q0, q1, config.uav_radius) < 0.0) {
@@ -245,6 +263,9 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
         }
       }
     }
+    // Faults of this frame: lost, and the pose estimate's error.
+    const bool dropped = faulty && faults.drop_frame(t);
+    if (faulty) faults.draw_pose_error(t);
     // Render and detect: the camera, or for omni the rig.
     const CameraPose3D camera{p.x(), p.y(), p.z() + params.camera_height, camera_yaw};
     const double range_min = params.fov.range_min, range_max = params.fov.range_max;
@@ -275,7 +296,8 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
     detections.clear();
     for (std::vector<Detection>& d : rig_detections) d.clear();
     for (std::size_t o = 0; o < motions.size(); ++o) {
-      const bool seen = hits[o] >= config.min_hits;
+      // (Faults: a detection counts only when it reaches the planner.)
+      const bool seen = hits[o] >= config.min_hits && !(faulty && (dropped || faults.miss_detection()));
       log.obstacles[o].position.push_back(positions[o]);
       log.obstacles[o].detected.push_back(seen ? 1 : 0);
       if (!seen) continue;
@@ -283,6 +305,11 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
       const Eigen::Vector3d c = hit_sum[o] / hits[o];
       d.x = c.x() + config.detection_noise * rng.normal();
       d.y = c.y() + config.detection_noise * rng.normal();
+      if (faulty) {
+        const Eigen::Vector2d e = faults.detection_offset();
+        d.x += e.x();
+        d.y += e.y();
+      }
       const double var = std::max(config.detection_noise * config.detection_noise, 1e-6);
       d.cov_xx = d.cov_yy = var;
       d.radius = scenario.dynamics[o].radius;
@@ -295,6 +322,11 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
       } else {
         detections.push_back(d);
       }
+    }
+    if (faulty && !dropped) {
+      const double var = std::max(config.detection_noise * config.detection_noise, 1e-6);
+      faults.add_false_positives(camera, params.fov.hfov_deg, range_min, range_max, var,
+                                 omni ? rig_detections[0] : detections);
     }
     log.time.push_back(t);
     log.position.push_back(p);
@@ -333,9 +365,64 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
     in.camera_yaw = camera_yaw;
     in.goal = scenario.goal;
     in.frames = std::span(sensor_frames.data(), omni ? kRigCameras : 1);
+    if (faulty) {
+      // The planner sees the estimated pose, and the frames that arrive now.
+      const int n = omni ? kRigCameras : 1;
+      for (int r = 0; r < n; ++r) {
+        sensor_frames[r].camera.x += faults.position_error().x();
+        sensor_frames[r].camera.y += faults.position_error().y();
+        sensor_frames[r].camera.yaw = wrap(sensor_frames[r].camera.yaw + faults.yaw_error());
+      }
+      if (dropped) {
+        log.robustness.frames_dropped += n;
+      } else {
+        faults.push_frames(t, std::span(sensor_frames.data(), n), omni ? rig.intrinsics.width : config.image_width,
+                           config.image_height);
+      }
+      in.position = p + faults.position_error();
+      in.camera_yaw = wrap(camera_yaw + faults.yaw_error());
+    }
     if (method == Method::aasa) aasa.observe(frame_dt, v.head<2>().norm(), camera_yaw);
-    const PlannerOutput& out = planner.step(in);
+    if (faulty) {
+      // The jittered replan clock: a late replan withholds the step (its
+      // frames wait), an early one is forced.
+      if (faults.withhold_step(t, params.replan_period)) continue;
+      if (faults.force_replan(t, params.replan_period)) planner.request_replan();
+      in.frames = faults.due_frames(t);
+      log.robustness.frames_delivered += static_cast<int>(in.frames.size());
+    }
+    // A planner that throws is counted (the UAV brakes), not fatal.
+    const PlannerOutput* step_out = nullptr;
+    try {
+      step_out = &planner.step(in);
+    } catch (const std::exception& e) {
+      if (log.robustness.planner_exceptions++ == 0) log.robustness.first_exception = e.what();
+      trajectory = nullptr;
+      failed = true;
+      if (faulty) faults.release();
+      continue;
+    }
+    if (faulty) faults.release();
+    const PlannerOutput& out = *step_out;
     if (on_step) on_step(t, out);
+    bool finite = true;
+    if (out.status != PlanStatus::no_replan) {
+      finite = std::isfinite(out.camera_yaw_target) && out.trajectory != nullptr &&
+               std::isfinite(out.trajectory_start);
+      if (finite)
+        for (const Eigen::Vector3d& c : out.trajectory->control_points()) finite = finite && c.allFinite();
+      if (!finite) {
+        ++log.robustness.nonfinite_outputs;
+        trajectory = nullptr;
+        failed = true;
+        continue;
+      }
+      log.robustness.max_replan_gap = std::max(log.robustness.max_replan_gap, t - last_good_replan);
+      last_good_replan = t;
+      if (faulty) faults.replanned(t, params.replan_period);
+      failed = false;
+    }
+    if (failed) continue;  // no good replan since the failure: keep braking
     trajectory = out.trajectory;
     trajectory_start = out.trajectory_start;
     if (out.status != PlanStatus::no_replan) {
@@ -346,6 +433,7 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
       } else {
         yaw_target = out.camera_yaw_target;
       }
+      if (faulty) faults.command(t, yaw_target);
       if (on_replan) {
         ReplanView view;
         view.time = t;
@@ -360,6 +448,7 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
       }
     }
   }
+  log.robustness.max_replan_gap = std::max(log.robustness.max_replan_gap, log.end_time - last_good_replan);
   return log;
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "spot/planner.hpp"
+#include "tools/sim/faults.hpp"
 #include "tools/sim/rng.hpp"
 #include "tools/sim/scenario.hpp"
 #include "tools/sim/trial_log.hpp"
@@ -61,6 +62,8 @@ struct SimConfig {
   // SPOT and SPOT*: PlannerParams::recognized_weight (docs/model.md Y8);
   // NaN keeps the planner's default.
   double recognized_weight = std::numeric_limits<double>::quiet_NaN();
+  // What the planner's inputs suffer (spot eval --faults; none by default).
+  FaultConfig faults;
   void validate() const;            // InvalidArgument naming the field
 };
 

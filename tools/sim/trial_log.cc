@@ -127,6 +127,8 @@ TrialMetrics compute_metrics(const TrialLog& log, double d_f) {
   m.planner_time_max = log.planner_time.empty()
                            ? nan
                            : *std::max_element(log.planner_time.begin(), log.planner_time.end());
+  m.robustness = log.robustness;
+  m.report_robustness = log.faults || log.robustness.any_failure();
   return m;
 }
 

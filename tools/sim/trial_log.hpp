@@ -40,6 +40,18 @@ struct Encounter {
   double within_detected = 0.0, within_detectable = 0.0;  // s of those (NaN without the bound)
 };
 
+// What a trial counts of its planner's failures (spot eval --faults writes
+// them per trial as "robustness"; tools/sim/faults.hpp).
+struct RobustnessCounters {
+  int planner_exceptions = 0;   // planner.step threw (the UAV then brakes)
+  int nonfinite_outputs = 0;    // a replan's trajectory or camera target was not finite
+  double max_replan_gap = 0.0;  // s, longest time without a successful replan, start and end included
+  int frames_dropped = 0;       // frames the planner never received (faults)
+  int frames_delivered = 0;     // frames it received (counted with faults only)
+  std::string first_exception;  // what() of the first exception
+  bool any_failure() const { return planner_exceptions > 0 || nonfinite_outputs > 0; }
+};
+
 struct TrialLog {
   std::string scenario, method;
   std::uint64_t seed = 0;
@@ -56,6 +68,8 @@ struct TrialLog {
   std::vector<ObstacleTrace> obstacles;   // one per dynamic obstacle
   // Per replan: the planner's wall time of that step, s.
   std::vector<double> planner_time;
+  RobustnessCounters robustness;
+  bool faults = false;  // run with --faults (even nominal): the counters are reported
 };
 
 // Metrics of one trial (SPEC §4). Distances are in the horizontal plane,
@@ -91,6 +105,10 @@ struct TrialMetrics {
   std::vector<Encounter> encounter_list;  // in obstacle order
   // First sample at which each obstacle was detectable; -1 if never or no bound.
   std::vector<int> first_detectable_sample;
+  // The log's counters; reported (results.json "robustness") when the log
+  // ran with faults or a planner failure was counted.
+  RobustnessCounters robustness;
+  bool report_robustness = false;
 };
 
 TrialMetrics compute_metrics(const TrialLog& log, double d_f = 3.0);
