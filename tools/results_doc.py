@@ -2,20 +2,26 @@
 """Writes docs/results.md from `spot eval` output directories.
 
     python3 tools/results_doc.py --eval out/eval [--families DIR] [--range DIR]
-                                 [--sweep DIR] [--out docs/results.md] [--command "..."]
+                                 [--sweep DIR] [--faults DIR] [--out docs/results.md] [--command "..."]
+    python3 tools/results_doc.py --faults DIR [--out docs/results.md]
 
 Every number in the page comes from the runs' results.json: --eval (the
 shipped scenarios), --families (a `spot eval --family ...` run), --range
 (DIR/r<metres>/ of a range sweep), --sweep (DIR/w<weight>/ of a
-recognized-weight sweep). tools/results_sweep.sh makes all of them. The
+recognized-weight sweep), --faults (DIR/nominal/ and DIR/<fault>_<level>/ of
+tools/faults_sweep.sh). tools/results_sweep.sh makes the others. The
 pictures are copied into docs/results/. The acceptance checks of issue #5
-are evaluated on the averaged row. Standard library only.
+are evaluated on the averaged row. Standard library only, except the fault
+picture (matplotlib). With --faults and no --eval only the page's "Faults"
+section is written (replaced, or inserted before the analysis), the rest of
+the page and its pictures are kept.
 """
 import argparse
 import json
 import math
 import os
 import shutil
+import subprocess
 import sys
 
 METHODS = ["spot", "spot_star", "ego", "aasa", "omni"]
@@ -145,20 +151,215 @@ def load(path):
         sys.exit(2)
 
 
+# The fault sweep (tools/faults_sweep.sh): its presets in the order of
+# `spot eval --faults list`, and the targets of issue #17.
+FAULTS = ["drops", "bursts", "latency", "depth_noise", "depth_holes", "depth_invalid", "pose_noise", "pose_jump",
+          "missed_detections", "false_positives", "detection_noise", "replan_jitter", "servo_lag", "servo_stick"]
+LEVELS = ["mild", "moderate", "severe"]
+FAULT_METHODS = ["spot", "ego"]
+SUCCESS_DROP_POINTS = 10.0  # target: at "moderate", SPOT's success within 10 points of nominal
+STOPPED_GAP_S = 1.0         # a replan gap longer than this (s) counts as replanning stopped
+
+
+def pooled(trials, method):
+    """A method's trials of one fault run pooled over its scenarios."""
+    t = [x for x in trials if x["method"] == method]
+    if not t:
+        return None
+
+    def mean(key):
+        v = [x[key] for x in t if x.get(key) is not None]
+        return sum(v) / len(v) if v else None
+
+    rob = [x.get("robustness", {}) for x in t]
+    clear = [x["min_dynamic_clearance_m"] for x in t if x.get("min_dynamic_clearance_m") is not None]
+    return {"trials": len(t), "success": sum(1 for x in t if x["success"]) / len(t),
+            "collisions": sum(1 for x in t if x["outcome"] == "collision"),
+            "min_clearance": min(clear) if clear else None,
+            "lead": mean("lead_time_s"), "coverage": mean("coverage_ratio"),
+            "throws": sum(r.get("planner_exceptions", 0) for r in rob),
+            "nonfinite": sum(r.get("nonfinite_outputs", 0) for r in rob),
+            "gap": max((r.get("max_replan_gap_s", 0.0) for r in rob), default=0.0),
+            "stopped": sum(1 for r in rob if r.get("max_replan_gap_s", 0.0) > STOPPED_GAP_S),
+            "dropped": sum(r.get("frames_dropped", 0) for r in rob),
+            "delivered": sum(r.get("frames_delivered", 0) for r in rob),
+            "first_exception": next((r["first_exception"] for r in rob if r.get("first_exception")), "")}
+
+
+def fault_description(spot, key):
+    """`spot eval --faults list`'s description of KEY (e.g. drops:moderate)."""
+    if not spot or not os.path.exists(spot):
+        return ""
+    try:
+        out = subprocess.run([spot, "eval", "--faults", "list"], capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return ""
+    for line in out.splitlines():
+        parts = line.split(None, 1)
+        if len(parts) == 2 and parts[0] == key:
+            return parts[1]
+    return ""
+
+
+def faults_picture(runs, path):
+    """Success against fault level, one line per fault, a panel per method."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        print(f"results_doc: no fault picture ({e})", file=sys.stderr)
+        return False
+    fig, axes = plt.subplots(1, len(FAULT_METHODS), figsize=(12, 5), sharey=True)
+    x = list(range(len(LEVELS) + 1))
+    cmap = plt.get_cmap("tab20")
+    for ax, m in zip(axes, FAULT_METHODS):
+        nominal = runs["nominal"][m]["success"] * 100
+        for i, f in enumerate(FAULTS):
+            ys = [nominal] + [100 * runs[f"{f}_{lv}"][m]["success"] if f"{f}_{lv}" in runs else float("nan")
+                              for lv in LEVELS]
+            ax.plot(x, ys, marker="o", color=cmap(i % 20), label=f, linestyle="-" if i < 10 else "--")
+        if m == "spot":
+            ax.axhline(nominal - SUCCESS_DROP_POINTS, color="grey", linestyle=":", linewidth=1)
+            ax.annotate("nominal − 10 points", (0.05, nominal - SUCCESS_DROP_POINTS + 1), color="grey", fontsize=8)
+        ax.set_xticks(x, ["nominal"] + LEVELS)
+        ax.set_title(NAMES[m])
+        ax.set_xlabel("fault level")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("success % (4 scenarios pooled)")
+    axes[-1].legend(fontsize=7, loc="lower left", ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return True
+
+
+def faults_section(fdir, pics, spot=None):
+    """The "Faults" section: targets, a table per fault, the picture."""
+    runs, cfg = {}, None
+    for d in ["nominal"] + [f"{f}_{lv}" for f in FAULTS for lv in LEVELS]:
+        p = os.path.join(fdir, d)
+        if os.path.exists(os.path.join(p, "results.json")):
+            r = load(p)
+            cfg = cfg or r["config"]
+            runs[d] = {m: pooled(r["trials"], m) for m in FAULT_METHODS}
+    if "nominal" not in runs:
+        print(f"results_doc: {fdir}/nominal/results.json: missing (tools/faults_sweep.sh)", file=sys.stderr)
+        sys.exit(2)
+    L = ["## Faults\n"]
+    build = cfg.get("build", {})
+    scen = ", ".join(s if isinstance(s, str) else s.get("name", "?") for s in cfg.get("scenarios", []))
+    L.append("What SPOT and EGO do when the planner's inputs degrade (`spot eval --faults NAME:LEVEL`, issue #17; "
+             "the faults and their presets: [simulator.md](simulator.md#faults), `spot eval --faults list`). "
+             f"Generated by `tools/faults_sweep.sh` at commit `{build.get('commit', '?')}`"
+             f"{' (dirty tree)' if build.get('dirty') else ''}: {cfg.get('trials')} trials per scenario and method "
+             f"on {scen}, seeds {cfg.get('seed')}…{cfg.get('seed', 0) + cfg.get('trials', 1) - 1}; the same worlds, "
+             "seeds and fault realizations for both methods. Each cell pools the "
+             f"{runs['nominal']['spot']['trials']} trials of a method over the scenarios: success %, collisions "
+             "(trials), minimum clearance (the smallest over the trials, m, UAV disk to pedestrian disk), lead time "
+             "(s) and coverage (%) (means over the trials with an encounter). The robustness counters sum both "
+             "methods: planner exceptions, non-finite outputs, and the longest time without a successful replan "
+             f"(s; above {STOPPED_GAP_S:g} s counts as replanning stopped).\n")
+    nom = runs["nominal"]
+    # The targets.
+    L.append("### Targets\n")
+    L.append(f"At \"moderate\", SPOT's success within {SUCCESS_DROP_POINTS:g} points of nominal "
+             f"({100 * nom['spot']['success']:.0f} %), and no method's planner ever throws, returns a non-finite "
+             "output or stops replanning (any fault, any level):\n")
+    L.append("| preset | SPOT success % | − nominal, points | within 10 points | throws | non-finite | "
+             "longest replan gap s | met |")
+    L.append("|---|---|---|---|---|---|---|---|")
+    missed, clean_all = [], True
+    for f in FAULTS:
+        k = f"{f}_moderate"
+        if k not in runs:
+            L.append(f"| {f} | – | – | – | – | – | – | not run |")
+            missed.append(f)
+            continue
+        s = runs[k]["spot"]
+        d = 100 * (s["success"] - nom["spot"]["success"])
+        within = d >= -SUCCESS_DROP_POINTS - 1e-9
+        throws = sum(runs[f"{f}_{lv}"][m]["throws"] for lv in LEVELS for m in FAULT_METHODS if f"{f}_{lv}" in runs)
+        nonf = sum(runs[f"{f}_{lv}"][m]["nonfinite"] for lv in LEVELS for m in FAULT_METHODS if f"{f}_{lv}" in runs)
+        gap = max(runs[f"{f}_{lv}"][m]["gap"] for lv in LEVELS for m in FAULT_METHODS if f"{f}_{lv}" in runs)
+        clean = throws == 0 and nonf == 0 and gap <= STOPPED_GAP_S
+        clean_all = clean_all and clean
+        if not within:
+            missed.append(f)
+        L.append(f"| {f} | {100 * s['success']:.0f} | {d:+.0f} | {'yes' if within else '**no**'} | {throws} | {nonf} | "
+                 f"{gap:.2f} | {'yes' if within and clean else '**no**'} |")
+    L.append("")
+    L.append(f"Success target met for {len(FAULTS) - len(missed)} of {len(FAULTS)} presets"
+             f"{' (missed: ' + ', '.join(missed) + ')' if missed else ''}; robustness "
+             f"{'clean everywhere' if clean_all else '**not clean** (see the tables)'}.\n")
+    if os.path.isdir(pics) and faults_picture(runs, os.path.join(pics, "faults_success.png")):
+        L.append("![Success against fault level, SPOT and EGO](results/faults_success.png)\n")
+    for f in FAULTS:
+        L.append(f"### {f}\n")
+        L.append("| level | fault | success % SPOT / EGO | collisions SPOT / EGO | min clearance m SPOT / EGO | "
+                 "lead s SPOT / EGO | coverage % SPOT / EGO | frames dropped % | throws | non-finite | "
+                 "longest replan gap s |")
+        L.append("|---|---|---|---|---|---|---|---|---|---|---|")
+        for lv in ["nominal"] + LEVELS:
+            k = "nominal" if lv == "nominal" else f"{f}_{lv}"
+            if k not in runs:
+                continue
+            a, b = runs[k]["spot"], runs[k]["ego"]
+            pair = lambda key, fmt="{:.2f}", sc=1.0: " / ".join(  # noqa: E731
+                num(None if x[key] is None else sc * x[key], fmt) for x in (a, b))
+            ds = "" if lv == "nominal" else f" ({100 * (a['success'] - nom['spot']['success']):+.0f} / " \
+                                            f"{100 * (b['success'] - nom['ego']['success']):+.0f})"
+            frames = a["dropped"] + b["dropped"] + a["delivered"] + b["delivered"]
+            drop = 100 * (a["dropped"] + b["dropped"]) / frames if frames else 0.0
+            what = "no fault" if lv == "nominal" else (fault_description(spot, f"{f}:{lv}") or f"{f}:{lv}")
+            L.append(f"| {lv} | {what} | {pair('success', '{:.0f}', 100)}{ds} | {a['collisions']} / {b['collisions']} | "
+                     f"{pair('min_clearance')} | {pair('lead')} | {pair('coverage', '{:.1f}', 100)} | {drop:.1f} | "
+                     f"{a['throws'] + b['throws']} | {a['nonfinite'] + b['nonfinite']} | {max(a['gap'], b['gap']):.2f} |")
+        L.append("")
+        ex = next((runs[k][m]["first_exception"] for k in runs if k.startswith(f + "_") for m in FAULT_METHODS
+                   if runs[k][m]["first_exception"]), "")
+        if ex:
+            L.append(f"First planner exception: `{ex}`\n")
+    return "\n".join(L)
+
+
+def replace_section(page, section, before="## What the numbers say, and why"):
+    """`page` with its "## Faults" section replaced by `section` (or inserted before `before`, or appended)."""
+    start = page.find("\n## Faults\n")
+    if start >= 0:
+        end = page.find("\n## ", start + 1)
+        return page[:start + 1] + section + ("\n" + page[end + 1:] if end >= 0 else "\n")
+    at = page.find(before)
+    if at >= 0:
+        return page[:at] + section + "\n" + page[at:]
+    return page.rstrip("\n") + "\n\n" + section + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--eval", required=True)
+    ap.add_argument("--eval")
+    ap.add_argument("--faults", help="DIR of tools/faults_sweep.sh (DIR/nominal, DIR/<fault>_<level>)")
+    ap.add_argument("--spot", default="build/release/tools/spot", help="the binary for the faults' descriptions")
     ap.add_argument("--sweep")
     ap.add_argument("--families")
     ap.add_argument("--range")
     ap.add_argument("--out", default="docs/results.md")
     ap.add_argument("--command", default="tools/run.sh   # = spot eval --out out/eval")
     a = ap.parse_args()
+    pics = os.path.join(os.path.dirname(a.out), "results")
+    if not a.eval:
+        if not a.faults:
+            ap.error("--eval is required (or --faults alone: only the Faults section)")
+        section = faults_section(a.faults, pics, a.spot)
+        page = open(a.out).read() if os.path.exists(a.out) else "# Results: Table II in our simulator\n"
+        with open(a.out, "w") as f:
+            f.write(replace_section(page, section))
+        print(f"results_doc: wrote the Faults section of {a.out}")
+        return 0
     res = load(a.eval)
     cfg = res["config"]
     build = cfg.get("build", {})
     methods = [m for m in METHODS if m in res["average"]]
-    pics = os.path.join(os.path.dirname(a.out), "results")
     os.makedirs(pics, exist_ok=True)
     for f in os.listdir(pics):  # pictures of an earlier run must not linger
         if f.endswith(".png"):
@@ -313,6 +514,9 @@ def main():
                          f"{num(100 * s['coverage_ratio'], '{:.1f}')} | " +
                          " | ".join(f"{100 * per[k]['spot']['success_ratio']:.0f}" for k in scen) + " |")
             L.append("")
+    if a.faults:
+        L.append(faults_section(a.faults, pics, a.spot))
+        copied.append("faults_success.png")
     analysis = os.path.join(os.path.dirname(os.path.abspath(__file__)), "results_analysis.md")
     if os.path.exists(analysis):
         L.append(open(analysis).read())

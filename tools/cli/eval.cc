@@ -25,6 +25,7 @@
 #include "tools/sim/animation.hpp"
 #include "tools/sim/evaluate.hpp"
 #include "tools/sim/family.hpp"
+#include "tools/sim/faults.hpp"
 #include "tools/sim/plot.hpp"
 #include "tools/sim/report.hpp"
 #include "tools/sim/scenario.hpp"
@@ -61,12 +62,14 @@ void parse_shard(const std::string& text, int& k, int& n) {
   } catch (const std::exception&) {
     throw InvalidArgument("--shard: expected K/N (e.g. 0/4), got '" + text + "'");
   }
-  if (n < 1 || k < 0 || k >= n) throw InvalidArgument("--shard: expected 0 <= K < N, got '" + text + "'");
+  if (n < 1 || k < 0 || k >= n)
+    throw InvalidArgument("--shard: expected 0 <= K < N, got '" + text + "'");
 }
 
 // A decimal integer in [lo, hi] (CLI11's own conversion errors take two
 // lines and accept "-1" for unsigned options).
-std::uint64_t parse_integer(const std::string& text, const std::string& key, std::uint64_t lo, std::uint64_t hi) {
+std::uint64_t parse_integer(const std::string& text, const std::string& key, std::uint64_t lo,
+                            std::uint64_t hi) {
   std::uint64_t v = 0;
   bool ok = !text.empty() && text.size() <= 20;
   for (char c : text) ok = ok && c >= '0' && c <= '9';
@@ -120,7 +123,8 @@ std::vector<std::string> parse_families(const std::string& list) {
 std::string format_duration(double s) {
   char buf[32];
   if (s >= 60.0) {
-    std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s / 60.0), static_cast<int>(std::fmod(s, 60.0)));
+    std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s / 60.0),
+                  static_cast<int>(std::fmod(s, 60.0)));
   } else {
     std::snprintf(buf, sizeof buf, "%.0fs", s);
   }
@@ -129,7 +133,10 @@ std::string format_duration(double s) {
 
 nlohmann::json build_json() {
   const tools::BuildInfo& b = tools::build_info();
-  return {{"commit", b.commit}, {"dirty", b.dirty}, {"compiler", b.compiler}, {"build_type", b.build_type}};
+  return {{"commit", b.commit},
+          {"dirty", b.dirty},
+          {"compiler", b.compiler},
+          {"build_type", b.build_type}};
 }
 
 struct EvalArgs {
@@ -152,20 +159,45 @@ struct EvalArgs {
   bool quiet = false;
 };
 
+// `spot eval --faults list`: the presets, one line per fault and level.
+int list_faults() {
+  std::printf(
+      "fault presets of spot eval --faults NAME:LEVEL (combine with commas; docs/simulator.md, "
+      "Faults):\n");
+  for (const std::string& name : sim::fault_preset_names())
+    for (const std::string& level : sim::fault_levels())
+      std::printf("  %-26s %s\n", (name + ":" + level).c_str(),
+                  sim::fault_preset_description(name, level).c_str());
+  std::printf("  %-26s no fault, the robustness counters reported\n", "nominal");
+  return 0;
+}
+
+// The names of the presets, comma-separated (the help text).
+std::string fault_names_text() {
+  std::string s;
+  for (const std::string& n : sim::fault_preset_names()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
 int run_eval(const EvalArgs& a) {
+  if (a.faults == "list") return list_faults();
   sim::EvalOptions o;
   if (a.families.empty()) {
     if (!a.worlds.empty()) throw InvalidArgument("--worlds: needs --family");
     if (!a.world_seed.empty()) throw InvalidArgument("--world-seed: needs --family");
   } else {
-    const int worlds = a.worlds.empty() ? 50 : static_cast<int>(parse_integer(a.worlds, "--worlds", 1, 100000));
+    const int worlds =
+        a.worlds.empty() ? 50 : static_cast<int>(parse_integer(a.worlds, "--worlds", 1, 100000));
     const std::uint64_t world_seed =
-        a.world_seed.empty() ? 1 : parse_integer(a.world_seed, "--world-seed", 0, 9007199254740992ULL);
-    for (const std::string& f : parse_families(a.families)) o.families.push_back({f, worlds, world_seed});
+        a.world_seed.empty() ? 1
+                             : parse_integer(a.world_seed, "--world-seed", 0, 9007199254740992ULL);
+    for (const std::string& f : parse_families(a.families))
+      o.families.push_back({f, worlds, world_seed});
   }
   // Without --scenario: the default scenarios, unless families are asked for.
   if (a.scenarios.empty() && o.families.empty()) {
-    for (const std::string& n : sim::default_scenario_names()) o.scenarios.push_back(sim::builtin_scenario(n));
+    for (const std::string& n : sim::default_scenario_names())
+      o.scenarios.push_back(sim::builtin_scenario(n));
   } else {
     for (const std::string& s : a.scenarios) o.scenarios.push_back(sim::resolve_scenario(s));
   }
@@ -185,15 +217,16 @@ int run_eval(const EvalArgs& a) {
   int last_printed = -1;
   o.progress = [&](int done, int total, const sim::TrialRecord& r) {
     if (a.quiet) return;
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double el =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double eta = done > 0 ? el / done * (total - done) : 0.0;
     const int pct = 100 * done / total;
     if (!tty && pct / 10 == last_printed / 10 && done != total) return;
     last_printed = pct;
-    std::fprintf(stderr, "%s[%d/%d] %3d%%  %-8s %-9s trial %-3d %-9s  elapsed %s, ETA %s%s", tty ? "\r" : "",
-                 done, total, pct, r.scenario.c_str(), r.method.c_str(), r.trial,
-                 sim::to_string(r.metrics.outcome), format_duration(el).c_str(), format_duration(eta).c_str(),
-                 tty ? "   " : "\n");
+    std::fprintf(stderr, "%s[%d/%d] %3d%%  %-8s %-9s trial %-3d %-9s  elapsed %s, ETA %s%s",
+                 tty ? "\r" : "", done, total, pct, r.scenario.c_str(), r.method.c_str(), r.trial,
+                 sim::to_string(r.metrics.outcome), format_duration(el).c_str(),
+                 format_duration(eta).c_str(), tty ? "   " : "\n");
     if (tty && done == total) std::fprintf(stderr, "\n");
   };
   tools::make_output_dir(a.out, "--out");
@@ -210,7 +243,8 @@ int run_eval(const EvalArgs& a) {
           if (l.scenario == s.name && l.method == sim::to_string(m)) logs.push_back(&l);
         if (logs.empty()) continue;
         const std::string name = s.name + "_" + sim::to_string(m);
-        sim::plot_trials(s, logs, o.sim.d_f, s.name + " — " + sim::to_string(m), a.out + "/" + name + ".png");
+        sim::plot_trials(s, logs, o.sim.d_f, s.name + " — " + sim::to_string(m),
+                         a.out + "/" + name + ".png");
       }
     }
     // A family: its first world only (evaluate keeps only world 0's logs).
@@ -224,7 +258,8 @@ int run_eval(const EvalArgs& a) {
         if (logs.empty()) continue;
         std::ostringstream title;
         title << group << " (world 0: " << w.name << ") — " << sim::to_string(m);
-        sim::plot_trials(w, logs, o.sim.d_f, title.str(), a.out + "/" + group + "_" + sim::to_string(m) + ".png");
+        sim::plot_trials(w, logs, o.sim.d_f, title.str(),
+                         a.out + "/" + group + "_" + sim::to_string(m) + ".png");
       }
     }
     sim::plot_table2(results, a.out + "/table2.png");
@@ -242,11 +277,13 @@ int run_eval(const EvalArgs& a) {
     gap = std::max(gap, c.max_replan_gap);
   }
   if (o.sim.faults.enabled || failed_trials > 0)
-    std::printf("faults %s: %d planner exception(s), %d non-finite output(s) in %d trial(s); longest gap "
-                "between replans %.2f s\n",
-                o.sim.faults.name.c_str(), exceptions, nonfinite, failed_trials, gap);
-  std::printf("%zu trials in %s (wall); results in %s/ (results.json, results.csv, report.md%s)\n", run.records.size(),
-              format_duration(run.wall_time_s).c_str(), a.out.c_str(), a.pictures ? ", pictures" : "");
+    std::printf(
+        "faults %s: %d planner exception(s), %d non-finite output(s) in %d trial(s); longest gap "
+        "between replans %.2f s\n",
+        o.sim.faults.name.c_str(), exceptions, nonfinite, failed_trials, gap);
+  std::printf("%zu trials in %s (wall); results in %s/ (results.json, results.csv, report.md%s)\n",
+              run.records.size(), format_duration(run.wall_time_s).c_str(), a.out.c_str(),
+              a.pictures ? ", pictures" : "");
   return 0;
 }
 
@@ -309,23 +346,30 @@ int run_one(const RunArgs& a) {
     trace = std::fopen(a.trace.c_str(), "w");
     if (trace == nullptr) throw InvalidArgument("--trace: cannot write " + a.trace);
     std::fprintf(trace,
-                 "t,x,y,speed,camera_yaw,yaw_target,sector_value,status,guide,optimizer,iterations,J_initial,J_final,"
-                 "J_collision,J_smoothness,J_feasibility,J_urgency,duration,static_clearance,dynamic_clearance,"
+                 "t,x,y,speed,camera_yaw,yaw_target,sector_value,status,guide,optimizer,iterations,"
+                 "J_initial,J_final,"
+                 "J_collision,J_smoothness,J_feasibility,J_urgency,duration,static_clearance,"
+                 "dynamic_clearance,"
                  "tracks,track0_x,track0_y,track0_vx,track0_vy,track0_urgency,cycle_ms\n");
   }
   const sim::TrialLog log = sim::run_trial(sc, m, a.seed, cfg, [&](const sim::ReplanView& v) {
     if (animation) animation->add(v);
     if (trace != nullptr) {
       const PlannerOutput& o = *v.output;
-      std::fprintf(trace, "%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.5g,%s,%s,%s,%d,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%.3f,%.3f,%.3f,%zu,%.3f,%.3f,%.3f,%.3f,%.5g,%.3f\n",
-                   v.time, v.position.x(), v.position.y(), v.velocity.head<2>().norm(), v.camera_yaw,
-                   o.camera_yaw_target, o.sector_value, to_string(o.status), to_string(o.guide_status),
-                   to_string(o.optimizer.status), o.optimizer.iterations, o.optimizer.initial.total,
-                   o.optimizer.final.total, o.optimizer.final.collision, o.optimizer.final.smoothness,
-                   o.optimizer.final.feasibility, o.optimizer.final.urgency, o.trajectory->duration(),
+      std::fprintf(trace,
+                   "%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.5g,%s,%s,%s,%d,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g,%."
+                   "3f,%.3f,%.3f,%zu,%.3f,%.3f,%.3f,%.3f,%.5g,%.3f\n",
+                   v.time, v.position.x(), v.position.y(), v.velocity.head<2>().norm(),
+                   v.camera_yaw, o.camera_yaw_target, o.sector_value, to_string(o.status),
+                   to_string(o.guide_status), to_string(o.optimizer.status), o.optimizer.iterations,
+                   o.optimizer.initial.total, o.optimizer.final.total, o.optimizer.final.collision,
+                   o.optimizer.final.smoothness, o.optimizer.final.feasibility,
+                   o.optimizer.final.urgency, o.trajectory->duration(),
                    o.candidate_static_clearance, o.candidate_dynamic_clearance, o.obstacles.size(),
-                   o.obstacles.empty() ? NAN : o.obstacles[0].x, o.obstacles.empty() ? NAN : o.obstacles[0].y,
-                   o.obstacles.empty() ? NAN : o.obstacles[0].vx, o.obstacles.empty() ? NAN : o.obstacles[0].vy,
+                   o.obstacles.empty() ? NAN : o.obstacles[0].x,
+                   o.obstacles.empty() ? NAN : o.obstacles[0].y,
+                   o.obstacles.empty() ? NAN : o.obstacles[0].vx,
+                   o.obstacles.empty() ? NAN : o.obstacles[0].vy,
                    o.obstacle_urgency.empty() ? NAN : o.obstacle_urgency[0], o.times.total * 1e3);
     }
   });
@@ -333,23 +377,26 @@ int run_one(const RunArgs& a) {
   if (animation) animation->finish();
   const sim::TrialMetrics metrics = sim::compute_metrics(log, cfg.d_f);
   tools::make_output_dir(a.out, "--out");
-  const std::string stem = a.out + "/" + sc.name + "_" + sim::to_string(m) + "_" + std::to_string(a.seed);
+  const std::string stem =
+      a.out + "/" + sc.name + "_" + sim::to_string(m) + "_" + std::to_string(a.seed);
   {
     std::ofstream f(stem + ".json");
     if (!f) throw std::runtime_error("cannot write " + stem + ".json");
     f << log_json(log, metrics).dump() << "\n";
   }
-  sim::plot_trials(sc, {&log}, cfg.d_f, sc.name + " — " + sim::to_string(m) + ", seed " + std::to_string(a.seed),
+  sim::plot_trials(sc, {&log}, cfg.d_f,
+                   sc.name + " — " + sim::to_string(m) + ", seed " + std::to_string(a.seed),
                    stem + ".png");
   std::printf("%s %s seed %llu: %s after %.2f s", sc.name.c_str(), sim::to_string(m),
               static_cast<unsigned long long>(a.seed), sim::to_string(log.outcome), log.end_time);
   if (!log.collision_with.empty()) std::printf(" (%s)", log.collision_with.c_str());
-  std::printf("; %d encounter(s), lead time %.2f s (possible %.2f s), coverage %.0f %% (possible %.0f %%), "
-              "path %.1f m, planner %.2f ms median\n",
-              metrics.encounters, metrics.lead_time, metrics.lead_possible, 100.0 * metrics.coverage,
-              100.0 * metrics.coverage_possible, metrics.path_length, metrics.planner_time_median * 1e3);
-  std::printf("wrote %s.json, %s.png%s%s\n", stem.c_str(), stem.c_str(), a.animate.empty() ? "" : ", ",
-              a.animate.c_str());
+  std::printf(
+      "; %d encounter(s), lead time %.2f s (possible %.2f s), coverage %.0f %% (possible %.0f %%), "
+      "path %.1f m, planner %.2f ms median\n",
+      metrics.encounters, metrics.lead_time, metrics.lead_possible, 100.0 * metrics.coverage,
+      100.0 * metrics.coverage_possible, metrics.path_length, metrics.planner_time_median * 1e3);
+  std::printf("wrote %s.json, %s.png%s%s\n", stem.c_str(), stem.c_str(),
+              a.animate.empty() ? "" : ", ", a.animate.c_str());
   return 0;
 }
 
@@ -371,15 +418,18 @@ int run_merge(const std::vector<std::string>& inputs, const std::string& out) {
     merged = sim::merge(shards);
   } catch (const InvalidArgument& e) {
     std::string files;
-    for (std::size_t i = 0; i < inputs.size(); ++i) files += (i ? ", " : "") + std::to_string(i + 1) + ": " + inputs[i];
+    for (std::size_t i = 0; i < inputs.size(); ++i)
+      files += (i ? ", " : "") + std::to_string(i + 1) + ": " + inputs[i];
     throw InvalidArgument(std::string(e.what()) + " (shards " + files + ")");
   }
   tools::make_output_dir(out, "--out");
   sim::write_results(merged, out);
   sim::plot_table2(merged, out + "/table2.png");
-  for (const std::string& s : merged.scenario_order) sim::plot_bound(merged, s, out + "/" + s + "_bound.png");
+  for (const std::string& s : merged.scenario_order)
+    sim::plot_bound(merged, s, out + "/" + s + "_bound.png");
   std::printf("%s", sim::table_text(merged).c_str());
-  std::printf("merged %zu shard(s), %zu trials into %s/\n", shards.size(), merged.trials.size(), out.c_str());
+  std::printf("merged %zu shard(s), %zu trials into %s/\n", shards.size(), merged.trials.size(),
+              out.c_str());
   return 0;
 }
 
@@ -390,15 +440,19 @@ struct GenerateArgs {
 
 // spot generate: one world's YAML, written to a temporary file and renamed.
 int run_generate(const GenerateArgs& a) {
-  if (a.family.empty()) throw InvalidArgument("--family: required (street, corridors, corner or forest)");
+  if (a.family.empty())
+    throw InvalidArgument("--family: required (street, corridors, corner or forest)");
   if (a.world.empty()) throw InvalidArgument("--world: required (the world index, >= 0)");
   if (a.out.empty()) throw InvalidArgument("--out: required (the YAML file to write)");
   const int index = static_cast<int>(parse_integer(a.world, "--world", 0, 1000000));
-  const std::uint64_t seed = a.world_seed.empty() ? 1 : parse_integer(a.world_seed, "--world-seed", 0, 9007199254740992ULL);
+  const std::uint64_t seed =
+      a.world_seed.empty() ? 1
+                           : parse_integer(a.world_seed, "--world-seed", 0, 9007199254740992ULL);
   const sim::Scenario s = sim::generate_world(a.family, index, seed, "--family");
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (fs::exists(a.out, ec) && !a.force) throw InvalidArgument("--out: " + a.out + " exists (--force overwrites it)");
+  if (fs::exists(a.out, ec) && !a.force)
+    throw InvalidArgument("--out: " + a.out + " exists (--force overwrites it)");
   const fs::path parent = fs::path(a.out).parent_path();
   if (!parent.empty()) tools::make_output_dir(parent.string(), "--out");
   const std::string tmp = a.out + ".tmp" + std::to_string(getpid());
@@ -414,8 +468,9 @@ int run_generate(const GenerateArgs& a) {
     fs::remove(tmp, ec);
     throw InvalidArgument("--out: cannot write " + a.out);
   }
-  std::printf("wrote %s: %s (%zu boxes, %zu cylinders, %zu pedestrians, time limit %.0f s)\n", a.out.c_str(),
-              s.name.c_str(), s.boxes.size(), s.cylinders.size(), s.dynamics.size(), s.time_limit);
+  std::printf("wrote %s: %s (%zu boxes, %zu cylinders, %zu pedestrians, time limit %.0f s)\n",
+              a.out.c_str(), s.name.c_str(), s.boxes.size(), s.cylinders.size(), s.dynamics.size(),
+              s.time_limit);
   return 0;
 }
 
@@ -423,36 +478,45 @@ int run_generate(const GenerateArgs& a) {
 
 void register_eval(CLI::App& app, Action& action) {
   auto a = std::make_shared<EvalArgs>();
-  CLI::App* e = app.add_subcommand("eval", "closed-loop evaluation: scenarios x methods x trials (Table II)");
+  CLI::App* e =
+      app.add_subcommand("eval", "closed-loop evaluation: scenarios x methods x trials (Table II)");
   e->add_option("--scenario", a->scenarios,
-                "scenario file or builtin name (street, corner, museum, forest, street_patrol, museum_patrol, "
+                "scenario file or builtin name (street, corner, museum, forest, street_patrol, "
+                "museum_patrol, "
                 "corner_near); repeatable; default: street, corner, museum, forest");
-  e->add_option("--family", a->families,
-                 "generated families, comma-separated (street, corridors, corner, forest) or all; each is one "
-                 "group 'family-<name>' whose trial k flies world k (seed + k)");
+  e->add_option(
+      "--family", a->families,
+      "generated families, comma-separated (street, corridors, corner, forest) or all; each is one "
+      "group 'family-<name>' whose trial k flies world k (seed + k)");
   e->add_option("--worlds", a->worlds, "worlds per family (default 50)");
   e->add_option("--world-seed", a->world_seed, "seed of the families' worlds (default 1)");
   e->add_option("--methods", a->methods,
                 "comma-separated methods: spot, spot_star, ego, aasa, and the 360° reference omni")
       ->capture_default_str();
   e->add_option("--trials", a->trials, "trials per scenario and method")->capture_default_str();
-  e->add_option("--seed", a->seed, "seed of trial 0 (trial k uses seed + k)")->capture_default_str();
+  e->add_option("--seed", a->seed, "seed of trial 0 (trial k uses seed + k)")
+      ->capture_default_str();
   e->add_option("--out", a->out, "output directory")->capture_default_str();
-  e->add_option("--shard", a->shard, "run shard K/N of the job list (0 <= K < N), e.g. $SLURM_ARRAY_TASK_ID/8");
-  e->add_option("--jobs", a->jobs, "parallel trials (0: one per hardware thread)")->capture_default_str();
-  e->add_option("--d-f", a->d_f, "distance d_f of the lead-time and coverage metrics, m")->capture_default_str();
+  e->add_option("--shard", a->shard,
+                "run shard K/N of the job list (0 <= K < N), e.g. $SLURM_ARRAY_TASK_ID/8");
+  e->add_option("--jobs", a->jobs, "parallel trials (0: one per hardware thread)")
+      ->capture_default_str();
+  e->add_option("--d-f", a->d_f, "distance d_f of the lead-time and coverage metrics, m")
+      ->capture_default_str();
   e->add_option("--range", a->range,
-                "camera range, m: the depth returns, belief clearing, sector and J_v radius and the opportunity "
+                "camera range, m: the depth returns, belief clearing, sector and J_v radius and "
+                "the opportunity "
                 "bound, for every method")
       ->capture_default_str();
-  e->add_option("--recognized-weight", a->recognized_weight,
-                 "SPOT/SPOT*: weight of the tracks' U_r in the camera's sector score (docs/model.md Y8)");
-  e->add_option("--faults", a->faults,
-                "faults in the planner's inputs, alike for every method: nominal, NAME:LEVEL[,...] "
-                "(LEVEL mild, moderate or severe; NAME drops, bursts, latency, depth_noise, depth_holes, "
-                "depth_invalid, pose_noise, pose_jump, missed_detections, false_positives, "
-                "detection_noise, replan_jitter, servo_lag, servo_stick) or a YAML file "
-                "(docs/simulator.md, Faults)");
+  e->add_option(
+      "--recognized-weight", a->recognized_weight,
+      "SPOT/SPOT*: weight of the tracks' U_r in the camera's sector score (docs/model.md Y8)");
+  e->add_option(
+      "--faults", a->faults,
+      "faults in the planner's inputs, alike for every method: nominal, NAME:LEVEL[,NAME:LEVEL...] "
+      "(LEVEL mild, moderate or severe; NAME " +
+          fault_names_text() +
+          ") or a YAML file (docs/simulator.md, Faults); `--faults list` prints the presets");
   e->add_flag("!--no-pictures", a->pictures, "skip the PNG pictures");
   e->add_flag("!--no-bound", a->bound,
               "skip the opportunity bound (the 360° detectability casts); its keys are then null");
@@ -461,14 +525,19 @@ void register_eval(CLI::App& app, Action& action) {
 
   auto r = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand("run", "one closed-loop trial with its log and picture");
-  run->add_option("--scenario", r->scenario, "scenario file or builtin name")->capture_default_str();
-  run->add_option("--method", r->method, "spot, spot_star, ego, aasa or omni")->capture_default_str();
+  run->add_option("--scenario", r->scenario, "scenario file or builtin name")
+      ->capture_default_str();
+  run->add_option("--method", r->method, "spot, spot_star, ego, aasa or omni")
+      ->capture_default_str();
   run->add_option("--seed", r->seed, "trial seed")->capture_default_str();
   run->add_option("--out", r->out, "output directory")->capture_default_str();
-  run->add_option("--animate", r->animate, "also write an animation (.gif) of the run: camera sector, belief, urgency");
-  run->add_option("--trace", r->trace, "also write one CSV line per replan (state, camera, planner diagnostics)");
+  run->add_option("--animate", r->animate,
+                  "also write an animation (.gif) of the run: camera sector, belief, urgency");
+  run->add_option("--trace", r->trace,
+                  "also write one CSV line per replan (state, camera, planner diagnostics)");
   run->add_option("--d-f", r->d_f, "distance d_f of the metrics, m")->capture_default_str();
-  run->add_option("--range", r->range, "camera range, m (see spot eval --range)")->capture_default_str();
+  run->add_option("--range", r->range, "camera range, m (see spot eval --range)")
+      ->capture_default_str();
   run->callback([&action, r]() { action = [r]() { return run_one(*r); }; });
 
   auto inputs = std::make_shared<std::vector<std::string>>();
@@ -476,13 +545,16 @@ void register_eval(CLI::App& app, Action& action) {
   CLI::App* mg = app.add_subcommand("merge", "combine the results.json of eval shards");
   mg->add_option("inputs", *inputs, "results.json of each shard")->required();
   mg->add_option("--out", *out, "output directory")->capture_default_str();
-  mg->callback([&action, inputs, out]() { action = [inputs, out]() { return run_merge(*inputs, *out); }; });
+  mg->callback(
+      [&action, inputs, out]() { action = [inputs, out]() { return run_merge(*inputs, *out); }; });
 
   auto g = std::make_shared<GenerateArgs>();
-  CLI::App* gen = app.add_subcommand("generate", "write one generated world (spot eval --family) as a scenario file");
+  CLI::App* gen = app.add_subcommand(
+      "generate", "write one generated world (spot eval --family) as a scenario file");
   gen->add_option("--family", g->family, "street, corridors, corner or forest");
   gen->add_option("--world", g->world, "world index (>= 0)");
-  gen->add_option("--world-seed", g->world_seed, "seed of the family's worlds (default 1, as spot eval)");
+  gen->add_option("--world-seed", g->world_seed,
+                  "seed of the family's worlds (default 1, as spot eval)");
   gen->add_option("--out", g->out, "the YAML file to write");
   gen->add_flag("--force", g->force, "overwrite an existing file");
   gen->callback([&action, g]() { action = [g]() { return run_generate(*g); }; });
