@@ -12,7 +12,9 @@
 #   tools/faults_sweep.sh            run the sweep into out/results/faults, then the page
 #   tools/faults_sweep.sh doc        only regenerate docs/results.md
 # Environment: OUT (default out/results), TRIALS (default 5), JOBS (default 0 = all cores),
-# SPOT (a spot binary to use as is; default: build/release/tools/spot, built first).
+# SPOT (a spot binary to use as is; default: build/release/tools/spot, built first),
+# RESUME=1 (skip the runs whose results.json exists: an interrupted sweep goes on).
+# The moderate level runs first (the targets are at moderate).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT:-out/results}
@@ -27,6 +29,7 @@ if [ "${1:-}" != doc ]; then
     cmake --build --preset release --target spot_cli
   fi
   run() {  # run NAME FAULTS
+    if [ "${RESUME:-0}" = 1 ] && [ -s "$out/faults/$1/results.json" ]; then echo "$1: kept"; return; fi
     "$spot" eval --methods spot,ego --trials "$trials" --faults "$2" --jobs "$jobs" --no-pictures --quiet \
       --out "$out/faults/$1" >"$out/faults/$1.log"
     echo "$1: $(grep '^faults' "$out/faults/$1.log")"
@@ -34,8 +37,8 @@ if [ "${1:-}" != doc ]; then
   mkdir -p "$out/faults"
   start=$(date +%s)
   run nominal nominal
-  for f in $faults; do
-    for level in mild moderate severe; do run "${f}_$level" "$f:$level"; done
+  for level in moderate mild severe; do
+    for f in $faults; do run "${f}_$level" "$f:$level"; done
   done
   echo "fault sweep: $(( $(date +%s) - start )) s wall"
 fi

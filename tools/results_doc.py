@@ -210,7 +210,7 @@ def faults_picture(runs, path):
     except ImportError as e:
         print(f"results_doc: no fault picture ({e})", file=sys.stderr)
         return False
-    fig, axes = plt.subplots(1, len(FAULT_METHODS), figsize=(12, 5), sharey=True)
+    fig, axes = plt.subplots(1, len(FAULT_METHODS), figsize=(12, 5.6), sharey=True)
     x = list(range(len(LEVELS) + 1))
     cmap = plt.get_cmap("tab20")
     for ax, m in zip(axes, FAULT_METHODS):
@@ -218,7 +218,9 @@ def faults_picture(runs, path):
         for i, f in enumerate(FAULTS):
             ys = [nominal] + [100 * runs[f"{f}_{lv}"][m]["success"] if f"{f}_{lv}" in runs else float("nan")
                               for lv in LEVELS]
-            ax.plot(x, ys, marker="o", color=cmap(i % 20), label=f, linestyle="-" if i < 10 else "--")
+            dx = 0.012 * (i - (len(FAULTS) - 1) / 2)  # a small offset: coinciding lines stay visible
+            ax.plot([v + dx for v in x], ys, marker="o", markersize=4, color=cmap(i % 20), label=f,
+                    linestyle="-" if i % 2 == 0 else "--")
         if m == "spot":
             ax.axhline(nominal - SUCCESS_DROP_POINTS, color="grey", linestyle=":", linewidth=1)
             ax.annotate("nominal − 10 points", (0.05, nominal - SUCCESS_DROP_POINTS + 1), color="grey", fontsize=8)
@@ -227,8 +229,9 @@ def faults_picture(runs, path):
         ax.set_xlabel("fault level")
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("success % (4 scenarios pooled)")
-    axes[-1].legend(fontsize=7, loc="lower left", ncol=2)
-    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=7, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return True
@@ -269,12 +272,12 @@ def faults_section(fdir, pics, spot=None):
     L.append("| preset | SPOT success % | − nominal, points | within 10 points | throws | non-finite | "
              "longest replan gap s | met |")
     L.append("|---|---|---|---|---|---|---|---|")
-    missed, clean_all = [], True
+    missed, not_run, clean_all = [], [], True
     for f in FAULTS:
         k = f"{f}_moderate"
         if k not in runs:
             L.append(f"| {f} | – | – | – | – | – | – | not run |")
-            missed.append(f)
+            not_run.append(f)
             continue
         s = runs[k]["spot"]
         d = 100 * (s["success"] - nom["spot"]["success"])
@@ -289,9 +292,11 @@ def faults_section(fdir, pics, spot=None):
         L.append(f"| {f} | {100 * s['success']:.0f} | {d:+.0f} | {'yes' if within else '**no**'} | {throws} | {nonf} | "
                  f"{gap:.2f} | {'yes' if within and clean else '**no**'} |")
     L.append("")
-    L.append(f"Success target met for {len(FAULTS) - len(missed)} of {len(FAULTS)} presets"
-             f"{' (missed: ' + ', '.join(missed) + ')' if missed else ''}; robustness "
-             f"{'clean everywhere' if clean_all else '**not clean** (see the tables)'}.\n")
+    run_count = len(FAULTS) - len(not_run)
+    L.append(f"Success target met for {run_count - len(missed)} of the {run_count} presets run"
+             f"{' (missed: ' + ', '.join(missed) + ')' if missed else ''}"
+             f"{'; not run: ' + ', '.join(not_run) if not_run else ''}; robustness "
+             f"{'clean in every run' if clean_all else '**not clean** (see the tables)'}.\n")
     if os.path.isdir(pics) and faults_picture(runs, os.path.join(pics, "faults_success.png")):
         L.append("![Success against fault level, SPOT and EGO](results/faults_success.png)\n")
     for f in FAULTS:
