@@ -3,6 +3,7 @@
 // scenarios, results.json (SPEC §7) and its reader, results.csv, report.md,
 // the terminal table, and the merge of shard results.
 #include "tools/sim/report.hpp"
+#include "tools/sim/metric_table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -92,15 +93,18 @@ void add_intervals_and_bound(MethodSummary& s, const std::vector<const TrialReco
 
 // SPOT against `b` over the trials of `scenarios` with the same (scenario,
 // trial index).
-PairedComparison compare(const std::vector<TrialRecord>& trials, const std::vector<std::string>& scenarios,
-                         const std::string& a, const std::string& b) {
+PairedComparison compare(const std::vector<TrialRecord>& trials,
+                         const std::vector<std::string>& scenarios, const std::string& a,
+                         const std::string& b) {
   std::map<std::pair<std::string, int>, const TrialRecord*> of_b;
   for (const TrialRecord& r : trials)
     if (r.method == b) of_b[{r.scenario, r.trial}] = &r;
   std::vector<std::uint8_t> success_a, success_b;
   std::vector<double> lead_a, lead_b, cov_a, cov_b, lp_a, lp_b, cp_a, cp_b;
   for (const TrialRecord& r : trials) {
-    if (r.method != a || std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end()) continue;
+    if (r.method != a ||
+        std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end())
+      continue;
     const auto it = of_b.find({r.scenario, r.trial});
     if (it == of_b.end()) continue;
     const TrialMetrics &ma = r.metrics, &mb = it->second->metrics;
@@ -225,53 +229,50 @@ json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 json interval_json(const Interval& i) { return json::array({number(i.lo), number(i.hi)}); }
 
 json summary_json(const MethodSummary& s) {
-  return json{{"trials", s.trials},
-              {"success_ratio", number(s.success_ratio)},
-              {"lead_time_s", number(s.lead_time_s)},
-              {"lead_time_sd", number(s.lead_time_sd)},
-              {"coverage_ratio", number(s.coverage_ratio)},
-              {"coverage_sd", number(s.coverage_sd)},
-              {"trials_with_encounter", s.trials_with_encounter},
-              {"path_length_m", number(s.path_length_m)},
-              {"flight_time_s", number(s.flight_time_s)},
-              {"min_dynamic_clearance_m", number(s.min_dynamic_clearance_m)},
-              {"planner_ms_median", number(s.planner_ms_median)},
-              {"planner_ms_p99", number(s.planner_ms_p99)},
-              {"collisions", s.collisions},
-              {"timeouts", s.timeouts},
-              {"success_ci", interval_json(s.success_ci)},
-              {"lead_time_ci", interval_json(s.lead_time_ci)},
-              {"coverage_ci", interval_json(s.coverage_ci)},
-              {"encounters", s.encounters},
-              {"lead_possible_s", number(s.lead_possible_s)},
-              {"lead_possible_ci", interval_json(s.lead_possible_ci)},
-              {"coverage_possible_ratio", number(s.coverage_possible_ratio)},
-              {"coverage_possible_ci", interval_json(s.coverage_possible_ci)},
-              {"missed_lead_s", number(s.missed_lead_s)},
-              {"camera_efficiency", number(s.camera_efficiency.value)},
-              {"camera_efficiency_ci", interval_json(s.camera_efficiency.ci)},
-              {"camera_efficiency_encounters", s.camera_efficiency.units},
-              {"coverage_efficiency", number(s.coverage_efficiency.value)},
-              {"coverage_efficiency_ci", interval_json(s.coverage_efficiency.ci)}};
+  json j{{"trials", s.trials},
+         {"lead_time_sd", number(s.lead_time_sd)},
+         {"coverage_sd", number(s.coverage_sd)},
+         {"trials_with_encounter", s.trials_with_encounter},
+         {"collisions", s.collisions},
+         {"timeouts", s.timeouts},
+         {"success_ci", interval_json(s.success_ci)},
+         {"lead_time_ci", interval_json(s.lead_time_ci)},
+         {"coverage_ci", interval_json(s.coverage_ci)},
+         {"encounters", s.encounters},
+         {"lead_possible_ci", interval_json(s.lead_possible_ci)},
+         {"coverage_possible_ci", interval_json(s.coverage_possible_ci)},
+         {"camera_efficiency", number(s.camera_efficiency.value)},
+         {"camera_efficiency_ci", interval_json(s.camera_efficiency.ci)},
+         {"camera_efficiency_encounters", s.camera_efficiency.units},
+         {"coverage_efficiency", number(s.coverage_efficiency.value)},
+         {"coverage_efficiency_ci", interval_json(s.coverage_efficiency.ci)}};
+  for (const Metric& def : metrics())  // the metric table's values (metric_table.hpp)
+    if (def.summary != nullptr) j[std::string(def.key)] = number(s.*def.summary);
+  return j;
 }
 
 json paired_difference_json(const PairedDifference& d) {
-  return json{{"pairs", d.pairs},          {"mean", number(d.mean)}, {"ci", interval_json(d.ci)},
-              {"plus", d.plus},            {"minus", d.minus},       {"ties", d.ties},
+  return json{{"pairs", d.pairs},
+              {"mean", number(d.mean)},
+              {"ci", interval_json(d.ci)},
+              {"plus", d.plus},
+              {"minus", d.minus},
+              {"ties", d.ties},
               {"sign_test_p", number(d.sign_p)}};
 }
 
 json paired_json(const PairedComparison& c) {
   return json{{"a", c.a},
               {"b", c.b},
-              {"success", {{"pairs", c.success.pairs},
-                           {"both", c.success.both},
-                           {"only_a", c.success.only_a},
-                           {"only_b", c.success.only_b},
-                           {"neither", c.success.neither},
-                           {"difference", number(c.success.difference)},
-                           {"ci", interval_json(c.success.ci)},
-                           {"mcnemar_p", number(c.success.mcnemar_p)}}},
+              {"success",
+               {{"pairs", c.success.pairs},
+                {"both", c.success.both},
+                {"only_a", c.success.only_a},
+                {"only_b", c.success.only_b},
+                {"neither", c.success.neither},
+                {"difference", number(c.success.difference)},
+                {"ci", interval_json(c.success.ci)},
+                {"mcnemar_p", number(c.success.mcnemar_p)}}},
               {"lead_time_s", paired_difference_json(c.lead_time)},
               {"coverage_ratio", paired_difference_json(c.coverage)},
               {"lead_possible_s", paired_difference_json(c.lead_possible)},
@@ -280,19 +281,13 @@ json paired_json(const PairedComparison& c) {
 
 }  // namespace
 
+// The per-trial metrics of results.csv (metric_table.hpp) in their keys' units.
 nlohmann::json run_metrics_json(const TrialMetrics& m) {
-  return json{{"success", m.success},
-              {"encounters", m.encounters},
-              {"lead_time_s", number(m.lead_time)},
-              {"coverage_ratio", number(m.coverage)},
-              {"path_length_m", number(m.path_length)},
-              {"flight_time_s", number(m.flight_time)},
-              {"min_dynamic_clearance_m", number(m.min_dynamic_clearance)},
-              {"lead_possible_s", number(m.lead_possible)},
-              {"coverage_possible_ratio", number(m.coverage_possible)},
-              {"missed_lead_s", number(m.missed_lead)},
-              {"planner_ms_median", number(m.planner_time_median * 1e3)},
-              {"planner_ms_p99", number(m.planner_time_p99 * 1e3)}};
+  json j{{"success", m.success}, {"encounters", m.encounters}};
+  for (const Metric& def : metrics())
+    if (def.trial != nullptr && def.csv)
+      j[std::string(def.key)] = number(m.*def.trial * def.trial_scale);
+  return j;
 }
 
 namespace {
@@ -314,18 +309,18 @@ json trial_json(const TrialRecord& r) {
   j["trial"] = r.trial;
   j["seed"] = r.seed;
   j["outcome"] = to_string(m.outcome);
-  j["planner_ms_max"] = number(m.planner_time_max * 1e3);
+  for (const Metric& def : metrics())  // the per-trial metrics not in results.csv
+    if (def.trial != nullptr && !def.csv)
+      j[std::string(def.key)] = number(m.*def.trial * def.trial_scale);
   j["first_detection_sample"] = m.first_detection_sample;
   j["first_detectable_sample"] = m.first_detectable_sample;
   j["encounter_list"] = encounters;
   if (m.report_robustness) {  // spot eval --faults, or a planner failure (tools/sim/faults.hpp)
     const RobustnessCounters& c = m.robustness;
-    j["robustness"] = {{"planner_exceptions", c.planner_exceptions},
-                       {"nonfinite_outputs", c.nonfinite_outputs},
-                       {"max_replan_gap_s", c.max_replan_gap},
-                       {"frames_dropped", c.frames_dropped},
-                       {"frames_delivered", c.frames_delivered},
-                       {"first_exception", c.first_exception}};
+    j["robustness"] = {
+        {"planner_exceptions", c.planner_exceptions}, {"nonfinite_outputs", c.nonfinite_outputs},
+        {"max_replan_gap_s", c.max_replan_gap},       {"frames_dropped", c.frames_dropped},
+        {"frames_delivered", c.frames_delivered},     {"first_exception", c.first_exception}};
   }
   return j;
 }
@@ -400,7 +395,8 @@ class JsonReader {
     const json& v = array(parent, path, key);
     std::vector<std::string> out;
     for (std::size_t i = 0; i < v.size(); ++i) {
-      if (!v[i].is_string()) fail(join(path, key) + "[" + std::to_string(i) + "]", "must be a string");
+      if (!v[i].is_string())
+        fail(join(path, key) + "[" + std::to_string(i) + "]", "must be a string");
       out.push_back(v[i].get<std::string>());
     }
     return out;
@@ -410,6 +406,14 @@ class JsonReader {
   // optional, so results of older runs still read (as NaN / empty).
   double optional_real(const json& parent, const std::string& path, const std::string& key) const {
     return parent.is_object() && parent.contains(key) ? real(parent, path, key) : kNaN;
+  }
+
+  // A metric of the table (metric_table.hpp): null reads as its null value,
+  // absent is NaN for an optional one.
+  double value(const json& parent, const std::string& path, const Metric& def) const {
+    const std::string key(def.key);
+    if (def.optional) return optional_real(parent, path, key);
+    return real(parent, path, key, def.null_value);
   }
 
   Interval interval(const json& parent, const std::string& path, const std::string& key) const {
@@ -432,33 +436,24 @@ class JsonReader {
     if (!j.is_object()) fail(path, "must be an object");
     MethodSummary s;
     s.trials = integer(j, path, "trials");
-    s.success_ratio = real(j, path, "success_ratio");
-    s.lead_time_s = real(j, path, "lead_time_s");
+    for (const Metric& def : metrics())  // the metric table's values (metric_table.hpp)
+      if (def.summary != nullptr) s.*def.summary = value(j, path, def);
     s.lead_time_sd = real(j, path, "lead_time_sd");
-    s.coverage_ratio = real(j, path, "coverage_ratio");
     s.coverage_sd = real(j, path, "coverage_sd");
     s.trials_with_encounter = integer(j, path, "trials_with_encounter");
-    s.path_length_m = real(j, path, "path_length_m");
-    s.flight_time_s = real(j, path, "flight_time_s");
-    // The only non-finite clearance is +inf (no pedestrian).
-    s.min_dynamic_clearance_m = real(j, path, "min_dynamic_clearance_m", kInf);
-    s.planner_ms_median = real(j, path, "planner_ms_median");
-    s.planner_ms_p99 = real(j, path, "planner_ms_p99");
     s.collisions = integer(j, path, "collisions");
     s.timeouts = integer(j, path, "timeouts");
     s.success_ci = interval(j, path, "success_ci");
     s.lead_time_ci = interval(j, path, "lead_time_ci");
     s.coverage_ci = interval(j, path, "coverage_ci");
     s.encounters = j.contains("encounters") ? integer(j, path, "encounters") : 0;
-    s.lead_possible_s = optional_real(j, path, "lead_possible_s");
     s.lead_possible_ci = interval(j, path, "lead_possible_ci");
-    s.coverage_possible_ratio = optional_real(j, path, "coverage_possible_ratio");
     s.coverage_possible_ci = interval(j, path, "coverage_possible_ci");
-    s.missed_lead_s = optional_real(j, path, "missed_lead_s");
     s.camera_efficiency.value = optional_real(j, path, "camera_efficiency");
     s.camera_efficiency.ci = interval(j, path, "camera_efficiency_ci");
-    s.camera_efficiency.units =
-        j.contains("camera_efficiency_encounters") ? integer(j, path, "camera_efficiency_encounters") : 0;
+    s.camera_efficiency.units = j.contains("camera_efficiency_encounters")
+                                    ? integer(j, path, "camera_efficiency_encounters")
+                                    : 0;
     s.coverage_efficiency.value = optional_real(j, path, "coverage_efficiency");
     s.coverage_efficiency.ci = interval(j, path, "coverage_efficiency_ci");
     return s;
@@ -473,32 +468,29 @@ class JsonReader {
     r.seed = unsigned_integer(j, path, "seed");
     TrialMetrics& m = r.metrics;
     const std::string outcome = string(j, path, "outcome");
-    if (outcome == "success") m.outcome = TrialOutcome::success;
-    else if (outcome == "collision") m.outcome = TrialOutcome::collision;
-    else if (outcome == "timeout") m.outcome = TrialOutcome::timeout;
-    else fail(join(path, "outcome"), "must be success, collision or timeout (got \"" + outcome + "\")");
+    if (outcome == "success")
+      m.outcome = TrialOutcome::success;
+    else if (outcome == "collision")
+      m.outcome = TrialOutcome::collision;
+    else if (outcome == "timeout")
+      m.outcome = TrialOutcome::timeout;
+    else
+      fail(join(path, "outcome"),
+           "must be success, collision or timeout (got \"" + outcome + "\")");
     m.success = boolean(j, path, "success");
     if (m.success != (m.outcome == TrialOutcome::success))
       fail(join(path, "success"), "disagrees with outcome \"" + outcome + "\"");
     m.encounters = integer(j, path, "encounters");
     if (m.encounters < 0) fail(join(path, "encounters"), "must be >= 0");
-    m.lead_time = real(j, path, "lead_time_s");
-    m.coverage = real(j, path, "coverage_ratio");
-    m.path_length = real(j, path, "path_length_m");
-    m.flight_time = real(j, path, "flight_time_s");
-    m.min_dynamic_clearance = real(j, path, "min_dynamic_clearance_m", kInf);
-    m.planner_time_median = real(j, path, "planner_ms_median") * 1e-3;
-    m.planner_time_p99 = real(j, path, "planner_ms_p99") * 1e-3;
-    m.planner_time_max = real(j, path, "planner_ms_max") * 1e-3;
+    for (const Metric& def : metrics())  // in the table's units (metric_table.hpp)
+      if (def.trial != nullptr) m.*def.trial = value(j, path, def) * (1.0 / def.trial_scale);
     const json& first = array(j, path, "first_detection_sample");
     for (std::size_t i = 0; i < first.size(); ++i) {
       if (!first[i].is_number_integer())
-        fail(join(path, "first_detection_sample") + "[" + std::to_string(i) + "]", "must be an integer");
+        fail(join(path, "first_detection_sample") + "[" + std::to_string(i) + "]",
+             "must be an integer");
       m.first_detection_sample.push_back(first[i].get<int>());
     }
-    m.lead_possible = optional_real(j, path, "lead_possible_s");
-    m.coverage_possible = optional_real(j, path, "coverage_possible_ratio");
-    m.missed_lead = optional_real(j, path, "missed_lead_s");
     if (j.contains("robustness")) {  // optional: runs with --faults
       const json& c = j["robustness"];
       const std::string rp = join(path, "robustness");
@@ -515,7 +507,8 @@ class JsonReader {
       const json& fd = array(j, path, "first_detectable_sample");
       for (std::size_t i = 0; i < fd.size(); ++i) {
         if (!fd[i].is_number_integer())
-          fail(join(path, "first_detectable_sample") + "[" + std::to_string(i) + "]", "must be an integer");
+          fail(join(path, "first_detectable_sample") + "[" + std::to_string(i) + "]",
+               "must be an integer");
         m.first_detectable_sample.push_back(fd[i].get<int>());
       }
     }
@@ -563,8 +556,8 @@ std::string percent(double ratio, int decimals = 1) { return fixed(ratio * 100.0
 // "x [lo, hi]" with `scale` applied; "n/a" for NaN.
 std::string with_ci(double x, const Interval& ci, int decimals, double scale = 1.0) {
   if (std::isnan(x)) return "n/a";
-  return fixed(x * scale, decimals) + " [" + fixed(ci.lo * scale, decimals) + ", " + fixed(ci.hi * scale, decimals) +
-         "]";
+  return fixed(x * scale, decimals) + " [" + fixed(ci.lo * scale, decimals) + ", " +
+         fixed(ci.hi * scale, decimals) + "]";
 }
 
 std::string p_value(double p) {
@@ -572,10 +565,27 @@ std::string p_value(double p) {
   return p < 0.001 ? std::string("< 0.001") : fixed(p, 3);
 }
 
-
 std::string with_sd(double mean, double sd, int decimals, double scale = 1.0) {
   if (std::isnan(mean)) return "n/a";
   return fixed(mean * scale, decimals) + " ± " + fixed(sd * scale, decimals);
+}
+
+// A summary's value of metric `key` as the tables show it (metric_table.hpp:
+// its decimals and display scale; "n/a" for NaN).
+std::string cell(const MethodSummary& s, std::string_view key) {
+  const Metric& def = metric(key);
+  return fixed(s.*def.summary * def.display_scale, def.decimals);
+}
+
+// Its mean ± sd (the sd in the same display).
+std::string cell_sd(const MethodSummary& s, std::string_view key, double sd) {
+  const Metric& def = metric(key);
+  return with_sd(s.*def.summary, sd, def.decimals, def.display_scale);
+}
+
+// A column header: the metric's label, then `suffix` (e.g. " (± sd)").
+std::string label(std::string_view key, const std::string& suffix = "") {
+  return std::string(metric(key).label) + suffix;
 }
 
 // Display width of UTF-8 text (code points; the tables use no wide glyphs).
@@ -663,18 +673,17 @@ void write_file(const std::filesystem::path& path, const std::string& text) {
 
 std::string results_csv(const Results& results) {
   std::ostringstream out;
-  out << "scenario,method,trial,seed,outcome,success,encounters,lead_time_s,coverage_ratio,"
-         "path_length_m,flight_time_s,min_dynamic_clearance_m,planner_ms_median,planner_ms_p99,"
-         "lead_possible_s,coverage_possible_ratio,missed_lead_s\n";
+  out << "scenario,method,trial,seed,outcome,success,encounters";
+  for (const Metric& def : metrics())  // the metric table's per-trial columns (metric_table.hpp)
+    if (def.trial != nullptr && def.csv) out << ',' << def.key;
+  out << '\n';
   for (const TrialRecord& r : results.trials) {
     const TrialMetrics& m = r.metrics;
-    out << csv_text(r.scenario) << ',' << csv_text(r.method) << ',' << r.trial << ',' << r.seed << ','
-        << to_string(m.outcome) << ',' << (m.success ? 1 : 0) << ',' << m.encounters << ','
-        << csv_number(m.lead_time) << ',' << csv_number(m.coverage) << ','
-        << csv_number(m.path_length) << ',' << csv_number(m.flight_time) << ','
-        << csv_number(m.min_dynamic_clearance) << ',' << csv_number(m.planner_time_median * 1e3)
-        << ',' << csv_number(m.planner_time_p99 * 1e3) << ',' << csv_number(m.lead_possible) << ','
-        << csv_number(m.coverage_possible) << ',' << csv_number(m.missed_lead) << '\n';
+    out << csv_text(r.scenario) << ',' << csv_text(r.method) << ',' << r.trial << ',' << r.seed
+        << ',' << to_string(m.outcome) << ',' << (m.success ? 1 : 0) << ',' << m.encounters;
+    for (const Metric& def : metrics())
+      if (def.trial != nullptr && def.csv) out << ',' << csv_number(m.*def.trial * def.trial_scale);
+    out << '\n';
   }
   return out.str();
 }
@@ -682,7 +691,8 @@ std::string results_csv(const Results& results) {
 // The opportunity-bound table and the paired comparisons of one block
 // (a scenario, or "average" with its summaries).
 void bound_and_paired_markdown(std::ostringstream& md, const Results& results,
-                               const std::map<std::string, MethodSummary>& per_method, const std::string& key) {
+                               const std::map<std::string, MethodSummary>& per_method,
+                               const std::string& key) {
   std::vector<std::vector<std::string>> rows;
   for (const std::string& method : results.method_order) {
     const auto it = per_method.find(method);
@@ -691,31 +701,37 @@ void bound_and_paired_markdown(std::ostringstream& md, const Results& results,
     rows.push_back({method_display_name(method), with_ci(s.success_ratio, s.success_ci, 0, 100.0),
                     std::to_string(s.encounters), with_ci(s.lead_time_s, s.lead_time_ci, 2),
                     with_ci(s.lead_possible_s, s.lead_possible_ci, 2),
-                    with_ci(s.camera_efficiency.value, s.camera_efficiency.ci, 2), fixed(s.missed_lead_s, 2),
-                    with_ci(s.coverage_ratio, s.coverage_ci, 1, 100.0),
+                    with_ci(s.camera_efficiency.value, s.camera_efficiency.ci, 2),
+                    cell(s, "missed_lead_s"), with_ci(s.coverage_ratio, s.coverage_ci, 1, 100.0),
                     with_ci(s.coverage_possible_ratio, s.coverage_possible_ci, 1, 100.0),
                     with_ci(s.coverage_efficiency.value, s.coverage_efficiency.ci, 2)});
   }
-  md << markdown_table({"method", "success % [Wilson 95 %]", "encounters", "lead s [95 %]", "possible lead s [95 %]",
-                        "camera efficiency [95 %]", "missed s", "coverage % [95 %]", "possible coverage % [95 %]",
-                        "coverage efficiency [95 %]"},
-                       rows)
+  md << markdown_table(
+            {"method", "success % [Wilson 95 %]", "encounters", "lead s [95 %]",
+             "possible lead s [95 %]", "camera efficiency [95 %]", label("missed_lead_s"),
+             "coverage % [95 %]", "possible coverage % [95 %]", "coverage efficiency [95 %]"},
+            rows)
      << '\n';
   const auto pit = results.paired.find(key);
   if (pit == results.paired.end() || pit->second.empty()) return;
   rows.clear();
   for (const PairedComparison& c : pit->second) {
-    rows.push_back({method_display_name(c.a) + " − " + method_display_name(c.b), std::to_string(c.success.pairs),
-                    with_ci(c.success.difference, c.success.ci, 0, 100.0) + " (p " + p_value(c.success.mcnemar_p) + ")",
-                    with_ci(c.lead_time.mean, c.lead_time.ci, 2) + " (p " + p_value(c.lead_time.sign_p) + ")",
-                    with_ci(c.lead_possible.mean, c.lead_possible.ci, 2),
-                    with_ci(c.coverage.mean, c.coverage.ci, 1, 100.0) + " (p " + p_value(c.coverage.sign_p) + ")",
-                    with_ci(c.coverage_possible.mean, c.coverage_possible.ci, 1, 100.0)});
+    rows.push_back(
+        {method_display_name(c.a) + " − " + method_display_name(c.b),
+         std::to_string(c.success.pairs),
+         with_ci(c.success.difference, c.success.ci, 0, 100.0) + " (p " +
+             p_value(c.success.mcnemar_p) + ")",
+         with_ci(c.lead_time.mean, c.lead_time.ci, 2) + " (p " + p_value(c.lead_time.sign_p) + ")",
+         with_ci(c.lead_possible.mean, c.lead_possible.ci, 2),
+         with_ci(c.coverage.mean, c.coverage.ci, 1, 100.0) + " (p " + p_value(c.coverage.sign_p) +
+             ")",
+         with_ci(c.coverage_possible.mean, c.coverage_possible.ci, 1, 100.0)});
   }
-  md << "Paired differences (same world and seed; 95 % intervals; p: McNemar for success, sign test "
+  md << "Paired differences (same world and seed; 95 % intervals; p: McNemar for success, sign "
+        "test "
         "otherwise):\n\n"
-     << markdown_table({"pair", "pairs", "success points", "lead s", "possible lead s (vantage)", "coverage points",
-                        "possible coverage points"},
+     << markdown_table({"pair", "pairs", "success points", "lead s", "possible lead s (vantage)",
+                        "coverage points", "possible coverage points"},
                        rows)
      << '\n';
 }
@@ -734,10 +750,12 @@ std::string report_markdown(const Results& results) {
         "achieved; camera efficiency: Σ lead / Σ possible lead over encounters with a possible "
         "lead > 0.2 s; missed s: mean possible − achieved lead per encounter. Verdict: "
         "geometry-bound (possible lead < 0.5 s for every method), trajectory-bound (a paired "
-        "difference of the possible lead of at least 0.2 s whose interval excludes 0), camera-bound "
+        "difference of the possible lead of at least 0.2 s whose interval excludes 0), "
+        "camera-bound "
         "(a method's camera efficiency < 0.8), or none.\n\n";
 
-  md << "## Averaged over " << joined(results.average_over, ", ") << ", next to the paper's Table II\n\n";
+  md << "## Averaged over " << joined(results.average_over, ", ")
+     << ", next to the paper's Table II\n\n";
   {
     std::vector<std::vector<std::string>> rows;
     for (const std::string& method : results.method_order) {
@@ -746,23 +764,25 @@ std::string report_markdown(const Results& results) {
       const MethodSummary& s = it->second;
       const auto paper = paper_table2().find(method);
       const bool has_paper = paper != paper_table2().end();
-      rows.push_back({method_display_name(method), std::to_string(s.trials), percent(s.success_ratio),
-                      has_paper ? percent(paper->second.success, 2) : "–",
-                      with_sd(s.lead_time_s, s.lead_time_sd, 2),
+      rows.push_back({method_display_name(method), std::to_string(s.trials),
+                      cell(s, "success_ratio"), has_paper ? percent(paper->second.success, 2) : "–",
+                      cell_sd(s, "lead_time_s", s.lead_time_sd),
                       has_paper ? fixed(paper->second.lead_time_s, 2) : "–",
-                      with_sd(s.coverage_ratio, s.coverage_sd, 1, 100.0),
+                      cell_sd(s, "coverage_ratio", s.coverage_sd),
                       has_paper ? percent(paper->second.coverage, 2) : "–",
                       std::to_string(s.collisions), std::to_string(s.timeouts),
-                      fixed(s.planner_ms_median, 2), fixed(s.planner_ms_p99, 2)});
+                      cell(s, "planner_ms_median"), cell(s, "planner_ms_p99")});
     }
-    md << markdown_table({"method", "trials", "success %", "paper success %", "lead time s (± sd)",
-                          "paper lead time s", "coverage % (± sd)", "paper coverage %", "collisions",
-                          "timeouts", "planner ms median", "planner ms p99"},
-                         rows)
+    md << markdown_table(
+              {"method", "trials", label("success_ratio"), "paper " + label("success_ratio"),
+               label("lead_time_s", " (± sd)"), "paper " + label("lead_time_s"),
+               label("coverage_ratio", " (± sd)"), "paper " + label("coverage_ratio"), "collisions",
+               "timeouts", label("planner_ms_median"), label("planner_ms_p99")},
+              rows)
        << "\nMeans over the scenarios of the per-scenario values (counts summed).\n\n"
        << "![Table II: ours against the paper](table2.png)\n\n";
-    md << "Opportunity bound and intervals over the pooled trials of " << joined(results.average_over, ", ")
-       << ":\n\n";
+    md << "Opportunity bound and intervals over the pooled trials of "
+       << joined(results.average_over, ", ") << ":\n\n";
     bound_and_paired_markdown(md, results, results.average, "average");
   }
 
@@ -775,18 +795,19 @@ std::string report_markdown(const Results& results) {
       const auto it = sit->second.find(method);
       if (it == sit->second.end()) continue;
       const MethodSummary& s = it->second;
-      rows.push_back({method_display_name(method), std::to_string(s.trials), percent(s.success_ratio),
-                      with_sd(s.lead_time_s, s.lead_time_sd, 2),
-                      with_sd(s.coverage_ratio, s.coverage_sd, 1, 100.0),
+      rows.push_back({method_display_name(method), std::to_string(s.trials),
+                      cell(s, "success_ratio"), cell_sd(s, "lead_time_s", s.lead_time_sd),
+                      cell_sd(s, "coverage_ratio", s.coverage_sd),
                       std::to_string(s.trials_with_encounter), std::to_string(s.collisions),
-                      std::to_string(s.timeouts), fixed(s.path_length_m, 1), fixed(s.flight_time_s, 1),
-                      fixed(s.min_dynamic_clearance_m, 2), fixed(s.planner_ms_median, 2),
-                      fixed(s.planner_ms_p99, 2)});
+                      std::to_string(s.timeouts), cell(s, "path_length_m"),
+                      cell(s, "flight_time_s"), cell(s, "min_dynamic_clearance_m"),
+                      cell(s, "planner_ms_median"), cell(s, "planner_ms_p99")});
     }
-    md << markdown_table({"method", "trials", "success %", "lead time s (± sd)", "coverage % (± sd)",
-                          "trials with encounter", "collisions", "timeouts", "path length m",
-                          "flight time s", "min dynamic clearance m", "planner ms median",
-                          "planner ms p99"},
+    md << markdown_table({"method", "trials", label("success_ratio"),
+                          label("lead_time_s", " (± sd)"), label("coverage_ratio", " (± sd)"),
+                          "trials with encounter", "collisions", "timeouts", label("path_length_m"),
+                          label("flight_time_s"), label("min_dynamic_clearance_m"),
+                          label("planner_ms_median"), label("planner_ms_p99")},
                          rows)
        << '\n';
     md << "Opportunity bound — verdict: **" << verdict(results, scenario) << "**\n\n";
@@ -799,7 +820,8 @@ std::string report_markdown(const Results& results) {
     md << "![" << scenario << ": achieved against possible lead](" << scenario << "_bound.png)\n\n";
   }
 
-  md << "## Configuration\n\n```json\n" << results.config.dump(2) << "\n```\n\n"
+  md << "## Configuration\n\n```json\n"
+     << results.config.dump(2) << "\n```\n\n"
      << "Per-trial values: results.csv; everything: results.json.\n";
   return md.str();
 }
@@ -834,9 +856,11 @@ Results summarize(std::vector<TrialRecord> trials, nlohmann::json config,
   results.config = std::move(config);
   std::vector<std::string> scenarios_present, methods_present;
   for (const TrialRecord& r : trials) {
-    if (std::find(scenarios_present.begin(), scenarios_present.end(), r.scenario) == scenarios_present.end())
+    if (std::find(scenarios_present.begin(), scenarios_present.end(), r.scenario) ==
+        scenarios_present.end())
       scenarios_present.push_back(r.scenario);
-    if (std::find(methods_present.begin(), methods_present.end(), r.method) == methods_present.end())
+    if (std::find(methods_present.begin(), methods_present.end(), r.method) ==
+        methods_present.end())
       methods_present.push_back(r.method);
   }
   results.scenario_order = ordered_names(scenario_order, scenarios_present);
@@ -852,7 +876,8 @@ Results summarize(std::vector<TrialRecord> trials, nlohmann::json config,
 
   std::map<std::pair<std::string, std::string>, std::vector<const TrialRecord*>> groups;
   for (const TrialRecord& r : results.trials) groups[{r.scenario, r.method}].push_back(&r);
-  for (const auto& [key, group] : groups) results.scenarios[key.first][key.second] = summarize_group(group);
+  for (const auto& [key, group] : groups)
+    results.scenarios[key.first][key.second] = summarize_group(group);
 
   // The paper's Table II averages its three scenarios (street, simple corner,
   // museum); the forest is ours. When a run has none of those (e.g. a single
@@ -874,8 +899,9 @@ Results summarize(std::vector<TrialRecord> trials, nlohmann::json config,
       MethodSummary& a = results.average[method] = average_of(parts);
       std::vector<const TrialRecord*> pooled;
       for (const TrialRecord& r : results.trials)
-        if (r.method == method && std::find(results.average_over.begin(), results.average_over.end(), r.scenario) !=
-                                      results.average_over.end())
+        if (r.method == method &&
+            std::find(results.average_over.begin(), results.average_over.end(), r.scenario) !=
+                results.average_over.end())
           pooled.push_back(&r);
       add_intervals_and_bound(a, pooled);
     }
@@ -884,7 +910,8 @@ Results summarize(std::vector<TrialRecord> trials, nlohmann::json config,
   // SPOT against the competitors (omni is a reference, not a competitor).
   static const std::vector<std::string> competitors = {"spot_star", "ego", "aasa"};
   const auto has = [&](const std::string& m) {
-    return std::find(results.method_order.begin(), results.method_order.end(), m) != results.method_order.end();
+    return std::find(results.method_order.begin(), results.method_order.end(), m) !=
+           results.method_order.end();
   };
   if (has("spot")) {
     for (const std::string& b : competitors) {
@@ -945,7 +972,8 @@ nlohmann::json to_json(const Results& results) {
   }
   j["paired"] = paired;
   json verdicts = json::object();
-  for (const std::string& scenario : results.scenario_order) verdicts[scenario] = verdict(results, scenario);
+  for (const std::string& scenario : results.scenario_order)
+    verdicts[scenario] = verdict(results, scenario);
   j["verdicts"] = verdicts;
   json trials = json::array();
   for (const TrialRecord& r : results.trials) trials.push_back(trial_json(r));
@@ -953,13 +981,13 @@ nlohmann::json to_json(const Results& results) {
   return j;
 }
 
-
 Results results_from_json(const nlohmann::json& j, const std::string& source) {
   const JsonReader in(source);
   if (!j.is_object()) in.fail("(top level)", "must be an object");
   Results results;
   results.config = in.field(j, "", "config");
-  if (!results.config.is_object() && !results.config.is_null()) in.fail("config", "must be an object");
+  if (!results.config.is_object() && !results.config.is_null())
+    in.fail("config", "must be an object");
   results.scenario_order = in.strings(j, "", "scenario_order");
   results.method_order = in.strings(j, "", "method_order");
   for (const auto& [scenario, methods] : in.object(j, "", "scenarios").items()) {
@@ -976,7 +1004,9 @@ Results results_from_json(const nlohmann::json& j, const std::string& source) {
     results.trials.push_back(in.trial(trials[i], "trials[" + std::to_string(i) + "]"));
   // The paired comparisons are recomputed from the trials (they are a
   // function of them), not read back.
-  results.paired = summarize(results.trials, results.config, results.scenario_order, results.method_order).paired;
+  results.paired =
+      summarize(results.trials, results.config, results.scenario_order, results.method_order)
+          .paired;
   return results;
 }
 
@@ -991,15 +1021,27 @@ void write_results(const Results& results, const std::string& out_dir) {
 }
 
 std::string table_text(const Results& results) {
-  const std::vector<std::string> header = {"method",      "success %",  "lead time s (± sd)", "coverage %",
-                                           "collisions",  "timeouts",   "planner ms median",  "possible lead s",
-                                           "camera eff.", "possible coverage %"};
+  const std::vector<std::string> header = {"method",
+                                           label("success_ratio"),
+                                           label("lead_time_s", " (± sd)"),
+                                           label("coverage_ratio"),
+                                           "collisions",
+                                           "timeouts",
+                                           label("planner_ms_median"),
+                                           label("lead_possible_s"),
+                                           "camera eff.",
+                                           label("coverage_possible_ratio")};
   auto row = [](const std::string& method, const MethodSummary& s) {
-    return std::vector<std::string>{method_display_name(method), percent(s.success_ratio),
-                                    with_sd(s.lead_time_s, s.lead_time_sd, 2), percent(s.coverage_ratio),
-                                    std::to_string(s.collisions), std::to_string(s.timeouts),
-                                    fixed(s.planner_ms_median, 2), fixed(s.lead_possible_s, 2),
-                                    fixed(s.camera_efficiency.value, 2), percent(s.coverage_possible_ratio)};
+    return std::vector<std::string>{method_display_name(method),
+                                    cell(s, "success_ratio"),
+                                    cell_sd(s, "lead_time_s", s.lead_time_sd),
+                                    cell(s, "coverage_ratio"),
+                                    std::to_string(s.collisions),
+                                    std::to_string(s.timeouts),
+                                    cell(s, "planner_ms_median"),
+                                    cell(s, "lead_possible_s"),
+                                    fixed(s.camera_efficiency.value, 2),
+                                    cell(s, "coverage_possible_ratio")};
   };
   std::ostringstream out;
   for (const std::string& scenario : results.scenario_order) {
@@ -1013,7 +1055,8 @@ std::string table_text(const Results& results) {
       rows.push_back(row(method, it->second));
       trials = std::max(trials, it->second.trials);
     }
-    out << scenario << " (" << trials << " trials per method)\n" << text_table(header, rows) << '\n';
+    out << scenario << " (" << trials << " trials per method)\n"
+        << text_table(header, rows) << '\n';
   }
   std::vector<std::vector<std::string>> rows;
   for (const std::string& method : results.method_order) {
@@ -1021,10 +1064,10 @@ std::string table_text(const Results& results) {
     if (it == results.average.end()) continue;
     std::vector<std::string> cells = row(method, it->second);
     const auto paper = paper_table2().find(method);
-    cells.push_back(paper == paper_table2().end()
-                        ? "–"
-                        : percent(paper->second.success) + " / " + fixed(paper->second.lead_time_s, 2) +
-                              " / " + percent(paper->second.coverage));
+    cells.push_back(paper == paper_table2().end() ? "–"
+                                                  : percent(paper->second.success) + " / " +
+                                                        fixed(paper->second.lead_time_s, 2) +
+                                                        " / " + percent(paper->second.coverage));
     rows.push_back(cells);
   }
   std::vector<std::string> average_header = header;
@@ -1058,8 +1101,8 @@ Results merge(const std::vector<Results>& shards) {
             break;
           }
       }
-      throw InvalidArgument("merge: shard " + std::to_string(s + 1) + " differs from shard 1 at " + key +
-                            " (shards must come from the same run apart from \"shard\")");
+      throw InvalidArgument("merge: shard " + std::to_string(s + 1) + " differs from shard 1 at " +
+                            key + " (shards must come from the same run apart from \"shard\")");
     }
     for (const std::string& name : shards[s].scenario_order)
       if (std::find(scenario_order.begin(), scenario_order.end(), name) == scenario_order.end())
@@ -1070,8 +1113,8 @@ Results merge(const std::vector<Results>& shards) {
     for (const TrialRecord& r : shards[s].trials) {
       const auto [it, inserted] = seen.emplace(std::make_tuple(r.scenario, r.method, r.trial), s);
       if (!inserted)
-        throw InvalidArgument("merge: trial " + std::to_string(r.trial) + " of " + r.scenario + "/" +
-                              r.method + " is in shard " + std::to_string(it->second + 1) +
+        throw InvalidArgument("merge: trial " + std::to_string(r.trial) + " of " + r.scenario +
+                              "/" + r.method + " is in shard " + std::to_string(it->second + 1) +
                               " and in shard " + std::to_string(s + 1));
       trials.push_back(r);
     }
