@@ -8,7 +8,7 @@ file(GLOB_RECURSE SPOT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 # planner; the others do not build with clang 14 yet (lambdas capturing
 # structured bindings; tests/common/allocation_counter.hpp's operator new
 # against TSan's own), listed in docs/testing.md.
-set(SPOT_TSAN_TESTS belief/recognized_raster_test planner/blind_corner_test
+set(SPOT_TSAN_TESTS belief/recognized_raster_test planner/blind_corner_test urgency/potential_urgency_team_test
                     planner/optimizer_test planner/safety_check_test planner/trajectory_test)
 set(SPOT_TSAN_TEST_TARGETS spot_cli)
 foreach(src IN LISTS SPOT_TEST_SOURCES)

@@ -87,8 +87,11 @@ struct PotentialUrgency::Impl {
   std::vector<int> row_c_lo, row_c_hi, row_full, row_bad;
   std::vector<std::uint8_t> chunk_active;  // ny × chunks
   std::vector<std::int64_t> row_evals, row_cells;
-  std::vector<float> acc;  // per-thread row accumulators, sx floats each
-  std::vector<UrgencyRowNodes> row_nodes;  // per thread
+  // Threads of the kernel's parallel region (its num_threads clause), and one
+  // row accumulator (sx floats) and row node table per thread.
+  int threads = 1;
+  std::vector<float> acc;
+  std::vector<UrgencyRowNodes> row_nodes;
 };
 
 }  // namespace spot

@@ -237,7 +237,12 @@ int PotentialUrgencyKernel(const float* mp_data, std::ptrdiff_t mp_stride, float
   const int nodes = static_cast<int>(w.nodes.size());
   w.chunk_active.resize(static_cast<std::size_t>(ny) * chunks);
   std::atomic<bool> any_bad{false};
-#pragma omp parallel
+  // The team is bounded by the per-thread buffers (acc, row_nodes) prepare()
+  // sized, not left to the runtime: LLVM's libomp can give a plain parallel
+  // region more threads than omp_get_max_threads() said (it carries over the
+  // num_threads clause of an earlier region of this thread that did not fork;
+  // tests/urgency/potential_urgency_team_test.cpp).
+#pragma omp parallel num_threads(w.threads)
   {
 #pragma omp for schedule(static) nowait
     for (int j = 0; j < ny; ++j) {
@@ -347,6 +352,7 @@ void prepare(PotentialUrgency::Impl& w, const GridGeometry& g, const UrgencyPara
     range(w.samples.x[n], radius, g.origin_x, g.nx, w.i_lo[n], w.i_hi[n]);
   }
   const int threads = std::max(1, omp_get_max_threads());
+  w.threads = threads;
   w.acc.resize(static_cast<std::size_t>(threads) * w.sx);
   w.row_nodes.resize(static_cast<std::size_t>(threads));
   for (auto* v : {&w.row_c_lo, &w.row_c_hi, &w.row_full, &w.row_bad}) {
