@@ -439,7 +439,7 @@ void DistanceTransformImpl(const float* occ, std::ptrdiff_t os, float* out, std:
                            std::ptrdiff_t bits_stride, std::int32_t* envelope,
                            std::ptrdiff_t envelope_stride, float* scratch,
                            std::ptrdiff_t scratch_stride, int lockstep_shift, bool in_place,
-                           bool parallel) {
+                           int max_threads) {
   const hn::ScalableTag<float> d;
   const int N = static_cast<int>(hn::Lanes(d));
   const bool lockstep = lockstep_shift >= 0 && N <= detail::kMaxLanes;
@@ -450,7 +450,10 @@ void DistanceTransformImpl(const float* occ, std::ptrdiff_t os, float* out, std:
   const std::ptrdiff_t hs = (gs + 31) / 32 * 32;
   std::int16_t* h = reinterpret_cast<std::int16_t*>(columns);
   std::int16_t* h_free = signed_field ? h + hs * ny : nullptr;
-#pragma omp parallel if (parallel)
+  // At most max_threads threads: the envelopes are sized for that many (a
+  // plain region may get more than omp_get_max_threads() said under LLVM's
+  // libomp; docs/testing.md, "ThreadSanitizer").
+#pragma omp parallel num_threads(max_threads) if (max_threads > 1)
   {
     const int thread = omp_get_thread_num();
     std::int32_t* env = envelope + thread * envelope_stride;
@@ -581,7 +584,7 @@ void detail::distance_transform_fast(ConstGridView occupied, GridView distance,
   detail::apply_target_from_env();
   const int nx = occupied.nx(), ny = occupied.ny();
   const bool parallel = occupied.geometry().cells() >= kParallelMinCells;
-  const int threads = parallel ? omp_get_max_threads() : 1;
+  const int threads = parallel ? std::max(1, omp_get_max_threads()) : 1;
   workspace.reserve(nx, ny, threads);
   const std::ptrdiff_t gs = padded_stride(nx);
   const detail::DistanceTransformLayout layout = detail::distance_transform_layout(nx, ny);
@@ -592,7 +595,7 @@ void detail::distance_transform_fast(ConstGridView occupied, GridView distance,
    detail::align64(DistanceTransformAccess::bits(workspace).data()), layout.bits_stride,
    detail::align64(DistanceTransformAccess::envelope(workspace).data()), layout.envelope_stride,
    detail::align64(DistanceTransformAccess::scratch(workspace).data()), layout.scratch_stride,
-   layout.lockstep_shift, overlaps(occupied, distance), parallel);
+   layout.lockstep_shift, overlaps(occupied, distance), threads);
 }
 
 }  // namespace spot

@@ -91,9 +91,13 @@ HWY_INLINE void InflateRow(const float* const* HWY_RESTRICT lrow, float threshol
 void InflateImpl(const float* log_odds, std::ptrdiff_t ls, float l_occupied, float* rows,
                  std::ptrdiff_t rs, int columns, float* inflated, std::ptrdiff_t os, int nx, int ny,
                  int radius_cells, const float* width, const float** row_pointers,
-                 std::ptrdiff_t zeros_offset, bool parallel) {
+                 std::ptrdiff_t zeros_offset, int threads) {
   const int R = radius_cells;
-#pragma omp parallel if (parallel)
+  // At most `threads` threads: the row buffers are sized for that many. A
+  // plain region may get more than omp_get_max_threads() said (LLVM's libomp
+  // carries over the num_threads clause of an earlier region of this thread
+  // that did not fork; docs/testing.md, "ThreadSanitizer").
+#pragma omp parallel num_threads(threads) if (threads > 1)
   {
     const int thread = omp_get_thread_num();
     float* gv = rows + thread * rs;
@@ -302,13 +306,14 @@ void OccupancyMap::inflate(GridView inflated) {
   detail::apply_target_from_env();
   const int r = inflation_cells_;
   const bool parallel = geometry().cells() >= kParallelMinCells;
-  reserve_inflation_rows(parallel ? omp_get_max_threads() : 1);  // allocates if threads grew
+  const int threads = parallel ? std::max(1, omp_get_max_threads()) : 1;
+  reserve_inflation_rows(threads);  // allocates if threads grew
   const int columns = static_cast<int>(padded_stride(nx()));
   HWY_DYNAMIC_DISPATCH(InflateImpl)
   (log_odds_.data(), log_odds_.stride(), l_occupied_, aligned_rows() + padded_stride(r),
    inflation_row_stride(), columns, inflated.data(), inflated.stride(), nx(), ny(), r,
    inflation_width_.data(), inflation_row_pointers_.data(),
-   inflation_row_stride() - columns - padded_stride(r), parallel);
+   inflation_row_stride() - columns - padded_stride(r), threads);
 }
 
 }  // namespace spot
