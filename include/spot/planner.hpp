@@ -51,7 +51,7 @@ struct PlannerParams {
   // point so far; the O8 dodge solves are skipped when nothing is left. The
   // stages before the solves always run. 10 ms = the paper's budget.
   double replan_budget = 0.010;
-  double horizon = 7.5;        // m, local goal distance along the guide path
+  double horizon_m = 7.5;      // m, local goal distance along the guide path
   // m: side of the square around the UAV on which the signed distance field
   // is computed (clamped to the window; >= window_size: all of it). Queries
   // beyond it see its edge values; the guide path uses the inflated map
@@ -89,6 +89,38 @@ struct PlannerParams {
   // this (m, surface to UAV disk) and fails the safety check, two more solves
   // start from the initial trajectory bent to either side of the obstacle.
   double dodge_clearance = 0.0;
+  // Thresholds of the stages (docs/planner.md lists where each is used).
+  // m: the replan starts from the previous trajectory's state at `now` when
+  // the UAV is closer than this to it (else from the measured state).
+  double start_snap_distance = 0.5;
+  // m: keeping the previous trajectory counts as progress (kept_previous
+  // before O10's partial candidate) when its end is farther than this.
+  double previous_progress_min = 0.3;
+  // (O9) s: the warm seed needs this much of the previous trajectory left;
+  // it samples the previous trajectory every warm_sample_dt (s) and is used
+  // only when longer than warm_min_length (m).
+  double warm_min_remaining = 0.2;
+  double warm_sample_dt = 0.1;
+  double warm_min_length = 0.5;
+  // (O5) time reallocation while the control polygon exceeds the limits by
+  // more than feasibility_tolerance (ratio, >= 1), at most
+  // max_reallocation_rounds times per solve.
+  double feasibility_tolerance = 1.05;
+  int max_reallocation_rounds = 2;
+  // (O5) s: sampling step of the dense safety check; m: the check's margin
+  // never asks for more than the start's distance less safety_start_slack.
+  double safety_dt = 0.05;
+  double safety_start_slack = 0.02;
+  // (O8) m: the dodge seeds' bump spans at least this (along the path).
+  double dodge_min_width = 1.0;
+  // Control points of the braking trajectory and of the hover (at_goal) one.
+  int brake_control_points = 12;
+  int hold_control_points = 8;
+  // cells: the window re-centres when the UAV is this far from its centre
+  // (10 cells = 1 m at the default 0.1 m resolution).
+  int window_recentre_cells = 10;
+  // m: the camera's look-ahead direction needs a point at least this far.
+  double yaw_ahead_min_distance = 0.1;
   CameraPolicy camera_policy = CameraPolicy::sector_urgency;
   BeliefParams belief;
   FovParams fov;

@@ -173,7 +173,7 @@ void bind_planner(py::module_& m) {
   Params<PlannerParams> pp(m, "PlannerParams", "Every parameter of the planner (spot/planner.hpp), nested structs too.");
   pp.rw("window_size", &PlannerParams::window_size, "m").rw("resolution", &PlannerParams::resolution, "m")
       .rw("replan_period", &PlannerParams::replan_period, "s").rw("replan_budget", &PlannerParams::replan_budget, "s")
-      .rw("horizon", &PlannerParams::horizon, "m").rw("distance_window", &PlannerParams::distance_window, "m")
+      .rw("horizon_m", &PlannerParams::horizon_m, "m").rw("distance_window", &PlannerParams::distance_window, "m")
       .rw("urgency_update_period", &PlannerParams::urgency_update_period, "s")
       .rw("servo_rate", &PlannerParams::servo_rate, "rad/s").rw("camera_height", &PlannerParams::camera_height, "m")
       .rw("depth_z_min", &PlannerParams::depth_z_min, "m").rw("depth_z_max", &PlannerParams::depth_z_max, "m")

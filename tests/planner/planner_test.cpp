@@ -212,10 +212,10 @@ TEST(Planner, DistanceFieldCoversTheDistanceWindowAroundTheUAV) {
     }
   }
   PlannerParams params = test_params();
-  params.distance_window = params.horizon;  // < 2·horizon
+  params.distance_window = params.horizon_m;  // < 2·horizon_m
   try {
     Planner planner(params, {0, 0, 1});
-    ADD_FAILURE() << "distance_window = horizon accepted";
+    ADD_FAILURE() << "distance_window = horizon_m accepted";
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("PlannerParams.distance_window"), std::string::npos) << e.what();
   }

@@ -1,0 +1,127 @@
+// Integrating a sensor frame (kernels/planner/perception.hpp).
+#include "kernels/planner/perception.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <string>
+
+#include "kernels/planner/stage_clock.hpp"
+#include "spot/angle.hpp"
+#include "spot/error.hpp"
+
+namespace spot::planner {
+
+namespace {
+// Cells: the largest σ the diffusion's kernels are built for.
+constexpr double kMaxDiffusionSigmaCells = 16.0;
+// s: frame times are sums of 1/30 s, so three frames after a predict the
+// elapsed time can round to just under Δt = 0.1 s; without it the predicts
+// fell every 4th frame, at Δt = 0.133 s (docs/performance.md, history).
+constexpr double kTimeEpsilon = 1e-9;
+}  // namespace
+
+Perception::Perception(const PlannerParams& p, const GridGeometry& geometry)
+    : params_(p),
+      potential_(geometry, p.belief.prior),
+      diffusion_(geometry.nx, geometry.ny, kMaxDiffusionSigmaCells, p.belief.truncation_sigmas),
+      occupancy_(geometry, p.occupancy),
+      tracker_(p.tracker),
+      returns_(static_cast<std::size_t>(std::ceil(p.fov.hfov_deg))),
+      last_predict_(-std::numeric_limits<double>::infinity()) {}
+
+void Perception::shift(const WindowShift& s) {
+  potential_.shift(s, params_.belief.prior);
+  occupancy_.shift(s);
+}
+
+bool Perception::visible(const CameraPose2D& cam, double x, double y) const {
+  const double dx = x - cam.x, dy = y - cam.y, r = std::hypot(dx, dy);
+  if (r < params_.fov.range_min || r > params_.fov.range_max) return false;
+  const double hfov = params_.fov.hfov_deg * M_PI / 180.0;
+  const double off = wrap_angle(std::atan2(dy, dx) - cam.yaw) + 0.5 * hfov;
+  if (off < 0.0 || off >= hfov) return false;
+  const std::size_t bins = returns_.size();
+  const std::size_t bin = std::min(bins - 1, static_cast<std::size_t>(off / hfov * bins));
+  return r < returns_[bin];
+}
+
+void Perception::predict(double time, StageTimes& times) {
+  const auto t0 = Clock::now();
+  if (!std::isfinite(time)) throw InvalidArgument("SensorFrame.time: must be finite");
+  if (time - last_predict_ >= params_.belief.dt - kTimeEpsilon || !std::isfinite(last_predict_)) {
+    if (std::isfinite(last_predict_)) {
+      predict_potential_belief(potential_.view(), params_.belief, time - last_predict_, diffusion_);
+    }
+    last_predict_ = time;
+  }
+  times.predict += seconds_since(t0);
+}
+
+// Visibility clearing (M_p) and the occupancy update (log-odds) read the
+// same frame and write different maps: one thread each.
+void Perception::clear_and_map(const SensorFrame& f, const CameraPose2D& cam, StageTimes& times) {
+  std::exception_ptr errors[2];
+  double visibility_s = 0.0, occupancy_s = 0.0;
+#pragma omp parallel sections num_threads(2) if (f.depth != nullptr && omp_get_max_threads() > 1)
+  {
+#pragma omp section
+    {
+      const auto ts = Clock::now();
+      try {
+        if (f.depth != nullptr) {
+          depth_to_azimuth_returns(f.depth, f.depth_stride, f.intrinsics, f.camera,
+                                   params_.depth_z_min, params_.depth_z_max, params_.fov, returns_);
+        } else {
+          std::copy(f.returns.begin(), f.returns.end(), returns_.begin());
+        }
+        clear_visible(potential_.view(), cam, params_.fov, returns_);
+      } catch (...) {
+        errors[0] = std::current_exception();
+      }
+      visibility_s = seconds_since(ts);
+    }
+#pragma omp section
+    {
+      const auto ts = Clock::now();
+      try {
+        if (f.depth != nullptr) {
+          occupancy_.integrate_depth(f.depth, f.depth_stride, f.intrinsics, f.camera,
+                                     f.dynamic_mask);
+        }
+      } catch (...) {
+        errors[1] = std::current_exception();
+      }
+      occupancy_s = seconds_since(ts);
+    }
+  }
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  times.visibility += visibility_s;
+  times.occupancy += occupancy_s;
+}
+
+void Perception::integrate(const SensorFrame& f, StageTimes& times) {
+  predict(f.time, times);
+  const CameraPose2D cam{f.camera.x, f.camera.y, f.camera.yaw};
+  if (f.depth == nullptr) {
+    if (f.returns.empty()) {
+      throw InvalidArgument("SensorFrame: needs a depth image or per-azimuth returns");
+    }
+    if (f.returns.size() != returns_.size()) {
+      throw InvalidArgument("SensorFrame.returns: expected " + std::to_string(returns_.size()) +
+                            " bins (one per degree of the FoV)");
+    }
+  }
+  clear_and_map(f, cam, times);
+  const auto t0 = Clock::now();
+  tracker_.update(f.time, f.detections,
+                  [this, &cam](double x, double y) { return visible(cam, x, y); });
+  times.tracks += seconds_since(t0);
+}
+
+}  // namespace spot::planner

@@ -1,0 +1,80 @@
+// The replan's solves (kernels/planner/solve_pool.hpp, docs/model.md O5).
+#include "kernels/planner/solve_pool.hpp"
+
+#include <omp.h>
+
+#include "kernels/planner/seeds.hpp"
+
+namespace spot::planner {
+
+SolvePool::SolvePool(const PlannerParams& params, std::span<const Eigen::Vector3d> hover)
+    : params_(params), safety_(safety_params(params)) {
+  for (SolveSlot& slot : slots_) {
+    slot.optimizer = TrajectoryOptimizer(params.optimizer, kMaxControlPoints);
+    slot.q.assign(hover.begin(), hover.end());
+    slot.spline.set_control_points(slot.q, params.optimizer.knot_span());
+  }
+}
+
+void SolvePool::reset_lattices(const DiskIntegrator& disks, double spacing) {
+  for (SolveSlot& slot : slots_) slot.lattice.reset(disks, spacing);
+}
+
+// One solve from the slot's control points q[0, n) with time reallocation
+// while the limits are exceeded by more than feasibility_tolerance, then its
+// safety check. Thread-safe for different slots: it writes only the slot.
+void SolvePool::run_one(SolveSlot& slot, const SolveProblem& problem) const {
+  OptimizationContext ctx = problem.context;
+  ctx.urgency_lattice = ctx.urgency != nullptr && slot.lattice.bound() ? &slot.lattice : nullptr;
+  ctx.knot_span = problem.knot_span;
+  std::span<Eigen::Vector3d> qs(slot.q.data(), problem.n);
+  ctx.time_budget_s = problem.budget.left();
+  slot.report = slot.optimizer.optimize(qs, ctx);
+  slot.rounds = 0;
+  for (int round = 0; round < params_.max_reallocation_rounds; ++round) {
+    const double ratio = feasibility_ratio(qs, ctx.knot_span, params_.optimizer);
+    if (ratio <= params_.feasibility_tolerance) break;
+    ctx.knot_span *= ratio;
+    start_control_points(problem.p, problem.v, problem.a, ctx.knot_span, qs.data());
+    ctx.time_budget_s = problem.budget.left();
+    slot.report = slot.optimizer.optimize(qs, ctx);
+    ++slot.rounds;
+  }
+  slot.knot_span = ctx.knot_span;
+  slot.spline.set_control_points(qs, ctx.knot_span);
+  slot.safety = check_safety(slot.spline, 0.0, *problem.distance, ctx.obstacles, safety_);
+}
+
+void SolvePool::run(int count, const SolveProblem& problem) {
+  const auto one = [&](int k) {
+    SolveSlot& s = slots_[static_cast<std::size_t>(k)];
+    s.error = nullptr;
+    try {
+      run_one(s, problem);
+    } catch (...) {
+      s.error = std::current_exception();
+    }
+  };
+  if (count == 2 && omp_get_max_threads() > 1) {
+#pragma omp parallel num_threads(2)
+    {
+      // The team may have one thread (e.g. when step() is called inside the
+      // caller's own parallel region): then it runs both.
+      if (omp_get_num_threads() == 1) {
+        one(0);
+        one(1);
+      } else {
+        one(omp_get_thread_num());
+      }
+    }
+  } else {
+    for (int k = 0; k < count; ++k) one(k);
+  }
+  for (int k = 0; k < count; ++k) {
+    if (slots_[static_cast<std::size_t>(k)].error) {
+      std::rethrow_exception(slots_[static_cast<std::size_t>(k)].error);
+    }
+  }
+}
+
+}  // namespace spot::planner
