@@ -1,5 +1,5 @@
 // spot/optimizer.hpp — the sensing-augmented B-spline trajectory optimizer
-// (docs/model.md §4, O1–O7; paper "Sensing-augmented Trajectory Planning").
+// (docs/model.md §9, O1–O7; paper "Sensing-augmented Trajectory Planning").
 //
 //   J = λ_v·J_v + λ_c·J_c + λ_s·J_s + λ_d·J_d
 //

@@ -1,4 +1,4 @@
-// spot/planner.hpp — the thin planner loop (docs/model.md §5, SPEC 3.4): one
+// spot/planner.hpp — the thin planner loop (docs/model.md §9, O5–O10; SPEC 3.4): one
 // object a user drops into an existing stack. Each step:
 //
 //   frames:  shift window → belief predict → visibility + belief update →
@@ -132,7 +132,7 @@ struct PlannerParams {
   OptimizerParams optimizer;
   GuidePathParams guide;
   TrackerParams tracker;
-  void validate() const;  // every nested struct too; names the field
+  void validate() const;  // nested too; their copies of one quantity agree (docs/planner.md)
   int window_cells() const;
 };
 

@@ -14,10 +14,10 @@ namespace spot::planner {
 // What the replan produced (have = false: no guide path, no solve).
 struct CandidateSummary {
   bool have = false;
-  bool passed = false;              // the whole checked span is safe
-  double failure_time = -1.0;       // s, local time of the first failure (−1: passed)
-  double static_clearance = 0.0;    // m, < 0: hits the inflated map
-  double dynamic_clearance = 0.0;   // m, < 0: hits a predicted obstacle
+  bool passed = false;             // the whole checked span is safe
+  double failure_time = -1.0;      // s, local time of the first failure (−1: passed)
+  double static_clearance = 0.0;   // m, < 0: hits the inflated map
+  double dynamic_clearance = 0.0;  // m, < 0: hits a predicted obstacle
 };
 
 // The trajectory being flown, checked from now.
@@ -56,9 +56,9 @@ bool needs_braking(const Alternatives& alternatives, const AcceptanceParams& par
 // One solve's outcome, for the choices between solves.
 struct SolveOutcome {
   bool safe = false;
-  double cost = 0.0;              // J at the solution
-  double static_clearance = 0.0;  // m
-  double dynamic_clearance = 0.0; // m
+  double cost = 0.0;               // J at the solution
+  double static_clearance = 0.0;   // m
+  double dynamic_clearance = 0.0;  // m
 };
 
 // (O9) Take the warm-started solve when it is safe and the cold one is not,

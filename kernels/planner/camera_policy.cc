@@ -26,8 +26,8 @@ double ahead_yaw(const YawInputs& in, const PlannerParams& params) {
   return yaw;
 }
 
-bool keep_previous_target(const SectorYawResult& sector, double previous_target,
-                          double hysteresis, double* value) {
+bool keep_previous_target(const SectorYawResult& sector, double previous_target, double hysteresis,
+                          double* value) {
   // The window centred at the previous target.
   const int K = static_cast<int>(sector.curve.size());
   const int m = static_cast<int>(
@@ -91,9 +91,14 @@ void CameraPolicyStage::run(const YawInputs& in, std::span<const RecognizedObsta
   const double ahead = ahead_yaw(in, params_);
   out.ahead_yaw = ahead;
   switch (params_.camera_policy) {
-    case CameraPolicy::sector_urgency: target = sector_target(in, ahead, out); break;
-    case CameraPolicy::trajectory_ahead: target = ahead; break;
-    case CameraPolicy::external: break;
+    case CameraPolicy::sector_urgency:
+      target = sector_target(in, ahead, out);
+      break;
+    case CameraPolicy::trajectory_ahead:
+      target = ahead;
+      break;
+    case CameraPolicy::external:
+      break;
   }
   yaw_target_ = wrap_angle(target);
   has_yaw_target_ = true;

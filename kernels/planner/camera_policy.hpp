@@ -16,12 +16,12 @@ namespace spot::planner {
 // What the camera policy reads of the replan.
 struct YawInputs {
   const PlannerInput* input = nullptr;
-  double now = 0.0;                        // s
+  double now = 0.0;  // s
   const UniformBSpline* trajectory = nullptr;
-  double trajectory_start = 0.0;           // s
+  double trajectory_start = 0.0;  // s
   PlanStatus status = PlanStatus::no_replan;
   std::span<const PathPoint> guide_path;
-  ConstGridView urgency;                   // U_p
+  ConstGridView urgency;  // U_p
 };
 
 // The direction the UAV is going: toward the trajectory yaw_lookahead ahead
@@ -33,8 +33,8 @@ double ahead_yaw(const YawInputs& in, const PlannerParams& params);
 
 // (Y6) Whether the previous target's window keeps at least
 // (1 − yaw_hysteresis) of the best window's value; *value = its value.
-bool keep_previous_target(const SectorYawResult& sector, double previous_target,
-                          double hysteresis, double* value);
+bool keep_previous_target(const SectorYawResult& sector, double previous_target, double hysteresis,
+                          double* value);
 
 class CameraPolicyStage {
  public:
@@ -45,15 +45,13 @@ class CameraPolicyStage {
 
   // Fills out's U_r times, sector_value, ahead_yaw, camera_yaw_target and
   // camera_yaw_command.
-  void run(const YawInputs& in, std::span<const RecognizedObstacle> obstacles,
-           PlannerOutput& out);
+  void run(const YawInputs& in, std::span<const RecognizedObstacle> obstacles, PlannerOutput& out);
 
   std::span<const double> obstacle_urgency() const { return obstacle_urgency_; }
   const SectorYawResult& sector() const { return sector_; }
 
  private:
-  void recognized(const UniformBSpline& trajectory,
-                  std::span<const RecognizedObstacle> obstacles);
+  void recognized(const UniformBSpline& trajectory, std::span<const RecognizedObstacle> obstacles);
   double sector_target(const YawInputs& in, double ahead, PlannerOutput& out);
 
   PlannerParams params_;

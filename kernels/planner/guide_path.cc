@@ -467,6 +467,58 @@ GuidePlanner::Status GuidePlanner::plan(ConstGridView inflated, PathPoint start,
   return s == Status::ok ? t.status : s;
 }
 
+namespace {
+
+// m: how far along the path (arc length) past the closest segment the
+// progress search of plan_reusing looks.
+constexpr double kProgressLookahead = 1.0;
+// cells: a later segment counts as about as close within this many cells.
+constexpr double kProgressSlackCells = 2.0;
+
+// Distance from `start` to segment k of the polyline.
+double segment_distance(std::span<const PathPoint> path, std::size_t k, const PathPoint& start) {
+  const PathPoint& a = path[k];
+  const PathPoint& b = path[k + 1];
+  const double ux = b[0] - a[0], uy = b[1] - a[1];
+  const double len2 = ux * ux + uy * uy;
+  double s = len2 > 0 ? ((start[0] - a[0]) * ux + (start[1] - a[1]) * uy) / len2 : 0.0;
+  s = std::clamp(s, 0.0, 1.0);
+  return std::hypot(a[0] + s * ux - start[0], a[1] + s * uy - start[1]);
+}
+
+// The segment of `path` the start has reached: the closest one, or, as the
+// UAV may have passed the closest point's vertex (the closest point is then
+// clamped to a segment end behind it), the last of the next segments within
+// kProgressLookahead of arc length that is about as close (within
+// kProgressSlackCells cells), so that the reused path never starts by
+// turning back. *deviation: the largest distance among those taken.
+std::size_t progress_segment(std::span<const PathPoint> path, const PathPoint& start,
+                             double resolution, double* deviation) {
+  double best_d = std::numeric_limits<double>::infinity();
+  std::size_t best_k = 0;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const double d = segment_distance(path, k, start);
+    if (d < best_d) {
+      best_d = d;
+      best_k = k;
+    }
+  }
+  *deviation = best_d;
+  const double slack = best_d + kProgressSlackCells * resolution;
+  double arc = 0.0;
+  for (std::size_t k = best_k + 1; k + 1 < path.size() && arc <= kProgressLookahead; ++k) {
+    const double d = segment_distance(path, k, start);
+    if (d <= slack) {
+      best_k = k;
+      *deviation = std::max(*deviation, d);
+    }
+    arc += std::hypot(path[k + 1][0] - path[k][0], path[k + 1][1] - path[k][1]);
+  }
+  return best_k;
+}
+
+}  // namespace
+
 GuidePlanner::Status GuidePlanner::plan_reusing(ConstGridView inflated, PathPoint start,
                                                 PathPoint goal,
                                                 std::vector<PathPoint>& path_inout) {
@@ -484,44 +536,8 @@ GuidePlanner::Status GuidePlanner::plan_reusing(ConstGridView inflated, PathPoin
     const bool same_goal = endpoints_usable && std::abs(last[0] - geo.cell_centre_x(t.gi)) <= tol &&
                            std::abs(last[1] - geo.cell_centre_y(t.gj)) <= tol;
     if (same_goal) {
-      // Distance from the start to segment k of the polyline.
-      const auto segment_distance = [&](std::size_t k) {
-        const PathPoint& a = path_inout[k];
-        const PathPoint& b = path_inout[k + 1];
-        const double ux = b[0] - a[0], uy = b[1] - a[1];
-        const double len2 = ux * ux + uy * uy;
-        double s = len2 > 0 ? ((start[0] - a[0]) * ux + (start[1] - a[1]) * uy) / len2 : 0.0;
-        s = std::clamp(s, 0.0, 1.0);
-        return std::hypot(a[0] + s * ux - start[0], a[1] + s * uy - start[1]);
-      };
-      // Closest point of the polyline to the start.
-      double best_d = std::numeric_limits<double>::infinity();
-      std::size_t best_k = 0;
-      for (std::size_t k = 0; k + 1 < path_inout.size(); ++k) {
-        const double d = segment_distance(k);
-        if (d < best_d) {
-          best_d = d;
-          best_k = k;
-        }
-      }
-      // Progress along the path: the UAV may have passed the closest
-      // point's vertex (the closest point is then clamped to a segment end
-      // behind it). Among the next segments within 1 m of arc length, take
-      // the last one that is about as close (within two cells), so that the
-      // reused path never starts by turning back.
-      double deviation = best_d;
-      {
-        const double slack = best_d + 2.0 * geo.resolution;
-        double arc = 0.0;
-        for (std::size_t k = best_k + 1; k + 1 < path_inout.size() && arc <= 1.0; ++k) {
-          const double d = segment_distance(k);
-          if (d <= slack) {
-            best_k = k;
-            deviation = std::max(deviation, d);
-          }
-          arc += std::hypot(path_inout[k + 1][0] - path_inout[k][0], path_inout[k + 1][1] - path_inout[k][1]);
-        }
-      }
+      double deviation = 0.0;
+      const std::size_t best_k = progress_segment(path_inout, start, geo.resolution, &deviation);
       if (deviation <= params_.reuse_max_deviation) {
         scratch_.clear();
         const PathPoint s0{geo.cell_centre_x(t.si), geo.cell_centre_y(t.sj)};

@@ -23,8 +23,8 @@ void LocalMap::shift(const WindowShift& s) {
   geometry_ = occupied_.geometry();
 }
 
-void LocalMap::update(OccupancyMap& occupancy, GridView potential,
-                      const BeliefParams& belief, const Eigen::Vector3d& position) {
+void LocalMap::update(OccupancyMap& occupancy, GridView potential, const BeliefParams& belief,
+                      const Eigen::Vector3d& position) {
   occupancy.occupied_mask(occupied_.view());
   clear_occupied(potential, occupied_.view(), belief);
   occupancy.inflate(inflated_.view());

@@ -46,11 +46,16 @@ struct BudgetExceeded {};
 
 const char* to_string(OptimizerStatus status) {
   switch (status) {
-    case OptimizerStatus::converged: return "converged";
-    case OptimizerStatus::iteration_limit: return "iteration_limit";
-    case OptimizerStatus::time_budget: return "time_budget";
-    case OptimizerStatus::line_search_failed: return "line_search_failed";
-    case OptimizerStatus::too_few_points: return "too_few_points";
+    case OptimizerStatus::converged:
+      return "converged";
+    case OptimizerStatus::iteration_limit:
+      return "iteration_limit";
+    case OptimizerStatus::time_budget:
+      return "time_budget";
+    case OptimizerStatus::line_search_failed:
+      return "line_search_failed";
+    case OptimizerStatus::too_few_points:
+      return "too_few_points";
   }
   return "unknown";
 }
@@ -84,12 +89,18 @@ void start_control_points(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
   out[2] = out[1] + v * ts + a * (ts * ts / 2.0);
 }
 
-void fit_control_points(std::span<const std::array<double, 2>> path, const Eigen::Vector3d& p,
-                        const Eigen::Vector3d& v, const Eigen::Vector3d& a, double ts,
-                        std::span<Eigen::Vector3d> out) {
-  const int n = static_cast<int>(out.size());
-  constexpr int kMax = 64;
-  if (n < 2 * kFixed + 1 || n > kMax) {
+namespace {
+
+constexpr int kMaxFitPoints = 64;  // fit_control_points' largest n
+// Knot intervals at each end over which the arc length per interval eases
+// (to rest at the goal, from the start speed's share of the cruise speed).
+constexpr int kEase = 4;
+// The start speed's share of the cruise speed is at least this.
+constexpr double kMinStartShare = 0.25;
+
+void check_fit_inputs(std::span<const std::array<double, 2>> path, const Eigen::Vector3d& p,
+                      const Eigen::Vector3d& v, const Eigen::Vector3d& a, double ts, int n) {
+  if (n < 2 * kFixed + 1 || n > kMaxFitPoints) {
     throw InvalidArgument("fit_control_points.out: need 7 to 64 control points (got " +
                           std::to_string(n) + ")");
   }
@@ -100,33 +111,37 @@ void fit_control_points(std::span<const std::array<double, 2>> path, const Eigen
     }
   }
   if (!p.allFinite() || !v.allFinite() || !a.allFinite()) {
-    throw InvalidArgument("fit_control_points.start: position, velocity and acceleration must be finite");
+    throw InvalidArgument(
+        "fit_control_points.start: position, velocity and acceleration must be finite");
   }
   detail::require_positive("fit_control_points", "knot_span", ts);
-  // Samples s_k, k = 0..n−3, equally spaced in arc length along the path.
+}
+
+// Samples s_k, k = 0..knots−1, along the path at the eased arc lengths.
+// Arc length per knot interval: constant, except over the last kEase
+// intervals, where it falls linearly towards 0 so that the spline can come
+// to rest at the goal (the last three control points) without overshoot,
+// and over the first kEase, where it rises from the start speed's share of
+// the cruise speed (so that a start from rest does not demand a jump).
+void arc_samples(std::span<const std::array<double, 2>> path, const Eigen::Vector3d& v, double ts,
+                 int knots, double* sx, double* sy) {
   double length = 0.0;
   for (std::size_t k = 1; k < path.size(); ++k) {
     length += std::hypot(path[k][0] - path[k - 1][0], path[k][1] - path[k - 1][1]);
   }
-  const int knots = n - 2;  // knot k at t = k·ts, k = 0..n−3
-  double sx[kMax], sy[kMax];
   std::size_t seg = 1;
   double walked = 0.0;
-  // Arc length per knot interval: constant, except over the last kEase
-  // intervals, where it falls linearly towards 0 so that the spline can come
-  // to rest at the goal (the last three control points) without overshoot,
-  // and over the first kEase, where it rises from the start speed's share of
-  // the cruise speed (so that a start from rest does not demand a jump).
-  constexpr int kEase = 4;
   const int intervals = knots - 1;
   const double cruise = length / std::max(1, intervals - kEase) / ts;  // m/s, about
-  const double start_share = cruise > 0.0 ? std::clamp(v.head<2>().norm() / cruise, 0.25, 1.0) : 1.0;
-  double cumulative[kMax];
+  const double start_share =
+      cruise > 0.0 ? std::clamp(v.head<2>().norm() / cruise, kMinStartShare, 1.0) : 1.0;
+  double cumulative[kMaxFitPoints];
   cumulative[0] = 0.0;
   for (int k = 1; k <= intervals; ++k) {
     const int from_end = intervals - k;  // 0 for the last interval
     double weight = from_end >= kEase ? 1.0 : (from_end + 0.5) / kEase;
-    if (k <= kEase) weight = std::min(weight, start_share + (1.0 - start_share) * (k - 0.5) / kEase);
+    if (k <= kEase)
+      weight = std::min(weight, start_share + (1.0 - start_share) * (k - 0.5) / kEase);
     cumulative[k] = cumulative[k - 1] + weight;
   }
   for (int k = 0; k < knots; ++k) {
@@ -142,14 +157,17 @@ void fit_control_points(std::span<const std::array<double, 2>> path, const Eigen
     sx[k] = path[seg - 1][0] + f * (path[seg][0] - path[seg - 1][0]);
     sy[k] = path[seg - 1][1] + f * (path[seg][1] - path[seg - 1][1]);
   }
-  start_control_points(p, v, a, ts, out.data());
-  const Eigen::Vector3d goal(sx[knots - 1], sy[knots - 1], p.z());
-  for (int i = n - kFixed; i < n; ++i) out[i] = goal;
-  // Normal equations of Σ_k ‖(Q_k + 4Q_{k+1} + Q_{k+2})/6 − s_k‖², k = 1..n−4,
-  // in the free points Q_3..Q_{n−4} (fixed stencil entries go to the right).
+}
+
+// Normal equations of Σ_k ‖(Q_k + 4Q_{k+1} + Q_{k+2})/6 − s_k‖², k = 1..n−4,
+// in the free points Q_3..Q_{n−4} (fixed stencil entries go to the right);
+// the fixed points of `out` are set, the free ones are written at height z.
+void fit_free_points(const double* sx, const double* sy, double z, std::span<Eigen::Vector3d> out) {
+  const int n = static_cast<int>(out.size());
   const int m = n - 2 * kFixed;
-  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
-  using Rhs = Eigen::Matrix<double, Eigen::Dynamic, 2, 0, kMax, 2>;
+  using Mat =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFitPoints, kMaxFitPoints>;
+  using Rhs = Eigen::Matrix<double, Eigen::Dynamic, 2, 0, kMaxFitPoints, 2>;
   Mat normal = Mat::Zero(m, m);
   Rhs rhs = Rhs::Zero(m, 2);
   const double stencil[3] = {1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0};
@@ -175,7 +193,23 @@ void fit_control_points(std::span<const std::array<double, 2>> path, const Eigen
   }
   const Eigen::LDLT<Mat> ldlt(normal);
   const Rhs solution = ldlt.solve(rhs);
-  for (int i = 0; i < m; ++i) out[kFixed + i] = Eigen::Vector3d(solution(i, 0), solution(i, 1), p.z());
+  for (int i = 0; i < m; ++i) out[kFixed + i] = Eigen::Vector3d(solution(i, 0), solution(i, 1), z);
+}
+
+}  // namespace
+
+void fit_control_points(std::span<const std::array<double, 2>> path, const Eigen::Vector3d& p,
+                        const Eigen::Vector3d& v, const Eigen::Vector3d& a, double ts,
+                        std::span<Eigen::Vector3d> out) {
+  const int n = static_cast<int>(out.size());
+  check_fit_inputs(path, p, v, a, ts, n);
+  const int knots = n - 2;  // knot k at t = k·ts, k = 0..n−3
+  double sx[kMaxFitPoints], sy[kMaxFitPoints];
+  arc_samples(path, v, ts, knots, sx, sy);
+  start_control_points(p, v, a, ts, out.data());
+  const Eigen::Vector3d goal(sx[knots - 1], sy[knots - 1], p.z());
+  for (int i = n - kFixed; i < n; ++i) out[i] = goal;
+  fit_free_points(sx, sy, p.z(), out);
 }
 
 double feasibility_ratio(std::span<const Eigen::Vector3d> q, double ts, const OptimizerParams& p) {
@@ -190,8 +224,8 @@ double feasibility_ratio(std::span<const Eigen::Vector3d> q, double ts, const Op
     ratio = std::max(ratio, std::sqrt(a / p.a_max));
   }
   for (int i = 0; i + 3 < n; ++i) {
-    const double j =
-        ((q[i + 3] - 3.0 * q[i + 2] + 3.0 * q[i + 1] - q[i]) / (ts * ts * ts)).lpNorm<Eigen::Infinity>();
+    const double j = ((q[i + 3] - 3.0 * q[i + 2] + 3.0 * q[i + 1] - q[i]) / (ts * ts * ts))
+                         .lpNorm<Eigen::Infinity>();
     ratio = std::max(ratio, std::cbrt(j / p.j_max));
   }
   return ratio;
@@ -228,95 +262,89 @@ void TrajectoryOptimizer::set_params(const OptimizerParams& params) {
   lp.epsilon_rel = params.gradient_tolerance;
   lp.max_iterations = params.max_iterations;
   lp.max_linesearch = 40;
-  lp.past = 3;      // also stop when J fell by < 1e-4 (relative) over 3 iterations
+  lp.past = 3;  // also stop when J fell by < 1e-4 (relative) over 3 iterations
   lp.delta = 1e-4;
   lp.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
 }
 
-double TrajectoryOptimizer::evaluate(std::span<const Eigen::Vector3d> q,
-                                     const OptimizationContext& ctx,
-                                     std::span<Eigen::Vector3d> gradient, CostTerms* terms) const {
+namespace {
+
+// (O3) smoothness: Σ‖Δ²Q_i‖² + Σ‖Δ³Q_i‖², the control points' second and
+// third differences, i.e. acceleration·ts² and jerk·ts³ (EGO-Planner's
+// convention, the one the paper's weights were tuned with).
+// (O4) feasibility on the physical V_i = ΔQ/ts, A_i = Δ²Q/ts², J_i = Δ³Q/ts³.
+// The two terms share the differences (and their coefficient arrays), so
+// one function computes both values and their weighted gradient into g.
+//
+// On the flat coordinates x[3i + k] = Q_i[k] the differences are plain
+// stencils (Δ¹x[m] = x[m+3] − x[m], ...), so every loop below is
+// elementwise and vectorises; the gradient is gathered from the padded
+// per-difference coefficients (c1, c2, c3: ∂J/∂Δ¹, ∂J/∂Δ², ∂J/∂Δ³) instead
+// of scattered point by point. `flat` holds 5·(3n + 9) doubles.
+inline void difference_terms(std::span<const Eigen::Vector3d> q, double ts,
+                             const OptimizerParams& p, double* flat, Eigen::Vector3d* g,
+                             CostTerms& t) {
   const int n = static_cast<int>(q.size());
-  const bool want_grad = !gradient.empty();
-  if (want_grad && gradient.size() != q.size()) {
-    throw InvalidArgument("TrajectoryOptimizer.evaluate.gradient: must have one entry per control point");
+  const double inv_ts = 1.0 / ts, inv_ts2 = inv_ts * inv_ts, inv_ts3 = inv_ts2 * inv_ts;
+  const double wv = 2.0 * p.lambda_d * p.weight_v * inv_ts,
+               wa = 2.0 * p.lambda_d * p.weight_a * inv_ts2,
+               wj = 2.0 * p.lambda_d * p.weight_j * inv_ts3, ws = 2.0 * p.lambda_s;
+  const int len = 3 * n;
+  constexpr int kPad = 9;  // zeros before each coefficient array (gather reads m − 9)
+  double* __restrict x = flat;
+  double* __restrict c1 = x + len + kPad;
+  double* __restrict c2 = c1 + len + kPad;
+  double* __restrict c3 = c2 + len + kPad;
+  double* __restrict gf = c3 + len + kPad;
+  for (int i = 0; i < n; ++i) {
+    x[3 * i] = q[i].x();
+    x[3 * i + 1] = q[i].y();
+    x[3 * i + 2] = q[i].z();
   }
-  if (n > static_cast<int>(gradient_.size())) {
-    throw InvalidArgument("TrajectoryOptimizer.evaluate.control_points: more than reserved (" +
-                          std::to_string(gradient_.size()) + ")");
+  std::fill(c1 - kPad, c1 + len, 0.0);
+  std::fill(c2 - kPad, c2 + len, 0.0);
+  std::fill(c3 - kPad, c3 + len, 0.0);
+  double fv = 0.0, fa = 0.0, fj = 0.0, s2 = 0.0, s3 = 0.0;
+  // (O4) F(x) = Σ max(0, |x| − limit)²: e and its slope 2e·sign(x).
+  for (int m = 0; m + 3 < len; ++m) {
+    const double v = (x[m + 3] - x[m]) * inv_ts;
+    const double e = std::max(0.0, std::abs(v) - p.v_max);
+    fv += e * e;
+    c1[m] = wv * std::copysign(e, v);
   }
-  detail::require_positive("OptimizationContext", "knot_span", ctx.knot_span);
-  const OptimizerParams& p = params_;
+  for (int m = 0; m + 6 < len; ++m) {
+    const double d2 = x[m] - 2.0 * x[m + 3] + x[m + 6];  // = A·ts²
+    const double a = d2 * inv_ts2;
+    const double e = std::max(0.0, std::abs(a) - p.a_max);
+    s2 += d2 * d2;
+    fa += e * e;
+    c2[m] = ws * d2 + wa * std::copysign(e, a);
+  }
+  for (int m = 0; m + 9 < len; ++m) {
+    const double d3 = x[m + 9] - 3.0 * x[m + 6] + 3.0 * x[m + 3] - x[m];  // = J·ts³
+    const double j = d3 * inv_ts3;
+    const double e = std::max(0.0, std::abs(j) - p.j_max);
+    s3 += d3 * d3;
+    fj += e * e;
+    c3[m] = ws * d3 + wj * std::copysign(e, j);
+  }
+  // ∂/∂x[m] of Δ¹x[m'] is −1 at m' = m, +1 at m' = m − 3; of Δ²: 1, −2, 1 at
+  // m, m − 3, m − 6; of Δ³: −1, 3, −3, 1 at m, m − 3, m − 6, m − 9.
+  for (int m = 0; m < len; ++m) {
+    gf[m] = -c1[m] + c1[m - 3] + c2[m] - 2.0 * c2[m - 3] + c2[m - 6] - c3[m] + 3.0 * c3[m - 3] -
+            3.0 * c3[m - 6] + c3[m - 9];
+  }
+  for (int i = 0; i < n; ++i) g[i] = Eigen::Vector3d(gf[3 * i], gf[3 * i + 1], gf[3 * i + 2]);
+  t.smoothness = s2 + s3;
+  t.feasibility = p.weight_v * fv + p.weight_a * fa + p.weight_j * fj;
+}
+
+// (O2) collision: the static distance field and the predicted dynamic
+// obstacles, at the free points [first, last); adds λ_c·∂J_c/∂Q_i to g.
+inline void collision_term(std::span<const Eigen::Vector3d> q, int first, int last,
+                           const OptimizationContext& ctx, const OptimizerParams& p,
+                           Eigen::Vector3d* g, CostTerms& t) {
   const double ts = ctx.knot_span;
-  Eigen::Vector3d* g = gradient_.data();
-  CostTerms t;
-  const int first = kFixed, last = n - kFixed;  // free points [first, last)
-
-  // (O3) smoothness: Σ‖Δ²Q_i‖² + Σ‖Δ³Q_i‖², the control points' second and
-  // third differences, i.e. acceleration·ts² and jerk·ts³ (EGO-Planner's
-  // convention, the one the paper's weights were tuned with).
-  // (O4) feasibility on the physical V_i = ΔQ/ts, A_i = Δ²Q/ts², J_i = Δ³Q/ts³.
-  //
-  // On the flat coordinates x[3i + k] = Q_i[k] the differences are plain
-  // stencils (Δ¹x[m] = x[m+3] − x[m], ...), so every loop below is
-  // elementwise and vectorises; the gradient is gathered from the padded
-  // per-difference coefficients (c1, c2, c3: ∂J/∂Δ¹, ∂J/∂Δ², ∂J/∂Δ³) instead
-  // of scattered point by point.
-  {
-    const double inv_ts = 1.0 / ts, inv_ts2 = inv_ts * inv_ts, inv_ts3 = inv_ts2 * inv_ts;
-    const double wv = 2.0 * p.lambda_d * p.weight_v * inv_ts, wa = 2.0 * p.lambda_d * p.weight_a * inv_ts2,
-                 wj = 2.0 * p.lambda_d * p.weight_j * inv_ts3, ws = 2.0 * p.lambda_s;
-    const int len = 3 * n;
-    constexpr int kPad = 9;  // zeros before each coefficient array (gather reads m − 9)
-    double* __restrict x = flat_.data();
-    double* __restrict c1 = x + len + kPad;
-    double* __restrict c2 = c1 + len + kPad;
-    double* __restrict c3 = c2 + len + kPad;
-    double* __restrict gf = c3 + len + kPad;
-    for (int i = 0; i < n; ++i) {
-      x[3 * i] = q[i].x();
-      x[3 * i + 1] = q[i].y();
-      x[3 * i + 2] = q[i].z();
-    }
-    std::fill(c1 - kPad, c1 + len, 0.0);
-    std::fill(c2 - kPad, c2 + len, 0.0);
-    std::fill(c3 - kPad, c3 + len, 0.0);
-    double fv = 0.0, fa = 0.0, fj = 0.0, s2 = 0.0, s3 = 0.0;
-    // (O4) F(x) = Σ max(0, |x| − limit)²: e and its slope 2e·sign(x).
-    for (int m = 0; m + 3 < len; ++m) {
-      const double v = (x[m + 3] - x[m]) * inv_ts;
-      const double e = std::max(0.0, std::abs(v) - p.v_max);
-      fv += e * e;
-      c1[m] = wv * std::copysign(e, v);
-    }
-    for (int m = 0; m + 6 < len; ++m) {
-      const double d2 = x[m] - 2.0 * x[m + 3] + x[m + 6];  // = A·ts²
-      const double a = d2 * inv_ts2;
-      const double e = std::max(0.0, std::abs(a) - p.a_max);
-      s2 += d2 * d2;
-      fa += e * e;
-      c2[m] = ws * d2 + wa * std::copysign(e, a);
-    }
-    for (int m = 0; m + 9 < len; ++m) {
-      const double d3 = x[m + 9] - 3.0 * x[m + 6] + 3.0 * x[m + 3] - x[m];  // = J·ts³
-      const double j = d3 * inv_ts3;
-      const double e = std::max(0.0, std::abs(j) - p.j_max);
-      s3 += d3 * d3;
-      fj += e * e;
-      c3[m] = ws * d3 + wj * std::copysign(e, j);
-    }
-    // ∂/∂x[m] of Δ¹x[m'] is −1 at m' = m, +1 at m' = m − 3; of Δ²: 1, −2, 1 at
-    // m, m − 3, m − 6; of Δ³: −1, 3, −3, 1 at m, m − 3, m − 6, m − 9.
-    for (int m = 0; m < len; ++m) {
-      gf[m] = -c1[m] + c1[m - 3] + c2[m] - 2.0 * c2[m - 3] + c2[m - 6] - c3[m] + 3.0 * c3[m - 3] -
-              3.0 * c3[m - 6] + c3[m - 9];
-    }
-    for (int i = 0; i < n; ++i) g[i] = Eigen::Vector3d(gf[3 * i], gf[3 * i + 1], gf[3 * i + 2]);
-    t.smoothness = s2 + s3;
-    t.feasibility = p.weight_v * fv + p.weight_a * fa + p.weight_j * fj;
-  }
-
-  // (O2) collision: static distance field and predicted dynamic obstacles.
   for (int i = first; i < last; ++i) {
     double slope = 0.0;
     if (ctx.distance != nullptr && !ctx.distance->empty() && p.lambda_c > 0.0) {
@@ -339,9 +367,21 @@ double TrajectoryOptimizer::evaluate(std::span<const Eigen::Vector3d> q,
       }
     }
   }
+}
 
-  // (O1) urgency: J_v = −Σ_i U^disk(Q_i), gradient −∮U n ds (R2); or the
-  // same on the lattice surrogate (R3) when the context has one.
+// Work buffers of the exact urgency term: disk centres, values, gradients.
+struct DiskBuffers {
+  std::array<double, 2>* centres;
+  double* values;
+  std::array<double, 2>* gradients;
+};
+
+// (O1) urgency: J_v = −Σ_i U^disk(Q_i), gradient −∮U n ds (R2); or the same
+// on the lattice surrogate (R3) when the context has one. Adds λ_v·∂J_v/∂Q_i
+// to g when want_grad.
+inline void urgency_term(std::span<const Eigen::Vector3d> q, int first, int last,
+                         const OptimizationContext& ctx, const OptimizerParams& p, bool want_grad,
+                         const DiskBuffers& buf, Eigen::Vector3d* g, CostTerms& t) {
   if (ctx.urgency_lattice != nullptr && ctx.urgency_lattice->bound() && p.lambda_v > 0.0) {
     // (R3) the lattice surrogate: exact gradient of the interpolant.
     for (int i = first; i < last; ++i) {
@@ -353,25 +393,53 @@ double TrajectoryOptimizer::evaluate(std::span<const Eigen::Vector3d> q,
         g[i].y() -= p.lambda_v * gy;
       }
     }
-  } else if (ctx.urgency != nullptr && ctx.urgency->has_field() && p.lambda_v > 0.0 && last > first) {
+  } else if (ctx.urgency != nullptr && ctx.urgency->has_field() && p.lambda_v > 0.0 &&
+             last > first) {
     const int m = last - first;
-    for (int k = 0; k < m; ++k) centres_[k] = {q[first + k].x(), q[first + k].y()};
-    ctx.urgency->evaluate(std::span(centres_.data(), m), std::span(disk_values_.data(), m),
-                          want_grad ? std::span(disk_gradients_.data(), m)
-                                    : std::span<std::array<double, 2>>());
+    for (int k = 0; k < m; ++k) buf.centres[k] = {q[first + k].x(), q[first + k].y()};
+    ctx.urgency->evaluate(
+        std::span(buf.centres, m), std::span(buf.values, m),
+        want_grad ? std::span(buf.gradients, m) : std::span<std::array<double, 2>>());
     for (int k = 0; k < m; ++k) {
-      t.urgency -= disk_values_[k];
+      t.urgency -= buf.values[k];
       if (want_grad) {
-        g[first + k].x() -= p.lambda_v * disk_gradients_[k][0];
-        g[first + k].y() -= p.lambda_v * disk_gradients_[k][1];
+        g[first + k].x() -= p.lambda_v * buf.gradients[k][0];
+        g[first + k].y() -= p.lambda_v * buf.gradients[k][1];
       }
     }
   }
+}
 
+}  // namespace
+
+double TrajectoryOptimizer::evaluate(std::span<const Eigen::Vector3d> q,
+                                     const OptimizationContext& ctx,
+                                     std::span<Eigen::Vector3d> gradient, CostTerms* terms) const {
+  const int n = static_cast<int>(q.size());
+  const bool want_grad = !gradient.empty();
+  if (want_grad && gradient.size() != q.size()) {
+    throw InvalidArgument(
+        "TrajectoryOptimizer.evaluate.gradient: must have one entry per control point");
+  }
+  if (n > static_cast<int>(gradient_.size())) {
+    throw InvalidArgument("TrajectoryOptimizer.evaluate.control_points: more than reserved (" +
+                          std::to_string(gradient_.size()) + ")");
+  }
+  detail::require_positive("OptimizationContext", "knot_span", ctx.knot_span);
+  const OptimizerParams& p = params_;
+  Eigen::Vector3d* g = gradient_.data();
+  CostTerms t;
+  const int first = kFixed, last = n - kFixed;  // free points [first, last)
+  difference_terms(q, ctx.knot_span, p, flat_.data(), g, t);
+  collision_term(q, first, last, ctx, p, g, t);
+  urgency_term(q, first, last, ctx, p, want_grad,
+               {centres_.data(), disk_values_.data(), disk_gradients_.data()}, g, t);
   t.total = p.lambda_v * t.urgency + p.lambda_c * t.collision + p.lambda_s * t.smoothness +
             p.lambda_d * t.feasibility;
   if (want_grad) {
-    for (int i = 0; i < n; ++i) gradient[i] = (i >= first && i < last) ? g[i] : Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      gradient[i] = (i >= first && i < last) ? g[i] : Eigen::Vector3d::Zero();
+    }
   }
   if (terms != nullptr) *terms = t;
   return t.total;
@@ -417,8 +485,7 @@ OptimizerReport TrajectoryOptimizer::optimize(std::span<Eigen::Vector3d> q,
   const double budget = std::min(params_.time_budget_s, ctx.time_budget_s);
   int evaluations = 0;
   auto objective = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& grad) -> double {
-    if (evaluations > 0 &&
-        std::chrono::duration<double>(clock::now() - start).count() > budget) {
+    if (evaluations > 0 && std::chrono::duration<double>(clock::now() - start).count() > budget) {
       throw BudgetExceeded{};
     }
     ++evaluations;
@@ -436,10 +503,18 @@ OptimizerReport TrajectoryOptimizer::optimize(std::span<Eigen::Vector3d> q,
   report.status = OptimizerStatus::converged;
   try {
     report.iterations = impl_->solver.minimize(objective, x, fx);
-    if (report.iterations >= params_.max_iterations) report.status = OptimizerStatus::iteration_limit;
+    if (report.iterations >= params_.max_iterations)
+      report.status = OptimizerStatus::iteration_limit;
   } catch (const BudgetExceeded&) {
     report.status = OptimizerStatus::time_budget;
   } catch (const std::exception&) {
+    // LBFGSpp's line search gave up (std::runtime_error, std::logic_error),
+    // or it stepped to a non-finite point that evaluate() rejected with an
+    // InvalidArgument (e.g. "DistanceField.x: must be finite", which the
+    // default evaluation meets): both keep the best point so far and report
+    // line_search_failed. Rethrowing the InvalidArgument instead would end
+    // the replan (and spot eval) — a behaviour change; a distinct status
+    // needs a new OptimizerStatus value (issue 15, left to the lead).
     report.status = OptimizerStatus::line_search_failed;
   }
   if (std::isfinite(best_f)) {

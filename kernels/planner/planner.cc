@@ -1,4 +1,4 @@
-// The planner loop (include/spot/planner.hpp, docs/model.md §6; the stages:
+// The planner loop (include/spot/planner.hpp, docs/model.md §9; the stages:
 // docs/planner.md): a short step() over the stages, each in its own file
 // under kernels/planner/ — perception (a frame), local_map (the maps), seeds
 // (initial control points), solve_pool (the solves), safety (the check),
@@ -40,22 +40,32 @@ constexpr double kMinBrakeSpeed = 1e-6;
 
 const char* to_string(CameraPolicy policy) {
   switch (policy) {
-    case CameraPolicy::sector_urgency: return "sector_urgency";
-    case CameraPolicy::trajectory_ahead: return "trajectory_ahead";
-    case CameraPolicy::external: return "external";
+    case CameraPolicy::sector_urgency:
+      return "sector_urgency";
+    case CameraPolicy::trajectory_ahead:
+      return "trajectory_ahead";
+    case CameraPolicy::external:
+      return "external";
   }
   return "unknown";
 }
 
 const char* to_string(PlanStatus status) {
   switch (status) {
-    case PlanStatus::replanned: return "replanned";
-    case PlanStatus::kept_previous: return "kept_previous";
-    case PlanStatus::braking: return "braking";
-    case PlanStatus::evasive: return "evasive";
-    case PlanStatus::replanned_partial: return "replanned_partial";
-    case PlanStatus::no_replan: return "no_replan";
-    case PlanStatus::at_goal: return "at_goal";
+    case PlanStatus::replanned:
+      return "replanned";
+    case PlanStatus::kept_previous:
+      return "kept_previous";
+    case PlanStatus::braking:
+      return "braking";
+    case PlanStatus::evasive:
+      return "evasive";
+    case PlanStatus::replanned_partial:
+      return "replanned_partial";
+    case PlanStatus::no_replan:
+      return "no_replan";
+    case PlanStatus::at_goal:
+      return "at_goal";
   }
   return "unknown";
 }
@@ -81,11 +91,34 @@ void validate_thresholds(const PlannerParams& p) {
   detail::require_range(o, "dodge_min_width", p.dodge_min_width, 0.0, 1e3);
   detail::require_range(o, "brake_control_points", p.brake_control_points,
                         planner::kMinControlPoints, planner::kMaxControlPoints);
-  detail::require_range(o, "hold_control_points", p.hold_control_points,
-                        planner::kMinControlPoints, planner::kMaxControlPoints);
+  detail::require_range(o, "hold_control_points", p.hold_control_points, planner::kMinControlPoints,
+                        planner::kMaxControlPoints);
   detail::require_range(o, "window_recentre_cells", p.window_recentre_cells, 0,
                         p.window_cells() / 2);
   detail::require_range(o, "yaw_ahead_min_distance", p.yaw_ahead_min_distance, 0.0, 1e6);
+}
+
+// A quantity the nested structs hold twice must agree (issue 15: one sensor
+// and vehicle model); the message names both fields.
+void require_same(const char* a, double va, const char* b, double vb) {
+  if (!(va == vb)) {
+    throw InvalidArgument(std::string("PlannerParams.") + b + ": must equal PlannerParams." + a +
+                          " = " + std::to_string(va) + " (got " + std::to_string(vb) + ")");
+  }
+}
+
+// The sensing range, the height band and the UAV radius, set once for every
+// consumer (tools/sim/trial.cc's method_params sets them together).
+void validate_sensor_model(const PlannerParams& p) {
+  require_same("fov.range_max", p.fov.range_max, "sector.fov.range_max", p.sector.fov.range_max);
+  require_same("fov.range_max", p.fov.range_max, "sector.range (its sensing_range())",
+               p.sector.sensing_range());
+  require_same("fov.range_max", p.fov.range_max, "disk.radius", p.disk.radius);
+  require_same("fov.range_max", p.fov.range_max, "occupancy.max_range", p.occupancy.max_range);
+  require_same("depth_z_min", p.depth_z_min, "occupancy.z_min", p.occupancy.z_min);
+  require_same("depth_z_max", p.depth_z_max, "occupancy.z_max", p.occupancy.z_max);
+  require_same("optimizer.uav_radius", p.optimizer.uav_radius, "occupancy.inflation_radius",
+               p.occupancy.inflation_radius);
 }
 
 void validate_nested(const PlannerParams& p) {
@@ -106,6 +139,7 @@ void validate_nested(const PlannerParams& p) {
   }
   p.guide.validate();
   p.tracker.validate();
+  validate_sensor_model(p);
 }
 
 }  // namespace
@@ -307,8 +341,9 @@ struct Planner::Impl {
     const int n = params.brake_control_points;
     start_control_points(p, v, Eigen::Vector3d::Zero(), ts, q.data());
     const double speed = v.head<2>().norm();
-    const Eigen::Vector3d dir = speed > kMinBrakeSpeed ? Eigen::Vector3d(v.x() / speed, v.y() / speed, 0.0)
-                                             : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d dir = speed > kMinBrakeSpeed
+                                    ? Eigen::Vector3d(v.x() / speed, v.y() / speed, 0.0)
+                                    : Eigen::Vector3d::Zero();
     const double stop_time = speed / params.optimizer.a_max;
     for (int i = planner::kFixedControlPoints; i < n; ++i) {
       const double t = std::min((i - 1) * ts, stop_time);
@@ -346,8 +381,8 @@ struct Planner::Impl {
   // urgency_update_period, when J_v or the camera policy reads it.
   void refresh_urgency(double now) {
     const auto t0 = Clock::now();
-    const bool need = params.optimizer.lambda_v > 0.0 ||
-                      params.camera_policy == CameraPolicy::sector_urgency;
+    const bool need =
+        params.optimizer.lambda_v > 0.0 || params.camera_policy == CameraPolicy::sector_urgency;
     if (need && now - last_urgency >= params.urgency_update_period) {
       ::spot::potential_urgency(perception.potential().view(), candidate, params.urgency,
                                 urgency.view(), urgency_workspace);
@@ -403,8 +438,8 @@ struct Planner::Impl {
     planner::CandidateSummary c;
     if (!has_path(out.guide_status) || path.size() < 2) return c;
     const double ts0 = params.optimizer.knot_span();
-    const double length = planner::local_path(path, {s.p.x(), s.p.y()}, params.horizon_m,
-                                              local_path);
+    const double length =
+        planner::local_path(path, {s.p.x(), s.p.y()}, params.horizon_m, local_path);
     const int n = planner::control_point_count(length, params.optimizer.ctrl_pt_dist);
     std::span<Eigen::Vector3d> qs(q.data(), n);
     fit_control_points(local_path, s.p, s.v, s.a, ts0, qs);
@@ -427,8 +462,8 @@ struct Planner::Impl {
       chosen = out.warm_started ? 1 : 0;
     }
     bool passed = adopt(chosen, n);
-    if (!passed && !obstacles.empty() &&
-        out.candidate_dynamic_clearance < params.dodge_clearance && budget.left() > 0.0) {
+    if (!passed && !obstacles.empty() && out.candidate_dynamic_clearance < params.dodge_clearance &&
+        budget.left() > 0.0) {
       passed = dodge(problem);
     }
     out.times.optimize = seconds_since(t0);
@@ -463,9 +498,14 @@ struct Planner::Impl {
     switch (out.status) {
       case PlanStatus::replanned:
       case PlanStatus::replanned_partial:
-      case PlanStatus::evasive: std::swap(trajectory, candidate); break;
-      case PlanStatus::braking: std::swap(trajectory, alternative); break;
-      default: return;  // kept_previous
+      case PlanStatus::evasive:
+        std::swap(trajectory, candidate);
+        break;
+      case PlanStatus::braking:
+        std::swap(trajectory, alternative);
+        break;
+      default:
+        return;  // kept_previous
     }
     trajectory_start = now;
     has_trajectory = true;

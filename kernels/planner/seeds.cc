@@ -80,9 +80,9 @@ bool dodge_seeds(std::span<const Eigen::Vector3d> q_init, double ts,
     const double time = (i - 1) * ts;
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       const RecognizedObstacle& o = obstacles[k];
-      const double d = std::hypot(q_init[i].x() - (o.x + o.vx * time),
-                                  q_init[i].y() - (o.y + o.vy * time)) -
-                       o.radius;
+      const double d =
+          std::hypot(q_init[i].x() - (o.x + o.vx * time), q_init[i].y() - (o.y + o.vy * time)) -
+          o.radius;
       if (d < closest) {
         closest = d;
         i_star = i;
@@ -103,8 +103,8 @@ bool dodge_seeds(std::span<const Eigen::Vector3d> q_init, double ts,
   for (int k = 0; k < 2; ++k) {
     const double side = k == 0 ? 1.0 : -1.0;
     for (int i = 0; i < n; ++i) {
-      const double w = (i < k0 || i >= n - k0) ? 0.0
-                                               : std::exp(-0.5 * std::pow((i - i_star) / width, 2));
+      const double w =
+          (i < k0 || i >= n - k0) ? 0.0 : std::exp(-0.5 * std::pow((i - i_star) / width, 2));
       sides[k][i] = q_init[i] + side * offset * w * normal;
     }
   }

@@ -29,19 +29,19 @@ struct SolveSlot {
   UniformBSpline spline;           // the solution
   double knot_span = 0.0;          // s, after time reallocation
   OptimizerReport report;
-  int rounds = 0;                  // time reallocations
+  int rounds = 0;  // time reallocations
   Safety safety{0.0, 0.0, -1.0};
   std::exception_ptr error;
 };
 
 // What every solve of one replan shares.
 struct SolveProblem {
-  int n = 0;                      // control points
-  OptimizationContext context;    // distance, urgency, obstacles
-  Eigen::Vector3d p, v, a;        // start state (O6)
-  double knot_span = 0.0;         // ts0, s
+  int n = 0;                                // control points
+  OptimizationContext context;              // distance, urgency, obstacles
+  Eigen::Vector3d p, v, a;                  // start state (O6)
+  double knot_span = 0.0;                   // ts0, s
   const DistanceField* distance = nullptr;  // for the safety check
-  Budget budget;                  // replan_budget from step()'s entry
+  Budget budget;                            // replan_budget from step()'s entry
 };
 
 class SolvePool {

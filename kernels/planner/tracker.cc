@@ -90,6 +90,90 @@ double max_eigenvalue(double a, double b, double c) {
   return mean + std::sqrt(half * half + b * b);
 }
 
+// K1, K2: the track's posterior predicted to `time` (constant velocity,
+// white-noise acceleration of variance q).
+void predict_track(const TrackState& track, double time, double q, std::array<double, 4>& state,
+                   std::array<double, 16>& cov) {
+  const double dt = time - track.last_detection_time;
+  const Mat4 f = transition(dt);
+  as_vec(state) = f * as_vec(track.state);
+  as_mat(cov) = f * as_mat(track.cov) * f.transpose() + process_noise(q, dt);
+}
+
+// K3: whether detection d may be associated with the prediction (state,
+// cov): within gate_distance (gate2 = its square), or within gate_sigmas
+// (sigmas2 = its square) in the innovation's Mahalanobis distance.
+// *d2: the squared Euclidean distance.
+bool gated(const Detection& d, const std::array<double, 4>& state,
+           const std::array<double, 16>& cov, double gate2, double sigmas2, double* d2) {
+  const double ex = d.x - state[0], ey = d.y - state[1];
+  *d2 = ex * ex + ey * ey;
+  if (*d2 <= gate2) return true;
+  const Mat2 s = as_mat(cov).topLeftCorner<2, 2>() + measurement_cov(d);
+  const Eigen::Vector2d e(ex, ey);
+  return e.dot(s.inverse() * e) <= sigmas2;
+}
+
+// K4: the Kalman update (Joseph form) of `track` from its prediction
+// (state, cov) with detection d at `time`.
+void kalman_update(const std::array<double, 4>& state, const std::array<double, 16>& cov,
+                   const Detection& d, double time, TrackState& track) {
+  const Mat2 r = measurement_cov(d);
+  const Mat4 pm = as_mat(cov);
+  const Mat2 s = pm.topLeftCorner<2, 2>() + r;
+  const Mat42 k = pm.leftCols<2>() * s.inverse();
+  const Eigen::Vector2d innovation(d.x - state[0], d.y - state[1]);
+  as_vec(track.state) = as_vec(state) + k * innovation;
+  Mat4 ikh = Mat4::Identity();
+  ikh.leftCols<2>() -= k;
+  Mat4 post = ikh * pm * ikh.transpose() + k * r * k.transpose();
+  as_mat(track.cov) = 0.5 * (post + post.transpose());
+  track.last_detection_time = time;
+  track.radius = d.radius;
+  track.missed_frames = 0;
+  ++track.detections;
+}
+
+// K5: whether the predicted disk is visible: its centre and the eight
+// points at the margin min(radius + visibility_margin_sigmas·σ,
+// max_visibility_margin) around it (σ² the largest eigenvalue of the
+// position covariance). is_visible must not be empty.
+bool predicted_visible(const std::array<double, 4>& state, const std::array<double, 16>& cov,
+                       double radius, const TrackerParams& params,
+                       const VisibilityPredicate& is_visible) {
+  const double px = state[0], py = state[1];
+  const double sigma = std::sqrt(std::max(0.0, max_eigenvalue(cov[0], cov[1], cov[5])));
+  const double margin =
+      std::min(radius + params.visibility_margin_sigmas * sigma, params.max_visibility_margin);
+  bool visible = is_visible(px, py);
+  constexpr double kDiag = 0.70710678118654752;  // cos 45°
+  constexpr double kDirX[8] = {1, kDiag, 0, -kDiag, -1, -kDiag, 0, kDiag};
+  constexpr double kDirY[8] = {0, kDiag, 1, kDiag, 0, -kDiag, -1, -kDiag};
+  for (int k = 0; k < 8 && visible && margin > 0; ++k) {
+    visible = is_visible(px + margin * kDirX[k], py + margin * kDirY[k]);
+  }
+  return visible;
+}
+
+// K6: a new track at detection `det`, at rest, with the detection's
+// position covariance and initial_velocity_sigma² on the velocity.
+TrackState new_track(const Detection& det, std::uint32_t id, double time,
+                     const TrackerParams& params) {
+  TrackState track;
+  track.id = id;
+  track.state = {det.x, det.y, 0.0, 0.0};
+  track.cov.fill(0.0);
+  const double v2 = params.initial_velocity_sigma * params.initial_velocity_sigma;
+  track.cov[0] = det.cov_xx;
+  track.cov[1] = track.cov[4] = det.cov_xy;
+  track.cov[5] = det.cov_yy;
+  track.cov[10] = track.cov[15] = v2;
+  track.last_detection_time = time;
+  track.radius = det.radius;
+  track.detections = 1;
+  return track;
+}
+
 }  // namespace
 
 void TrackerParams::validate() const {
@@ -156,10 +240,7 @@ void Tracker::update(double time, std::span<const Detection> detections,
   // K1, K2: prediction of every track to `time` from its posterior.
   predictions_.resize(n_tracks);
   for (std::size_t t = 0; t < n_tracks; ++t) {
-    const double dt = time - tracks_[t].last_detection_time;
-    const Mat4 f = transition(dt);
-    as_vec(predictions_[t].state) = f * as_vec(tracks_[t].state);
-    as_mat(predictions_[t].cov) = f * as_mat(tracks_[t].cov) * f.transpose() + process_noise(q, dt);
+    predict_track(tracks_[t], time, q, predictions_[t].state, predictions_[t].cov);
   }
 
   // K3: gated candidate pairs, sorted by distance (ties: track, detection).
@@ -169,15 +250,8 @@ void Tracker::update(double time, std::span<const Detection> detections,
   for (std::size_t t = 0; t < n_tracks; ++t) {
     const Prediction& p = predictions_[t];
     for (std::size_t d = 0; d < n_det; ++d) {
-      const double ex = detections[d].x - p.state[0], ey = detections[d].y - p.state[1];
-      const double d2 = ex * ex + ey * ey;
-      bool gated = d2 <= gate2;
-      if (!gated) {
-        const Mat2 s = as_mat(p.cov).topLeftCorner<2, 2>() + measurement_cov(detections[d]);
-        const Eigen::Vector2d e(ex, ey);
-        gated = e.dot(s.inverse() * e) <= sigmas2;
-      }
-      if (gated) {
+      double d2 = 0.0;
+      if (gated(detections[d], p.state, p.cov, gate2, sigmas2, &d2)) {
         pairs_.push_back({d2, static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(d)});
       }
     }
@@ -198,22 +272,8 @@ void Tracker::update(double time, std::span<const Detection> detections,
   // K4: Kalman update (Joseph form) of the associated tracks.
   for (std::size_t d = 0; d < n_det; ++d) {
     if (detection_taken_[d] < 0) continue;
-    TrackState& track = tracks_[static_cast<std::size_t>(detection_taken_[d])];
-    const Prediction& p = predictions_[static_cast<std::size_t>(detection_taken_[d])];
-    const Mat2 r = measurement_cov(detections[d]);
-    const Mat4 pm = as_mat(p.cov);
-    const Mat2 s = pm.topLeftCorner<2, 2>() + r;
-    const Mat42 k = pm.leftCols<2>() * s.inverse();
-    const Eigen::Vector2d innovation(detections[d].x - p.state[0], detections[d].y - p.state[1]);
-    as_vec(track.state) = as_vec(p.state) + k * innovation;
-    Mat4 ikh = Mat4::Identity();
-    ikh.leftCols<2>() -= k;
-    Mat4 post = ikh * pm * ikh.transpose() + k * r * k.transpose();
-    as_mat(track.cov) = 0.5 * (post + post.transpose());
-    track.last_detection_time = time;
-    track.radius = detections[d].radius;
-    track.missed_frames = 0;
-    ++track.detections;
+    const std::size_t t = static_cast<std::size_t>(detection_taken_[d]);
+    kalman_update(predictions_[t].state, predictions_[t].cov, detections[d], time, tracks_[t]);
   }
 
   // K5: replace rule for the tracks no detection updated.
@@ -221,21 +281,8 @@ void Tracker::update(double time, std::span<const Detection> detections,
   for (std::size_t t = 0; t < n_tracks; ++t) {
     if (track_taken_[t]) continue;
     TrackState& track = tracks_[t];
-    bool visible = static_cast<bool>(is_visible);
-    if (visible) {
-      const Prediction& p = predictions_[t];
-      const double px = p.state[0], py = p.state[1];
-      const double sigma = std::sqrt(std::max(0.0, max_eigenvalue(p.cov[0], p.cov[1], p.cov[5])));
-      const double margin = std::min(track.radius + params_.visibility_margin_sigmas * sigma,
-                                     params_.max_visibility_margin);
-      visible = is_visible(px, py);
-      constexpr double kDiag = 0.70710678118654752;
-      constexpr double kDirX[8] = {1, kDiag, 0, -kDiag, -1, -kDiag, 0, kDiag};
-      constexpr double kDirY[8] = {0, kDiag, 1, kDiag, 0, -kDiag, -1, -kDiag};
-      for (int k = 0; k < 8 && visible && margin > 0; ++k) {
-        visible = is_visible(px + margin * kDirX[k], py + margin * kDirY[k]);
-      }
-    }
+    const bool visible = is_visible && predicted_visible(predictions_[t].state, predictions_[t].cov,
+                                                         track.radius, params_, is_visible);
     if (visible) {
       if (++track.missed_frames >= params_.missed_frames_to_remove) remove_[t] = 1;
     } else {
@@ -265,21 +312,9 @@ void Tracker::update(double time, std::span<const Detection> detections,
       near = (det.x - tx) * (det.x - tx) + (det.y - ty) * (det.y - ty) <= sep2;
     }
     if (near) continue;
-    TrackState track;
-    track.id = next_id_++;
-    track.state = {det.x, det.y, 0.0, 0.0};
-    track.cov.fill(0.0);
-    const double v2 = params_.initial_velocity_sigma * params_.initial_velocity_sigma;
-    track.cov[0] = det.cov_xx;
-    track.cov[1] = track.cov[4] = det.cov_xy;
-    track.cov[5] = det.cov_yy;
-    track.cov[10] = track.cov[15] = v2;
-    track.last_detection_time = time;
-    track.radius = det.radius;
-    track.detections = 1;
-    tracks_.push_back(track);
+    tracks_.push_back(new_track(det, next_id_++, time, params_));
     remove_.push_back(0);
-    detection_ids_[d] = track.id;
+    detection_ids_[d] = tracks_.back().id;
   }
 
   // Stable removal keeps the tracks in id order.

@@ -262,5 +262,38 @@ TEST(Planner, BadInputIsRejected) {
   EXPECT_THROW(planner.step(in), InvalidArgument);  // time went backwards
 }
 
+// One sensor and vehicle model: a nested copy of the sensing range, the
+// height band or the UAV radius that disagrees is rejected, naming both.
+TEST(Planner, SensorModelMismatchNamesBothFields) {
+  EXPECT_NO_THROW(test_params().validate());
+  const auto rejects = [](void (*edit)(PlannerParams&), const std::string& field,
+                          const std::string& other) {
+    PlannerParams p = test_params();
+    edit(p);
+    try {
+      p.validate();
+      ADD_FAILURE() << field << " mismatch accepted";
+    } catch (const InvalidArgument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("PlannerParams." + field), std::string::npos) << what;
+      EXPECT_NE(what.find("PlannerParams." + other), std::string::npos) << what;
+    }
+  };
+  rejects([](PlannerParams& p) { p.sector.fov.range_max = 5.0; }, "sector.fov.range_max",
+          "fov.range_max");
+  rejects([](PlannerParams& p) { p.sector.range = 5.0; }, "sector.range", "fov.range_max");
+  rejects([](PlannerParams& p) { p.disk.radius = 5.0; }, "disk.radius", "fov.range_max");
+  rejects([](PlannerParams& p) { p.occupancy.max_range = 5.0; }, "occupancy.max_range",
+          "fov.range_max");
+  rejects([](PlannerParams& p) { p.occupancy.z_min = 0.2; }, "occupancy.z_min", "depth_z_min");
+  rejects([](PlannerParams& p) { p.occupancy.z_max = 2.0; }, "occupancy.z_max", "depth_z_max");
+  rejects([](PlannerParams& p) { p.occupancy.inflation_radius = 0.3; },
+          "occupancy.inflation_radius", "optimizer.uav_radius");
+  // Set together, they are accepted.
+  PlannerParams p = test_params();
+  p.fov.range_max = p.sector.fov.range_max = p.disk.radius = p.occupancy.max_range = 5.0;
+  EXPECT_NO_THROW(p.validate());
+}
+
 }  // namespace
 }  // namespace spot
