@@ -508,13 +508,9 @@ OptimizerReport TrajectoryOptimizer::optimize(std::span<Eigen::Vector3d> q,
   } catch (const BudgetExceeded&) {
     report.status = OptimizerStatus::time_budget;
   } catch (const std::exception&) {
-    // LBFGSpp's line search gave up (std::runtime_error, std::logic_error),
-    // or it stepped to a non-finite point that evaluate() rejected with an
-    // InvalidArgument (e.g. "DistanceField.x: must be finite", which the
-    // default evaluation meets): both keep the best point so far and report
-    // line_search_failed. Rethrowing the InvalidArgument instead would end
-    // the replan (and spot eval) — a behaviour change; a distinct status
-    // needs a new OptimizerStatus value (issue 15, left to the lead).
+    // The line search gave up, or stepped to a non-finite point evaluate()
+    // rejected (InvalidArgument; the default eval meets one): best point
+    // kept. Rethrowing would end the replan (docs/planner.md, optimizer).
     report.status = OptimizerStatus::line_search_failed;
   }
   if (std::isfinite(best_f)) {

@@ -114,6 +114,37 @@ bool gated(const Detection& d, const std::array<double, 4>& state,
   return e.dot(s.inverse() * e) <= sigmas2;
 }
 
+// K3: the gated pairs sorted by distance (ties: track, detection), then
+// taken greedily: each track and each detection at most once. A template
+// only so that it can take the Tracker's private Pair (distance2, track,
+// detection).
+template <class PairT>
+void associate_greedy(std::vector<PairT>& pairs, std::size_t n_tracks, std::size_t n_det,
+                      std::vector<std::uint8_t>& track_taken,
+                      std::vector<std::int32_t>& detection_taken) {
+  std::sort(pairs.begin(), pairs.end(), [](const PairT& a, const PairT& b) {
+    if (a.distance2 != b.distance2) return a.distance2 < b.distance2;
+    if (a.track != b.track) return a.track < b.track;
+    return a.detection < b.detection;
+  });
+  track_taken.assign(n_tracks, 0);
+  detection_taken.assign(n_det, -1);
+  for (const PairT& pair : pairs) {
+    if (track_taken[pair.track] || detection_taken[pair.detection] >= 0) continue;
+    track_taken[pair.track] = 1;
+    detection_taken[pair.detection] = static_cast<std::int32_t>(pair.track);
+  }
+}
+
+// Removes the tracks flagged in `remove`, keeping the others in id order.
+void remove_flagged(const std::vector<std::uint8_t>& remove, std::vector<TrackState>& tracks) {
+  std::size_t w = 0;
+  for (std::size_t t = 0; t < tracks.size(); ++t) {
+    if (!remove[t]) tracks[w++] = tracks[t];
+  }
+  tracks.resize(w);
+}
+
 // K4: the Kalman update (Joseph form) of `track` from its prediction
 // (state, cov) with detection d at `time`.
 void kalman_update(const std::array<double, 4>& state, const std::array<double, 16>& cov,
@@ -256,18 +287,7 @@ void Tracker::update(double time, std::span<const Detection> detections,
       }
     }
   }
-  std::sort(pairs_.begin(), pairs_.end(), [](const Pair& a, const Pair& b) {
-    if (a.distance2 != b.distance2) return a.distance2 < b.distance2;
-    if (a.track != b.track) return a.track < b.track;
-    return a.detection < b.detection;
-  });
-  track_taken_.assign(n_tracks, 0);
-  detection_taken_.assign(n_det, -1);
-  for (const Pair& pair : pairs_) {
-    if (track_taken_[pair.track] || detection_taken_[pair.detection] >= 0) continue;
-    track_taken_[pair.track] = 1;
-    detection_taken_[pair.detection] = static_cast<std::int32_t>(pair.track);
-  }
+  associate_greedy(pairs_, n_tracks, n_det, track_taken_, detection_taken_);
 
   // K4: Kalman update (Joseph form) of the associated tracks.
   for (std::size_t d = 0; d < n_det; ++d) {
@@ -317,12 +337,7 @@ void Tracker::update(double time, std::span<const Detection> detections,
     detection_ids_[d] = tracks_.back().id;
   }
 
-  // Stable removal keeps the tracks in id order.
-  std::size_t w = 0;
-  for (std::size_t t = 0; t < tracks_.size(); ++t) {
-    if (!remove_[t]) tracks_[w++] = tracks_[t];
-  }
-  tracks_.resize(w);
+  remove_flagged(remove_, tracks_);
 }
 
 std::span<const RecognizedObstacle> Tracker::obstacles(double now) {

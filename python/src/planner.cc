@@ -24,7 +24,7 @@ namespace {
 struct PyFrame {
   double time = 0.0;
   CameraPose3D camera;
-  py::object depth = py::none();         // float32 (height, width) or None
+  py::object depth = py::none();  // float32 (height, width) or None
   DepthIntrinsics intrinsics;
   py::object dynamic_mask = py::none();  // uint8/bool (height, width) or None
   py::object returns = py::none();       // float32 (bins,) or None
@@ -33,12 +33,13 @@ struct PyFrame {
 
 std::vector<Detection> detections_arg(const py::handle& obj, const std::string& name) {
   if (obj.is_none()) return {};
-  return records<Detection>(obj, name, 2, 6, "2..6: x, y, cov_xx, cov_xy, cov_yy, radius", [](const double* r, int k) {
-    Detection d;
-    double* f[6] = {&d.x, &d.y, &d.cov_xx, &d.cov_xy, &d.cov_yy, &d.radius};
-    for (int c = 0; c < k; ++c) *f[c] = r[c];
-    return d;
-  });
+  return records<Detection>(
+      obj, name, 2, 6, "2..6: x, y, cov_xx, cov_xy, cov_yy, radius", [](const double* r, int k) {
+        Detection d;
+        double* f[6] = {&d.x, &d.y, &d.cov_xx, &d.cov_xy, &d.cov_yy, &d.radius};
+        for (int c = 0; c < k; ++c) *f[c] = r[c];
+        return d;
+      });
 }
 
 struct PyPlanner {
@@ -70,7 +71,8 @@ py::dict costs(const CostTerms& c) {
 py::dict output_dict(const PlannerOutput& o) {
   py::dict d;
   d["status"] = to_string(o.status);
-  d["trajectory"] = o.trajectory != nullptr && !o.trajectory->empty() ? py::cast(*o.trajectory) : py::object(py::none());
+  d["trajectory"] = o.trajectory != nullptr && !o.trajectory->empty() ? py::cast(*o.trajectory)
+                                                                      : py::object(py::none());
   d["trajectory_start"] = o.trajectory_start;
   d["camera_yaw_target"] = o.camera_yaw_target;
   d["camera_yaw_command"] = o.camera_yaw_command;
@@ -94,9 +96,10 @@ py::dict output_dict(const PlannerOutput& o) {
   const StageTimes& t = o.times;
   py::dict times;
   const std::pair<const char*, double> stages[] = {
-      {"shift", t.shift},       {"predict", t.predict}, {"visibility", t.visibility}, {"occupancy", t.occupancy},
-      {"tracks", t.tracks},     {"raster", t.raster},   {"distance", t.distance},     {"guide", t.guide},
-      {"urgency", t.urgency},   {"optimize", t.optimize}, {"recognized", t.recognized}, {"yaw", t.yaw},
+      {"shift", t.shift},         {"predict", t.predict},       {"visibility", t.visibility},
+      {"occupancy", t.occupancy}, {"tracks", t.tracks},         {"raster", t.raster},
+      {"distance", t.distance},   {"guide", t.guide},           {"urgency", t.urgency},
+      {"optimize", t.optimize},   {"recognized", t.recognized}, {"yaw", t.yaw},
       {"total", t.total}};
   for (const auto& [k, v] : stages) times[k] = v;
   d["times"] = times;
@@ -122,86 +125,140 @@ void bind_planner(py::module_& m) {
       .value("trajectory_ahead", CameraPolicy::trajectory_ahead)
       .value("external", CameraPolicy::external);
 
-  Params<OccupancyParams>(m, "OccupancyParams", "Occupancy mapping parameters (spot/occupancy.hpp).")
-      .rw("p_hit", &OccupancyParams::p_hit, "").rw("p_miss", &OccupancyParams::p_miss, "")
-      .rw("p_min", &OccupancyParams::p_min, "").rw("p_max", &OccupancyParams::p_max, "")
-      .rw("p_occupied", &OccupancyParams::p_occupied, "").rw("z_min", &OccupancyParams::z_min, "m")
-      .rw("z_max", &OccupancyParams::z_max, "m").rw("inflation_radius", &OccupancyParams::inflation_radius, "m")
+  Params<OccupancyParams>(m, "OccupancyParams",
+                          "Occupancy mapping parameters (spot/occupancy.hpp).")
+      .rw("p_hit", &OccupancyParams::p_hit, "")
+      .rw("p_miss", &OccupancyParams::p_miss, "")
+      .rw("p_min", &OccupancyParams::p_min, "")
+      .rw("p_max", &OccupancyParams::p_max, "")
+      .rw("p_occupied", &OccupancyParams::p_occupied, "")
+      .rw("z_min", &OccupancyParams::z_min, "m")
+      .rw("z_max", &OccupancyParams::z_max, "m")
+      .rw("inflation_radius", &OccupancyParams::inflation_radius, "m")
       .rw("max_range", &OccupancyParams::max_range, "m")
-      .def("validate", &OccupancyParams::validate, "Raises spot.InvalidArgument naming a bad field.")
+      .def("validate", &OccupancyParams::validate,
+           "Raises spot.InvalidArgument naming a bad field.")
       .done();
-  Params<OptimizerParams>(m, "OptimizerParams", "Trajectory optimizer parameters (spot/optimizer.hpp).")
+  Params<OptimizerParams>(m, "OptimizerParams",
+                          "Trajectory optimizer parameters (spot/optimizer.hpp).")
       .rw("lambda_v", &OptimizerParams::lambda_v, "urgency weight; 0 = EGO-style")
-      .rw("lambda_c", &OptimizerParams::lambda_c, "").rw("lambda_s", &OptimizerParams::lambda_s, "")
-      .rw("lambda_d", &OptimizerParams::lambda_d, "").rw("safe_distance", &OptimizerParams::safe_distance, "m")
-      .rw("uav_radius", &OptimizerParams::uav_radius, "m").rw("v_max", &OptimizerParams::v_max, "m/s")
-      .rw("a_max", &OptimizerParams::a_max, "m/s²").rw("j_max", &OptimizerParams::j_max, "m/s³")
-      .rw("weight_v", &OptimizerParams::weight_v, "").rw("weight_a", &OptimizerParams::weight_a, "")
-      .rw("weight_j", &OptimizerParams::weight_j, "").rw("ctrl_pt_dist", &OptimizerParams::ctrl_pt_dist, "m")
+      .rw("lambda_c", &OptimizerParams::lambda_c, "")
+      .rw("lambda_s", &OptimizerParams::lambda_s, "")
+      .rw("lambda_d", &OptimizerParams::lambda_d, "")
+      .rw("safe_distance", &OptimizerParams::safe_distance, "m")
+      .rw("uav_radius", &OptimizerParams::uav_radius, "m")
+      .rw("v_max", &OptimizerParams::v_max, "m/s")
+      .rw("a_max", &OptimizerParams::a_max, "m/s²")
+      .rw("j_max", &OptimizerParams::j_max, "m/s³")
+      .rw("weight_v", &OptimizerParams::weight_v, "")
+      .rw("weight_a", &OptimizerParams::weight_a, "")
+      .rw("weight_j", &OptimizerParams::weight_j, "")
+      .rw("ctrl_pt_dist", &OptimizerParams::ctrl_pt_dist, "m")
       .rw("max_iterations", &OptimizerParams::max_iterations, "")
       .rw("memory", &OptimizerParams::memory, "L-BFGS memory")
       .rw("time_budget_s", &OptimizerParams::time_budget_s, "s per solve")
       .rw("gradient_tolerance", &OptimizerParams::gradient_tolerance, "")
       .rw("urgency_lattice", &OptimizerParams::urgency_lattice, "m; 0 = exact disk sums")
-      .def("validate", &OptimizerParams::validate, "Raises spot.InvalidArgument naming a bad field.")
+      .def("validate", &OptimizerParams::validate,
+           "Raises spot.InvalidArgument naming a bad field.")
       .def("knot_span", &OptimizerParams::knot_span, "1.2·ctrl_pt_dist / v_max")
       .done();
   Params<GuidePathParams>(m, "GuidePathParams", "A* guide path parameters (spot/guide_path.hpp).")
-      .rw("horizon", &GuidePathParams::horizon, "m").rw("max_expansions", &GuidePathParams::max_expansions, "")
+      .rw("horizon", &GuidePathParams::horizon, "m")
+      .rw("max_expansions", &GuidePathParams::max_expansions, "")
       .rw("allow_diagonal", &GuidePathParams::allow_diagonal, "")
       .rw("snap_radius_cells", &GuidePathParams::snap_radius_cells, "")
       .rw("blocked_threshold", &GuidePathParams::blocked_threshold, "")
       .rw("shortcut", &GuidePathParams::shortcut, "")
       .rw("reuse_max_deviation", &GuidePathParams::reuse_max_deviation, "m")
-      .def("validate", &GuidePathParams::validate, "Raises spot.InvalidArgument naming a bad field.")
+      .def("validate", &GuidePathParams::validate,
+           "Raises spot.InvalidArgument naming a bad field.")
       .done();
   Params<TrackerParams>(m, "TrackerParams", "Tracker parameters (spot/tracker.hpp).")
-      .rw("accel_noise", &TrackerParams::accel_noise, "").rw("initial_velocity_sigma", &TrackerParams::initial_velocity_sigma, "m/s")
-      .rw("gate_distance", &TrackerParams::gate_distance, "m").rw("gate_sigmas", &TrackerParams::gate_sigmas, "")
+      .rw("accel_noise", &TrackerParams::accel_noise, "")
+      .rw("initial_velocity_sigma", &TrackerParams::initial_velocity_sigma, "m/s")
+      .rw("gate_distance", &TrackerParams::gate_distance, "m")
+      .rw("gate_sigmas", &TrackerParams::gate_sigmas, "")
       .rw("missed_frames_to_remove", &TrackerParams::missed_frames_to_remove, "")
-      .rw("max_age", &TrackerParams::max_age, "s").rw("min_separation", &TrackerParams::min_separation, "m")
+      .rw("max_age", &TrackerParams::max_age, "s")
+      .rw("min_separation", &TrackerParams::min_separation, "m")
       .rw("visibility_margin_sigmas", &TrackerParams::visibility_margin_sigmas, "")
       .rw("max_visibility_margin", &TrackerParams::max_visibility_margin, "m")
       .rw("report_process_noise", &TrackerParams::report_process_noise, "")
       .def("validate", &TrackerParams::validate, "Raises spot.InvalidArgument naming a bad field.")
       .done();
-  Params<Detection>(m, "Detection", "A detection of a dynamic obstacle. Array row: x, y, cov_xx, cov_xy, cov_yy, radius.")
-      .rw("x", &Detection::x, "m").rw("y", &Detection::y, "m").rw("cov_xx", &Detection::cov_xx, "m²")
-      .rw("cov_xy", &Detection::cov_xy, "m²").rw("cov_yy", &Detection::cov_yy, "m²").rw("radius", &Detection::radius, "m")
+  Params<Detection>(
+      m, "Detection",
+      "A detection of a dynamic obstacle. Array row: x, y, cov_xx, cov_xy, cov_yy, radius.")
+      .rw("x", &Detection::x, "m")
+      .rw("y", &Detection::y, "m")
+      .rw("cov_xx", &Detection::cov_xx, "m²")
+      .rw("cov_xy", &Detection::cov_xy, "m²")
+      .rw("cov_yy", &Detection::cov_yy, "m²")
+      .rw("radius", &Detection::radius, "m")
       .done();
 
-  Params<PlannerParams> pp(m, "PlannerParams", "Every parameter of the planner (spot/planner.hpp), nested structs too.");
-  pp.rw("window_size", &PlannerParams::window_size, "m").rw("resolution", &PlannerParams::resolution, "m")
-      .rw("replan_period", &PlannerParams::replan_period, "s").rw("replan_budget", &PlannerParams::replan_budget, "s")
-      .rw("horizon_m", &PlannerParams::horizon_m, "m").rw("distance_window", &PlannerParams::distance_window, "m")
+  Params<PlannerParams> pp(
+      m, "PlannerParams", "Every parameter of the planner (spot/planner.hpp), nested structs too.");
+  pp.rw("window_size", &PlannerParams::window_size, "m")
+      .rw("resolution", &PlannerParams::resolution, "m")
+      .rw("replan_period", &PlannerParams::replan_period, "s")
+      .rw("replan_budget", &PlannerParams::replan_budget, "s")
+      .rw("horizon_m", &PlannerParams::horizon_m, "m")
+      .rw("distance_window", &PlannerParams::distance_window, "m")
       .rw("urgency_update_period", &PlannerParams::urgency_update_period, "s")
-      .rw("servo_rate", &PlannerParams::servo_rate, "rad/s").rw("camera_height", &PlannerParams::camera_height, "m")
-      .rw("depth_z_min", &PlannerParams::depth_z_min, "m").rw("depth_z_max", &PlannerParams::depth_z_max, "m")
-      .rw("yaw_lookahead", &PlannerParams::yaw_lookahead, "s").rw("yaw_hysteresis", &PlannerParams::yaw_hysteresis, "")
+      .rw("servo_rate", &PlannerParams::servo_rate, "rad/s")
+      .rw("camera_height", &PlannerParams::camera_height, "m")
+      .rw("depth_z_min", &PlannerParams::depth_z_min, "m")
+      .rw("depth_z_max", &PlannerParams::depth_z_max, "m")
+      .rw("yaw_lookahead", &PlannerParams::yaw_lookahead, "s")
+      .rw("yaw_hysteresis", &PlannerParams::yaw_hysteresis, "")
       .rw("recognized_weight", &PlannerParams::recognized_weight, "")
       .rw("yaw_min_urgency", &PlannerParams::yaw_min_urgency, "")
-      .rw("safety_fraction", &PlannerParams::safety_fraction, "").rw("safety_margin", &PlannerParams::safety_margin, "m")
+      .rw("safety_fraction", &PlannerParams::safety_fraction, "")
+      .rw("safety_margin", &PlannerParams::safety_margin, "m")
       .rw("min_safe_horizon", &PlannerParams::min_safe_horizon, "s")
       .rw("dynamic_margin", &PlannerParams::dynamic_margin, "m")
       .rw("guide_clearance", &PlannerParams::guide_clearance, "m")
       .rw("goal_tolerance", &PlannerParams::goal_tolerance, "m")
       .rw("dodge_clearance", &PlannerParams::dodge_clearance, "m")
+      .rw("start_snap_distance", &PlannerParams::start_snap_distance, "m")
+      .rw("previous_progress_min", &PlannerParams::previous_progress_min, "m")
+      .rw("warm_min_remaining", &PlannerParams::warm_min_remaining, "s")
+      .rw("warm_sample_dt", &PlannerParams::warm_sample_dt, "s")
+      .rw("warm_min_length", &PlannerParams::warm_min_length, "m")
+      .rw("feasibility_tolerance", &PlannerParams::feasibility_tolerance, "ratio >= 1")
+      .rw("max_reallocation_rounds", &PlannerParams::max_reallocation_rounds, "")
+      .rw("safety_dt", &PlannerParams::safety_dt, "s")
+      .rw("safety_start_slack", &PlannerParams::safety_start_slack, "m")
+      .rw("dodge_min_width", &PlannerParams::dodge_min_width, "m")
+      .rw("brake_control_points", &PlannerParams::brake_control_points, "")
+      .rw("hold_control_points", &PlannerParams::hold_control_points, "")
+      .rw("window_recentre_cells", &PlannerParams::window_recentre_cells, "cells")
+      .rw("yaw_ahead_min_distance", &PlannerParams::yaw_ahead_min_distance, "m")
       .rw("camera_policy", &PlannerParams::camera_policy, "CameraPolicy")
-      .rw("belief", &PlannerParams::belief, "BeliefParams").rw("fov", &PlannerParams::fov, "FovParams")
-      .rw("occupancy", &PlannerParams::occupancy, "OccupancyParams").rw("urgency", &PlannerParams::urgency, "UrgencyParams")
+      .rw("belief", &PlannerParams::belief, "BeliefParams")
+      .rw("fov", &PlannerParams::fov, "FovParams")
+      .rw("occupancy", &PlannerParams::occupancy, "OccupancyParams")
+      .rw("urgency", &PlannerParams::urgency, "UrgencyParams")
       .rw("recognized_urgency", &PlannerParams::recognized_urgency, "RecognizedUrgencyParams")
-      .rw("sector", &PlannerParams::sector, "SectorYawParams").rw("disk", &PlannerParams::disk, "DiskParams")
-      .rw("optimizer", &PlannerParams::optimizer, "OptimizerParams").rw("guide", &PlannerParams::guide, "GuidePathParams")
+      .rw("sector", &PlannerParams::sector, "SectorYawParams")
+      .rw("disk", &PlannerParams::disk, "DiskParams")
+      .rw("optimizer", &PlannerParams::optimizer, "OptimizerParams")
+      .rw("guide", &PlannerParams::guide, "GuidePathParams")
       .rw("tracker", &PlannerParams::tracker, "TrackerParams")
-      .def("validate", &PlannerParams::validate, "Raises spot.InvalidArgument naming a bad field (nested too).")
+      .def("validate", &PlannerParams::validate,
+           "Raises spot.InvalidArgument naming a bad field (nested too).")
       .def("window_cells", &PlannerParams::window_cells, "Cells per side of the window.")
       .done();
 
   py::class_<PyFrame>(m, "SensorFrame",
-                      "One depth frame (or per-azimuth returns) with its detections, for Planner.step(). The arrays "
+                      "One depth frame (or per-azimuth returns) with its detections, for "
+                      "Planner.step(). The arrays "
                       "are referenced, not copied, and checked when step() runs.")
-      .def(py::init([](double time, const CameraPose3D& camera, py::object depth, const DepthIntrinsics& intr,
-                       py::object mask, py::object returns, py::object detections) {
+      .def(py::init([](double time, const CameraPose3D& camera, py::object depth,
+                       const DepthIntrinsics& intr, py::object mask, py::object returns,
+                       py::object detections) {
              PyFrame f;
              f.time = time;
              f.camera = camera;
@@ -215,32 +272,41 @@ void bind_planner(py::module_& m) {
            py::arg("time"), py::arg("camera"), py::kw_only(), py::arg("depth") = py::none(),
            py::arg("intrinsics") = DepthIntrinsics{}, py::arg("dynamic_mask") = py::none(),
            py::arg("returns") = py::none(), py::arg("detections") = py::none(),
-           "time (s), camera (CameraPose3D); depth: float32 (height, width) z-depth in m with intrinsics, or "
-           "returns: float32 (bins,) per-azimuth returns over the FoV; dynamic_mask: uint8/bool (height, width) "
+           "time (s), camera (CameraPose3D); depth: float32 (height, width) z-depth in m with "
+           "intrinsics, or "
+           "returns: float32 (bins,) per-azimuth returns over the FoV; dynamic_mask: uint8/bool "
+           "(height, width) "
            "pixels on dynamic obstacles; detections: list of Detection or an (n, 2..6) array.")
-      .def_readwrite("time", &PyFrame::time).def_readwrite("camera", &PyFrame::camera)
-      .def_readwrite("depth", &PyFrame::depth).def_readwrite("intrinsics", &PyFrame::intrinsics)
-      .def_readwrite("dynamic_mask", &PyFrame::dynamic_mask).def_readwrite("returns", &PyFrame::returns)
+      .def_readwrite("time", &PyFrame::time)
+      .def_readwrite("camera", &PyFrame::camera)
+      .def_readwrite("depth", &PyFrame::depth)
+      .def_readwrite("intrinsics", &PyFrame::intrinsics)
+      .def_readwrite("dynamic_mask", &PyFrame::dynamic_mask)
+      .def_readwrite("returns", &PyFrame::returns)
       .def_readwrite("detections", &PyFrame::detections);
 
   py::class_<PyPlanner>(m, "Planner", "The planner loop (spot/planner.hpp, docs/planner.md).")
-      .def(py::init<const PlannerParams&, const Eigen::Vector3d&>(), py::arg("params"), py::arg("start"),
-           "Validates params (spot.InvalidArgument naming the field) and allocates every buffer; start (3,) "
+      .def(py::init<const PlannerParams&, const Eigen::Vector3d&>(), py::arg("params"),
+           py::arg("start"),
+           "Validates params (spot.InvalidArgument naming the field) and allocates every buffer; "
+           "start (3,) "
            "centres the first window.")
       .def(
           "step",
-          [](PyPlanner& p, double time, const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
-             const Eigen::Vector3d& acceleration, double camera_yaw, const Eigen::Vector3d& goal,
-             const py::object& frames_obj) {
+          [](PyPlanner& p, double time, const Eigen::Vector3d& position,
+             const Eigen::Vector3d& velocity, const Eigen::Vector3d& acceleration,
+             double camera_yaw, const Eigen::Vector3d& goal, const py::object& frames_obj) {
             std::vector<py::object> keep;  // every array used, referenced until the step returns
             std::vector<std::vector<Detection>> dets;
             std::vector<SensorFrame> frames;
             std::vector<PyFrame> copies;
             if (!frames_obj.is_none()) {
               if (!py::isinstance<py::sequence>(frames_obj) || py::isinstance<py::str>(frames_obj))
-                type_error("frames", "expected a list of spot.SensorFrame, got " + describe(frames_obj));
+                type_error("frames",
+                           "expected a list of spot.SensorFrame, got " + describe(frames_obj));
               for (const py::handle h : py::reinterpret_borrow<py::sequence>(frames_obj)) {
-                if (!py::isinstance<PyFrame>(h)) type_error("frames", "expected spot.SensorFrame items, got " + describe(h));
+                if (!py::isinstance<PyFrame>(h))
+                  type_error("frames", "expected spot.SensorFrame items, got " + describe(h));
                 copies.push_back(h.cast<PyFrame>());
               }
             }
@@ -255,22 +321,30 @@ void bind_planner(py::module_& m) {
               if (!f.depth.is_none()) {
                 F32Array d = f32_array(f.depth, name + ".depth", 2, false);
                 if (d.shape[0] != f.intrinsics.height || d.shape[1] != f.intrinsics.width)
-                  value_error(name + ".depth", "shape must be (intrinsics.height, intrinsics.width) = (" +
-                                                   std::to_string(f.intrinsics.height) + ", " +
-                                                   std::to_string(f.intrinsics.width) + ")");
+                  value_error(name + ".depth",
+                              "shape must be (intrinsics.height, intrinsics.width) = (" +
+                                  std::to_string(f.intrinsics.height) + ", " +
+                                  std::to_string(f.intrinsics.width) + ")");
                 s.depth = d.data;
                 s.depth_stride = static_cast<int>(d.row_stride);
                 keep.push_back(d.array);
                 if (!f.dynamic_mask.is_none()) {
                   if (!py::isinstance<py::array>(f.dynamic_mask))
-                    type_error(name + ".dynamic_mask", "expected a uint8 or bool numpy array, got " + describe(f.dynamic_mask));
+                    type_error(
+                        name + ".dynamic_mask",
+                        "expected a uint8 or bool numpy array, got " + describe(f.dynamic_mask));
                   auto mk = py::reinterpret_borrow<py::array>(f.dynamic_mask);
-                  if (!mk.dtype().is(py::dtype::of<std::uint8_t>()) && !mk.dtype().is(py::dtype::of<bool>()))
-                    type_error(name + ".dynamic_mask", "dtype must be uint8 or bool, got " + std::string(py::str(mk.dtype())));
+                  if (!mk.dtype().is(py::dtype::of<std::uint8_t>()) &&
+                      !mk.dtype().is(py::dtype::of<bool>()))
+                    type_error(name + ".dynamic_mask", "dtype must be uint8 or bool, got " +
+                                                           std::string(py::str(mk.dtype())));
                   if (mk.ndim() != 2 || mk.shape(0) != d.shape[0] || mk.shape(1) != d.shape[1] ||
                       !(mk.flags() & py::array::c_style))
-                    value_error(name + ".dynamic_mask", "must be C-contiguous with the depth image's shape");
-                  if (d.row_stride != d.shape[1]) value_error(name + ".depth", "must be C-contiguous when a dynamic_mask is given");
+                    value_error(name + ".dynamic_mask",
+                                "must be C-contiguous with the depth image's shape");
+                  if (d.row_stride != d.shape[1])
+                    value_error(name + ".depth",
+                                "must be C-contiguous when a dynamic_mask is given");
                   s.dynamic_mask = static_cast<const std::uint8_t*>(mk.data());
                   keep.push_back(mk);
                 }
@@ -302,17 +376,27 @@ void bind_planner(py::module_& m) {
             }
             return output_dict(*out);
           },
-          py::arg("time"), py::arg("position"), py::arg("velocity"), py::arg("acceleration"), py::arg("camera_yaw"),
-          py::arg("goal"), py::arg("frames") = py::none(),
-          "Integrates the frames (list of SensorFrame) and replans when replan_period passed. Vectors are (3,) "
-          "arrays or sequences. Returns the output as a dict: status, trajectory (UniformBSpline, a copy), "
-          "trajectory_start, camera_yaw_target, camera_yaw_command, sector_value, ahead_yaw, guide_status, optimizer, "
-          "feasibility_rounds, dodge_attempts, warm_started, candidate_* clearances, times (per stage, s), obstacles "
-          "((n, 9) array: x, y, vx, vy, cov_xx, cov_xy, cov_yy, age_s, radius), obstacle_urgency ((n,)).")
+          py::arg("time"), py::arg("position"), py::arg("velocity"), py::arg("acceleration"),
+          py::arg("camera_yaw"), py::arg("goal"), py::arg("frames") = py::none(),
+          "Integrates the frames (list of SensorFrame) and replans when replan_period passed. "
+          "Vectors are (3,) "
+          "arrays or sequences. Returns the output as a dict: status, trajectory (UniformBSpline, "
+          "a copy), "
+          "trajectory_start, camera_yaw_target, camera_yaw_command, sector_value, ahead_yaw, "
+          "guide_status, optimizer, "
+          "feasibility_rounds, dodge_attempts, warm_started, candidate_* clearances, times (per "
+          "stage, s), obstacles "
+          "((n, 9) array: x, y, vx, vy, cov_xx, cov_xy, cov_yy, age_s, radius), obstacle_urgency "
+          "((n,)).")
       .def(
-          "request_replan", [](PyPlanner& p) { const auto l = lock_released(p.mutex); p.planner.request_replan(); },
+          "request_replan",
+          [](PyPlanner& p) {
+            const auto l = lock_released(p.mutex);
+            p.planner.request_replan();
+          },
           "Forces the next step to replan.")
-      .def_property_readonly("params", [](PyPlanner& p) { return p.planner.params(); }, "A copy of the parameters.")
+      .def_property_readonly(
+          "params", [](PyPlanner& p) { return p.planner.params(); }, "A copy of the parameters.")
       .def(
           "layers",
           [](PyPlanner& p) {
@@ -326,14 +410,24 @@ void bind_planner(py::module_& m) {
             d["distance_field"] = layer(p.planner.distance_field().view());
             return d;
           },
-          "Copies of the layers: dict name → {array: float32 (ny, nx), origin: (x, y), resolution}. Names: "
-          "potential_belief (M_p), recognized_belief (M_r), potential_urgency (U_p), inflated_occupancy, "
+          "Copies of the layers: dict name → {array: float32 (ny, nx), origin: (x, y), "
+          "resolution}. Names: "
+          "potential_belief (M_p), recognized_belief (M_r), potential_urgency (U_p), "
+          "inflated_occupancy, "
           "occupancy_log_odds, distance_field.")
       .def(
-          "potential_belief", [](PyPlanner& p) { const auto l = lock_released(p.mutex); return copy_grid(p.planner.potential_belief()); },
+          "potential_belief",
+          [](PyPlanner& p) {
+            const auto l = lock_released(p.mutex);
+            return copy_grid(p.planner.potential_belief());
+          },
           "Copy of M_p, float32 (ny, nx) (origin: layers()).")
       .def(
-          "potential_urgency", [](PyPlanner& p) { const auto l = lock_released(p.mutex); return copy_grid(p.planner.potential_urgency()); },
+          "potential_urgency",
+          [](PyPlanner& p) {
+            const auto l = lock_released(p.mutex);
+            return copy_grid(p.planner.potential_urgency());
+          },
           "Copy of the U_p map, float32 (ny, nx).")
       .def(
           "guide_path",
@@ -359,7 +453,8 @@ void bind_planner(py::module_& m) {
             d["bin_width"] = r.bin_width;
             d["window_bins"] = r.window_bins;
             d["bins"] = py::array_t<double>(r.bins.size(), r.bins.data());
-            d["visible_radius"] = py::array_t<double>(r.visible_radius.size(), r.visible_radius.data());
+            d["visible_radius"] =
+                py::array_t<double>(r.visible_radius.size(), r.visible_radius.data());
             d["curve"] = py::array_t<double>(r.curve.size(), r.curve.data());
             return d;
           },

@@ -387,6 +387,7 @@ class PlannerParams:
         """Keyword constructor: PlannerParams(field=value, ...); unset fields keep the C++ defaults."""
         ...
     belief: typing.Any
+    brake_control_points: typing.Any
     camera_height: typing.Any
     camera_policy: typing.Any
     depth_z_max: typing.Any
@@ -394,24 +395,32 @@ class PlannerParams:
     disk: typing.Any
     distance_window: typing.Any
     dodge_clearance: typing.Any
+    dodge_min_width: typing.Any
     dynamic_margin: typing.Any
+    feasibility_tolerance: typing.Any
     fov: typing.Any
     goal_tolerance: typing.Any
     guide: typing.Any
     guide_clearance: typing.Any
-    horizon: typing.Any
+    hold_control_points: typing.Any
+    horizon_m: typing.Any
+    max_reallocation_rounds: typing.Any
     min_safe_horizon: typing.Any
     occupancy: typing.Any
     optimizer: typing.Any
+    previous_progress_min: typing.Any
     recognized_urgency: typing.Any
     recognized_weight: typing.Any
     replan_budget: typing.Any
     replan_period: typing.Any
     resolution: typing.Any
+    safety_dt: typing.Any
     safety_fraction: typing.Any
     safety_margin: typing.Any
+    safety_start_slack: typing.Any
     sector: typing.Any
     servo_rate: typing.Any
+    start_snap_distance: typing.Any
     def to_dict(self: object) -> dict:
         """The fields as a dict (nested parameter structs as dicts)."""
         ...
@@ -421,10 +430,15 @@ class PlannerParams:
     def validate(self: PlannerParams) -> None:
         """Raises spot.InvalidArgument naming a bad field (nested too)."""
         ...
+    warm_min_length: typing.Any
+    warm_min_remaining: typing.Any
+    warm_sample_dt: typing.Any
     def window_cells(self: PlannerParams) -> int:
         """Cells per side of the window."""
         ...
+    window_recentre_cells: typing.Any
     window_size: typing.Any
+    yaw_ahead_min_distance: typing.Any
     yaw_hysteresis: typing.Any
     yaw_lookahead: typing.Any
     yaw_min_urgency: typing.Any
@@ -772,7 +786,7 @@ def validate_recognized_urgency(trajectory: UniformBSpline, obstacles: object, p
     ...
 
 def version() -> str:
-    """The library version (the CMake project version), e.g. '0.1.0'."""
+    """The library version (spot::version(), the CMake project version), e.g. '0.1.0'."""
     ...
 
 def visible_spans(geometry: GridGeometry, camera: CameraPose2D, fov: FovParams, ranges: object) -> numpy.ndarray:
