@@ -56,7 +56,7 @@ struct PlannerParams {
   // is computed (clamped to the window; >= window_size: all of it). Queries
   // beyond it see its edge values; the guide path uses the inflated map
   // there (no guide_clearance). As Fast-Planner's local ESDF range: the
-  // optimizer and the safety check only look within about horizon + a few m.
+  // optimizer and the safety check only look within about horizon_m + a few m.
   double distance_window = 24.0;
   double urgency_update_period = 0.0;  // s; 0: U_p map every replan
   double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera yaw servo

@@ -7,7 +7,7 @@
 //   J_acc(t) = d/dt ‖ 2 (τ(t) − p_o − v_o t) / (t_o + t)² ‖                       (U6)
 //
 // τ is the xy projection of the trajectory (time 0 = trajectory start = now),
-// T = min(horizon, trajectory duration). `RecognizedUrgency` integrates with
+// T = min(horizon_s, trajectory duration). `RecognizedUrgency` integrates with
 // SUNDIALS ARKODE (adaptive explicit Runge–Kutta) after a cheap scan of the
 // integrand that places breakpoints at its kinks and bounds the step where it
 // is sharp (U7, U8); `recognized_urgency_reference` is an adaptive
@@ -31,7 +31,7 @@ struct RecognizedUrgencyParams {
   double lambda_r = 6.0;       // weight λ_r of U_r; >= 0
   double discount_time = 0.0;  // s: t_d > 0 gives λ_r(t) = λ_r·exp(−t/t_d); 0 = constant λ_r
   double t_min = 0.1;          // s: lower integration limit (integrand singular at t → 0); > 0
-  double horizon = 3.0;        // s: T = min(horizon, trajectory duration); > t_min
+  double horizon_s = 3.0;      // s: T = min(horizon_s, trajectory duration); > t_min
   // Integrator tolerances: each step's error estimate must satisfy
   // |err| <= rtol·(|y| + Û) + atol, y the running integral, Û a coarse
   // estimate of U from the scan (U8).
@@ -61,7 +61,7 @@ struct RecognizedUrgencyStats {
 };
 
 // Validates trajectory, obstacles and params and returns the integration end
-// time T = min(params.horizon, trajectory.duration()). Throws
+// time T = min(params.horizon_s, trajectory.duration()). Throws
 // spot::InvalidArgument naming the offending field: "obstacles[k].x", ...,
 // "obstacles[k].age_s" (finite, >= 0), "obstacles[k].cov_xx" etc. (P_o
 // positive semidefinite), "trajectory" (empty), "trajectory.duration" (must

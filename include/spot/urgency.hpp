@@ -7,7 +7,7 @@
 //              = ((τ − p)·τ̇) / (t·‖τ − p‖) − ‖τ − p‖ / t²   (first term 0 where ‖τ − p‖ < 1e-6 m)
 // with τ the xy projection of the planned trajectory (time 0 = its start = now),
 // N the 2-D isotropic normal density (1/(2π σ_v t))·exp(−‖p − τ‖² / (2 σ_v t)),
-// T = min(horizon, trajectory duration), λ_p ≡ 1 or exp(−t/t_d).
+// T = min(horizon_s, trajectory duration), λ_p ≡ 1 or exp(−t/t_d).
 //
 // Three implementations, all part of the library:
 //   potential_urgency            — fast: fixed quadrature nodes shared by all
@@ -43,8 +43,8 @@ struct UrgencyParams {
   // s: lower limit of the time integral (the integrand is singular at t → 0 at
   // the UAV's own position). Finite > 0.
   double t_min = 0.1;
-  // s: upper limit T = min(horizon, trajectory duration); T must exceed t_min.
-  double horizon = 3.0;
+  // s: upper limit T = min(horizon_s, trajectory duration); T must exceed t_min.
+  double horizon_s = 3.0;
   // s: t_d of the discount λ_p(t) = exp(−t / t_d); 0 = off, λ_p ≡ 1. Finite >= 0.
   double discount_time = 0.0;
   // Fixed quadrature nodes of the fast and reference kernels (U3); 0 =
@@ -62,7 +62,7 @@ struct UrgencyParams {
   void validate() const;
 };
 
-// T = min(params.horizon, trajectory.duration()).
+// T = min(params.horizon_s, trajectory.duration()).
 double urgency_horizon(const UniformBSpline& trajectory, const UrgencyParams& params);
 
 // The fixed quadrature of U3: nodes t_n with weights w_n such that

@@ -16,10 +16,10 @@ namespace spot {
 void UrgencyParams::validate() const {
   detail::require_positive("UrgencyParams", "sigma_v", sigma_v);
   detail::require_positive("UrgencyParams", "t_min", t_min);
-  detail::require_positive("UrgencyParams", "horizon", horizon);
-  if (!(horizon > t_min)) {
+  detail::require_positive("UrgencyParams", "horizon_s", horizon_s);
+  if (!(horizon_s > t_min)) {
     std::ostringstream os;
-    os << "UrgencyParams.horizon: must be > t_min = " << t_min << " (got " << horizon << ")";
+    os << "UrgencyParams.horizon_s: must be > t_min = " << t_min << " (got " << horizon_s << ")";
     throw InvalidArgument(os.str());
   }
   detail::require_non_negative("UrgencyParams", "discount_time", discount_time);
@@ -29,7 +29,7 @@ void UrgencyParams::validate() const {
 }
 
 double urgency_horizon(const UniformBSpline& trajectory, const UrgencyParams& params) {
-  return std::min(params.horizon, trajectory.duration());
+  return std::min(params.horizon_s, trajectory.duration());
 }
 
 namespace urgency_detail {
@@ -40,7 +40,7 @@ double check_trajectory(const UniformBSpline& trajectory, const UrgencyParams& p
   const double T = urgency_horizon(trajectory, params);
   if (!(T > params.t_min)) {
     std::ostringstream os;
-    os << "UrgencyParams.t_min: must be < T = min(horizon, trajectory duration) = " << T
+    os << "UrgencyParams.t_min: must be < T = min(horizon_s, trajectory duration) = " << T
        << " (got " << params.t_min << ")";
     throw InvalidArgument(os.str());
   }

@@ -136,9 +136,9 @@ void RecognizedUrgencyParams::validate() const {
   detail::require_non_negative(kOwner, "lambda_r", lambda_r);
   detail::require_non_negative(kOwner, "discount_time", discount_time);
   detail::require_positive(kOwner, "t_min", t_min);
-  detail::require_finite(kOwner, "horizon", horizon);
-  if (!(horizon > t_min)) {
-    fail(std::string(kOwner) + ".horizon", "must be > t_min = " + std::to_string(t_min), horizon);
+  detail::require_finite(kOwner, "horizon_s", horizon_s);
+  if (!(horizon_s > t_min)) {
+    fail(std::string(kOwner) + ".horizon_s", "must be > t_min = " + std::to_string(t_min), horizon_s);
   }
   detail::require_range(kOwner, "rtol", rtol, 1e-13, 1e-2);
   detail::require_positive(kOwner, "atol", atol);
@@ -161,7 +161,7 @@ double validate_recognized_urgency(const UniformBSpline& trajectory,
          duration);
   }
   for (std::size_t k = 0; k < obstacles.size(); ++k) check_obstacle(k, obstacles[k]);
-  return std::min(params.horizon, duration);
+  return std::min(params.horizon_s, duration);
 }
 
 double recognized_urgency_reference(const UniformBSpline& trajectory,

@@ -200,7 +200,7 @@ void bind_kernels(py::module_& m) {
       .done();
   Params<UrgencyParams>(m, "UrgencyParams", "Parameters of the potential urgency U_p (spot/urgency.hpp).")
       .rw("sigma_v", &UrgencyParams::sigma_v, "m²/s").rw("t_min", &UrgencyParams::t_min, "s")
-      .rw("horizon", &UrgencyParams::horizon, "s").rw("discount_time", &UrgencyParams::discount_time, "s; 0 = off")
+      .rw("horizon_s", &UrgencyParams::horizon_s, "s").rw("discount_time", &UrgencyParams::discount_time, "s; 0 = off")
       .rw("nodes", &UrgencyParams::nodes, "quadrature nodes; 0 = automatic")
       .rw("cutoff_sigmas", &UrgencyParams::cutoff_sigmas, "k of the cut, [3, 10]")
       .rw("skip_threshold", &UrgencyParams::skip_threshold, "cells with M_p <= this get 0")
@@ -216,7 +216,7 @@ void bind_kernels(py::module_& m) {
       .rw("sigma_a", &RecognizedUrgencyParams::sigma_a, "m²/s²")
       .rw("lambda_r", &RecognizedUrgencyParams::lambda_r, "weight λ_r")
       .rw("discount_time", &RecognizedUrgencyParams::discount_time, "s")
-      .rw("t_min", &RecognizedUrgencyParams::t_min, "s").rw("horizon", &RecognizedUrgencyParams::horizon, "s")
+      .rw("t_min", &RecognizedUrgencyParams::t_min, "s").rw("horizon_s", &RecognizedUrgencyParams::horizon_s, "s")
       .rw("rtol", &RecognizedUrgencyParams::rtol, "").rw("atol", &RecognizedUrgencyParams::atol, "")
       .rw("peak_fraction", &RecognizedUrgencyParams::peak_fraction, "")
       .rw("max_step", &RecognizedUrgencyParams::max_step, "s")
@@ -457,7 +457,7 @@ void bind_kernels(py::module_& m) {
       "The visible cells of (V2) as an (n, 3) int32 array of row, begin, end (cells begin..end−1).");
 
   // --- urgency U_p ----------------------------------------------------------
-  m.def("urgency_horizon", &urgency_horizon, py::arg("trajectory"), py::arg("params"), "T = min(horizon, duration).");
+  m.def("urgency_horizon", &urgency_horizon, py::arg("trajectory"), py::arg("params"), "T = min(horizon_s, duration).");
   m.def(
       "urgency_nodes",
       [](const UniformBSpline& s, const UrgencyParams& p) {

@@ -70,6 +70,6 @@ def test_no_leak_urgency():
     out = spot.grid(24, 24)
     ws = spot.PotentialUrgency()
     spline = spot.UniformBSpline(np.c_[np.linspace(0, 1, 5), np.zeros(5), np.ones(5)], 0.2)
-    params = spot.UrgencyParams(nodes=8, horizon=0.5)
+    params = spot.UrgencyParams(nodes=8, horizon_s=0.5)
 
     check(lambda: spot.potential_urgency(mp, spline, params, out=out, workspace=ws))

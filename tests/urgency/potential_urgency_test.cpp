@@ -172,8 +172,8 @@ TEST(UrgencyParams, ValidateNamesTheField) {
   bad([](UrgencyParams& p) { p.sigma_v = 0; }, "sigma_v");
   bad([&](UrgencyParams& p) { p.sigma_v = nan; }, "sigma_v");
   bad([](UrgencyParams& p) { p.t_min = 0; }, "t_min");
-  bad([](UrgencyParams& p) { p.horizon = 0.05; }, "horizon");
-  bad([&](UrgencyParams& p) { p.horizon = nan; }, "horizon");
+  bad([](UrgencyParams& p) { p.horizon_s = 0.05; }, "horizon_s");
+  bad([&](UrgencyParams& p) { p.horizon_s = nan; }, "horizon_s");
   bad([](UrgencyParams& p) { p.discount_time = -1; }, "discount_time");
   bad([](UrgencyParams& p) { p.nodes = -4; }, "nodes");
   bad([](UrgencyParams& p) { p.nodes = kMaxUrgencyNodes + 1; }, "nodes");
@@ -217,9 +217,9 @@ TEST(UrgencyNodes, GaussLegendreOnGradedSubIntervals) {
   for (double w : nodes.weight) wsum += w;
   EXPECT_NEAR(wsum, 1.5 * (std::exp(-0.1 / 1.5) - std::exp(-3.0 / 1.5)), 1e-12);
 
-  // T = min(horizon, duration).
+  // T = min(horizon_s, duration).
   p = UrgencyParams{};
-  p.horizon = 1.0;
+  p.horizon_s = 1.0;
   urgency_nodes(tr, p, nodes);
   EXPECT_DOUBLE_EQ(nodes.t_end, 1.0);
   EXPECT_LT(nodes.t.back(), 1.0);
@@ -474,7 +474,7 @@ TEST(PotentialUrgency, DiscountLowersUrgencyAndMatchesReference) {
   EXPECT_LE(relative_l1(discounted, reference(mp, tr, p)), 1e-5);
   // A shorter horizon integrates less.
   p = UrgencyParams{};
-  p.horizon = 1.0;
+  p.horizon_s = 1.0;
   EXPECT_LT(l1(fast(mp, tr, p)), l1(plain));
 }
 
@@ -576,10 +576,10 @@ TEST(PotentialUrgency, BadInputsThrowNamingTheField) {
   UrgencyParams p;
   p.sigma_v = -1;
   all(mp.view(), tr, p, out.view(), "sigma_v");
-  // T = min(horizon, duration) <= t_min.
+  // T = min(horizon_s, duration) <= t_min.
   p = UrgencyParams{};
   p.t_min = 3.5;
-  p.horizon = 4.0;
+  p.horizon_s = 4.0;
   all(mp.view(), tr, p, out.view(), "t_min");
   all(mp.view(), UniformBSpline(), {}, out.view(), "trajectory");
   // Empty and mismatched grids.

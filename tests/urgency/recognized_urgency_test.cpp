@@ -238,13 +238,13 @@ TEST(RecognizedUrgency, DiscountAndShortHorizon) {
   EXPECT_LT(urgency.evaluate(trajectory, crossing_pedestrian(), params),
             urgency.evaluate(trajectory, crossing_pedestrian()));
   params = {};
-  params.horizon = 1.0;
+  params.horizon_s = 1.0;
   expect_matches_reference(urgency, trajectory, crossing_pedestrian(), params);
   // The horizon is capped by the trajectory's duration (here 1.5 s).
   const UniformBSpline short_trajectory = straight(2.0, 0.0, 0.0, 0.0, 0.25, 9);
-  params.horizon = 3.0;
+  params.horizon_s = 3.0;
   RecognizedUrgencyParams capped;
-  capped.horizon = 1.5;
+  capped.horizon_s = 1.5;
   EXPECT_EQ(urgency.evaluate(short_trajectory, crossing_pedestrian(), params),
             urgency.evaluate(short_trajectory, crossing_pedestrian(), capped));
 }
@@ -416,11 +416,11 @@ TEST(RecognizedUrgencyValidation, BadTrajectoryAndHorizon) {
   expect_invalid([&] { urgency.evaluate(too_short, o); }, "trajectory.duration");
   expect_invalid([&] { recognized_urgency_reference(too_short, o); }, "trajectory.duration");
   RecognizedUrgencyParams params;
-  params.horizon = 0.1;  // T = t_min
+  params.horizon_s = 0.1;  // T = t_min
   expect_invalid([&] { urgency.evaluate(straight(2.0, 0.0), o, params); },
-                 "RecognizedUrgencyParams.horizon");
+                 "RecognizedUrgencyParams.horizon_s");
   expect_invalid([&] { recognized_urgency_reference(straight(2.0, 0.0), o, params); },
-                 "RecognizedUrgencyParams.horizon");
+                 "RecognizedUrgencyParams.horizon_s");
 }
 
 TEST(RecognizedUrgencyValidation, BadParamsNameTheField) {
@@ -435,8 +435,8 @@ TEST(RecognizedUrgencyValidation, BadParamsNameTheField) {
   bad([&](RecognizedUrgencyParams& p) { p.lambda_r = nan; }, "lambda_r");
   bad([](RecognizedUrgencyParams& p) { p.discount_time = -1; }, "discount_time");
   bad([](RecognizedUrgencyParams& p) { p.t_min = 0; }, "t_min");
-  bad([](RecognizedUrgencyParams& p) { p.horizon = 0.05; }, "horizon");
-  bad([&](RecognizedUrgencyParams& p) { p.horizon = nan; }, "horizon");
+  bad([](RecognizedUrgencyParams& p) { p.horizon_s = 0.05; }, "horizon_s");
+  bad([&](RecognizedUrgencyParams& p) { p.horizon_s = nan; }, "horizon_s");
   bad([](RecognizedUrgencyParams& p) { p.rtol = 0; }, "rtol");
   bad([](RecognizedUrgencyParams& p) { p.rtol = 0.1; }, "rtol");
   bad([](RecognizedUrgencyParams& p) { p.atol = 0; }, "atol");

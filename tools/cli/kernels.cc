@@ -129,7 +129,7 @@ int run_urgency(const UrgencyArgs& a) {
   const UniformBSpline traj = load_trajectory(a.trajectory);
   const std::vector<RecognizedObstacle> obstacles = load_obstacles(a.obstacles);
   UrgencyParams params;
-  params.horizon = a.horizon;
+  params.horizon_s = a.horizon;
   params.t_min = a.t_min;
   params.validate();
   const std::string dir = prepare_out(a.out);
@@ -150,7 +150,7 @@ int run_urgency(const UrgencyArgs& a) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   tools::write_npy(dir + "/urgency_potential.npy", up.view());
   RecognizedUrgencyParams rparams;
-  rparams.horizon = a.horizon;
+  rparams.horizon_s = a.horizon;
   rparams.t_min = a.t_min;
   std::vector<double> ur(obstacles.size());
   if (!obstacles.empty()) {
@@ -163,7 +163,7 @@ int run_urgency(const UrgencyArgs& a) {
                       {"grid", grid_json(mp.geometry())},
                       {"trajectory", {{"file", a.trajectory}, {"control_points", traj.size()},
                                       {"knot_span", traj.knot_span()}, {"duration", traj.duration()}}},
-                      {"horizon", params.horizon},
+                      {"horizon", params.horizon_s},
                       {"t_min", params.t_min},
                       {"potential", {{"file", "urgency_potential.npy"}, {"integral", grid_sum(up) * res2},
                                      {"nodes", nodes}, {"time_ms", ms}}},

@@ -474,7 +474,7 @@ class RecognizedUrgency:
     def __init__(self: RecognizedUrgency) -> None:
         """Creates the solver memory (once)."""
         ...
-    def evaluate(self: RecognizedUrgency, trajectory: UniformBSpline, obstacles: object, params: RecognizedUrgencyParams = RecognizedUrgencyParams(sigma_a=10.0, lambda_r=6.0, discount_time=0.0, t_min=0.1, horizon=3.0, rtol=3e-06, atol=1e-12, peak_fraction=1.5, max_step=0.5)) -> numpy.ndarray:
+    def evaluate(self: RecognizedUrgency, trajectory: UniformBSpline, obstacles: object, params: RecognizedUrgencyParams = RecognizedUrgencyParams(sigma_a=10.0, lambda_r=6.0, discount_time=0.0, t_min=0.1, horizon_s=3.0, rtol=3e-06, atol=1e-12, peak_fraction=1.5, max_step=0.5)) -> numpy.ndarray:
         """U_r of each obstacle (list of RecognizedObstacle or (n, 2..9) array) → float64 array."""
         ...
     last_stats: typing.Any
@@ -486,7 +486,7 @@ class RecognizedUrgencyParams:
         ...
     atol: typing.Any
     discount_time: typing.Any
-    horizon: typing.Any
+    horizon_s: typing.Any
     lambda_r: typing.Any
     max_step: typing.Any
     peak_fraction: typing.Any
@@ -609,7 +609,7 @@ class UrgencyParams:
         ...
     cutoff_sigmas: typing.Any
     discount_time: typing.Any
-    horizon: typing.Any
+    horizon_s: typing.Any
     nodes: typing.Any
     sigma_v: typing.Any
     skip_threshold: typing.Any
@@ -733,7 +733,7 @@ def rasterize_recognized_reference(obstacles: object, params: BeliefParams, *, o
     """(B4) reference raster (double, every cell × obstacle). Overwrites out (or a new (ny, nx) array for shape=). obstacles: list of RecognizedObstacle or an (n, 2..9) array. Returns the raster. Grids are float32 numpy arrays of shape (ny, nx) with array[j, i] = cell (i, j) and contiguous rows; `origin` is the world (x, y) of cell (0, 0)'s lower-left corner and `resolution` the cell side in m."""
     ...
 
-def recognized_urgency_reference(trajectory: UniformBSpline, obstacle: RecognizedObstacle, params: RecognizedUrgencyParams = RecognizedUrgencyParams(sigma_a=10.0, lambda_r=6.0, discount_time=0.0, t_min=0.1, horizon=3.0, rtol=3e-06, atol=1e-12, peak_fraction=1.5, max_step=0.5)) -> float:
+def recognized_urgency_reference(trajectory: UniformBSpline, obstacle: RecognizedObstacle, params: RecognizedUrgencyParams = RecognizedUrgencyParams(sigma_a=10.0, lambda_r=6.0, discount_time=0.0, t_min=0.1, horizon_s=3.0, rtol=3e-06, atol=1e-12, peak_fraction=1.5, max_step=0.5)) -> float:
     """(U4–U6) U_r^o of one obstacle by adaptive G7K15 in long double (the reference)."""
     ...
 
@@ -770,7 +770,7 @@ def signed_distance_transform_reference(occupied: object, *, out: object = None,
     ...
 
 def urgency_horizon(trajectory: UniformBSpline, params: UrgencyParams) -> float:
-    """T = min(horizon, duration)."""
+    """T = min(horizon_s, duration)."""
     ...
 
 def urgency_nodes(trajectory: UniformBSpline, params: UrgencyParams) -> Tuple[numpy.ndarray, numpy.ndarray]:
