@@ -10,6 +10,17 @@
 namespace spot::sim {
 namespace {
 
+// Not spot::wrap_angle (include/spot/angle.hpp), on purpose: the two are not
+// bit-identical (tried 2026-12-24: wrap_angle here moves the pinned output).
+// std::remainder(a, 2π) is exact: for |a| < π it returns a itself, and π
+// stays π. wrap_angle computes fmod(a + π, 2π) − π, whose a + π and − π each
+// round: 0.1 → 0.10000000000000009, π → −π, and about 7 in 10 of the values
+// in (−2π, 2π) sampled log-uniformly differ in the last bit(s) — exactly the
+// yaws and yaw differences wrapped here. One function cannot match both: the
+// planner (kernels/planner, digest-pinned) sees the same kind of inputs
+// through wrap_angle. Swapping it in trial.cc fails the bit-identical Golden
+// trial, in aasa.cc the pinned digest (tests/sim/golden): unify only with a
+// re-pin.
 double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 }  // namespace
