@@ -397,6 +397,7 @@ HISTORY = [
     '',
     '- `OccupancyMap::occupied_mask` (kernels/mapping/occupancy.cc): row by row with restrict pointers, so that the compiler vectorises it; cell by cell through `is_occupied` it took ~250 µs at 400², row by row ~45 µs on one thread.',
     '- `DiskIntegrator::evaluate` (kernels/urgency/region_simd.cc, `kParallelMinCentres` = 64): the optimizer calls it once per cost evaluation (~150 times per solve) with ~20 centres; a parallel region per call made each solve wait on the other core 150 times, which on a loaded machine cost 10–300× (`BM_Optimize/spot/20`: 2.7 ms serial, 40 ms to 1 s with 2 threads under load), so fewer centres run on one thread.',
+    '- Belief predict (kernels/planner/perception.cc, `Perception::predict`): frame times are sums of 1/30 s, so three frames after a predict the elapsed time can round to just under Δt = 0.1 s. Without the 1e-9 s tolerance the predicts fell every 4th frame, at Δt = 0.133 s, whose diffusion kernel radius (21 cells) misses the unrolled R = 18 path of the diffusion: about 2.5× the cost of a predict.',
     '',
 ]
 

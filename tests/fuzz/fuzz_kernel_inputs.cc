@@ -55,7 +55,7 @@ int kernel_inputs_one_input(const std::uint8_t* data, std::size_t size) {
     g.ny = 16;
     Grid mp(g, 0.5f), up(g);
     UrgencyParams params;  // as spot kernels urgency: horizon 3 s, t_min 0.1 s
-    params.horizon = 3.0;
+    params.horizon_s = 3.0;
     params.t_min = 0.1;
     PotentialUrgency workspace;
     potential_urgency(mp.view(), traj, params, up.view(), workspace);
@@ -66,7 +66,7 @@ int kernel_inputs_one_input(const std::uint8_t* data, std::size_t size) {
   if (obstacles.empty()) return 0;
   try {
     RecognizedUrgencyParams rparams;
-    rparams.horizon = 3.0;
+    rparams.horizon_s = 3.0;
     rparams.t_min = 0.1;
     std::vector<double> ur(obstacles.size());
     RecognizedUrgency recognized;

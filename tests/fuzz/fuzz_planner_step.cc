@@ -104,7 +104,7 @@ int planner_step_one_input(const std::uint8_t* data, std::size_t size) {
   PlannerParams params;
   params.window_size = 12.0;
   params.resolution = 0.2;
-  params.horizon = 4.0;
+  params.horizon_m = 4.0;
   params.distance_window = 12.0;
   const int policy = flags & 3;
   params.camera_policy = policy == 1   ? CameraPolicy::trajectory_ahead

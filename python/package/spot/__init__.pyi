@@ -387,6 +387,7 @@ class PlannerParams:
         """Keyword constructor: PlannerParams(field=value, ...); unset fields keep the C++ defaults."""
         ...
     belief: typing.Any
+    brake_control_points: typing.Any
     camera_height: typing.Any
     camera_policy: typing.Any
     depth_z_max: typing.Any
@@ -394,24 +395,32 @@ class PlannerParams:
     disk: typing.Any
     distance_window: typing.Any
     dodge_clearance: typing.Any
+    dodge_min_width: typing.Any
     dynamic_margin: typing.Any
+    feasibility_tolerance: typing.Any
     fov: typing.Any
     goal_tolerance: typing.Any
     guide: typing.Any
     guide_clearance: typing.Any
-    horizon: typing.Any
+    hold_control_points: typing.Any
+    horizon_m: typing.Any
+    max_reallocation_rounds: typing.Any
     min_safe_horizon: typing.Any
     occupancy: typing.Any
     optimizer: typing.Any
+    previous_progress_min: typing.Any
     recognized_urgency: typing.Any
     recognized_weight: typing.Any
     replan_budget: typing.Any
     replan_period: typing.Any
     resolution: typing.Any
+    safety_dt: typing.Any
     safety_fraction: typing.Any
     safety_margin: typing.Any
+    safety_start_slack: typing.Any
     sector: typing.Any
     servo_rate: typing.Any
+    start_snap_distance: typing.Any
     def to_dict(self: object) -> dict:
         """The fields as a dict (nested parameter structs as dicts)."""
         ...
@@ -421,10 +430,15 @@ class PlannerParams:
     def validate(self: PlannerParams) -> None:
         """Raises spot.InvalidArgument naming a bad field (nested too)."""
         ...
+    warm_min_length: typing.Any
+    warm_min_remaining: typing.Any
+    warm_sample_dt: typing.Any
     def window_cells(self: PlannerParams) -> int:
         """Cells per side of the window."""
         ...
+    window_recentre_cells: typing.Any
     window_size: typing.Any
+    yaw_ahead_min_distance: typing.Any
     yaw_hysteresis: typing.Any
     yaw_lookahead: typing.Any
     yaw_min_urgency: typing.Any
@@ -460,7 +474,7 @@ class RecognizedUrgency:
     def __init__(self: RecognizedUrgency) -> None:
         """Creates the solver memory (once)."""
         ...
-    def evaluate(self: RecognizedUrgency, trajectory: UniformBSpline, obstacles: object, params: RecognizedUrgencyParams = RecognizedUrgencyParams(sigma_a=10.0, lambda_r=6.0, discount_time=0.0, t_min=0.1, horizon=3.0, rtol=3e-06, atol=1e-12, peak_fraction=1.5, max_step=0.5)) -> numpy.ndarray:
+    def evaluate(self: RecognizedUrgency, trajectory: UniformBSpline, obstacles: object, params: RecognizedUrgencyParams = RecognizedUrgencyParams(sigma_a=10.0, lambda_r=6.0, discount_time=0.0, t_min=0.1, horizon_s=3.0, rtol=3e-06, atol=1e-12, peak_fraction=1.5, max_step=0.5)) -> numpy.ndarray:
         """U_r of each obstacle (list of RecognizedObstacle or (n, 2..9) array) → float64 array."""
         ...
     last_stats: typing.Any
@@ -472,7 +486,7 @@ class RecognizedUrgencyParams:
         ...
     atol: typing.Any
     discount_time: typing.Any
-    horizon: typing.Any
+    horizon_s: typing.Any
     lambda_r: typing.Any
     max_step: typing.Any
     peak_fraction: typing.Any
@@ -595,7 +609,7 @@ class UrgencyParams:
         ...
     cutoff_sigmas: typing.Any
     discount_time: typing.Any
-    horizon: typing.Any
+    horizon_s: typing.Any
     nodes: typing.Any
     sigma_v: typing.Any
     skip_threshold: typing.Any
@@ -719,7 +733,7 @@ def rasterize_recognized_reference(obstacles: object, params: BeliefParams, *, o
     """(B4) reference raster (double, every cell × obstacle). Overwrites out (or a new (ny, nx) array for shape=). obstacles: list of RecognizedObstacle or an (n, 2..9) array. Returns the raster. Grids are float32 numpy arrays of shape (ny, nx) with array[j, i] = cell (i, j) and contiguous rows; `origin` is the world (x, y) of cell (0, 0)'s lower-left corner and `resolution` the cell side in m."""
     ...
 
-def recognized_urgency_reference(trajectory: UniformBSpline, obstacle: RecognizedObstacle, params: RecognizedUrgencyParams = RecognizedUrgencyParams(sigma_a=10.0, lambda_r=6.0, discount_time=0.0, t_min=0.1, horizon=3.0, rtol=3e-06, atol=1e-12, peak_fraction=1.5, max_step=0.5)) -> float:
+def recognized_urgency_reference(trajectory: UniformBSpline, obstacle: RecognizedObstacle, params: RecognizedUrgencyParams = RecognizedUrgencyParams(sigma_a=10.0, lambda_r=6.0, discount_time=0.0, t_min=0.1, horizon_s=3.0, rtol=3e-06, atol=1e-12, peak_fraction=1.5, max_step=0.5)) -> float:
     """(U4–U6) U_r^o of one obstacle by adaptive G7K15 in long double (the reference)."""
     ...
 
@@ -756,7 +770,7 @@ def signed_distance_transform_reference(occupied: object, *, out: object = None,
     ...
 
 def urgency_horizon(trajectory: UniformBSpline, params: UrgencyParams) -> float:
-    """T = min(horizon, duration)."""
+    """T = min(horizon_s, duration)."""
     ...
 
 def urgency_nodes(trajectory: UniformBSpline, params: UrgencyParams) -> Tuple[numpy.ndarray, numpy.ndarray]:
@@ -772,7 +786,7 @@ def validate_recognized_urgency(trajectory: UniformBSpline, obstacles: object, p
     ...
 
 def version() -> str:
-    """The library version (the CMake project version), e.g. '0.1.0'."""
+    """The library version (spot::version(), the CMake project version), e.g. '0.1.0'."""
     ...
 
 def visible_spans(geometry: GridGeometry, camera: CameraPose2D, fov: FovParams, ranges: object) -> numpy.ndarray:
