@@ -86,6 +86,14 @@ add_test(NAME tools.mutation_check
          COMMAND /usr/bin/python3 tools/mutation_check.py --self-test
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# The format (.clang-format, clang-format 14): fails on any tracked C++ file
+# that tools/format.sh would change, naming it. Needs a git checkout (the
+# files are git's tracked ones).
+if(EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  add_test(NAME format.check COMMAND bash tools/format.sh --check
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
 # `spot profile` end to end: report.html's plots drawn in headless Chromium
 # (Debian package chromium; the test fails without it), trace.json valid.
 add_test(NAME cli.profile_html COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/profile_html_test.sh $<TARGET_FILE:spot_cli>)

@@ -54,12 +54,14 @@ constexpr double kBytesPerCell = 8.0;
 class CallTimes {
  public:
   explicit CallTimes(const benchmark::State& state) {
-    times_.reserve(static_cast<std::size_t>(std::min<benchmark::IterationCount>(state.max_iterations, 1 << 22)));
+    times_.reserve(static_cast<std::size_t>(
+        std::min<benchmark::IterationCount>(state.max_iterations, 1 << 22)));
   }
   void start() { t0_ = std::chrono::steady_clock::now(); }
   void stop() {
     if (times_.size() < times_.capacity()) {
-      times_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
+      times_.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
     }
   }
   void report(benchmark::State& state) {
@@ -76,7 +78,8 @@ void set_rate(benchmark::State& state, int n) {
   const double cells = static_cast<double>(n) * n * static_cast<double>(state.iterations());
   state.counters["cells/s"] = benchmark::Counter(cells, benchmark::Counter::kIsRate);
   state.counters["flop/s"] = benchmark::Counter(cells * kFlopsPerCell, benchmark::Counter::kIsRate);
-  state.counters["bytes/s"] = benchmark::Counter(cells * kBytesPerCell, benchmark::Counter::kIsRate);
+  state.counters["bytes/s"] =
+      benchmark::Counter(cells * kBytesPerCell, benchmark::Counter::kIsRate);
 }
 
 void BM_DiffuseRef(benchmark::State& state, int n, int threads) {
@@ -139,16 +142,17 @@ void BM_DiffuseOpenCV(benchmark::State& state, int n, int threads) {
 int register_all() {
   for (int n : {200, 400, 1000}) {
     for (int threads : {1, 2}) {
-      benchmark::RegisterBenchmark(spot::bench::name("Diffuse", "ref", n, threads).c_str(), BM_DiffuseRef, n, threads)
+      benchmark::RegisterBenchmark(spot::bench::name("Diffuse", "ref", n, threads).c_str(),
+                                   BM_DiffuseRef, n, threads)
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
-      benchmark::RegisterBenchmark(spot::bench::name("Diffuse", "simd", n, threads).c_str(), BM_DiffuseSimd, n,
-                                   threads)
+      benchmark::RegisterBenchmark(spot::bench::name("Diffuse", "simd", n, threads).c_str(),
+                                   BM_DiffuseSimd, n, threads)
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
 #ifdef SPOT_HAVE_OPENCV
-      benchmark::RegisterBenchmark(spot::bench::name("Diffuse", "opencv", n, threads).c_str(), BM_DiffuseOpenCV, n,
-                                   threads)
+      benchmark::RegisterBenchmark(spot::bench::name("Diffuse", "opencv", n, threads).c_str(),
+                                   BM_DiffuseOpenCV, n, threads)
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
 #endif

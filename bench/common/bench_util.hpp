@@ -34,8 +34,8 @@ inline std::string name(const char* kernel, const char* impl, int size, int thre
 inline double quantile(std::vector<double>& values, std::size_t count, double q) {
   count = std::min(count, values.size());
   if (count == 0) return 0.0;
-  const auto rank = static_cast<std::size_t>(
-      std::clamp(std::ceil(q * static_cast<double>(count)) - 1.0, 0.0, static_cast<double>(count - 1)));
+  const auto rank = static_cast<std::size_t>(std::clamp(
+      std::ceil(q * static_cast<double>(count)) - 1.0, 0.0, static_cast<double>(count - 1)));
   const auto first = values.begin(), nth = first + static_cast<std::ptrdiff_t>(rank);
   std::nth_element(first, nth, first + static_cast<std::ptrdiff_t>(count));
   return *nth;

@@ -62,9 +62,9 @@ std::int64_t FmaChains(std::int64_t rounds, float* sink) {
     c10 = hn::MulAdd(c10, m, a);
     c11 = hn::MulAdd(c11, m, a);
   }
-  const auto s = hn::Add(hn::Add(hn::Add(hn::Add(c0, c1), hn::Add(c2, c3)),
-                                 hn::Add(hn::Add(c4, c5), hn::Add(c6, c7))),
-                         hn::Add(hn::Add(c8, c9), hn::Add(c10, c11)));
+  const auto s = hn::Add(
+      hn::Add(hn::Add(hn::Add(c0, c1), hn::Add(c2, c3)), hn::Add(hn::Add(c4, c5), hn::Add(c6, c7))),
+      hn::Add(hn::Add(c8, c9), hn::Add(c10, c11)));
   *sink = hn::GetLane(hn::SumOfLanes(d, s));
   return rounds * 12 * 2 * static_cast<std::int64_t>(hn::Lanes(d));
 }
@@ -81,8 +81,8 @@ std::int64_t ExpPasses(const float* HWY_RESTRICT x, float* HWY_RESTRICT y, int n
 }
 
 // a[i] = b[i] + s·c[i] for i in [begin, end).
-void Triad(float* HWY_RESTRICT a, const float* HWY_RESTRICT b, const float* HWY_RESTRICT c,
-           float s, std::size_t begin, std::size_t end) {
+void Triad(float* HWY_RESTRICT a, const float* HWY_RESTRICT b, const float* HWY_RESTRICT c, float s,
+           std::size_t begin, std::size_t end) {
   const hn::ScalableTag<float> d;
   const std::size_t L = hn::Lanes(d);
   const auto vs = hn::Set(d, s);
@@ -125,7 +125,8 @@ void BM_FmaPeak(benchmark::State& state, int threads) {
     flops += done;
     benchmark::DoNotOptimize(sinks.data());
   }
-  state.counters["flop/s"] = benchmark::Counter(static_cast<double>(flops), benchmark::Counter::kIsRate);
+  state.counters["flop/s"] =
+      benchmark::Counter(static_cast<double>(flops), benchmark::Counter::kIsRate);
   state.SetLabel(measured_target());
 }
 
@@ -143,13 +144,14 @@ void BM_ExpThroughput(benchmark::State& state, int threads) {
     {
       const int t = omp_get_thread_num();
       done += HWY_DYNAMIC_DISPATCH(spot_machine::ExpPasses)(x[t].data(), y[t].data(), kExpFloats,
-                                                           kExpRounds);
+                                                            kExpRounds);
     }
     exps += done;
     benchmark::DoNotOptimize(y[0].data());
     benchmark::ClobberMemory();
   }
-  state.counters["exp/s"] = benchmark::Counter(static_cast<double>(exps), benchmark::Counter::kIsRate);
+  state.counters["exp/s"] =
+      benchmark::Counter(static_cast<double>(exps), benchmark::Counter::kIsRate);
   state.SetLabel(measured_target());
 }
 
@@ -174,8 +176,8 @@ void BM_Bandwidth(benchmark::State& state, int threads) {
     {
       const std::size_t k = static_cast<std::size_t>(omp_get_thread_num());
       const std::size_t p = static_cast<std::size_t>(omp_get_num_threads());
-      HWY_DYNAMIC_DISPATCH(spot_machine::Triad)(t.a.data(), t.b.data(), t.c.data(), 0.5f,
-                                                kTriadFloats * k / p, kTriadFloats * (k + 1) / p);
+      HWY_DYNAMIC_DISPATCH(spot_machine::Triad)
+      (t.a.data(), t.b.data(), t.c.data(), 0.5f, kTriadFloats * k / p, kTriadFloats * (k + 1) / p);
     }
   };
   pass();  // warm-up: threads
@@ -184,9 +186,9 @@ void BM_Bandwidth(benchmark::State& state, int threads) {
     benchmark::DoNotOptimize(t.a.data());
     benchmark::ClobberMemory();
   }
-  state.counters["bytes/s"] =
-      benchmark::Counter(12.0 * static_cast<double>(kTriadFloats) * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["bytes/s"] = benchmark::Counter(
+      12.0 * static_cast<double>(kTriadFloats) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
   state.SetLabel(measured_target());
 }
 
@@ -194,15 +196,16 @@ int register_all() {
   using spot::bench::name;
   for (int threads : {1, 2}) {
     const int suffix = threads == 1 ? 0 : threads;
-    benchmark::RegisterBenchmark(name("Machine", "fma_peak", 1, suffix).c_str(), BM_FmaPeak, threads)
+    benchmark::RegisterBenchmark(name("Machine", "fma_peak", 1, suffix).c_str(), BM_FmaPeak,
+                                 threads)
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(name("Machine", "exp_throughput", kExpFloats, suffix).c_str(),
                                  BM_ExpThroughput, threads)
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
-    benchmark::RegisterBenchmark(name("Machine", "bandwidth", "96MiB", suffix).c_str(), BM_Bandwidth,
-                                 threads)
+    benchmark::RegisterBenchmark(name("Machine", "bandwidth", "96MiB", suffix).c_str(),
+                                 BM_Bandwidth, threads)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }

@@ -79,8 +79,8 @@ struct Scene {
     // Initial trajectory: the fit of a straight guide path at 2 m/s.
     const spot::OptimizerParams op;
     const std::array<std::array<double, 2>, 2> guide = {{{15.0, 20.0}, {21.8, 20.3}}};
-    spot::fit_control_points(guide, {15.0, 20.0, kHeight}, {2.0, 0, 0}, {0, 0, 0},
-                             op.knot_span(), initial);
+    spot::fit_control_points(guide, {15.0, 20.0, kHeight}, {2.0, 0, 0}, {0, 0, 0}, op.knot_span(),
+                             initial);
     urgency = spot::Grid(geo, 0.0f);
     spot::PotentialUrgency workspace;
     const spot::UniformBSpline trajectory({initial.begin(), initial.end()}, op.knot_span());
@@ -151,9 +151,9 @@ int register_all() {
       const std::string v = variant;
       const double lambda_v = v == "spot_star" ? 0.0 : 0.25;
       const double lattice = v == "spot" ? spot::OptimizerParams{}.urgency_lattice : 0.0;
-      benchmark::RegisterBenchmark(spot::bench::name("Optimize", variant, kPoints, threads == 1 ? 0 : threads)
-                                       .c_str(),
-                                   BM_Optimize, lambda_v, lattice, threads)
+      benchmark::RegisterBenchmark(
+          spot::bench::name("Optimize", variant, kPoints, threads == 1 ? 0 : threads).c_str(),
+          BM_Optimize, lambda_v, lattice, threads)
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
     }

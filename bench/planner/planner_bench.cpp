@@ -40,9 +40,9 @@
 
 namespace {
 
-constexpr int kCycles = 200;           // timed replans per run (16 s of flight)
-constexpr double kWarmup = 3.0;        // s of simulated flight before timing
-constexpr double kFrameRate = 30.0;    // Hz
+constexpr int kCycles = 200;         // timed replans per run (16 s of flight)
+constexpr double kWarmup = 3.0;      // s of simulated flight before timing
+constexpr double kFrameRate = 30.0;  // Hz
 constexpr int kWidth = 160, kHeight = 90;
 constexpr int kMaxFrames = 4;          // frames per replan period (2 or 3 at 80 ms)
 constexpr double kCorridorEnd = 80.0;  // m: beyond any point the UAV reaches
@@ -90,7 +90,8 @@ class Flight {
     planner_.request_replan();
     const auto t0 = std::chrono::steady_clock::now();
     const spot::PlannerOutput& out = planner_.step(input_);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     output_ = &out;
     yaw_target_ = out.camera_yaw_target;
     trajectory_ = out.trajectory;
@@ -114,7 +115,8 @@ class Flight {
     servo_time_ = t;
     const double err = std::remainder(yaw_target_ - input_.camera_yaw, 2.0 * M_PI);
     const double step = params_.servo_rate * dt;
-    input_.camera_yaw = std::remainder(input_.camera_yaw + std::clamp(err, -step, step), 2.0 * M_PI);
+    input_.camera_yaw =
+        std::remainder(input_.camera_yaw + std::clamp(err, -step, step), 2.0 * M_PI);
   }
 
   void animate(double t) {
@@ -230,8 +232,9 @@ void BM_PlannerCycle(benchmark::State& state, int cells, int threads) {
 int register_all() {
   for (const int cells : {200, 400, 1000}) {
     for (const int threads : {1, 2}) {
-      benchmark::RegisterBenchmark(spot::bench::name("PlannerCycle", "spot", cells, threads).c_str(),
-                                   BM_PlannerCycle, cells, threads)
+      benchmark::RegisterBenchmark(
+          spot::bench::name("PlannerCycle", "spot", cells, threads).c_str(), BM_PlannerCycle, cells,
+          threads)
           ->Unit(benchmark::kMicrosecond)
           ->Iterations(kCycles)
           ->UseManualTime();

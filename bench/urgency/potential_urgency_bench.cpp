@@ -137,8 +137,8 @@ Problem standard_problem(int n) {
   return p;
 }
 
-void set_counters(benchmark::State& state, int n, int threads, const spot::PotentialUrgencyStats& st,
-                  int nodes) {
+void set_counters(benchmark::State& state, int n, int threads,
+                  const spot::PotentialUrgencyStats& st, int nodes) {
   const double iters = static_cast<double>(state.iterations());
   const double cells = static_cast<double>(n) * n;
   state.counters["cells/s"] = benchmark::Counter(cells * iters, benchmark::Counter::kIsRate);
@@ -213,8 +213,8 @@ const bool registered = [] {
     benchmark::RegisterBenchmark(name("UrgencyPotential", "simd", n).c_str(), BM_UrgencySimd, n, 1)
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
-    benchmark::RegisterBenchmark(name("UrgencyPotential", "simd", n, 2).c_str(), BM_UrgencySimd,
-                                 n, 2)
+    benchmark::RegisterBenchmark(name("UrgencyPotential", "simd", n, 2).c_str(), BM_UrgencySimd, n,
+                                 2)
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
   }

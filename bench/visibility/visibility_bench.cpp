@@ -71,9 +71,9 @@ std::vector<float> depth_frame(const spot::DepthIntrinsics& k) {
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   for (int v = 0; v < k.height; ++v)
     for (int x = 0; x < k.width; ++x) {
-      float z = 4.0f + 0.01f * x;                                      // slanted wall
-      if (x > 40 && x < 60 && v > 20) z = 1.5f;                        // a pillar
-      if (u(rng) < 0.05f) z = 0.0f;                                    // holes
+      float z = 4.0f + 0.01f * x;                // slanted wall
+      if (x > 40 && x < 60 && v > 20) z = 1.5f;  // a pillar
+      if (u(rng) < 0.05f) z = 0.0f;              // holes
       img[static_cast<std::size_t>(v) * k.width + x] = z;
     }
   return img;
@@ -118,9 +118,8 @@ int register_all() {
           ->UseRealTime();
     }
     for (int threads : {1, 2}) {
-      benchmark::RegisterBenchmark(
-          spot::bench::name("VisibilityClear", "simd", n, threads).c_str(),
-          BM_VisibilityClear<false>, n, threads)
+      benchmark::RegisterBenchmark(spot::bench::name("VisibilityClear", "simd", n, threads).c_str(),
+                                   BM_VisibilityClear<false>, n, threads)
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
     }

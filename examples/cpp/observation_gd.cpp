@@ -41,14 +41,15 @@ namespace {
 // of it, 1 = occupied). Here: a 20 m window at 0.1 m with a wall that hides
 // the space beyond x = 2 m on the left of a corridor (a blind corner).
 struct UserMap {
-  spot::GridGeometry geometry{.origin_x = -10, .origin_y = -10, .resolution = 0.1, .nx = 200, .ny = 200};
+  spot::GridGeometry geometry{
+      .origin_x = -10, .origin_y = -10, .resolution = 0.1, .nx = 200, .ny = 200};
   spot::Grid occupancy{geometry, 0.0f};
   UserMap() {
     for (int j = 0; j < geometry.ny; ++j)
       for (int i = 0; i < geometry.nx; ++i) {
         const double x = geometry.cell_centre_x(i), y = geometry.cell_centre_y(j);
         if (x > 2.0 && x < 3.0 && y > 1.0) occupancy(i, j) = 1.0f;  // the wall around the corner
-        if (y < -1.5) occupancy(i, j) = 1.0f;                          // the corridor's other side
+        if (y < -1.5) occupancy(i, j) = 1.0f;                       // the corridor's other side
       }
   }
 };
@@ -80,7 +81,8 @@ double cost_function(void* instance, const Eigen::VectorXd& x, Eigen::VectorXd& 
   g.setZero(x.size());
 
   // J_v = −Σ_i U^disk(Q_i) (docs/model.md O1, R1), ∂J_v/∂Q_i = −(R2): one call for all points.
-  for (int k = 0; k < free; ++k) c.centres[k] = {c.points[kFixed + k].x(), c.points[kFixed + k].y()};
+  for (int k = 0; k < free; ++k)
+    c.centres[k] = {c.points[kFixed + k].x(), c.points[kFixed + k].y()};
   c.urgency->evaluate(c.centres, c.values, c.gradients);
   double jv = 0.0;
   for (int k = 0; k < free; ++k) {
@@ -139,14 +141,14 @@ int main() {
   const spot::GridGeometry& g = map.geometry;
 
   // ---- Buffers SPOT's calls need; the caller owns them, allocated once. ---
-  spot::BeliefParams belief_params;                       // paper Table I
-  spot::Grid potential(g, belief_params.prior);           // M_p
-  spot::Grid urgency(g);                                  // U_p
-  spot::GaussianDiffusion diffusion(g.nx, g.ny);          // scratch of the belief predict
-  spot::PotentialUrgency urgency_workspace;               // scratch of U_p
-  spot::DiskIntegrator disk;                              // J_v's prefix sums over U_p
-  spot::OcclusionScene scene;                             // Embree scene of the user's map
-  spot::SectorYawResult yaw;                              // sector yaw result + scratch
+  spot::BeliefParams belief_params;               // paper Table I
+  spot::Grid potential(g, belief_params.prior);   // M_p
+  spot::Grid urgency(g);                          // U_p
+  spot::GaussianDiffusion diffusion(g.nx, g.ny);  // scratch of the belief predict
+  spot::PotentialUrgency urgency_workspace;       // scratch of U_p
+  spot::DiskIntegrator disk;                      // J_v's prefix sums over U_p
+  spot::OcclusionScene scene;                     // Embree scene of the user's map
+  spot::SectorYawResult yaw;                      // sector yaw result + scratch
 
   // UAV at (−6, 0) flying +x along the corridor, camera looking ahead.
   const spot::CameraPose2D camera{.x = -6.0, .y = 0.0, .yaw = 0.0};
@@ -172,7 +174,8 @@ int main() {
   // 3. Camera yaw: the 87° window of highest occlusion-aware sector urgency.
   scene.update(map.occupancy.cview(), 0.5f);
   spot::sector_yaw(scene, urgency.cview(), {}, camera, spot::SectorYawParams{}, yaw);
-  std::printf("sector yaw: %.1f deg (sector urgency %.4g)\n", yaw.best_yaw * 180.0 / std::numbers::pi, yaw.best_value);
+  std::printf("sector yaw: %.1f deg (sector urgency %.4g)\n",
+              yaw.best_yaw * 180.0 / std::numbers::pi, yaw.best_value);
 
   // 4. J_v inside the user's optimizer: set the field once per replan, then
   //    every cost evaluation asks for the disk sums and contour gradients.
@@ -197,22 +200,25 @@ int main() {
   const double moved = (x - x_start).cwiseAbs().maxCoeff();
   double mean_dy = 0.0;
   for (int k = 0; k < free; ++k) mean_dy += (x[2 * k + 1] - x_start[2 * k + 1]) / free;
-  std::printf("gradient descent: %d steps, observation term Σ U^disk %.6g -> %.6g, "
-              "control points moved up to %.3f m (mean dy %+.3f m)\n",
-              steps, -jv_start, -jv_end, moved, mean_dy);
+  std::printf(
+      "gradient descent: %d steps, observation term Σ U^disk %.6g -> %.6g, "
+      "control points moved up to %.3f m (mean dy %+.3f m)\n",
+      steps, -jv_start, -jv_end, moved, mean_dy);
 
   int failures = 0;
   auto check = [&failures](bool ok, const char* what) {
     if (!ok) std::fprintf(stderr, "FAILED: %s\n", what), ++failures;
   };
-  check(std::isfinite(jv_start) && std::isfinite(jv_end) && finite(context.points), "results are finite");
+  check(std::isfinite(jv_start) && std::isfinite(jv_end) && finite(context.points),
+        "results are finite");
   check(-jv_start > 0.0, "there is urgency near the trajectory");
   check(-jv_end > -jv_start * 1.001, "the descent raised the observation term");
   check(moved > 0.01, "the control points moved");
   check(std::isfinite(yaw.best_yaw) && yaw.best_value > 0.0, "the yaw sees some urgency");
   // Unseen space: behind the camera (it only cleared its 87° cone ahead) and
   // around the corner beyond the wall; the best window is not straight ahead.
-  check(std::fabs(yaw.best_yaw) > fov.hfov_deg / 2 * std::numbers::pi / 180.0, "the camera turns away from the seen cone");
+  check(std::fabs(yaw.best_yaw) > fov.hfov_deg / 2 * std::numbers::pi / 180.0,
+        "the camera turns away from the seen cone");
   if (failures == 0) std::printf("ok\n");
   return failures == 0 ? 0 : 1;
 }

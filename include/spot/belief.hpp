@@ -21,13 +21,13 @@ namespace spot SPOT_API {
 // Parameters of the belief model (paper Table I). validate() throws
 // spot::InvalidArgument naming the field.
 struct BeliefParams {
-  double sigma_v = 2.0;            // m²/s: diffusion covariance σ_v·Δt·I per step (B1)
-  double sigma_a = 10.0;           // m²/s²: recognized covariance P_o + ½σ_a t_o² I (B4)
-  double dt = 0.1;                 // s: belief step Δt
-  float prior = 0.2f;              // P_prior: initial M_p and value outside the window
-  double truncation_sigmas = 4.0;  // Gaussian kernels are cut at this many σ (>= 4)
-  bool zero_occupied = true;       // M_p = 0 in statically occupied cells (B3)
-  float occupied_threshold = 0.5f; // occupancy value at or above which a cell is occupied
+  double sigma_v = 2.0;             // m²/s: diffusion covariance σ_v·Δt·I per step (B1)
+  double sigma_a = 10.0;            // m²/s²: recognized covariance P_o + ½σ_a t_o² I (B4)
+  double dt = 0.1;                  // s: belief step Δt
+  float prior = 0.2f;               // P_prior: initial M_p and value outside the window
+  double truncation_sigmas = 4.0;   // Gaussian kernels are cut at this many σ (>= 4)
+  bool zero_occupied = true;        // M_p = 0 in statically occupied cells (B3)
+  float occupied_threshold = 0.5f;  // occupancy value at or above which a cell is occupied
   void validate() const;
 };
 
@@ -65,11 +65,11 @@ class GaussianDiffusion {
   void apply(GridView field, double sigma_cells, float border, double truncation_sigmas = 4.0);
 
  private:
-  std::vector<float> taps_;    // 2R+1 taps, for taps_sigma_
+  std::vector<float> taps_;  // 2R+1 taps, for taps_sigma_
   double taps_sigma_ = -1.0;
   double taps_truncation_ = -1.0;
-  std::vector<float> scratch_; // intermediate rows (padded stride)
-  std::vector<float> row_pad_; // per-thread padded row buffers
+  std::vector<float> scratch_;        // intermediate rows (padded stride)
+  std::vector<float> row_pad_;        // per-thread padded row buffers
   std::vector<std::uint64_t> flags_;  // per-thread "pass 1 done" (epoch), 64 B apart
   std::uint64_t epoch_ = 0;           // number of apply() calls
 };
@@ -85,11 +85,11 @@ void clear_occupied(GridView potential_belief, ConstGridView occupancy, const Be
 
 // A recognized dynamic obstacle as the tracker reports it.
 struct RecognizedObstacle {
-  double x = 0.0, y = 0.0;    // m, estimated position p̂_o
-  double vx = 0.0, vy = 0.0;  // m/s, estimated velocity
+  double x = 0.0, y = 0.0;                          // m, estimated position p̂_o
+  double vx = 0.0, vy = 0.0;                        // m/s, estimated velocity
   double cov_xx = 0.0, cov_xy = 0.0, cov_yy = 0.0;  // m², position covariance P_o
-  double age_s = 0.0;         // s since last observed, t_o
-  double radius = 0.3;        // m, footprint radius (used by the optimizer)
+  double age_s = 0.0;                               // s since last observed, t_o
+  double radius = 0.3;                              // m, footprint radius (used by the optimizer)
 };
 
 // Throws spot::InvalidArgument naming obstacles[k].field, e.g.
@@ -123,8 +123,7 @@ void rasterize_recognized_reference(GridView recognized_belief,
 // Cost O(nx·ny + Σ_o cells inside its ellipse). Bit-identical for any thread
 // count. Tolerance: |fast − reference| <= 1e-5·peak + 1e-7 per cell, peak =
 // max of the reference raster; the truncation decision is the reference's.
-void rasterize_recognized(GridView recognized_belief,
-                          std::span<const RecognizedObstacle> obstacles,
+void rasterize_recognized(GridView recognized_belief, std::span<const RecognizedObstacle> obstacles,
                           const BeliefParams& params);
 
-}  // namespace spot
+}  // namespace SPOT_API

@@ -56,9 +56,9 @@ struct SectorYawParams {
   double range = 0.0;    // m, sensing radius r_s (Y2); 0 means fov.range_max; else > range_min
 
   void validate() const;
-  int bin_count() const;       // K
-  double bin_width() const;    // Δ = 2π/K, rad
-  int window_bins() const;     // W = max(1, round(hfov/Δ)), <= K
+  int bin_count() const;         // K
+  double bin_width() const;      // Δ = 2π/K, rad
+  int window_bins() const;       // W = max(1, round(hfov/Δ)), <= K
   double sensing_range() const;  // r_s
 };
 
@@ -72,20 +72,20 @@ struct SectorYawScratch {
   std::vector<double> next_cos, next_sin;  // per pseudo-angle cell: edge guess + 1
   double guess_scale = 0.0;
   std::vector<double> obstacle_cos, obstacle_sin, obstacle_reach;  // ray toward each obstacle
-  std::vector<double> accum;               // K bins + dummy slots
-  std::vector<int> row_spans;              // per disk row: j, first i, cell count
-  std::vector<std::int64_t> row_offsets;   // per disk row: start in row_bins
-  std::vector<std::int64_t> row_bins;      // bin (or dummy slot) of each cell of the disk
+  std::vector<double> accum;                                       // K bins + dummy slots
+  std::vector<int> row_spans;             // per disk row: j, first i, cell count
+  std::vector<std::int64_t> row_offsets;  // per disk row: start in row_bins
+  std::vector<std::int64_t> row_bins;     // bin (or dummy slot) of each cell of the disk
 };
 
 // Result and workspace: pass the same object every cycle; after the first
 // call with a given K the kernels do not allocate.
 struct SectorYawResult {
-  double best_yaw = 0.0;    // θ*, rad in (−π, π] (Y5)
-  double best_value = 0.0;  // S at θ*: the sector urgency U^{R_θ*}
-  int best_window = 0;      // m*, index into curve
-  int window_bins = 0;      // W
-  double bin_width = 0.0;   // Δ, rad
+  double best_yaw = 0.0;               // θ*, rad in (−π, π] (Y5)
+  double best_value = 0.0;             // S at θ*: the sector urgency U^{R_θ*}
+  int best_window = 0;                 // m*, index into curve
+  int window_bins = 0;                 // W
+  double bin_width = 0.0;              // Δ, rad
   std::vector<double> bins;            // B_k, K values (Y3)
   std::vector<double> visible_radius;  // ρ_k, K values (Y2); empty for sector_yaw_reference
   std::vector<double> curve;           // S_m, K values: the window centred at window_yaw(m)
@@ -137,10 +137,10 @@ class OcclusionScene {
   void cast_rays(double x, double y, std::span<const double> dir_x, std::span<const double> dir_y,
                  double max_distance, std::span<double> distance) const;
 
-  const GridGeometry& geometry() const;      // of the last update
+  const GridGeometry& geometry() const;  // of the last update
   std::span<const OccupancyBox> boxes() const;
-  bool occupied(int i, int j) const;         // false outside the grid
-  std::int64_t rebuild_count() const;        // rebuilds so far
+  bool occupied(int i, int j) const;   // false outside the grid
+  std::int64_t rebuild_count() const;  // rebuilds so far
 
  private:
   struct Impl;
@@ -191,4 +191,4 @@ void sector_yaw_from_radii_reference(ConstGridView urgency,
                                      std::span<const double> visible_radius,
                                      SectorYawResult& result);
 
-}  // namespace spot
+}  // namespace SPOT_API

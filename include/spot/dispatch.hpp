@@ -32,4 +32,4 @@ std::string current_target();
 void set_num_threads(int threads);
 int num_threads();
 
-}  // namespace spot
+}  // namespace SPOT_API

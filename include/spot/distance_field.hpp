@@ -123,4 +123,4 @@ class DistanceField {
   bool signed_ = false;
 };
 
-}  // namespace spot
+}  // namespace SPOT_API

@@ -27,4 +27,4 @@ void require_positive(const char* owner, const char* field, double value);
 void require_non_negative(const char* owner, const char* field, double value);
 }  // namespace detail
 
-}  // namespace spot
+}  // namespace SPOT_API

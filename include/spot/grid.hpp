@@ -140,4 +140,4 @@ class Grid {
   GridGeometry geometry_{};
 };
 
-}  // namespace spot
+}  // namespace SPOT_API

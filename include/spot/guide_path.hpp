@@ -160,4 +160,4 @@ PathPoint local_goal(std::span<const PathPoint> path, double horizon);
 bool path_still_valid(std::span<const PathPoint> path, ConstGridView inflated,
                       float blocked_threshold = 0.5f);
 
-}  // namespace spot
+}  // namespace SPOT_API

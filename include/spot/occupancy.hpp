@@ -84,17 +84,14 @@ class OccupancyMap {
   // from the camera's (x, y) to range L = min(r, max_range) is traversed
   // cell by cell (Amanatides–Woo grid traversal; a corner crossing steps
   // diagonally): every cell it passes before the cell holding its end gets a
-  // miss; the end cell gets a hit if r <= max_range, else a miss. A cell is updated at most once per
-  // frame: with l_hit if any ray of the frame hit it, else with l_miss (M1).
-  // Cells outside the window are skipped. Preconditions (else
-  // spot::InvalidArgument): valid intrinsics, non-null depth, row_stride >=
-  // width, a finite pose.
-  // The fast version classifies the pixels with SIMD (double precision, the
-  // reference's expressions), walks one ray per image column (all pixels of a
-  // column share the horizontal direction) and finds each pixel's end cell
-  // on it by a search from the previous pixel's: cost O(width·height +
-  // width·(cells per ray)), exactly the reference's result. Serial (a
-  // 160×90 frame takes ~90 µs), hence identical for any thread count. The
+  // miss; the end cell gets a hit if r <= max_range, else a miss. A cell is updated at most once
+  // per frame: with l_hit if any ray of the frame hit it, else with l_miss (M1). Cells outside the
+  // window are skipped. Preconditions (else spot::InvalidArgument): valid intrinsics, non-null
+  // depth, row_stride >= width, a finite pose. The fast version classifies the pixels with SIMD
+  // (double precision, the reference's expressions), walks one ray per image column (all pixels of
+  // a column share the horizontal direction) and finds each pixel's end cell on it by a search from
+  // the previous pixel's: cost O(width·height + width·(cells per ray)), exactly the reference's
+  // result. Serial (a 160×90 frame takes ~90 µs), hence identical for any thread count. The
   // reference walks a ray per pixel: O(width·height·(cells per ray)).
   void integrate_depth(const float* depth, int row_stride, const DepthIntrinsics& intrinsics,
                        const CameraPose3D& pose, const std::uint8_t* exclude_mask = nullptr);
@@ -168,4 +165,4 @@ class OccupancyMap {
   int inflation_cells_ = -1;                          // R the scratch is laid out for
 };
 
-}  // namespace spot
+}  // namespace SPOT_API

@@ -29,19 +29,19 @@ class DiskLattice;
 
 // validate() throws spot::InvalidArgument naming the field.
 struct OptimizerParams {
-  double lambda_v = 0.25;  // weight of the urgency term J_v (O1); 0 = EGO-style
-  double lambda_c = 0.5;   // weight of the collision term J_c (O2)
-  double lambda_s = 1.0;   // weight of the smoothness term J_s (O3)
-  double lambda_d = 0.03;  // weight of the feasibility term J_d (O4)
+  double lambda_v = 0.25;      // weight of the urgency term J_v (O1); 0 = EGO-style
+  double lambda_c = 0.5;       // weight of the collision term J_c (O2)
+  double lambda_s = 1.0;       // weight of the smoothness term J_s (O3)
+  double lambda_d = 0.03;      // weight of the feasibility term J_d (O4)
   double safe_distance = 0.5;  // m: d_safe of h(·) (O2), clearance beyond the inflated map
   double uav_radius = 0.25;    // m: added to a dynamic obstacle's radius (O2)
-  double v_max = 2.0;   // m/s (O4)
-  double a_max = 3.0;   // m/s² (O4)
-  double j_max = 6.0;   // m/s³ (O4)
+  double v_max = 2.0;          // m/s (O4)
+  double a_max = 3.0;          // m/s² (O4)
+  double j_max = 6.0;          // m/s³ (O4)
   double weight_v = 1.0, weight_a = 1.0, weight_j = 1.0;  // ω_v, ω_a, ω_j of (O4)
-  double ctrl_pt_dist = 0.4;  // m: spacing of the initial control points; ts = 1.2·dist/v_max
-  int max_iterations = 100;   // L-BFGS iterations per solve
-  int memory = 8;             // L-BFGS memory m, in [3, 32]
+  double ctrl_pt_dist = 0.4;     // m: spacing of the initial control points; ts = 1.2·dist/v_max
+  int max_iterations = 100;      // L-BFGS iterations per solve
+  int memory = 8;                // L-BFGS memory m, in [3, 32]
   double time_budget_s = 0.004;  // wall time per solve; the best point so far is returned
   double gradient_tolerance = 1e-4;  // stop when ‖∇J‖ <= tol·max(1, ‖x‖)
   // (R3) spacing of the DiskLattice the planner evaluates J_v on (m; finite,
@@ -64,11 +64,11 @@ struct CostTerms {
 
 // What a solve sees besides the control points.
 struct OptimizationContext {
-  double knot_span = 0.24;                   // ts, s
-  const DistanceField* distance = nullptr;   // static map; null: no static J_c
-  const DiskIntegrator* urgency = nullptr;   // U_p disk sums; null or λ_v = 0: no J_v
-  DiskLattice* urgency_lattice = nullptr;    // if bound: J_v on this lattice of `urgency`'s
-                                             // sums (R3) instead of (R1)/(R2) directly
+  double knot_span = 0.24;                        // ts, s
+  const DistanceField* distance = nullptr;        // static map; null: no static J_c
+  const DiskIntegrator* urgency = nullptr;        // U_p disk sums; null or λ_v = 0: no J_v
+  DiskLattice* urgency_lattice = nullptr;         // if bound: J_v on this lattice of `urgency`'s
+                                                  // sums (R3) instead of (R1)/(R2) directly
   std::span<const RecognizedObstacle> obstacles;  // predicted as p + v·t (t from now)
   double time_offset = 0.0;  // s: time of the spline's t = 0 relative to the obstacles' "now"
   // s: caps OptimizerParams::time_budget_s for this solve (a caller's
@@ -77,11 +77,11 @@ struct OptimizationContext {
 };
 
 enum class OptimizerStatus {
-  converged,        // gradient tolerance reached
-  iteration_limit,  // max_iterations reached
-  time_budget,      // wall-time budget ran out (best point so far kept)
+  converged,           // gradient tolerance reached
+  iteration_limit,     // max_iterations reached
+  time_budget,         // wall-time budget ran out (best point so far kept)
   line_search_failed,  // the line search could not progress (best point so far kept)
-  too_few_points,   // fewer than 7 control points: nothing to optimize
+  too_few_points,      // fewer than 7 control points: nothing to optimize
 };
 const char* to_string(OptimizerStatus status);
 
@@ -133,8 +133,9 @@ class TrajectoryOptimizer {
 
   // J at `control_points` (all N of them) and, if `gradient` is non-empty
   // (N entries), ∂J/∂Q_i for the free points 3..N−4 (0 for the fixed ones).
-  double evaluate(std::span<const Eigen::Vector3d> control_points, const OptimizationContext& context,
-                  std::span<Eigen::Vector3d> gradient, CostTerms* terms = nullptr) const;
+  double evaluate(std::span<const Eigen::Vector3d> control_points,
+                  const OptimizationContext& context, std::span<Eigen::Vector3d> gradient,
+                  CostTerms* terms = nullptr) const;
 
   // Minimises J over the free control points, in place. Throws
   // spot::InvalidArgument for non-finite control points or a bad context.
@@ -154,4 +155,4 @@ class TrajectoryOptimizer {
   Eigen::VectorXd x_;
 };
 
-}  // namespace spot
+}  // namespace SPOT_API

@@ -43,26 +43,26 @@ enum class CameraPolicy {
 const char* to_string(CameraPolicy policy);
 
 struct PlannerParams {
-  double window_size = 40.0;   // m, side of the square local window
-  double resolution = 0.1;     // m, cell side
-  double replan_period = 0.08; // s between replans (step() replans when this much time passed)
+  double window_size = 40.0;    // m, side of the square local window
+  double resolution = 0.1;      // m, cell side
+  double replan_period = 0.08;  // s between replans (step() replans when this much time passed)
   // s of wall time per step, from step()'s entry: each solve gets at most
   // what is left (and the optimizer's own time_budget_s), returning its best
   // point so far; the O8 dodge solves are skipped when nothing is left. The
   // stages before the solves always run. 10 ms = the paper's budget.
   double replan_budget = 0.010;
-  double horizon_m = 7.5;      // m, local goal distance along the guide path
+  double horizon_m = 7.5;  // m, local goal distance along the guide path
   // m: side of the square around the UAV on which the signed distance field
   // is computed (clamped to the window; >= window_size: all of it). Queries
   // beyond it see its edge values; the guide path uses the inflated map
   // there (no guide_clearance). As Fast-Planner's local ESDF range: the
   // optimizer and the safety check only look within about horizon_m + a few m.
   double distance_window = 24.0;
-  double urgency_update_period = 0.0;  // s; 0: U_p map every replan
-  double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera yaw servo
-  double camera_height = 0.0;  // m above the UAV position (depth camera mount)
+  double urgency_update_period = 0.0;           // s; 0: U_p map every replan
+  double servo_rate = 3.14159265358979;         // rad/s, ω_max of the camera yaw servo
+  double camera_height = 0.0;                   // m above the UAV position (depth camera mount)
   double depth_z_min = 0.3, depth_z_max = 2.5;  // m: height band of returns that occlude (V1)
-  double yaw_lookahead = 1.0;  // s, for CameraPolicy::trajectory_ahead (and Y7)
+  double yaw_lookahead = 1.0;                   // s, for CameraPolicy::trajectory_ahead (and Y7)
   // CameraPolicy::sector_urgency (docs/model.md Y6, Y7): keep the previous
   // target while its window holds at least (1 − yaw_hysteresis) of the best
   // window's urgency, so that near-ties do not swing the servo back and
@@ -78,13 +78,13 @@ struct PlannerParams {
   double recognized_weight = 0.001;
   double yaw_min_urgency = 1e-3;
   double safety_fraction = 2.0 / 3.0;  // share of the duration checked densely (O5)
-  double safety_margin = 0.1;  // m: required distance to the inflated map in the check
-  double min_safe_horizon = 1.0;  // s: (O10) a candidate safe this long beats standing still
-  double dynamic_margin = 0.2; // m: required gap between the UAV disk and a predicted
-                               // obstacle's disk in the check (prediction error)
-  double guide_clearance = 0.3;  // m: the guide path keeps this far from the inflated map
-                                 // where it can (falls back to the inflated map itself)
-  double goal_tolerance = 0.5; // m: within this of the goal the planner holds position
+  double safety_margin = 0.1;          // m: required distance to the inflated map in the check
+  double min_safe_horizon = 1.0;       // s: (O10) a candidate safe this long beats standing still
+  double dynamic_margin = 0.2;         // m: required gap between the UAV disk and a predicted
+                                       // obstacle's disk in the check (prediction error)
+  double guide_clearance = 0.3;        // m: the guide path keeps this far from the inflated map
+                                       // where it can (falls back to the inflated map itself)
+  double goal_tolerance = 0.5;         // m: within this of the goal the planner holds position
   // (O8) When the candidate passes a predicted dynamic obstacle closer than
   // this (m, surface to UAV disk) and fails the safety check, two more solves
   // start from the initial trajectory bent to either side of the obstacle.
@@ -138,11 +138,11 @@ struct PlannerParams {
 
 // One depth frame (or per-azimuth returns) with its detections.
 struct SensorFrame {
-  double time = 0.0;               // s
-  CameraPose3D camera;             // pose of the depth camera (world yaw)
+  double time = 0.0;    // s
+  CameraPose3D camera;  // pose of the depth camera (world yaw)
   // Either a depth image ...
-  const float* depth = nullptr;    // z-depth, m; 0/NaN/inf = no return
-  int depth_stride = 0;            // floats per row
+  const float* depth = nullptr;  // z-depth, m; 0/NaN/inf = no return
+  int depth_stride = 0;          // floats per row
   DepthIntrinsics intrinsics;
   const std::uint8_t* dynamic_mask = nullptr;  // nullable: pixels on dynamic obstacles
   // ... or per-azimuth returns over the FoV (used when depth is null).
@@ -173,31 +173,32 @@ struct StageTimes {
 };
 
 enum class PlanStatus {
-  replanned,       // a new trajectory passed the safety check
+  replanned,          // a new trajectory passed the safety check
   replanned_partial,  // a new trajectory safe for min_safe_horizon, taken instead of holding (O10)
-  kept_previous,   // the new one failed; the previous one is still safe
-  braking,         // neither is safe: a braking trajectory
-  evasive,         // neither is safe, nor is braking in front of a moving obstacle: the
-                   // candidate, which keeps more distance from it than braking would
-  no_replan,       // not a replan step (frames only)
-  at_goal,         // within goal_tolerance: hold position
+  kept_previous,      // the new one failed; the previous one is still safe
+  braking,            // neither is safe: a braking trajectory
+  evasive,            // neither is safe, nor is braking in front of a moving obstacle: the
+                      // candidate, which keeps more distance from it than braking would
+  no_replan,          // not a replan step (frames only)
+  at_goal,            // within goal_tolerance: hold position
 };
 const char* to_string(PlanStatus status);
 
 struct PlannerOutput {
   PlanStatus status = PlanStatus::no_replan;
-  const UniformBSpline* trajectory = nullptr;  // valid until the next step; starts at trajectory_start
-  double trajectory_start = 0.0;   // s: time of the spline's t = 0
-  double camera_yaw_target = 0.0;  // rad: θ* (or the policy's target)
-  double camera_yaw_command = 0.0; // rad: one replan period of servo motion toward the target
-  double sector_value = 0.0;       // U^{R_θ*}
-  double ahead_yaw = 0.0;          // rad: toward the trajectory yaw_lookahead ahead (or the
-                                   // guide path when the trajectory stands still there)
+  const UniformBSpline* trajectory =
+      nullptr;                      // valid until the next step; starts at trajectory_start
+  double trajectory_start = 0.0;    // s: time of the spline's t = 0
+  double camera_yaw_target = 0.0;   // rad: θ* (or the policy's target)
+  double camera_yaw_command = 0.0;  // rad: one replan period of servo motion toward the target
+  double sector_value = 0.0;        // U^{R_θ*}
+  double ahead_yaw = 0.0;           // rad: toward the trajectory yaw_lookahead ahead (or the
+                                    // guide path when the trajectory stands still there)
   GuidePathStatus guide_status = GuidePathStatus::ok;
   OptimizerReport optimizer;
-  int feasibility_rounds = 0;      // time reallocations this replan
-  int dodge_attempts = 0;          // side solves around a dynamic obstacle (O8)
-  bool warm_started = false;       // the result came from the previous trajectory (O9)
+  int feasibility_rounds = 0;  // time reallocations this replan
+  int dodge_attempts = 0;      // side solves around a dynamic obstacle (O8)
+  bool warm_started = false;   // the result came from the previous trajectory (O9)
   // The safety check of the new trajectory (O5): smallest distance to the
   // inflated map less safety_margin and to a predicted dynamic obstacle's
   // disk less dynamic_margin (m; < 0: failed),
@@ -235,7 +236,8 @@ class Planner {
   ConstGridView potential_urgency() const;
   ConstGridView inflated_occupancy() const;
   const OccupancyMap& occupancy() const;
-  const DistanceField& distance_field() const;  // over distance_window around the UAV (its geometry says where)
+  const DistanceField& distance_field()
+      const;  // over distance_window around the UAV (its geometry says where)
   std::span<const PathPoint> guide_path() const;
   const SectorYawResult& sector() const;
 
@@ -244,4 +246,4 @@ class Planner {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace spot
+}  // namespace SPOT_API

@@ -120,13 +120,13 @@ class DiskIntegrator {
   bool has_field_ = false;
   GridGeometry geometry_{};
   DiskParams params_{};
-  std::ptrdiff_t prefix_stride_ = 0;  // doubles per prefix row (>= nx + 2)
-  std::vector<double> prefix_;        // S_j[i] = Σ_{i'<i} U(i', j), i <= nx; S_j[nx+1] = S_j[nx]
-  std::ptrdiff_t field_stride_ = 0;   // floats per row of field_ (nx + 2)
-  std::vector<float> field_;          // copy of U with a one-cell border of edge values
-  int bands_per_row_ = 1;             // m of (R1)
-  int contour_n_ = 0;                 // N of (R2)
-  std::vector<float> contour_table_;  // 4 padded arrays: r/res·cos, r/res·sin, cos, sin
+  std::ptrdiff_t prefix_stride_ = 0;   // doubles per prefix row (>= nx + 2)
+  std::vector<double> prefix_;         // S_j[i] = Σ_{i'<i} U(i', j), i <= nx; S_j[nx+1] = S_j[nx]
+  std::ptrdiff_t field_stride_ = 0;    // floats per row of field_ (nx + 2)
+  std::vector<float> field_;           // copy of U with a one-cell border of edge values
+  int bands_per_row_ = 1;              // m of (R1)
+  int contour_n_ = 0;                  // N of (R2)
+  std::vector<float> contour_table_;   // 4 padded arrays: r/res·cos, r/res·sin, cos, sin
   std::ptrdiff_t contour_padded_ = 0;  // length of each array (N rounded up, zero tail)
 };
 
@@ -135,7 +135,8 @@ class DiskIntegrator {
 // disk sum at that point, filled lazily (a node is computed the first time a
 // query needs it and kept until reset), and interpolated by bicubic Hermite
 // with the cross derivative set to 0:
-//   U^lat(x, y) = Σ_{a,b∈{0,1}} [f_ab·H_a(t)H_b(s) + h·∂x f_ab·G_a(t)H_b(s) + h·∂y f_ab·H_a(t)G_b(s)]
+//   U^lat(x, y) = Σ_{a,b∈{0,1}} [f_ab·H_a(t)H_b(s) + h·∂x f_ab·G_a(t)H_b(s) + h·∂y
+//   f_ab·H_a(t)G_b(s)]
 // on the lattice cell containing (x, y), t, s ∈ [0, 1] its local coordinates,
 // H_0 = 2t³ − 3t² + 1, H_1 = 3t² − 2t³, G_0 = t³ − 2t² + t, G_1 = t³ − t².
 // U^lat is C¹, equals (R1) at the nodes and has (R2) as its gradient there,
@@ -183,4 +184,4 @@ class DiskLattice {
   mutable long computed_ = 0;
 };
 
-}  // namespace spot
+}  // namespace SPOT_API

@@ -160,4 +160,4 @@ class Tracker {
   std::vector<std::uint32_t> obstacle_ids_;
 };
 
-}  // namespace spot
+}  // namespace SPOT_API

@@ -61,4 +61,4 @@ struct TrajectorySamples {
 void sample_xy(const UniformBSpline& trajectory, std::span<const double> times,
                TrajectorySamples& out);
 
-}  // namespace spot
+}  // namespace SPOT_API

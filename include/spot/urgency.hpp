@@ -89,10 +89,10 @@ void urgency_nodes(const UniformBSpline& trajectory, const UrgencyParams& params
 
 // What the last potential_urgency() call did.
 struct PotentialUrgencyStats {
-  int nodes = 0;                            // quadrature nodes used
-  std::int64_t cells = 0;                   // nx·ny
-  std::int64_t cells_evaluated = 0;         // cells with M_p > skip_threshold within reach of a node
-  std::int64_t cell_node_evaluations = 0;   // integrand evaluations (SIMD lanes, incl. padding)
+  int nodes = 0;                           // quadrature nodes used
+  std::int64_t cells = 0;                  // nx·ny
+  std::int64_t cells_evaluated = 0;        // cells with M_p > skip_threshold within reach of a node
+  std::int64_t cell_node_evaluations = 0;  // integrand evaluations (SIMD lanes, incl. padding)
   // Share of the nx·ny·nodes integrand evaluations of a plain loop that were
   // skipped (M_p <= threshold, outside every node's k·σ disk).
   double skipped_fraction() const {
@@ -150,8 +150,8 @@ void potential_urgency_reference(ConstGridView potential_belief, const UniformBS
 // Options of the SUNDIALS adaptive quadrature. validate() throws
 // spot::InvalidArgument naming the field.
 struct AdaptiveQuadratureOptions {
-  double rtol = 1e-8;      // relative tolerance, in [1e-14, 1e-2]
-  double atol = 1e-14;     // absolute tolerance on a cell's integral (without M_p), finite > 0
+  double rtol = 1e-8;   // relative tolerance, in [1e-14, 1e-2]
+  double atol = 1e-14;  // absolute tolerance on a cell's integral (without M_p), finite > 0
   // Largest step in s = ln t (the integration variable); 0 = automatic:
   // min(0.1, 0.25·sqrt(σ_v/T)/v_max), so that no peak of width
   // sqrt(σ_v t)/v_max in t is stepped over. Finite >= 0.
@@ -175,4 +175,4 @@ double potential_urgency_integral_adaptive(double x, double y, const UniformBSpl
                                            const UrgencyParams& params,
                                            const AdaptiveQuadratureOptions& options = {});
 
-}  // namespace spot
+}  // namespace SPOT_API

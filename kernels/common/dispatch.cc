@@ -17,14 +17,22 @@ namespace {
 
 const char* target_name(int64_t bit) {
   switch (bit) {
-    case HWY_EMU128: return "scalar";
-    case HWY_SCALAR: return "scalar";
-    case HWY_SSSE3: return "ssse3";
-    case HWY_SSE4: return "sse4";
-    case HWY_AVX2: return "avx2";
-    case HWY_AVX3: return "avx512";
-    case HWY_AVX3_DL: return "avx512_dl";
-    default: return hwy::TargetName(bit);
+    case HWY_EMU128:
+      return "scalar";
+    case HWY_SCALAR:
+      return "scalar";
+    case HWY_SSSE3:
+      return "ssse3";
+    case HWY_SSE4:
+      return "sse4";
+    case HWY_AVX2:
+      return "avx2";
+    case HWY_AVX3:
+      return "avx512";
+    case HWY_AVX3_DL:
+      return "avx512_dl";
+    default:
+      return hwy::TargetName(bit);
   }
 }
 

@@ -58,8 +58,8 @@ void Grid::reshape(const GridGeometry& geometry, float value) {
   const std::size_t need = static_cast<std::size_t>(stride) * geometry.ny;
   if (need > capacity_) {
     const std::size_t bytes = std::max<std::size_t>(need * sizeof(float), kGridAlignment);
-    void* p = std::aligned_alloc(kGridAlignment, (bytes + kGridAlignment - 1) / kGridAlignment *
-                                                     kGridAlignment);
+    void* p = std::aligned_alloc(kGridAlignment,
+                                 (bytes + kGridAlignment - 1) / kGridAlignment * kGridAlignment);
     if (p == nullptr) throw std::bad_alloc();
     data_.reset(static_cast<float*>(p));
     capacity_ = need;

@@ -18,9 +18,10 @@ void DiskLattice::reset(const DiskIntegrator& integrator, double spacing) {
   const GridGeometry& g = integrator.geometry();
   const double r = integrator.params().radius;
   if (!std::isfinite(spacing) || spacing < 0.25 * g.resolution || spacing > r) {
-    throw InvalidArgument("DiskLattice::reset.spacing: must be finite in [resolution/4, radius] = [" +
-                          std::to_string(0.25 * g.resolution) + ", " + std::to_string(r) + "] m (got " +
-                          std::to_string(spacing) + ")");
+    throw InvalidArgument(
+        "DiskLattice::reset.spacing: must be finite in [resolution/4, radius] = [" +
+        std::to_string(0.25 * g.resolution) + ", " + std::to_string(r) + "] m (got " +
+        std::to_string(spacing) + ")");
   }
   integrator_ = &integrator;
   h_ = spacing;
@@ -38,7 +39,8 @@ void DiskLattice::reset(const DiskIntegrator& integrator, double spacing) {
 }
 
 const DiskLattice::Node& DiskLattice::node(int k, int l) const {
-  Node& n = nodes_[static_cast<std::size_t>(l) * static_cast<std::size_t>(kx_) + static_cast<std::size_t>(k)];
+  Node& n = nodes_[static_cast<std::size_t>(l) * static_cast<std::size_t>(kx_) +
+                   static_cast<std::size_t>(k)];
   if (n.generation != generation_) {
     const std::array<double, 2> c{ox_ + k * h_, oy_ + l * h_};
     std::array<double, 2> gradient{0.0, 0.0};

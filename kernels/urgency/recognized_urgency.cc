@@ -60,7 +60,8 @@ void RecognizedUrgencyParams::validate() const {
   detail::require_positive(kOwner, "t_min", t_min);
   detail::require_finite(kOwner, "horizon_s", horizon_s);
   if (!(horizon_s > t_min)) {
-    fail(std::string(kOwner) + ".horizon_s", "must be > t_min = " + std::to_string(t_min), horizon_s);
+    fail(std::string(kOwner) + ".horizon_s", "must be > t_min = " + std::to_string(t_min),
+         horizon_s);
   }
   detail::require_range(kOwner, "rtol", rtol, 1e-13, 1e-2);
   detail::require_positive(kOwner, "atol", atol);

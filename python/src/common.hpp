@@ -57,36 +57,43 @@ inline std::string describe(const py::handle& obj) {
 struct F32Array {
   py::array array;
   float* data = nullptr;
-  std::ptrdiff_t row_stride = 0;  // floats (2-D only)
+  std::ptrdiff_t row_stride = 0;       // floats (2-D only)
   std::array<py::ssize_t, 2> shape{};  // the first ndim entries are used
 };
 
 // A float32 array of `ndim` dimensions whose last axis is contiguous (and
 // whose rows are `row_stride` floats apart, row_stride >= shape[-1]).
 inline F32Array f32_array(const py::handle& obj, std::string_view name, int ndim, bool writable) {
-  const char* want = ndim == 2 ? "a float32 numpy array of shape (ny, nx)"
-                               : "a 1-D float32 numpy array";
-  if (!py::isinstance<py::array>(obj)) type_error(name, std::string("expected ") + want + ", got " + describe(obj));
+  const char* want =
+      ndim == 2 ? "a float32 numpy array of shape (ny, nx)" : "a 1-D float32 numpy array";
+  if (!py::isinstance<py::array>(obj))
+    type_error(name, std::string("expected ") + want + ", got " + describe(obj));
   F32Array out;
   out.array = py::reinterpret_borrow<py::array>(obj);
   const py::array& a = out.array;
   if (!a.dtype().is(py::dtype::of<float>()))
-    type_error(name, std::string("expected ") + want + ", got dtype " + std::string(py::str(a.dtype())) +
+    type_error(name, std::string("expected ") + want + ", got dtype " +
+                         std::string(py::str(a.dtype())) +
                          " (convert explicitly, e.g. a.astype(numpy.float32))");
   if (a.ndim() != ndim)
-    value_error(name, std::string("expected ") + want + ", got " + std::to_string(a.ndim()) + " dimension(s)");
+    value_error(name, std::string("expected ") + want + ", got " + std::to_string(a.ndim()) +
+                          " dimension(s)");
   for (int d = 0; d < ndim; ++d) out.shape[static_cast<std::size_t>(d)] = a.shape(d);
   const py::ssize_t item = static_cast<py::ssize_t>(sizeof(float));
   const py::ssize_t last = out.shape[static_cast<std::size_t>(ndim - 1)];
   if (last > 1 && a.strides(ndim - 1) != item)
-    value_error(name, "elements of a row must be contiguous (C-contiguous array expected; got strides " +
-                          std::string(py::str(py::cast(std::vector<py::ssize_t>(a.strides(), a.strides() + ndim)))) +
-                          "; use numpy.ascontiguousarray)");
+    value_error(name,
+                "elements of a row must be contiguous (C-contiguous array expected; got strides " +
+                    std::string(py::str(
+                        py::cast(std::vector<py::ssize_t>(a.strides(), a.strides() + ndim)))) +
+                    "; use numpy.ascontiguousarray)");
   if (ndim == 2) {
     const py::ssize_t s0 = a.strides(0);
     if (out.shape[0] > 1 && (s0 < 0 || s0 % item != 0 || s0 / item < last))
-      value_error(name, "rows must be contiguous and ascending (C-contiguous array expected; got row stride " +
-                            std::to_string(s0) + " bytes; use numpy.ascontiguousarray)");
+      value_error(
+          name,
+          "rows must be contiguous and ascending (C-contiguous array expected; got row stride " +
+              std::to_string(s0) + " bytes; use numpy.ascontiguousarray)");
     out.row_stride = out.shape[0] > 1 ? s0 / item : last;
     if (out.row_stride < 1) out.row_stride = 1;
   }
@@ -103,7 +110,8 @@ inline F32Array f32_array(const py::handle& obj, std::string_view name, int ndim
 
 // Geometry of a grid argument: shape from the array, origin and resolution
 // from the keywords.
-inline GridGeometry geometry_of(const F32Array& a, std::pair<double, double> origin, double resolution) {
+inline GridGeometry geometry_of(const F32Array& a, std::pair<double, double> origin,
+                                double resolution) {
   GridGeometry g;
   g.origin_x = origin.first;
   g.origin_y = origin.second;
@@ -130,11 +138,12 @@ inline GridArg grid_arg(const py::handle& obj, std::string_view name, bool writa
   return g;
 }
 
-inline void require_same_shape(const GridArg& a, std::string_view an, const GridArg& b, std::string_view bn) {
+inline void require_same_shape(const GridArg& a, std::string_view an, const GridArg& b,
+                               std::string_view bn) {
   if (a.view.nx() != b.view.nx() || a.view.ny() != b.view.ny())
     value_error(bn, "shape (" + std::to_string(b.view.ny()) + ", " + std::to_string(b.view.nx()) +
-                        ") differs from " + std::string(an) + "'s (" + std::to_string(a.view.ny()) + ", " +
-                        std::to_string(a.view.nx()) + ")");
+                        ") differs from " + std::string(an) + "'s (" + std::to_string(a.view.ny()) +
+                        ", " + std::to_string(a.view.nx()) + ")");
 }
 
 // Whether the memory of two grids intersects (byte ranges first .. last cell).
@@ -143,7 +152,8 @@ inline bool overlaps(const GridArg& a, const GridArg& b) {
   const auto range = [](const GridArg& g) {
     const float* first = g.view.data();
     const float* last = g.view.row(g.view.ny() - 1) + g.view.nx();
-    return std::make_pair(reinterpret_cast<std::uintptr_t>(first), reinterpret_cast<std::uintptr_t>(last));
+    return std::make_pair(reinterpret_cast<std::uintptr_t>(first),
+                          reinterpret_cast<std::uintptr_t>(last));
   };
   const auto [a0, a1] = range(a);
   const auto [b0, b1] = range(b);
@@ -196,21 +206,22 @@ inline py::array_t<float> copy_grid(ConstGridView v) {
 
 // An (n, k) float64 matrix from any numeric array-like (a copy; inputs only).
 // Accepts an empty sequence as (0, k).
-inline py::array_t<double, py::array::c_style | py::array::forcecast> f64_rows(const py::handle& obj,
-                                                                              const std::string& name,
-                                                                              int min_cols, int max_cols,
-                                                                              const std::string& layout) {
+inline py::array_t<double, py::array::c_style | py::array::forcecast> f64_rows(
+    const py::handle& obj, const std::string& name, int min_cols, int max_cols,
+    const std::string& layout) {
   if (obj.is_none()) type_error(name, "expected an array of shape (n, " + layout + "), got None");
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
   if (!a) {
     PyErr_Clear();
     type_error(name, "expected a numeric array of shape (n, " + layout + "), got " + describe(obj));
   }
-  if (a.ndim() == 1 && a.shape(0) == 0) return py::array_t<double, py::array::c_style | py::array::forcecast>(
-      std::vector<py::ssize_t>{0, static_cast<py::ssize_t>(max_cols)});
+  if (a.ndim() == 1 && a.shape(0) == 0)
+    return py::array_t<double, py::array::c_style | py::array::forcecast>(
+        std::vector<py::ssize_t>{0, static_cast<py::ssize_t>(max_cols)});
   if (a.ndim() != 2 || a.shape(1) < min_cols || a.shape(1) > max_cols)
-    value_error(name, "expected shape (n, " + layout + "), got " + std::string(py::str(py::cast(
-                          std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim())))));
+    value_error(name, "expected shape (n, " + layout + "), got " +
+                          std::string(py::str(py::cast(
+                              std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim())))));
   return a;
 }
 
@@ -222,7 +233,8 @@ inline std::vector<double> f64_vector(const py::handle& obj, const std::string& 
     PyErr_Clear();
     type_error(name, "expected a 1-D numeric array, got " + describe(obj));
   }
-  if (a.ndim() != 1) value_error(name, "expected a 1-D array, got " + std::to_string(a.ndim()) + " dimension(s)");
+  if (a.ndim() != 1)
+    value_error(name, "expected a 1-D array, got " + std::to_string(a.ndim()) + " dimension(s)");
   return std::vector<double>(a.data(), a.data() + a.size());
 }
 
@@ -232,8 +244,10 @@ template <class T, class FromRow>
 std::vector<T> records(const py::handle& obj, const std::string& name, int min_cols, int max_cols,
                        const std::string& layout, FromRow from_row) {
   std::vector<T> out;
-  if (obj.is_none()) type_error(name, "expected a list of " + std::string(py::str(py::type::of<T>().attr("__name__"))) +
-                                          " or an array of shape (n, " + layout + "), got None");
+  if (obj.is_none())
+    type_error(name, "expected a list of " +
+                         std::string(py::str(py::type::of<T>().attr("__name__"))) +
+                         " or an array of shape (n, " + layout + "), got None");
   if (py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
     const auto seq = py::reinterpret_borrow<py::sequence>(obj);
     bool all_structs = seq.size() > 0;
@@ -258,8 +272,8 @@ template <class T>
 struct Guarded {
   Guarded() = default;
   template <class A0, class... A>
-    requires(!std::is_same_v<std::decay_t<A0>, Guarded>)
-  explicit Guarded(A0&& a0, A&&... a) : value(std::forward<A0>(a0), std::forward<A>(a)...) {}
+  requires(!std::is_same_v<std::decay_t<A0>, Guarded>) explicit Guarded(A0&& a0, A&&... a)
+      : value(std::forward<A0>(a0), std::forward<A>(a)...) {}
   Guarded(const Guarded&) = delete;
   Guarded& operator=(const Guarded&) = delete;
   T value;
@@ -300,18 +314,20 @@ class Params {
     const std::vector<std::string> fields = fields_;
     const std::string name = name_;
     cls_.attr("_fields") = py::tuple(py::cast(fields));
-    cls_.def(py::init([fields, name](const py::kwargs& kw) {
-               T t{};
-               py::object self = py::cast(&t, py::return_value_policy::reference);
-               for (const auto& item : kw) {
-                 const std::string key = py::str(item.first);
-                 if (std::find(fields.begin(), fields.end(), key) == fields.end())
-                   throw py::type_error(name + ": unknown field '" + key + "'");
-                 py::setattr(self, item.first, item.second);
-               }
-               return t;
-             }),
-             ("Keyword constructor: " + name + "(field=value, ...); unset fields keep the C++ defaults.").c_str());
+    cls_.def(
+        py::init([fields, name](const py::kwargs& kw) {
+          T t{};
+          py::object self = py::cast(&t, py::return_value_policy::reference);
+          for (const auto& item : kw) {
+            const std::string key = py::str(item.first);
+            if (std::find(fields.begin(), fields.end(), key) == fields.end())
+              throw py::type_error(name + ": unknown field '" + key + "'");
+            py::setattr(self, item.first, item.second);
+          }
+          return t;
+        }),
+        ("Keyword constructor: " + name + "(field=value, ...); unset fields keep the C++ defaults.")
+            .c_str());
     cls_.def("__repr__", [name](const py::object& self) {
       std::string s = name + "(";
       bool first = true;

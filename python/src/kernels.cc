@@ -33,21 +33,24 @@ using Origin = std::pair<double, double>;
 using Rows = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 const char* const kGridDoc =
-    " Grids are float32 numpy arrays of shape (ny, nx) with array[j, i] = cell (i, j) and contiguous "
-    "rows; `origin` is the world (x, y) of cell (0, 0)'s lower-left corner and `resolution` the cell "
+    " Grids are float32 numpy arrays of shape (ny, nx) with array[j, i] = cell (i, j) and "
+    "contiguous "
+    "rows; `origin` is the world (x, y) of cell (0, 0)'s lower-left corner and `resolution` the "
+    "cell "
     "side in m.";
 
 // --- records ---------------------------------------------------------------
 
 std::vector<RecognizedObstacle> obstacles_arg(const py::handle& obj, const std::string& name) {
-  return records<RecognizedObstacle>(obj, name, 2, 9, "2..9: x, y, vx, vy, cov_xx, cov_xy, cov_yy, age_s, radius",
-                                     [](const double* r, int k) {
-                                       RecognizedObstacle o;
-                                       double* f[9] = {&o.x, &o.y, &o.vx, &o.vy, &o.cov_xx,
-                                                       &o.cov_xy, &o.cov_yy, &o.age_s, &o.radius};
-                                       for (int c = 0; c < k; ++c) *f[c] = r[c];
-                                       return o;
-                                     });
+  return records<RecognizedObstacle>(
+      obj, name, 2, 9, "2..9: x, y, vx, vy, cov_xx, cov_xy, cov_yy, age_s, radius",
+      [](const double* r, int k) {
+        RecognizedObstacle o;
+        double* f[9] = {&o.x,      &o.y,      &o.vx,    &o.vy,    &o.cov_xx,
+                        &o.cov_xy, &o.cov_yy, &o.age_s, &o.radius};
+        for (int c = 0; c < k; ++c) *f[c] = r[c];
+        return o;
+      });
 }
 
 std::vector<ObstacleUrgency> obstacle_urgency_arg(const py::handle& obj, const std::string& name) {
@@ -77,7 +80,8 @@ py::array_t<double> vec3(const Eigen::Vector3d& v) {
 template <class F>
 py::object spline_eval(const UniformBSpline& s, const py::object& t, F f) {
   if (s.empty()) throw spot::InvalidArgument("UniformBSpline: empty spline");
-  if (py::isinstance<py::float_>(t) || py::isinstance<py::int_>(t)) return vec3((s.*f)(t.cast<double>()));
+  if (py::isinstance<py::float_>(t) || py::isinstance<py::int_>(t))
+    return vec3((s.*f)(t.cast<double>()));
   const std::vector<double> ts = f64_vector(t, "t");
   py::array_t<double> out({static_cast<py::ssize_t>(ts.size()), py::ssize_t{3}});
   for (std::size_t k = 0; k < ts.size(); ++k) {
@@ -87,7 +91,9 @@ py::object spline_eval(const UniformBSpline& s, const py::object& t, F f) {
   return out;
 }
 
-py::array_t<double> to_array(const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); }
+py::array_t<double> to_array(const std::vector<double>& v) {
+  return py::array_t<double>(v.size(), v.data());
+}
 
 py::dict sector_dict(const SectorYawResult& r) {
   py::dict d;
@@ -110,7 +116,8 @@ py::dict sector_dict(const SectorYawResult& r) {
 
 void bind_kernels(py::module_& m) {
   // --- grid geometry --------------------------------------------------------
-  Params<GridGeometry>(m, "GridGeometry", "Geometry of a grid (spot/grid.hpp): origin (m), resolution (m), nx, ny.")
+  Params<GridGeometry>(m, "GridGeometry",
+                       "Geometry of a grid (spot/grid.hpp): origin (m), resolution (m), nx, ny.")
       .rw("origin_x", &GridGeometry::origin_x, "m, world x of the lower-left corner of cell (0, 0)")
       .rw("origin_y", &GridGeometry::origin_y, "m, world y of that corner")
       .rw("resolution", &GridGeometry::resolution, "m, side of a cell")
@@ -127,7 +134,8 @@ void bind_kernels(py::module_& m) {
       .def("height", &GridGeometry::height, "ny·resolution, m.")
       .done();
   m.attr("MAX_GRID_SIDE") = kMaxGridSide;
-  m.def("padded_stride", &padded_stride, py::arg("nx"), "Row stride (floats) of an owning spot::Grid of width nx.");
+  m.def("padded_stride", &padded_stride, py::arg("nx"),
+        "Row stride (floats) of an owning spot::Grid of width nx.");
   m.def(
       "window_shift_to_centre",
       [](const GridGeometry& g, double x, double y, int hysteresis) {
@@ -136,7 +144,8 @@ void bind_kernels(py::module_& m) {
       },
       py::arg("geometry"), py::arg("x"), py::arg("y"), py::arg("hysteresis_cells") = 0,
       "(di, dj): the whole-cell shift that puts world point (x, y) in the window's centre cell, "
-      "(0, 0) while it stays within hysteresis_cells of the centre. New cell (i, j) = old (i + di, j + dj).");
+      "(0, 0) while it stays within hysteresis_cells of the centre. New cell (i, j) = old (i + di, "
+      "j + dj).");
   m.def(
       "shift_grid",
       [](py::object grid, int di, int dj, float entering, Origin origin, double resolution) {
@@ -147,34 +156,45 @@ void bind_kernels(py::module_& m) {
           for (int j = 0; j < g.view.ny(); ++j)
             std::copy(g.view.row(j), g.view.row(j) + g.view.nx(), tmp.row(j));
           tmp.shift(WindowShift{di, dj}, entering);
-          for (int j = 0; j < g.view.ny(); ++j) std::copy(tmp.row(j), tmp.row(j) + g.view.nx(), g.view.row(j));
+          for (int j = 0; j < g.view.ny(); ++j)
+            std::copy(tmp.row(j), tmp.row(j) + g.view.nx(), g.view.row(j));
         }
         return std::make_pair(origin.first + di * resolution, origin.second + dj * resolution);
       },
       py::arg("grid"), py::arg("di"), py::arg("dj"), py::arg("entering_value"), py::kw_only(),
       py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
-      (std::string("(G1) Moves the window by whole cells in place (spot::Grid::shift on a copy): new cell (i, j) = "
-                   "old (i + di, j + dj), entering cells take entering_value. Returns the new origin.") +
+      (std::string(
+           "(G1) Moves the window by whole cells in place (spot::Grid::shift on a copy): new cell "
+           "(i, j) = "
+           "old (i + di, j + dj), entering cells take entering_value. Returns the new origin.") +
        kGridDoc)
           .c_str());
 
   // --- parameter structs ----------------------------------------------------
-  Params<BeliefParams>(m, "BeliefParams", "Parameters of the belief model (paper Table I, spot/belief.hpp).")
+  Params<BeliefParams>(m, "BeliefParams",
+                       "Parameters of the belief model (paper Table I, spot/belief.hpp).")
       .rw("sigma_v", &BeliefParams::sigma_v, "m²/s: diffusion covariance σ_v·Δt·I per step (B1)")
       .rw("sigma_a", &BeliefParams::sigma_a, "m²/s²: recognized covariance growth (B4)")
       .rw("dt", &BeliefParams::dt, "s: belief step")
       .rw("prior", &BeliefParams::prior, "P_prior: initial M_p and value outside the window")
-      .rw("truncation_sigmas", &BeliefParams::truncation_sigmas, "Gaussian kernels cut at this many σ (>= 4)")
-      .rw("zero_occupied", &BeliefParams::zero_occupied, "M_p = 0 in statically occupied cells (B3)")
-      .rw("occupied_threshold", &BeliefParams::occupied_threshold, "occupancy value at/above which a cell is occupied")
+      .rw("truncation_sigmas", &BeliefParams::truncation_sigmas,
+          "Gaussian kernels cut at this many σ (>= 4)")
+      .rw("zero_occupied", &BeliefParams::zero_occupied,
+          "M_p = 0 in statically occupied cells (B3)")
+      .rw("occupied_threshold", &BeliefParams::occupied_threshold,
+          "occupancy value at/above which a cell is occupied")
       .def("validate", &BeliefParams::validate, "Raises spot.InvalidArgument naming a bad field.")
       .done();
-  Params<RecognizedObstacle>(m, "RecognizedObstacle",
-                             "A tracked dynamic obstacle (spot/belief.hpp). As an array row: x, y, vx, vy, cov_xx, "
-                             "cov_xy, cov_yy, age_s, radius (trailing columns may be left out: defaults).")
-      .rw("x", &RecognizedObstacle::x, "m").rw("y", &RecognizedObstacle::y, "m")
-      .rw("vx", &RecognizedObstacle::vx, "m/s").rw("vy", &RecognizedObstacle::vy, "m/s")
-      .rw("cov_xx", &RecognizedObstacle::cov_xx, "m²").rw("cov_xy", &RecognizedObstacle::cov_xy, "m²")
+  Params<RecognizedObstacle>(
+      m, "RecognizedObstacle",
+      "A tracked dynamic obstacle (spot/belief.hpp). As an array row: x, y, vx, vy, cov_xx, "
+      "cov_xy, cov_yy, age_s, radius (trailing columns may be left out: defaults).")
+      .rw("x", &RecognizedObstacle::x, "m")
+      .rw("y", &RecognizedObstacle::y, "m")
+      .rw("vx", &RecognizedObstacle::vx, "m/s")
+      .rw("vy", &RecognizedObstacle::vy, "m/s")
+      .rw("cov_xx", &RecognizedObstacle::cov_xx, "m²")
+      .rw("cov_xy", &RecognizedObstacle::cov_xy, "m²")
       .rw("cov_yy", &RecognizedObstacle::cov_yy, "m²")
       .rw("age_s", &RecognizedObstacle::age_s, "s since last observed")
       .rw("radius", &RecognizedObstacle::radius, "m, footprint radius")
@@ -185,63 +205,92 @@ void bind_kernels(py::module_& m) {
       .rw("range_max", &FovParams::range_max, "m, r_max")
       .def("validate", &FovParams::validate, "Raises spot.InvalidArgument naming a bad field.")
       .done();
-  Params<CameraPose2D>(m, "CameraPose2D", "Camera position (m) and world yaw (rad, 0 = +x, CCW) in the plane.")
-      .rw("x", &CameraPose2D::x, "m").rw("y", &CameraPose2D::y, "m").rw("yaw", &CameraPose2D::yaw, "rad")
+  Params<CameraPose2D>(m, "CameraPose2D",
+                       "Camera position (m) and world yaw (rad, 0 = +x, CCW) in the plane.")
+      .rw("x", &CameraPose2D::x, "m")
+      .rw("y", &CameraPose2D::y, "m")
+      .rw("yaw", &CameraPose2D::yaw, "rad")
       .done();
-  Params<CameraPose3D>(m, "CameraPose3D", "Pose of the depth camera: optical axis horizontal along yaw, at height z.")
-      .rw("x", &CameraPose3D::x, "m").rw("y", &CameraPose3D::y, "m").rw("z", &CameraPose3D::z, "m")
+  Params<CameraPose3D>(m, "CameraPose3D",
+                       "Pose of the depth camera: optical axis horizontal along yaw, at height z.")
+      .rw("x", &CameraPose3D::x, "m")
+      .rw("y", &CameraPose3D::y, "m")
+      .rw("z", &CameraPose3D::z, "m")
       .rw("yaw", &CameraPose3D::yaw, "rad")
       .done();
   Params<DepthIntrinsics>(m, "DepthIntrinsics", "Pinhole intrinsics of a depth image (pixels).")
-      .rw("width", &DepthIntrinsics::width, "pixels").rw("height", &DepthIntrinsics::height, "pixels")
-      .rw("fx", &DepthIntrinsics::fx, "").rw("fy", &DepthIntrinsics::fy, "")
-      .rw("cx", &DepthIntrinsics::cx, "").rw("cy", &DepthIntrinsics::cy, "")
-      .def("validate", &DepthIntrinsics::validate, "Raises spot.InvalidArgument naming a bad field.")
+      .rw("width", &DepthIntrinsics::width, "pixels")
+      .rw("height", &DepthIntrinsics::height, "pixels")
+      .rw("fx", &DepthIntrinsics::fx, "")
+      .rw("fy", &DepthIntrinsics::fy, "")
+      .rw("cx", &DepthIntrinsics::cx, "")
+      .rw("cy", &DepthIntrinsics::cy, "")
+      .def("validate", &DepthIntrinsics::validate,
+           "Raises spot.InvalidArgument naming a bad field.")
       .done();
-  Params<UrgencyParams>(m, "UrgencyParams", "Parameters of the potential urgency U_p (spot/urgency.hpp).")
-      .rw("sigma_v", &UrgencyParams::sigma_v, "m²/s").rw("t_min", &UrgencyParams::t_min, "s")
-      .rw("horizon_s", &UrgencyParams::horizon_s, "s").rw("discount_time", &UrgencyParams::discount_time, "s; 0 = off")
+  Params<UrgencyParams>(m, "UrgencyParams",
+                        "Parameters of the potential urgency U_p (spot/urgency.hpp).")
+      .rw("sigma_v", &UrgencyParams::sigma_v, "m²/s")
+      .rw("t_min", &UrgencyParams::t_min, "s")
+      .rw("horizon_s", &UrgencyParams::horizon_s, "s")
+      .rw("discount_time", &UrgencyParams::discount_time, "s; 0 = off")
       .rw("nodes", &UrgencyParams::nodes, "quadrature nodes; 0 = automatic")
       .rw("cutoff_sigmas", &UrgencyParams::cutoff_sigmas, "k of the cut, [3, 10]")
       .rw("skip_threshold", &UrgencyParams::skip_threshold, "cells with M_p <= this get 0")
       .def("validate", &UrgencyParams::validate, "Raises spot.InvalidArgument naming a bad field.")
       .done();
-  Params<AdaptiveQuadratureOptions>(m, "AdaptiveQuadratureOptions", "Options of the SUNDIALS adaptive quadrature.")
-      .rw("rtol", &AdaptiveQuadratureOptions::rtol, "").rw("atol", &AdaptiveQuadratureOptions::atol, "")
+  Params<AdaptiveQuadratureOptions>(m, "AdaptiveQuadratureOptions",
+                                    "Options of the SUNDIALS adaptive quadrature.")
+      .rw("rtol", &AdaptiveQuadratureOptions::rtol, "")
+      .rw("atol", &AdaptiveQuadratureOptions::atol, "")
       .rw("max_step", &AdaptiveQuadratureOptions::max_step, "0 = automatic")
       .rw("max_steps", &AdaptiveQuadratureOptions::max_steps, "per cell")
-      .def("validate", &AdaptiveQuadratureOptions::validate, "Raises spot.InvalidArgument naming a bad field.")
+      .def("validate", &AdaptiveQuadratureOptions::validate,
+           "Raises spot.InvalidArgument naming a bad field.")
       .done();
-  Params<RecognizedUrgencyParams>(m, "RecognizedUrgencyParams", "Parameters of U_r (spot/recognized_urgency.hpp).")
+  Params<RecognizedUrgencyParams>(m, "RecognizedUrgencyParams",
+                                  "Parameters of U_r (spot/recognized_urgency.hpp).")
       .rw("sigma_a", &RecognizedUrgencyParams::sigma_a, "m²/s²")
       .rw("lambda_r", &RecognizedUrgencyParams::lambda_r, "weight λ_r")
       .rw("discount_time", &RecognizedUrgencyParams::discount_time, "s")
-      .rw("t_min", &RecognizedUrgencyParams::t_min, "s").rw("horizon_s", &RecognizedUrgencyParams::horizon_s, "s")
-      .rw("rtol", &RecognizedUrgencyParams::rtol, "").rw("atol", &RecognizedUrgencyParams::atol, "")
+      .rw("t_min", &RecognizedUrgencyParams::t_min, "s")
+      .rw("horizon_s", &RecognizedUrgencyParams::horizon_s, "s")
+      .rw("rtol", &RecognizedUrgencyParams::rtol, "")
+      .rw("atol", &RecognizedUrgencyParams::atol, "")
       .rw("peak_fraction", &RecognizedUrgencyParams::peak_fraction, "")
       .rw("max_step", &RecognizedUrgencyParams::max_step, "s")
-      .def("validate", &RecognizedUrgencyParams::validate, "Raises spot.InvalidArgument naming a bad field.")
+      .def("validate", &RecognizedUrgencyParams::validate,
+           "Raises spot.InvalidArgument naming a bad field.")
       .done();
-  Params<DiskParams>(m, "DiskParams", "Disk region sums (spot/region.hpp): radius r_s (m), contour points N.")
-      .rw("radius", &DiskParams::radius, "m").rw("contour_points", &DiskParams::contour_points, "0 = automatic")
+  Params<DiskParams>(m, "DiskParams",
+                     "Disk region sums (spot/region.hpp): radius r_s (m), contour points N.")
+      .rw("radius", &DiskParams::radius, "m")
+      .rw("contour_points", &DiskParams::contour_points, "0 = automatic")
       .def("validate", &DiskParams::validate, "Raises spot.InvalidArgument naming a bad field.")
       .done();
-  Params<SectorYawParams>(m, "SectorYawParams", "Parameters of the sector search (spot/camera_yaw.hpp).")
+  Params<SectorYawParams>(m, "SectorYawParams",
+                          "Parameters of the sector search (spot/camera_yaw.hpp).")
       .rw("fov", &SectorYawParams::fov, "FovParams: hfov sets the window, range_min is r_min")
       .rw("bin_deg", &SectorYawParams::bin_deg, "requested bin width, [0.01, 1] degrees")
       .rw("range", &SectorYawParams::range, "m, sensing radius; 0 = fov.range_max")
-      .def("validate", &SectorYawParams::validate, "Raises spot.InvalidArgument naming a bad field.")
+      .def("validate", &SectorYawParams::validate,
+           "Raises spot.InvalidArgument naming a bad field.")
       .def("bin_count", &SectorYawParams::bin_count, "K")
       .def("bin_width", &SectorYawParams::bin_width, "Δ, rad")
       .def("window_bins", &SectorYawParams::window_bins, "W")
       .def("sensing_range", &SectorYawParams::sensing_range, "r_s, m")
       .done();
-  Params<ObstacleUrgency>(m, "ObstacleUrgency", "A recognized obstacle's urgency U_r^o at (x, y). Array row: x, y, value.")
-      .rw("x", &ObstacleUrgency::x, "m").rw("y", &ObstacleUrgency::y, "m").rw("value", &ObstacleUrgency::value, "U_r^o")
+  Params<ObstacleUrgency>(
+      m, "ObstacleUrgency",
+      "A recognized obstacle's urgency U_r^o at (x, y). Array row: x, y, value.")
+      .rw("x", &ObstacleUrgency::x, "m")
+      .rw("y", &ObstacleUrgency::y, "m")
+      .rw("value", &ObstacleUrgency::value, "U_r^o")
       .done();
 
   // --- B-spline -------------------------------------------------------------
-  py::class_<UniformBSpline>(m, "UniformBSpline", "Uniform cubic B-spline in 3-D (T1, spot/trajectory.hpp).")
+  py::class_<UniformBSpline>(m, "UniformBSpline",
+                             "Uniform cubic B-spline in 3-D (T1, spot/trajectory.hpp).")
       .def(py::init(&spline_from), py::arg("control_points"), py::arg("knot_span"),
            "From an (N, 3) array of control points (N >= 4) and the knot span ts (s).")
       .def_property_readonly(
@@ -256,14 +305,31 @@ void bind_kernels(py::module_& m) {
       .def_property_readonly("knot_span", &UniformBSpline::knot_span, "ts, s")
       .def("duration", &UniformBSpline::duration, "(N − 3)·ts, s")
       .def("__len__", &UniformBSpline::size, "Number of control points N.")
-      .def("position", [](const UniformBSpline& s, const py::object& t) { return spline_eval(s, t, &UniformBSpline::position); },
-           py::arg("t"), "Position at t (clamped to [0, duration]): (3,) for a scalar t, (n, 3) for an array.")
-      .def("velocity", [](const UniformBSpline& s, const py::object& t) { return spline_eval(s, t, &UniformBSpline::velocity); },
-           py::arg("t"), "Velocity at t, like position().")
-      .def("acceleration", [](const UniformBSpline& s, const py::object& t) { return spline_eval(s, t, &UniformBSpline::acceleration); },
-           py::arg("t"), "Acceleration at t, like position().")
-      .def("jerk", [](const UniformBSpline& s, const py::object& t) { return spline_eval(s, t, &UniformBSpline::jerk); },
-           py::arg("t"), "Jerk at t, like position().")
+      .def(
+          "position",
+          [](const UniformBSpline& s, const py::object& t) {
+            return spline_eval(s, t, &UniformBSpline::position);
+          },
+          py::arg("t"),
+          "Position at t (clamped to [0, duration]): (3,) for a scalar t, (n, 3) for an array.")
+      .def(
+          "velocity",
+          [](const UniformBSpline& s, const py::object& t) {
+            return spline_eval(s, t, &UniformBSpline::velocity);
+          },
+          py::arg("t"), "Velocity at t, like position().")
+      .def(
+          "acceleration",
+          [](const UniformBSpline& s, const py::object& t) {
+            return spline_eval(s, t, &UniformBSpline::acceleration);
+          },
+          py::arg("t"), "Acceleration at t, like position().")
+      .def(
+          "jerk",
+          [](const UniformBSpline& s, const py::object& t) {
+            return spline_eval(s, t, &UniformBSpline::jerk);
+          },
+          py::arg("t"), "Jerk at t, like position().")
       .def(
           "sample_xy",
           [](const UniformBSpline& s, const py::object& times) {
@@ -281,55 +347,62 @@ void bind_kernels(py::module_& m) {
           py::arg("times"), "spot::sample_xy: dict of arrays t, x, y, vx, vy at the given times.");
 
   // --- belief ---------------------------------------------------------------
-  m.def("diffusion_sigma_cells", &diffusion_sigma_cells, py::arg("params"), py::arg("elapsed_s"), py::arg("resolution"),
-        "σ of the diffusion kernel in cells: sqrt(σ_v·elapsed)/res (B1).");
+  m.def("diffusion_sigma_cells", &diffusion_sigma_cells, py::arg("params"), py::arg("elapsed_s"),
+        py::arg("resolution"), "σ of the diffusion kernel in cells: sqrt(σ_v·elapsed)/res (B1).");
   m.def(
       "gaussian_taps",
-      [](double sigma, double trunc) { return to_array(gaussian_taps(sigma, trunc)); }, py::arg("sigma_cells"),
-      py::arg("truncation_sigmas") = 4.0, "The 2R+1 normalised taps of (B2), float64.");
+      [](double sigma, double trunc) { return to_array(gaussian_taps(sigma, trunc)); },
+      py::arg("sigma_cells"), py::arg("truncation_sigmas") = 4.0,
+      "The 2R+1 normalised taps of (B2), float64.");
   m.def(
       "diffuse_reference",
       [](py::object in, double sigma, float border, double trunc, py::object out) {
         GridArg a = grid_arg(in, "field", false, {0, 0}, 1.0);
         GridArg o = out_grid(out, "out", a.view);
-        if (overlaps(a, o)) value_error("out", "must not overlap field (diffuse_reference is not in place)");
+        if (overlaps(a, o))
+          value_error("out", "must not overlap field (diffuse_reference is not in place)");
         {
           py::gil_scoped_release release;
           diffuse_reference(a.view, o.view, sigma, border, trunc);
         }
         return o.a.array;
       },
-      py::arg("field"), py::arg("sigma_cells"), py::arg("border"), py::arg("truncation_sigmas") = 4.0, py::kw_only(),
-      py::arg("out") = py::none(),
-      "(B2) out = G_σ * field with `border` outside, in double precision. Returns out (new if not given).");
-  py::class_<Guarded<GaussianDiffusion>>(m, "GaussianDiffusion",
-                                         "The fast in-place diffusion with its scratch buffers (reuse it).")
+      py::arg("field"), py::arg("sigma_cells"), py::arg("border"),
+      py::arg("truncation_sigmas") = 4.0, py::kw_only(), py::arg("out") = py::none(),
+      "(B2) out = G_σ * field with `border` outside, in double precision. Returns out (new if not "
+      "given).");
+  py::class_<Guarded<GaussianDiffusion>>(
+      m, "GaussianDiffusion", "The fast in-place diffusion with its scratch buffers (reuse it).")
       .def(py::init<>())
-      .def(py::init<int, int, double, double>(), py::arg("max_nx"), py::arg("max_ny"), py::arg("max_sigma_cells") = 8.0,
-           py::arg("truncation_sigmas") = 4.0, "Reserves scratch for grids up to max_nx × max_ny.")
+      .def(py::init<int, int, double, double>(), py::arg("max_nx"), py::arg("max_ny"),
+           py::arg("max_sigma_cells") = 8.0, py::arg("truncation_sigmas") = 4.0,
+           "Reserves scratch for grids up to max_nx × max_ny.")
       .def(
           "apply",
-          [](Guarded<GaussianDiffusion>& d, py::object field, double sigma, float border, double trunc) {
+          [](Guarded<GaussianDiffusion>& d, py::object field, double sigma, float border,
+             double trunc) {
             GridArg a = grid_arg(field, "field", true, {0, 0}, 1.0);
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(d.mutex);
             d.value.apply(a.view, sigma, border, trunc);
           },
-          py::arg("field"), py::arg("sigma_cells"), py::arg("border"), py::arg("truncation_sigmas") = 4.0,
+          py::arg("field"), py::arg("sigma_cells"), py::arg("border"),
+          py::arg("truncation_sigmas") = 4.0,
           "field ← G_σ * field in place (float32 array (ny, nx), written in place). Tolerance vs "
           "diffuse_reference: 1e-5.");
   m.def(
       "predict_potential_belief",
-      [](py::object mp, const BeliefParams& p, double elapsed, Guarded<GaussianDiffusion>& d, Origin origin,
-         double res) {
+      [](py::object mp, const BeliefParams& p, double elapsed, Guarded<GaussianDiffusion>& d,
+         Origin origin, double res) {
         GridArg a = grid_arg(mp, "potential_belief", true, origin, res);
         py::gil_scoped_release release;
         std::lock_guard<std::mutex> lock(d.mutex);
         predict_potential_belief(a.view, p, elapsed, d.value);
       },
-      py::arg("potential_belief"), py::arg("params"), py::arg("elapsed_s"), py::arg("diffusion"), py::kw_only(),
-      py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
-      (std::string("(B1, B2) M_p ← G * M_p in place, P_prior outside the window.") + kGridDoc).c_str());
+      py::arg("potential_belief"), py::arg("params"), py::arg("elapsed_s"), py::arg("diffusion"),
+      py::kw_only(), py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
+      (std::string("(B1, B2) M_p ← G * M_p in place, P_prior outside the window.") + kGridDoc)
+          .c_str());
   m.def(
       "clear_occupied",
       [](py::object mp, py::object occ, const BeliefParams& p) {
@@ -340,18 +413,22 @@ void bind_kernels(py::module_& m) {
         clear_occupied(a.view, b.view, p);
       },
       py::arg("potential_belief"), py::arg("occupancy"), py::arg("params"),
-      "(B3) M_p ← 0 in place where occupancy >= params.occupied_threshold (if params.zero_occupied).");
+      "(B3) M_p ← 0 in place where occupancy >= params.occupied_threshold (if "
+      "params.zero_occupied).");
   m.def(
-      "validate_obstacles", [](py::object obs) { validate_obstacles(obstacles_arg(obs, "obstacles")); },
-      py::arg("obstacles"), "Raises spot.InvalidArgument naming obstacles[k].field for an invalid obstacle.");
+      "validate_obstacles",
+      [](py::object obs) { validate_obstacles(obstacles_arg(obs, "obstacles")); },
+      py::arg("obstacles"),
+      "Raises spot.InvalidArgument naming obstacles[k].field for an invalid obstacle.");
   for (const bool reference : {false, true}) {
     m.def(
         reference ? "rasterize_recognized_reference" : "rasterize_recognized",
-        [reference](py::object obs, const BeliefParams& p, py::object out, py::object shape, Origin origin,
-                    double res) {
+        [reference](py::object obs, const BeliefParams& p, py::object out, py::object shape,
+                    Origin origin, double res) {
           const std::vector<RecognizedObstacle> o = obstacles_arg(obs, "obstacles");
           if (out.is_none()) {
-            if (shape.is_none()) type_error("out", "give out= (an array written in place) or shape=(ny, nx)");
+            if (shape.is_none())
+              type_error("out", "give out= (an array written in place) or shape=(ny, nx)");
             const auto s = cast_arg<std::pair<int, int>>(shape, "shape", "a pair (ny, nx)");
             if (s.first < 0 || s.second < 0) value_error("shape", "must be >= 0");
             out = new_grid(s.first, s.second);
@@ -367,11 +444,14 @@ void bind_kernels(py::module_& m) {
           return a.a.array;
         },
         py::arg("obstacles"), py::arg("params"), py::kw_only(), py::arg("out") = py::none(),
-        py::arg("shape") = py::none(), py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
+        py::arg("shape") = py::none(), py::arg("origin") = Origin{0.0, 0.0},
+        py::arg("resolution") = 0.1,
         (std::string(reference ? "(B4) reference raster (double, every cell × obstacle). "
                                : "(B4) M_r = Σ_o N(x; p_o, Σ_o), the fast raster. ") +
-         "Overwrites out (or a new (ny, nx) array for shape=). obstacles: list of RecognizedObstacle or an (n, 2..9) "
-         "array. Returns the raster." + kGridDoc)
+         "Overwrites out (or a new (ny, nx) array for shape=). obstacles: list of "
+         "RecognizedObstacle or an (n, 2..9) "
+         "array. Returns the raster." +
+         kGridDoc)
             .c_str());
   }
 
@@ -380,17 +460,21 @@ void bind_kernels(py::module_& m) {
   for (const bool reference : {false, true}) {
     m.def(
         reference ? "depth_to_azimuth_returns_reference" : "depth_to_azimuth_returns",
-        [reference](py::object depth, const DepthIntrinsics& intr, const CameraPose3D& pose, double z_min,
-                    double z_max, const FovParams& fov, py::object bins, py::object out) {
+        [reference](py::object depth, const DepthIntrinsics& intr, const CameraPose3D& pose,
+                    double z_min, double z_max, const FovParams& fov, py::object bins,
+                    py::object out) {
           F32Array d = f32_array(depth, "depth", 2, false);
           if (d.shape[0] != intr.height || d.shape[1] != intr.width)
-            value_error("depth", "shape (" + std::to_string(d.shape[0]) + ", " + std::to_string(d.shape[1]) +
-                                     ") must be (intrinsics.height, intrinsics.width) = (" +
-                                     std::to_string(intr.height) + ", " + std::to_string(intr.width) + ")");
+            value_error("depth",
+                        "shape (" + std::to_string(d.shape[0]) + ", " + std::to_string(d.shape[1]) +
+                            ") must be (intrinsics.height, intrinsics.width) = (" +
+                            std::to_string(intr.height) + ", " + std::to_string(intr.width) + ")");
           if (out.is_none()) {
-            if (bins.is_none()) type_error("out", "give out= (a float32 array of the bins) or bins=n");
+            if (bins.is_none())
+              type_error("out", "give out= (a float32 array of the bins) or bins=n");
             const int n = cast_arg<int>(bins, "bins", "an int");
-            if (n < 1 || n > kMaxAzimuthBins) value_error("bins", "must be in [1, " + std::to_string(kMaxAzimuthBins) + "]");
+            if (n < 1 || n > kMaxAzimuthBins)
+              value_error("bins", "must be in [1, " + std::to_string(kMaxAzimuthBins) + "]");
             out = py::array_t<float>(n);
           }
           F32Array r = f32_array(out, "out", 1, true);
@@ -398,15 +482,19 @@ void bind_kernels(py::module_& m) {
             py::gil_scoped_release release;
             const std::span<float> s(r.data, static_cast<std::size_t>(r.shape[0]));
             if (reference)
-              depth_to_azimuth_returns_reference(d.data, static_cast<int>(d.row_stride), intr, pose, z_min, z_max, fov, s);
+              depth_to_azimuth_returns_reference(d.data, static_cast<int>(d.row_stride), intr, pose,
+                                                 z_min, z_max, fov, s);
             else
-              depth_to_azimuth_returns(d.data, static_cast<int>(d.row_stride), intr, pose, z_min, z_max, fov, s);
+              depth_to_azimuth_returns(d.data, static_cast<int>(d.row_stride), intr, pose, z_min,
+                                       z_max, fov, s);
           }
           return r.array;
         },
-        py::arg("depth"), py::arg("intrinsics"), py::arg("pose"), py::arg("z_min"), py::arg("z_max"), py::arg("fov"),
-        py::kw_only(), py::arg("bins") = py::none(), py::arg("out") = py::none(),
-        "(V1) Per-azimuth returns (float32, +inf = no hit) of a depth image (float32 (height, width), z-depth in m). "
+        py::arg("depth"), py::arg("intrinsics"), py::arg("pose"), py::arg("z_min"),
+        py::arg("z_max"), py::arg("fov"), py::kw_only(), py::arg("bins") = py::none(),
+        py::arg("out") = py::none(),
+        "(V1) Per-azimuth returns (float32, +inf = no hit) of a depth image (float32 (height, "
+        "width), z-depth in m). "
         "Give the number of bins or out= (1-D float32, written in place).");
   }
   using VisFn = void (*)(GridView, const CameraPose2D&, const FovParams&, AzimuthReturns);
@@ -416,17 +504,20 @@ void bind_kernels(py::module_& m) {
     const char* grid;
     const char* doc;
   } vis[] = {
-      {"mark_visible", &mark_visible, "mask", "(V2) mask ← 1 on visible cells, unchanged elsewhere (in place)."},
-      {"mark_visible_reference", &mark_visible_reference, "mask", "(V2) reference: tests every cell."},
-      {"clear_visible", &clear_visible, "potential_belief", "(V3) M_p ← 0 on visible cells (in place)."},
+      {"mark_visible", &mark_visible, "mask",
+       "(V2) mask ← 1 on visible cells, unchanged elsewhere (in place)."},
+      {"mark_visible_reference", &mark_visible_reference, "mask",
+       "(V2) reference: tests every cell."},
+      {"clear_visible", &clear_visible, "potential_belief",
+       "(V3) M_p ← 0 on visible cells (in place)."},
       {"clear_visible_reference", &clear_visible_reference, "potential_belief", "(V3) reference."},
   };
   for (const auto& v : vis) {
     const std::string gname = v.grid;
     m.def(
         v.name,
-        [fn = v.fn, gname](py::object grid, const CameraPose2D& cam, const FovParams& fov, py::object ranges,
-                           Origin origin, double res) {
+        [fn = v.fn, gname](py::object grid, const CameraPose2D& cam, const FovParams& fov,
+                           py::object ranges, Origin origin, double res) {
           GridArg g = grid_arg(grid, gname, true, origin, res);
           F32Array r = f32_array(ranges, "ranges", 1, false);
           py::gil_scoped_release release;
@@ -454,10 +545,12 @@ void bind_kernels(py::module_& m) {
         return a;
       },
       py::arg("geometry"), py::arg("camera"), py::arg("fov"), py::arg("ranges"),
-      "The visible cells of (V2) as an (n, 3) int32 array of row, begin, end (cells begin..end−1).");
+      "The visible cells of (V2) as an (n, 3) int32 array of row, begin, end (cells "
+      "begin..end−1).");
 
   // --- urgency U_p ----------------------------------------------------------
-  m.def("urgency_horizon", &urgency_horizon, py::arg("trajectory"), py::arg("params"), "T = min(horizon_s, duration).");
+  m.def("urgency_horizon", &urgency_horizon, py::arg("trajectory"), py::arg("params"),
+        "T = min(horizon_s, duration).");
   m.def(
       "urgency_nodes",
       [](const UniformBSpline& s, const UrgencyParams& p) {
@@ -465,8 +558,10 @@ void bind_kernels(py::module_& m) {
         urgency_nodes(s, p, n);
         return std::make_pair(to_array(n.t), to_array(n.weight));
       },
-      py::arg("trajectory"), py::arg("params"), "(U3) quadrature nodes: (t, weight) float64 arrays.");
-  py::class_<Guarded<PotentialUrgency>>(m, "PotentialUrgency", "Workspace of potential_urgency (reuse it).")
+      py::arg("trajectory"), py::arg("params"),
+      "(U3) quadrature nodes: (t, weight) float64 arrays.");
+  py::class_<Guarded<PotentialUrgency>>(m, "PotentialUrgency",
+                                        "Workspace of potential_urgency (reuse it).")
       .def(py::init<>(), "An empty workspace; the first call sizes it.")
       .def_property_readonly(
           "nodes",
@@ -491,12 +586,15 @@ void bind_kernels(py::module_& m) {
           "Statistics of the last call, as a dict.");
   m.def(
       "potential_urgency",
-      [](py::object mp, const UniformBSpline& s, const UrgencyParams& p, py::object out, py::object workspace,
-         Origin origin, double res) {
+      [](py::object mp, const UniformBSpline& s, const UrgencyParams& p, py::object out,
+         py::object workspace, Origin origin, double res) {
         GridArg a = grid_arg(mp, "potential_belief", false, origin, res);
         GridArg o = out_grid(out, "out", a.view);
-        if (overlaps(a, o) && !same_grid(a, o)) value_error("out", "must be potential_belief itself or not overlap it");
-        py::object ws = workspace.is_none() ? py::cast(new Guarded<PotentialUrgency>(), py::return_value_policy::take_ownership) : workspace;
+        if (overlaps(a, o) && !same_grid(a, o))
+          value_error("out", "must be potential_belief itself or not overlap it");
+        py::object ws = workspace.is_none() ? py::cast(new Guarded<PotentialUrgency>(),
+                                                       py::return_value_policy::take_ownership)
+                                            : workspace;
         if (!py::isinstance<Guarded<PotentialUrgency>>(ws))
           type_error("workspace", "expected spot.PotentialUrgency, got " + describe(ws));
         auto& w = ws.cast<Guarded<PotentialUrgency>&>();
@@ -507,34 +605,41 @@ void bind_kernels(py::module_& m) {
         }
         return o.a.array;
       },
-      py::arg("potential_belief"), py::arg("trajectory"), py::arg("params"), py::kw_only(), py::arg("out") = py::none(),
-      py::arg("workspace") = py::none(), py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
-      (std::string("(U1–U3) U_p map, fast float32 kernel. out may be potential_belief itself (in place) or None "
-                   "(new array). Pass a PotentialUrgency workspace to reuse buffers. Returns out.") +
+      py::arg("potential_belief"), py::arg("trajectory"), py::arg("params"), py::kw_only(),
+      py::arg("out") = py::none(), py::arg("workspace") = py::none(),
+      py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
+      (std::string(
+           "(U1–U3) U_p map, fast float32 kernel. out may be potential_belief itself (in place) or "
+           "None "
+           "(new array). Pass a PotentialUrgency workspace to reuse buffers. Returns out.") +
        kGridDoc)
           .c_str());
   m.def(
       "potential_urgency_reference",
-      [](py::object mp, const UniformBSpline& s, const UrgencyParams& p, py::object out, Origin origin, double res) {
+      [](py::object mp, const UniformBSpline& s, const UrgencyParams& p, py::object out,
+         Origin origin, double res) {
         GridArg a = grid_arg(mp, "potential_belief", false, origin, res);
         GridArg o = out_grid(out, "out", a.view);
-        if (overlaps(a, o) && !same_grid(a, o)) value_error("out", "must be potential_belief itself or not overlap it");
+        if (overlaps(a, o) && !same_grid(a, o))
+          value_error("out", "must be potential_belief itself or not overlap it");
         {
           py::gil_scoped_release release;
           potential_urgency_reference(a.view, s, p, o.view);
         }
         return o.a.array;
       },
-      py::arg("potential_belief"), py::arg("trajectory"), py::arg("params"), py::kw_only(), py::arg("out") = py::none(),
-      py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
+      py::arg("potential_belief"), py::arg("trajectory"), py::arg("params"), py::kw_only(),
+      py::arg("out") = py::none(), py::arg("origin") = Origin{0.0, 0.0},
+      py::arg("resolution") = 0.1,
       "The definition of the discretisation of U_p (scalar, double). Returns out.");
   m.def(
       "potential_urgency_adaptive",
-      [](py::object mp, const UniformBSpline& s, const UrgencyParams& p, const AdaptiveQuadratureOptions& opt,
-         py::object out, Origin origin, double res) {
+      [](py::object mp, const UniformBSpline& s, const UrgencyParams& p,
+         const AdaptiveQuadratureOptions& opt, py::object out, Origin origin, double res) {
         GridArg a = grid_arg(mp, "potential_belief", false, origin, res);
         GridArg o = out_grid(out, "out", a.view);
-        if (overlaps(a, o) && !same_grid(a, o)) value_error("out", "must be potential_belief itself or not overlap it");
+        if (overlaps(a, o) && !same_grid(a, o))
+          value_error("out", "must be potential_belief itself or not overlap it");
         {
           py::gil_scoped_release release;
           potential_urgency_adaptive(a.view, s, p, o.view, opt);
@@ -547,12 +652,14 @@ void bind_kernels(py::module_& m) {
       "U_p by SUNDIALS adaptive quadrature per cell (the accuracy reference; slow). Returns out.");
   m.def(
       "potential_urgency_integral_adaptive",
-      [](double x, double y, const UniformBSpline& s, const UrgencyParams& p, const AdaptiveQuadratureOptions& o) {
+      [](double x, double y, const UniformBSpline& s, const UrgencyParams& p,
+         const AdaptiveQuadratureOptions& o) {
         py::gil_scoped_release release;
         return potential_urgency_integral_adaptive(x, y, s, p, o);
       },
       py::arg("x"), py::arg("y"), py::arg("trajectory"), py::arg("params"),
-      py::arg("options") = AdaptiveQuadratureOptions{}, "The time integral of U1 at one point (without M_p).");
+      py::arg("options") = AdaptiveQuadratureOptions{},
+      "The time integral of U1 at one point (without M_p).");
 
   // --- urgency U_r ----------------------------------------------------------
   m.def(
@@ -570,12 +677,13 @@ void bind_kernels(py::module_& m) {
       },
       py::arg("trajectory"), py::arg("obstacle"), py::arg("params") = RecognizedUrgencyParams{},
       "(U4–U6) U_r^o of one obstacle by adaptive G7K15 in long double (the reference).");
-  py::class_<Guarded<RecognizedUrgency>>(m, "RecognizedUrgency",
-                                         "U_r with SUNDIALS ARKODE; holds the solver memory (reuse it).")
+  py::class_<Guarded<RecognizedUrgency>>(
+      m, "RecognizedUrgency", "U_r with SUNDIALS ARKODE; holds the solver memory (reuse it).")
       .def(py::init<>(), "Creates the solver memory (once).")
       .def(
           "evaluate",
-          [](Guarded<RecognizedUrgency>& r, const UniformBSpline& s, py::object obs, const RecognizedUrgencyParams& p) {
+          [](Guarded<RecognizedUrgency>& r, const UniformBSpline& s, py::object obs,
+             const RecognizedUrgencyParams& p) {
             const std::vector<RecognizedObstacle> o = obstacles_arg(obs, "obstacles");
             std::vector<double> out(o.size());
             {
@@ -585,7 +693,8 @@ void bind_kernels(py::module_& m) {
             }
             return to_array(out);
           },
-          py::arg("trajectory"), py::arg("obstacles"), py::arg("params") = RecognizedUrgencyParams{},
+          py::arg("trajectory"), py::arg("obstacles"),
+          py::arg("params") = RecognizedUrgencyParams{},
           "U_r of each obstacle (list of RecognizedObstacle or (n, 2..9) array) → float64 array.")
       .def_property_readonly(
           "last_stats",
@@ -604,8 +713,10 @@ void bind_kernels(py::module_& m) {
           "Integrator work of the last evaluate call.");
 
   // --- region sums ----------------------------------------------------------
-  m.def("disk_contour_points", &disk_contour_points, py::arg("params"), py::arg("resolution"), "N of (R2).");
-  m.def("disk_bands_per_row", &disk_bands_per_row, py::arg("params"), py::arg("resolution"), "m of (R1).");
+  m.def("disk_contour_points", &disk_contour_points, py::arg("params"), py::arg("resolution"),
+        "N of (R2).");
+  m.def("disk_bands_per_row", &disk_bands_per_row, py::arg("params"), py::arg("resolution"),
+        "m of (R1).");
   m.def(
       "disk_value_reference",
       [](py::object u, double cx, double cy, double radius, Origin origin, double res) {
@@ -625,22 +736,29 @@ void bind_kernels(py::module_& m) {
         return std::make_pair(g[0], g[1]);
       },
       py::arg("urgency"), py::arg("cx"), py::arg("cy"), py::arg("params"), py::kw_only(),
-      py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1, "(R2) in double: (gx, gy).");
-  py::class_<Guarded<DiskIntegrator>>(m, "DiskIntegrator",
-                                      "Disk sums (R1) and contour gradients (R2) over a copied field.")
+      py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
+      "(R2) in double: (gx, gy).");
+  py::class_<Guarded<DiskIntegrator>>(
+      m, "DiskIntegrator", "Disk sums (R1) and contour gradients (R2) over a copied field.")
       .def(py::init<>(), "An integrator without a field: call set_field() first.")
       .def(
           "set_field",
-          [](Guarded<DiskIntegrator>& d, py::object u, const DiskParams& p, Origin origin, double res) {
+          [](Guarded<DiskIntegrator>& d, py::object u, const DiskParams& p, Origin origin,
+             double res) {
             GridArg a = grid_arg(u, "urgency", false, origin, res);
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(d.mutex);
             d.value.set_field(a.view, p);
           },
-          py::arg("urgency"), py::arg("params") = DiskParams{}, py::kw_only(), py::arg("origin") = Origin{0.0, 0.0},
-          py::arg("resolution") = 0.1, "Copies the field (the array may change afterwards) and builds prefix sums.")
+          py::arg("urgency"), py::arg("params") = DiskParams{}, py::kw_only(),
+          py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
+          "Copies the field (the array may change afterwards) and builds prefix sums.")
       .def(
-          "has_field", [](Guarded<DiskIntegrator>& d) { const auto l = lock_released(d.mutex); return d.value.has_field(); },
+          "has_field",
+          [](Guarded<DiskIntegrator>& d) {
+            const auto l = lock_released(d.mutex);
+            return d.value.has_field();
+          },
           "Whether set_field() was called.")
       .def(
           "disk_value",
@@ -670,18 +788,22 @@ void bind_kernels(py::module_& m) {
             {
               py::gil_scoped_release release;
               std::lock_guard<std::mutex> lock(d.mutex);
-              d.value.evaluate(pts, std::span<double>(v, pts.size()), std::span<std::array<double, 2>>(g, pts.size()));
+              d.value.evaluate(pts, std::span<double>(v, pts.size()),
+                               std::span<std::array<double, 2>>(g, pts.size()));
             }
             return std::make_pair(values, grads);
           },
-          py::arg("centres"), "(R1) and (R2) at an (n, 2) array of centres → (values (n,), gradients (n, 2)).");
+          py::arg("centres"),
+          "(R1) and (R2) at an (n, 2) array of centres → (values (n,), gradients (n, 2)).");
 
   // --- sector yaw -----------------------------------------------------------
-  py::class_<Guarded<OcclusionScene>>(m, "OcclusionScene", "The static map as an Embree scene (sector_yaw).")
+  py::class_<Guarded<OcclusionScene>>(m, "OcclusionScene",
+                                      "The static map as an Embree scene (sector_yaw).")
       .def(py::init<>(), "An empty scene (Embree device created once); call update().")
       .def(
           "update",
-          [](Guarded<OcclusionScene>& s, py::object occ, float threshold, Origin origin, double res) {
+          [](Guarded<OcclusionScene>& s, py::object occ, float threshold, Origin origin,
+             double res) {
             GridArg a = grid_arg(occ, "occupancy", false, origin, res);
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(s.mutex);
@@ -689,10 +811,12 @@ void bind_kernels(py::module_& m) {
           },
           py::arg("occupancy"), py::arg("occupied_threshold") = 0.5f, py::kw_only(),
           py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
-          "Rebuilds the scene from an occupancy grid when the occupied set changed; returns whether it rebuilt.")
+          "Rebuilds the scene from an occupancy grid when the occupied set changed; returns "
+          "whether it rebuilt.")
       .def(
           "cast_rays",
-          [](Guarded<OcclusionScene>& s, double x, double y, py::object dx, py::object dy, double max_distance) {
+          [](Guarded<OcclusionScene>& s, double x, double y, py::object dx, py::object dy,
+             double max_distance) {
             const std::vector<double> a = f64_vector(dx, "dir_x"), b = f64_vector(dy, "dir_y");
             if (a.size() != b.size()) value_error("dir_y", "must have the size of dir_x");
             std::vector<double> out(a.size());
@@ -706,23 +830,37 @@ void bind_kernels(py::module_& m) {
           py::arg("x"), py::arg("y"), py::arg("dir_x"), py::arg("dir_y"), py::arg("max_distance"),
           "Distance to the first box face along each unit direction (capped at max_distance).")
       .def(
-          "rebuild_count", [](Guarded<OcclusionScene>& s) { const auto l = lock_released(s.mutex); return s.value.rebuild_count(); },
+          "rebuild_count",
+          [](Guarded<OcclusionScene>& s) {
+            const auto l = lock_released(s.mutex);
+            return s.value.rebuild_count();
+          },
           "BVH rebuilds so far.");
-  py::class_<Guarded<SectorYawResult>>(m, "SectorYawResult",
-                                       "Result and workspace of the sector kernels (reuse it across calls).")
+  py::class_<Guarded<SectorYawResult>>(
+      m, "SectorYawResult", "Result and workspace of the sector kernels (reuse it across calls).")
       .def(py::init<>(), "An empty result; the first sector_yaw call sizes it.")
-      .def("to_dict", [](Guarded<SectorYawResult>& r) { const auto l = lock_released(r.mutex); return sector_dict(r.value); },
-           "best_yaw, best_value, best_window, window_bins, bin_width, bins, visible_radius, curve, obstacle_visible.")
-      .def_property_readonly("best_yaw", [](Guarded<SectorYawResult>& r) { return r.value.best_yaw; }, "θ*, rad")
-      .def_property_readonly("best_value", [](Guarded<SectorYawResult>& r) { return r.value.best_value; },
-                             "the sector urgency at θ*");
+      .def(
+          "to_dict",
+          [](Guarded<SectorYawResult>& r) {
+            const auto l = lock_released(r.mutex);
+            return sector_dict(r.value);
+          },
+          "best_yaw, best_value, best_window, window_bins, bin_width, bins, visible_radius, curve, "
+          "obstacle_visible.")
+      .def_property_readonly(
+          "best_yaw", [](Guarded<SectorYawResult>& r) { return r.value.best_yaw; }, "θ*, rad")
+      .def_property_readonly(
+          "best_value", [](Guarded<SectorYawResult>& r) { return r.value.best_value; },
+          "the sector urgency at θ*");
   m.def(
       "sector_yaw",
       [](Guarded<OcclusionScene>& scene, py::object u, py::object obs, const CameraPose2D& cam,
          const SectorYawParams& p, py::object result, Origin origin, double res) {
         GridArg a = grid_arg(u, "urgency", false, origin, res);
         const std::vector<ObstacleUrgency> o = obstacle_urgency_arg(obs, "obstacles");
-        py::object r = result.is_none() ? py::cast(new Guarded<SectorYawResult>(), py::return_value_policy::take_ownership) : result;
+        py::object r = result.is_none() ? py::cast(new Guarded<SectorYawResult>(),
+                                                   py::return_value_policy::take_ownership)
+                                        : result;
         if (!py::isinstance<Guarded<SectorYawResult>>(r))
           type_error("result", "expected spot.SectorYawResult, got " + describe(r));
         auto& g = r.cast<Guarded<SectorYawResult>&>();
@@ -734,15 +872,17 @@ void bind_kernels(py::module_& m) {
         const auto lock = lock_released(g.mutex);
         return sector_dict(g.value);
       },
-      py::arg("scene"), py::arg("urgency"), py::arg("obstacles"), py::arg("camera"), py::arg("params"), py::kw_only(),
-      py::arg("result") = py::none(), py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
-      "(Y1–Y5) the fast sector search: θ* and the sector curve as a dict. obstacles: list of ObstacleUrgency or an "
+      py::arg("scene"), py::arg("urgency"), py::arg("obstacles"), py::arg("camera"),
+      py::arg("params"), py::kw_only(), py::arg("result") = py::none(),
+      py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
+      "(Y1–Y5) the fast sector search: θ* and the sector curve as a dict. obstacles: list of "
+      "ObstacleUrgency or an "
       "(n, 3) array (may be empty: []). Pass result= to reuse buffers.");
   for (const bool fan : {false, true}) {
     m.def(
         fan ? "sector_yaw_fan_reference" : "sector_yaw_reference",
-        [fan](py::object occ, float threshold, py::object u, py::object obs, const CameraPose2D& cam,
-              const SectorYawParams& p, Origin origin, double res) {
+        [fan](py::object occ, float threshold, py::object u, py::object obs,
+              const CameraPose2D& cam, const SectorYawParams& p, Origin origin, double res) {
           GridArg a = grid_arg(occ, "occupancy", false, origin, res);
           GridArg b = grid_arg(u, "urgency", false, origin, res);
           require_same_shape(a, "occupancy", b, "urgency");
@@ -757,9 +897,9 @@ void bind_kernels(py::module_& m) {
           }
           return sector_dict(r);
         },
-        py::arg("occupancy"), py::arg("occupied_threshold"), py::arg("urgency"), py::arg("obstacles"),
-        py::arg("camera"), py::arg("params"), py::kw_only(), py::arg("origin") = Origin{0.0, 0.0},
-        py::arg("resolution") = 0.1,
+        py::arg("occupancy"), py::arg("occupied_threshold"), py::arg("urgency"),
+        py::arg("obstacles"), py::arg("camera"), py::arg("params"), py::kw_only(),
+        py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
         fan ? "Reference with the fast path's one-ray-per-bin visibility (double, brute force)."
             : "Reference with per-cell line of sight by grid ray marching (the SPEC definition).");
   }
@@ -776,22 +916,30 @@ void bind_kernels(py::module_& m) {
     DtRef ref;
     const char* doc;
   } dts[] = {
-      {"distance_transform", &distance_transform, nullptr, "(D1) exact Euclidean distance (m) to the nearest occupied cell (>= 0.5), capped at 1e4."},
-      {"signed_distance_transform", &signed_distance_transform, nullptr, "(D2) signed distance (m): negative inside obstacles."},
+      {"distance_transform", &distance_transform, nullptr,
+       "(D1) exact Euclidean distance (m) to the nearest occupied cell (>= 0.5), capped at 1e4."},
+      {"signed_distance_transform", &signed_distance_transform, nullptr,
+       "(D2) signed distance (m): negative inside obstacles."},
       {"distance_transform_reference", nullptr, &distance_transform_reference, "(D1) reference."},
-      {"signed_distance_transform_reference", nullptr, &signed_distance_transform_reference, "(D2) reference."},
+      {"signed_distance_transform_reference", nullptr, &signed_distance_transform_reference,
+       "(D2) reference."},
   };
   for (const auto& d : dts) {
     m.def(
         d.name,
-        [fast = d.fast, ref = d.ref](py::object occ, py::object out, py::object workspace, Origin origin, double res) {
+        [fast = d.fast, ref = d.ref](py::object occ, py::object out, py::object workspace,
+                                     Origin origin, double res) {
           GridArg a = grid_arg(occ, "occupied", false, origin, res);
           GridArg o = out_grid(out, "out", a.view);
           if (overlaps(a, o)) value_error("out", "must not overlap the input array");
           if (fast) {
-            py::object ws = workspace.is_none() ? py::cast(new Guarded<DistanceTransformWorkspace>(), py::return_value_policy::take_ownership) : workspace;
+            py::object ws = workspace.is_none()
+                                ? py::cast(new Guarded<DistanceTransformWorkspace>(),
+                                           py::return_value_policy::take_ownership)
+                                : workspace;
             if (!py::isinstance<Guarded<DistanceTransformWorkspace>>(ws))
-              type_error("workspace", "expected spot.DistanceTransformWorkspace, got " + describe(ws));
+              type_error("workspace",
+                         "expected spot.DistanceTransformWorkspace, got " + describe(ws));
             auto& w = ws.cast<Guarded<DistanceTransformWorkspace>&>();
             py::gil_scoped_release release;
             std::lock_guard<std::mutex> lock(w.mutex);
@@ -802,11 +950,13 @@ void bind_kernels(py::module_& m) {
           }
           return o.a.array;
         },
-        py::arg("occupied"), py::kw_only(), py::arg("out") = py::none(), py::arg("workspace") = py::none(),
-        py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
+        py::arg("occupied"), py::kw_only(), py::arg("out") = py::none(),
+        py::arg("workspace") = py::none(), py::arg("origin") = Origin{0.0, 0.0},
+        py::arg("resolution") = 0.1,
         (std::string(d.doc) + " Returns out (new if not given)." + kGridDoc).c_str());
   }
-  py::class_<Guarded<DistanceField>>(m, "DistanceField", "A distance field with bilinear queries (D3).")
+  py::class_<Guarded<DistanceField>>(m, "DistanceField",
+                                     "A distance field with bilinear queries (D3).")
       .def(py::init<>(), "An empty field: call compute() first.")
       .def(
           "compute",
@@ -816,8 +966,9 @@ void bind_kernels(py::module_& m) {
             std::lock_guard<std::mutex> lock(f.mutex);
             f.value.compute(a.view, is_signed);
           },
-          py::arg("occupied"), py::arg("signed_distance") = true, py::kw_only(), py::arg("origin") = Origin{0.0, 0.0},
-          py::arg("resolution") = 0.1, "Recomputes the field from an occupancy grid (>= 0.5 occupied).")
+          py::arg("occupied"), py::arg("signed_distance") = true, py::kw_only(),
+          py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
+          "Recomputes the field from an occupancy grid (>= 0.5 occupied).")
       .def(
           "distance",
           [](Guarded<DistanceField>& f, double x, double y) {
@@ -841,14 +992,15 @@ void bind_kernels(py::module_& m) {
             return copy_grid(f.value.view());
           },
           "Copy of the cell-centre distances, (ny, nx) float32.")
-      .def_property_readonly("geometry", [](Guarded<DistanceField>& f) { return f.value.geometry(); },
-                             "GridGeometry of the last compute().");
+      .def_property_readonly(
+          "geometry", [](Guarded<DistanceField>& f) { return f.value.geometry(); },
+          "GridGeometry of the last compute().");
 
   // --- binding overhead probe (python/bench_bindings.py) ---------------------
   m.def(
       "_time_clear_visible_cpp",
-      [](py::object grid, const CameraPose2D& cam, const FovParams& fov, py::object ranges, int repeats, Origin origin,
-         double res) {
+      [](py::object grid, const CameraPose2D& cam, const FovParams& fov, py::object ranges,
+         int repeats, Origin origin, double res) {
         GridArg g = grid_arg(grid, "grid", true, origin, res);
         F32Array r = f32_array(ranges, "ranges", 1, false);
         py::gil_scoped_release release;
@@ -857,9 +1009,10 @@ void bind_kernels(py::module_& m) {
         const auto t1 = std::chrono::steady_clock::now();
         return std::chrono::duration<double>(t1 - t0).count() / std::max(1, repeats);
       },
-      py::arg("grid"), py::arg("camera"), py::arg("fov"), py::arg("ranges"), py::arg("repeats"), py::kw_only(),
-      py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
-      "Benchmark helper: mean seconds of clear_visible called `repeats` times from C++ (no Python in the loop).");
+      py::arg("grid"), py::arg("camera"), py::arg("fov"), py::arg("ranges"), py::arg("repeats"),
+      py::kw_only(), py::arg("origin") = Origin{0.0, 0.0}, py::arg("resolution") = 0.1,
+      "Benchmark helper: mean seconds of clear_visible called `repeats` times from C++ (no Python "
+      "in the loop).");
 }
 
 }  // namespace spot::py_bind

@@ -302,11 +302,13 @@ void bind_planner(py::module_& m) {
             std::vector<PyFrame> copies;
             if (!frames_obj.is_none()) {
               if (!py::isinstance<py::sequence>(frames_obj) || py::isinstance<py::str>(frames_obj))
-                type_error("frames", "expected a list of spot.SensorFrame, got " + describe(frames_obj));
+                type_error("frames",
+                           "expected a list of spot.SensorFrame, got " + describe(frames_obj));
               // py::object, not py::handle: an item of a sequence such as a
               // numpy array is a new object, freed with the accessor.
               for (const py::object h : py::reinterpret_borrow<py::sequence>(frames_obj)) {
-                if (!py::isinstance<PyFrame>(h)) type_error("frames", "expected spot.SensorFrame items, got " + describe(h));
+                if (!py::isinstance<PyFrame>(h))
+                  type_error("frames", "expected spot.SensorFrame items, got " + describe(h));
                 copies.push_back(h.cast<PyFrame>());
               }
             }

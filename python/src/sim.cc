@@ -33,7 +33,8 @@ using sim::Scenario;
 Scenario scenario_arg(const py::handle& obj, const std::string& name) {
   if (py::isinstance<py::str>(obj)) return sim::resolve_scenario(obj.cast<std::string>());
   if (py::isinstance<Scenario>(obj)) return obj.cast<Scenario>();
-  type_error(name, "expected a spot.sim.Scenario or a scenario file / builtin name, got " + describe(obj));
+  type_error(
+      name, "expected a spot.sim.Scenario or a scenario file / builtin name, got " + describe(obj));
 }
 
 // The "metrics" object of `spot run`'s JSON (tools/cli/eval.cc log_json), key
@@ -103,7 +104,8 @@ std::vector<sim::Method> methods_arg(const py::handle& obj) {
     std::size_t start = 0;
     while (start <= s.size()) {
       const std::size_t comma = s.find(',', start);
-      const std::string n = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      const std::string n =
+          s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
       if (!n.empty()) names.push_back(n);
       if (comma == std::string::npos) break;
       start = comma + 1;
@@ -149,7 +151,8 @@ struct Snapshot {
 
 py::dict layer_dict(const Layer& l) {
   py::dict d;
-  py::array_t<float> a({static_cast<py::ssize_t>(l.geometry.ny), static_cast<py::ssize_t>(l.geometry.nx)});
+  py::array_t<float> a(
+      {static_cast<py::ssize_t>(l.geometry.ny), static_cast<py::ssize_t>(l.geometry.nx)});
   std::copy(l.data.begin(), l.data.end(), a.mutable_data());
   d["array"] = a;
   d["origin"] = std::make_pair(l.geometry.origin_x, l.geometry.origin_y);
@@ -166,8 +169,9 @@ py::dict snapshot_dict(const Snapshot& s) {
   d["camera_yaw_target"] = s.yaw_target;
   d["sector_value"] = s.sector_value;
   d["status"] = s.status;
-  d["trajectory"] = s.control_points.size() >= 4 ? py::cast(UniformBSpline(s.control_points, s.knot_span))
-                                                 : py::object(py::none());
+  d["trajectory"] = s.control_points.size() >= 4
+                        ? py::cast(UniformBSpline(s.control_points, s.knot_span))
+                        : py::object(py::none());
   d["trajectory_start"] = s.trajectory_start;
   py::dict layers;
   layers["potential_belief"] = layer_dict(s.potential_belief);
@@ -209,22 +213,31 @@ py::dict snapshot_dict(const Snapshot& s) {
 void bind_sim(py::module_& m) {
   Params<sim::SimConfig>(m, "SimConfig", "Simulator settings of a trial (tools/sim/trial.hpp).")
       .rw("d_f", &sim::SimConfig::d_f, "m, metrics' encounter distance")
-      .rw("frame_rate", &sim::SimConfig::frame_rate, "Hz").rw("substeps", &sim::SimConfig::substeps, "")
-      .rw("image_width", &sim::SimConfig::image_width, "").rw("image_height", &sim::SimConfig::image_height, "")
-      .rw("uav_radius", &sim::SimConfig::uav_radius, "m").rw("detection_noise", &sim::SimConfig::detection_noise, "m")
-      .rw("min_hits", &sim::SimConfig::min_hits, "").rw("tracking_kp", &sim::SimConfig::tracking_kp, "")
-      .rw("tracking_kd", &sim::SimConfig::tracking_kd, "").rw("accel_limit", &sim::SimConfig::accel_limit, "m/s²")
-      .rw("speed_limit", &sim::SimConfig::speed_limit, "m/s").rw("servo_rate", &sim::SimConfig::servo_rate, "rad/s")
+      .rw("frame_rate", &sim::SimConfig::frame_rate, "Hz")
+      .rw("substeps", &sim::SimConfig::substeps, "")
+      .rw("image_width", &sim::SimConfig::image_width, "")
+      .rw("image_height", &sim::SimConfig::image_height, "")
+      .rw("uav_radius", &sim::SimConfig::uav_radius, "m")
+      .rw("detection_noise", &sim::SimConfig::detection_noise, "m")
+      .rw("min_hits", &sim::SimConfig::min_hits, "")
+      .rw("tracking_kp", &sim::SimConfig::tracking_kp, "")
+      .rw("tracking_kd", &sim::SimConfig::tracking_kd, "")
+      .rw("accel_limit", &sim::SimConfig::accel_limit, "m/s²")
+      .rw("speed_limit", &sim::SimConfig::speed_limit, "m/s")
+      .rw("servo_rate", &sim::SimConfig::servo_rate, "rad/s")
       .rw("planner_threads", &sim::SimConfig::planner_threads, "")
       .rw("window_size", &sim::SimConfig::window_size, "m")
       .rw("optimizer_time_budget_s", &sim::SimConfig::optimizer_time_budget_s, "s")
       .rw("recognized_weight", &sim::SimConfig::recognized_weight, "NaN = the method's default")
-      .rw("camera_range", &sim::SimConfig::camera_range, "m, the camera's range for every method (spot eval --range)")
-      .rw("opportunity_bound", &sim::SimConfig::opportunity_bound, "compute the 360° opportunity bound")
+      .rw("camera_range", &sim::SimConfig::camera_range,
+          "m, the camera's range for every method (spot eval --range)")
+      .rw("opportunity_bound", &sim::SimConfig::opportunity_bound,
+          "compute the 360° opportunity bound")
       .def("validate", &sim::SimConfig::validate, "Raises spot.InvalidArgument naming a bad field.")
       .done();
 
-  py::class_<Scenario>(m, "Scenario", "A scenario (tools/sim/scenario.hpp): static map, pedestrians, start, goal.")
+  py::class_<Scenario>(m, "Scenario",
+                       "A scenario (tools/sim/scenario.hpp): static map, pedestrians, start, goal.")
       .def_readonly("name", &Scenario::name)
       .def_readonly("source", &Scenario::source)
       .def_readonly("bounds", &Scenario::bounds, "(xmin, ymin, xmax, ymax), m")
@@ -278,14 +291,19 @@ void bind_sim(py::module_& m) {
             return out;
           },
           "The pedestrians: list of dicts radius, height, speed, mode, path ((n, 2)), start_delay.")
-      .def("__repr__", [](const Scenario& s) { return "<spot.sim.Scenario '" + s.name + "' from " + s.source + ">"; });
+      .def("__repr__", [](const Scenario& s) {
+        return "<spot.sim.Scenario '" + s.name + "' from " + s.source + ">";
+      });
 
-  m.def("builtin_scenario_names", &sim::builtin_scenario_names, "Names of the shipped scenarios (paper table order).");
-  m.def("builtin_scenario_yaml", &sim::builtin_scenario_yaml, py::arg("name"), "YAML text of a shipped scenario.");
+  m.def("builtin_scenario_names", &sim::builtin_scenario_names,
+        "Names of the shipped scenarios (paper table order).");
+  m.def("builtin_scenario_yaml", &sim::builtin_scenario_yaml, py::arg("name"),
+        "YAML text of a shipped scenario.");
   m.def(
       "load_scenario", [](const std::string& s, double r) { return sim::resolve_scenario(s, r); },
       py::arg("file_or_name"), py::arg("uav_radius") = 0.25,
-      "A scenario from a YAML file or a builtin name (street, corner, museum, forest). Raises spot.InvalidArgument "
+      "A scenario from a YAML file or a builtin name (street, corner, museum, forest). Raises "
+      "spot.InvalidArgument "
       "for unknown names or bad files.");
   m.def("parse_scenario", &sim::parse_scenario, py::arg("yaml_text"), py::arg("source") = "python",
         py::arg("uav_radius") = 0.25, "A scenario from YAML text (SPEC §4.1 format).");
@@ -297,7 +315,8 @@ void bind_sim(py::module_& m) {
       },
       py::arg("family"), py::arg("world_index"), py::arg("world_seed") = 1,
       "World `world_index` of a generated family (street, corridors, corner, forest), exactly as "
-      "`spot eval --family F --world-seed S` flies it (tools/sim/family.hpp). Raises spot.InvalidArgument "
+      "`spot eval --family F --world-seed S` flies it (tools/sim/family.hpp). Raises "
+      "spot.InvalidArgument "
       "for an unknown family or a bad index.");
   m.def("scenario_to_yaml", &sim::scenario_to_yaml, py::arg("scenario"),
         "The scenario as YAML (SPEC §4.1); parse_scenario reads it back exactly.");
@@ -305,8 +324,8 @@ void bind_sim(py::module_& m) {
 
   m.def(
       "run_trial",
-      [](py::object scenario, const std::string& method, std::uint64_t seed, const sim::SimConfig& cfg,
-         py::object snapshot_times) {
+      [](py::object scenario, const std::string& method, std::uint64_t seed,
+         const sim::SimConfig& cfg, py::object snapshot_times) {
         const Scenario sc = scenario_arg(scenario, "scenario");
         const sim::Method mt = sim::parse_method(method, "method");
         cfg.validate();
@@ -352,7 +371,8 @@ void bind_sim(py::module_& m) {
         sim::TrialMetrics metrics;
         {
           py::gil_scoped_release release;
-          log = times.empty() ? sim::run_trial(sc, mt, seed, cfg) : sim::run_trial(sc, mt, seed, cfg, on_replan);
+          log = times.empty() ? sim::run_trial(sc, mt, seed, cfg)
+                              : sim::run_trial(sc, mt, seed, cfg, on_replan);
           metrics = sim::compute_metrics(log, cfg.d_f);
         }
         py::dict d = trial_dict(log, metrics);
@@ -363,30 +383,38 @@ void bind_sim(py::module_& m) {
         }
         return d;
       },
-      py::arg("scenario"), py::arg("method") = "spot", py::arg("seed") = 1, py::arg("config") = sim::SimConfig{},
-      py::kw_only(), py::arg("snapshots") = py::none(),
-      "One closed-loop trial, as `spot run`. Returns a dict: scenario, method, seed, outcome, end_time, "
-      "collision_with, uav_radius, goal, metrics (the keys of `spot run`'s JSON metrics, None for non-finite, plus "
-      "outcome) and log (time, position (n, 3), velocity (n, 3), camera_yaw, planner_time, obstacles: list of "
+      py::arg("scenario"), py::arg("method") = "spot", py::arg("seed") = 1,
+      py::arg("config") = sim::SimConfig{}, py::kw_only(), py::arg("snapshots") = py::none(),
+      "One closed-loop trial, as `spot run`. Returns a dict: scenario, method, seed, outcome, "
+      "end_time, "
+      "collision_with, uav_radius, goal, metrics (the keys of `spot run`'s JSON metrics, None for "
+      "non-finite, plus "
+      "outcome) and log (time, position (n, 3), velocity (n, 3), camera_yaw, planner_time, "
+      "obstacles: list of "
       "{radius, position (n, 2), detected (n,) bool}). "
       "snapshots=[t, ...]: also the planner's state at the first replan at or after each time, as "
-      "result['snapshots']: list of dicts time, position, velocity, camera_yaw, camera_yaw_target, sector_value, "
-      "status, trajectory (UniformBSpline from trajectory_start), layers (potential_belief, recognized_belief, "
-      "potential_urgency, inflated_occupancy: {array, origin, resolution}), sector (bins, visible_radius, curve, "
+      "result['snapshots']: list of dicts time, position, velocity, camera_yaw, camera_yaw_target, "
+      "sector_value, "
+      "status, trajectory (UniformBSpline from trajectory_start), layers (potential_belief, "
+      "recognized_belief, "
+      "potential_urgency, inflated_occupancy: {array, origin, resolution}), sector (bins, "
+      "visible_radius, curve, "
       "bin_width, window_bins), guide_path, pedestrians (true positions), tracks ((n, 9)).");
 
   m.def(
       "_evaluate_json",
-      [](py::object scenarios, py::object methods, int trials, std::uint64_t seed, int jobs, double d_f,
-         double recognized_weight, const sim::SimConfig& cfg) {
+      [](py::object scenarios, py::object methods, int trials, std::uint64_t seed, int jobs,
+         double d_f, double recognized_weight, const sim::SimConfig& cfg) {
         sim::EvalOptions o;
         if (scenarios.is_none()) {
-          for (const std::string& n : sim::builtin_scenario_names()) o.scenarios.push_back(sim::builtin_scenario(n));
+          for (const std::string& n : sim::builtin_scenario_names())
+            o.scenarios.push_back(sim::builtin_scenario(n));
         } else if (py::isinstance<py::str>(scenarios) || py::isinstance<Scenario>(scenarios)) {
           o.scenarios.push_back(scenario_arg(scenarios, "scenarios"));
         } else {
           int k = 0;
-          for (const py::handle s : scenarios) o.scenarios.push_back(scenario_arg(s, "scenarios[" + std::to_string(k++) + "]"));
+          for (const py::handle s : scenarios)
+            o.scenarios.push_back(scenario_arg(s, "scenarios[" + std::to_string(k++) + "]"));
         }
         o.methods = methods_arg(methods);
         o.trials = trials;
@@ -402,18 +430,21 @@ void bind_sim(py::module_& m) {
           const sim::EvalRun run = sim::evaluate(o);
           // The config block of `spot eval` (tools/cli/eval.cc run_eval).
           const tools::BuildInfo& b = tools::build_info();
-          const sim::Results results = sim::summarize_run(
-              o, run,
-              {{"shard", "0/1"},
-               {"build",
-                {{"commit", b.commit}, {"dirty", b.dirty}, {"compiler", b.compiler}, {"build_type", b.build_type}}}});
+          const sim::Results results = sim::summarize_run(o, run,
+                                                          {{"shard", "0/1"},
+                                                           {"build",
+                                                            {{"commit", b.commit},
+                                                             {"dirty", b.dirty},
+                                                             {"compiler", b.compiler},
+                                                             {"build_type", b.build_type}}}});
           text = sim::to_json(results).dump();
         }
         return text;
       },
-      py::arg("scenarios"), py::arg("methods"), py::arg("trials"), py::arg("seed"), py::arg("jobs"), py::arg("d_f"),
-      py::arg("recognized_weight"), py::arg("config"),
-      "Runs spot::sim::evaluate and returns to_json(summarize(...)).dump(): use spot.sim.evaluate().");
+      py::arg("scenarios"), py::arg("methods"), py::arg("trials"), py::arg("seed"), py::arg("jobs"),
+      py::arg("d_f"), py::arg("recognized_weight"), py::arg("config"),
+      "Runs spot::sim::evaluate and returns to_json(summarize(...)).dump(): use "
+      "spot.sim.evaluate().");
 }
 
 }  // namespace spot::py_bind

@@ -20,7 +20,6 @@
 #include "tests/common/allocation_counter.hpp"
 #include "tests/common/targets.hpp"
 
-
 namespace spot {
 namespace {
 
@@ -94,8 +93,8 @@ TEST(DiffuseReference, EqualsBruteForce2DConvolution) {
 }
 
 TEST(Diffuse, MatchesReferenceOnEveryTargetAndSize) {
-  const int sizes[][2] = {{0, 0}, {0, 5}, {1, 1}, {1, 7}, {7, 1}, {15, 3}, {16, 16},
-                          {17, 17}, {33, 5}, {255, 4}, {257, 19}, {300, 41}};
+  const int sizes[][2] = {{0, 0},   {0, 5},   {1, 1},  {1, 7},   {7, 1},    {15, 3},
+                          {16, 16}, {17, 17}, {33, 5}, {255, 4}, {257, 19}, {300, 41}};
   const double sigmas[] = {0.0, 0.3, 1.0, 4.47, 9.5};
   test::for_each_target([&](const std::string&) {
     unsigned seed = 7;
@@ -229,7 +228,8 @@ TEST(Diffuse, CommutesWithGridFlips) {
         flipped_x(60 - i, j) = in(i, j);
         flipped_y(i, 44 - j) = in(i, j);
       }
-    const Grid a = fast(in, 3.3, 0.2f), bx = fast(flipped_x, 3.3, 0.2f), by = fast(flipped_y, 3.3, 0.2f);
+    const Grid a = fast(in, 3.3, 0.2f), bx = fast(flipped_x, 3.3, 0.2f),
+               by = fast(flipped_y, 3.3, 0.2f);
     for (int j = 0; j < 45; ++j)
       for (int i = 0; i < 61; ++i) {
         ASSERT_NEAR(bx(60 - i, j), a(i, j), 1e-6);
@@ -323,7 +323,8 @@ TEST(Diffuse, OneObjectAcrossTeamSizes) {
     Grid out = in;
     test::with_threads(threads, [&] { diffusion.apply(out.view(), 4.47, 0.2f); });
     for (int j = 0; j < 200; ++j)
-      for (int i = 0; i < 400; ++i) ASSERT_EQ(out(i, j), expected(i, j)) << threads << ": " << i << "," << j;
+      for (int i = 0; i < 400; ++i)
+        ASSERT_EQ(out(i, j), expected(i, j)) << threads << ": " << i << "," << j;
   }
 }
 
@@ -394,10 +395,14 @@ TEST(Diffuse, StructuredFieldsOnEveryShapeAndSplit) {
   for (const auto& [nx, ny] : shapes) {
     const int bx = std::max(1, nx / 3), by = std::max(1, ny / 3);
     const std::pair<const char*, Grid> fields[] = {
-        {"block at the bottom", make(nx, ny, [&](int i, int j) { return j < by && i >= bx && i < 2 * bx; })},
-        {"block at the top", make(nx, ny, [&](int i, int j) { return j >= ny - by && i >= bx && i < 2 * bx; })},
-        {"block at the left", make(nx, ny, [&](int i, int j) { return i < bx && j >= by && j < 2 * by; })},
-        {"block at the right", make(nx, ny, [&](int i, int j) { return i >= nx - bx && j >= by && j < 2 * by; })},
+        {"block at the bottom",
+         make(nx, ny, [&](int i, int j) { return j < by && i >= bx && i < 2 * bx; })},
+        {"block at the top",
+         make(nx, ny, [&](int i, int j) { return j >= ny - by && i >= bx && i < 2 * bx; })},
+        {"block at the left",
+         make(nx, ny, [&](int i, int j) { return i < bx && j >= by && j < 2 * by; })},
+        {"block at the right",
+         make(nx, ny, [&](int i, int j) { return i >= nx - bx && j >= by && j < 2 * by; })},
         {"checkerboard", make(nx, ny, [](int i, int j) { return (i + j) % 2 == 0; })},
         {"single hot cell", make(nx, ny, [&](int i, int j) { return i == nx - 1 && j == ny / 2; })},
         {"single cold cell", make(nx, ny, [&](int i, int j) { return !(i == 0 && j == ny - 1); })},
@@ -460,12 +465,14 @@ TEST(Diffuse, BadInputsNameTheField) {
             std::string::npos);
   BeliefParams params;
   params.sigma_v = -2.0;
-  EXPECT_NE(message([&] { predict_potential_belief(field.view(), params, 0.1, diffusion); })
-                .find("BeliefParams.sigma_v"),
+  EXPECT_NE(message([&] {
+              predict_potential_belief(field.view(), params, 0.1, diffusion);
+            }).find("BeliefParams.sigma_v"),
             std::string::npos);
   params = BeliefParams{};
-  EXPECT_NE(message([&] { predict_potential_belief(field.view(), params, -0.1, diffusion); })
-                .find("elapsed_s"),
+  EXPECT_NE(message([&] {
+              predict_potential_belief(field.view(), params, -0.1, diffusion);
+            }).find("elapsed_s"),
             std::string::npos);
 }
 

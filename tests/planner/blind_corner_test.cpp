@@ -37,9 +37,9 @@ constexpr double kCornerX = 6.0, kCornerY = 1.5;  // inner corner of the walls
 tools::BoxWorld corner_world(bool solid) {
   tools::BoxWorld w;
   if (solid) {
-    w.boxes = {{-6, -6, 16, -1.5},   // outer block, first leg
-               {-6, 1.5, 6.0, 16},   // inner block
-               {9.0, -6, 16, 16}};   // outer block, second leg
+    w.boxes = {{-6, -6, 16, -1.5},  // outer block, first leg
+               {-6, 1.5, 6.0, 16},  // inner block
+               {9.0, -6, 16, 16}};  // outer block, second leg
   } else {
     w.boxes = {{-6, -2.0, 9.5, -1.5},  // outer wall, first leg
                {-6, 1.5, 6.0, 2.0},    // inner wall, first leg
@@ -173,4 +173,3 @@ INSTANTIATE_TEST_SUITE_P(Walls, BlindCorner, ::testing::Bool(),
 
 }  // namespace
 }  // namespace spot
-

@@ -469,7 +469,8 @@ TEST(GuidePath, PlanReusingNeverStartsByTurningBack) {
   Grid grid = make_grid(100, 60);
   GuidePlanner planner;
   const PathPoint goal = centre(grid, 90, 40);
-  std::vector<PathPoint> path = {centre(grid, 20, 10), centre(grid, 19, 11), centre(grid, 45, 14), goal};
+  std::vector<PathPoint> path = {centre(grid, 20, 10), centre(grid, 19, 11), centre(grid, 45, 14),
+                                 goal};
   const double before = path_length(path);
   // Past the first vertex, a little beside the second segment.
   const PathPoint uav{path[0][0] + 0.2, path[0][1] - 0.1};

@@ -78,7 +78,8 @@ void expect_gradient_matches(const TrajectoryOptimizer& opt, std::vector<Eigen::
       const double fm = opt.evaluate(q, ctx, {});
       q[i][k] = saved;
       const double fd = (i < 3 || i >= n - 3) ? 0.0 : (fp - fm) / (2 * h);
-      EXPECT_NEAR(grad[i][k], fd, abs_tol + rel_tol * std::abs(fd)) << "point " << i << " axis " << k;
+      EXPECT_NEAR(grad[i][k], fd, abs_tol + rel_tol * std::abs(fd))
+          << "point " << i << " axis " << k;
     }
   }
 }
@@ -186,7 +187,8 @@ TEST(Optimizer, LatticeUrgencyGradientIsExactAndSolvesAlike) {
   EXPECT_GT(lattice.nodes_computed(), 0);
   EXPECT_NEAR(a.final.total, b.final.total, 1e-3 * std::abs(b.final.total));  // measured 1e-5
   double worst = 0.0;
-  for (std::size_t i = 0; i < q_exact.size(); ++i) worst = std::max(worst, (q_lattice[i] - q_exact[i]).norm());
+  for (std::size_t i = 0; i < q_exact.size(); ++i)
+    worst = std::max(worst, (q_lattice[i] - q_exact[i]).norm());
   EXPECT_LT(worst, 0.005);  // m (measured 3e-5)
 }
 
@@ -215,9 +217,9 @@ TEST(Optimizer, FitFollowsTheGuidePath) {
     EXPECT_LT(d, 0.35) << "t=" << t;
     EXPECT_NEAR(x.z(), 1.2, 1e-12);
   }
-  EXPECT_THROW(fit_control_points(path, {0, 0, 1.2}, {0, 0, 0}, {0, 0, 0}, 0.24,
-                                  std::span(q.data(), 5)),
-               InvalidArgument);
+  EXPECT_THROW(
+      fit_control_points(path, {0, 0, 1.2}, {0, 0, 0}, {0, 0, 0}, 0.24, std::span(q.data(), 5)),
+      InvalidArgument);
 }
 
 // Dense check over a spline: min distance to the static map, max |v|, |a|.
@@ -262,10 +264,10 @@ TEST(Optimizer, ConvergesInAStraightCorridor) {
 TEST(Optimizer, ConvergesAroundACorner) {
   const GridGeometry g = window(200, 0.1, -2.0, -2.0);
   // L-shaped corridor: along +x at y ∈ [−1.5, 1.5], turning left at x ∈ [6, 9].
-  const Grid occ = boxes(g, {{-2, -2, 9.5, -1.5},   // outer wall, first leg
-                             {-2, 1.5, 6.0, 2.0},   // inner wall, first leg
-                             {9.0, -2, 9.5, 18},    // outer wall, second leg
-                             {5.5, 1.5, 6.0, 18}}); // inner wall, second leg
+  const Grid occ = boxes(g, {{-2, -2, 9.5, -1.5},    // outer wall, first leg
+                             {-2, 1.5, 6.0, 2.0},    // inner wall, first leg
+                             {9.0, -2, 9.5, 18},     // outer wall, second leg
+                             {5.5, 1.5, 6.0, 18}});  // inner wall, second leg
   DistanceField dist(200, 200);
   dist.compute(occ.view(), true);
   const std::vector<std::array<double, 2>> guide = {{0, 0}, {7.5, 0}, {7.5, 6}};

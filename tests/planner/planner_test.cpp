@@ -27,7 +27,7 @@ tools::BoxWorld corner_world() {
 
 PlannerParams test_params() {
   PlannerParams p;
-  p.window_size = 24.0;  // smaller window: faster tests, same behaviour here
+  p.window_size = 24.0;              // smaller window: faster tests, same behaviour here
   p.optimizer.time_budget_s = 10.0;  // never binding: results must not depend on the clock
   p.replan_budget = 100.0;
   return p;
@@ -73,7 +73,9 @@ TEST(Planner, SameFlightWithAPedestrianInsideACallersParallelRegion) {
   cfg.start = {0, 0, 1.2};
   cfg.goal = {4.5, 0, 1.2};
   cfg.duration = 2.5;
-  cfg.animate = [](double t, const Eigen::Vector3d&, tools::BoxWorld& w) { w.dynamics[0].x = 4.0 - 0.8 * t; };
+  cfg.animate = [](double t, const Eigen::Vector3d&, tools::BoxWorld& w) {
+    w.dynamics[0].x = 4.0 - 0.8 * t;
+  };
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
   const tools::FlightResult one = tools::fly(world, test_params(), cfg);
@@ -101,7 +103,8 @@ struct FixedView {
   SensorFrame frame;
   FixedView(const PlannerParams& params, const Eigen::Vector3d& start) {
     const DepthIntrinsics in = tools::intrinsics_for_hfov(params.fov.hfov_deg, 160, 90);
-    corner_world().render({start.x(), start.y(), start.z(), 0.0}, in, params.fov.range_max, buffers);
+    corner_world().render({start.x(), start.y(), start.z(), 0.0}, in, params.fov.range_max,
+                          buffers);
     frame.camera = {start.x(), start.y(), start.z(), 0.0};
     frame.depth = buffers.depth.data();
     frame.depth_stride = 160;
@@ -199,7 +202,8 @@ TEST(Planner, DistanceFieldCoversTheDistanceWindowAroundTheUAV) {
     const int expected = side < params.window_size ? 160 : params.window_cells();
     EXPECT_EQ(g.nx, expected);
     EXPECT_EQ(g.ny, expected);
-    const double cx = g.origin_x + 0.5 * g.nx * g.resolution, cy = g.origin_y + 0.5 * g.ny * g.resolution;
+    const double cx = g.origin_x + 0.5 * g.nx * g.resolution,
+                 cy = g.origin_y + 0.5 * g.ny * g.resolution;
     if (side < params.window_size) {
       EXPECT_NEAR(cx, start.x(), g.resolution);
       EXPECT_NEAR(cy, start.y(), g.resolution);
@@ -217,7 +221,8 @@ TEST(Planner, DistanceFieldCoversTheDistanceWindowAroundTheUAV) {
     Planner planner(params, {0, 0, 1});
     ADD_FAILURE() << "distance_window = horizon_m accepted";
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("PlannerParams.distance_window"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("PlannerParams.distance_window"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -232,7 +237,8 @@ TEST(Planner, BadInputIsRejected) {
       Planner planner(params, {0, 0, 1});
       ADD_FAILURE() << "replan_budget " << budget << " accepted";
     } catch (const InvalidArgument& e) {
-      EXPECT_NE(std::string(e.what()).find("PlannerParams.replan_budget"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("PlannerParams.replan_budget"), std::string::npos)
+          << e.what();
     }
   }
   params = test_params();

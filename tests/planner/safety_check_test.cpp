@@ -120,7 +120,8 @@ struct FirstReplan {
 // evasive). Tolerance: the same arithmetic on the same samples, 1e-12 m.
 void expect_reported_check(const PlannerParams& params, const Planner& planner,
                            const PlannerOutput& out) {
-  const Expected e = expected_check(params, planner.distance_field(), *out.trajectory, out.obstacles);
+  const Expected e =
+      expected_check(params, planner.distance_field(), *out.trajectory, out.obstacles);
   EXPECT_NEAR(out.candidate_static_clearance, e.static_clearance, 1e-12);
   if (std::isinf(e.dynamic_clearance)) {
     EXPECT_EQ(out.candidate_dynamic_clearance, e.dynamic_clearance);
@@ -149,7 +150,8 @@ TEST(SafetyCheck, StaticMarginBelowAtAndAboveTheTrajectorysDistance) {
   const PlannerOutput& b = baseline.step();
   ASSERT_EQ(b.status, PlanStatus::replanned);
   expect_reported_check(base, baseline.planner, b);
-  const Expected e0 = expected_check(base, baseline.planner.distance_field(), *b.trajectory, b.obstacles);
+  const Expected e0 =
+      expected_check(base, baseline.planner.distance_field(), *b.trajectory, b.obstacles);
   const double min_d = e0.min_distance;
   ASSERT_GT(min_d, 0.4);
   ASSERT_LT(min_d, 0.7);
@@ -176,7 +178,8 @@ TEST(SafetyCheck, StaticMarginBelowAtAndAboveTheTrajectorysDistance) {
   // flown), or earlier (braking: no obstacle to evade).
   PlannerParams below = base;
   below.safety_margin = min_d + 0.1;
-  const Expected e = expected_check(below, baseline.planner.distance_field(), *b.trajectory, b.obstacles);
+  const Expected e =
+      expected_check(below, baseline.planner.distance_field(), *b.trajectory, b.obstacles);
   ASSERT_GT(e.failure, below.min_safe_horizon);
   {
     FirstReplan r(below, box_world(), start, goal);
@@ -222,7 +225,8 @@ TEST(SafetyCheck, StaticMarginIsClampedAtTheStartsDistance) {
   const double d0 = r.planner.distance_field().distance(start.x(), start.y());
   ASSERT_GT(d0, 1.0);
   ASSERT_LT(d0, p.safety_margin);
-  const Expected e = expected_check(p, baseline.planner.distance_field(), *b.trajectory, b.obstacles);
+  const Expected e =
+      expected_check(p, baseline.planner.distance_field(), *b.trajectory, b.obstacles);
   EXPECT_NEAR(out.candidate_static_clearance, e.min_distance - (d0 - 0.02), 1e-12);
   EXPECT_NEAR(out.candidate_failure_time, e.failure, 1e-12);
   EXPECT_GT(out.candidate_failure_time, 0.0);
@@ -259,7 +263,8 @@ TEST(SafetyCheck, StaticMarginKeepsThePreviousTrajectory) {
     } else {
       EXPECT_EQ(out.status, PlanStatus::replanned);
       expect_reported_check(p, r.planner, out);
-      const Expected e = expected_check(p, r.planner.distance_field(), *out.trajectory, out.obstacles);
+      const Expected e =
+          expected_check(p, r.planner.distance_field(), *out.trajectory, out.obstacles);
       EXPECT_GT(e.min_distance, 0.25);
       EXPECT_LT(e.min_distance, 0.45);
       EXPECT_NEAR(out.candidate_static_clearance, e.min_distance - margin, 1e-12);
@@ -286,7 +291,8 @@ TEST(SafetyCheck, DynamicMarginBelowAtAndAboveTheTrajectorysGap) {
   EXPECT_LT(b.obstacles[0].vx, -0.5);  // tracked as walking toward the UAV
   ASSERT_EQ(b.status, PlanStatus::replanned);
   expect_reported_check(base, baseline.planner, b);
-  const Expected e0 = expected_check(base, baseline.planner.distance_field(), *b.trajectory, b.obstacles);
+  const Expected e0 =
+      expected_check(base, baseline.planner.distance_field(), *b.trajectory, b.obstacles);
   const double gap = e0.min_gap;
   ASSERT_GT(gap, 0.1);
   EXPECT_NEAR(b.candidate_dynamic_clearance, gap, 1e-12);
@@ -304,7 +310,8 @@ TEST(SafetyCheck, DynamicMarginBelowAtAndAboveTheTrajectorysGap) {
   }
   PlannerParams below = base;
   below.dynamic_margin = gap + 0.05;
-  const Expected e = expected_check(below, baseline.planner.distance_field(), *b.trajectory, b.obstacles);
+  const Expected e =
+      expected_check(below, baseline.planner.distance_field(), *b.trajectory, b.obstacles);
   ASSERT_GT(e.failure, 0.0);
   for (const bool partial : {true, false}) {
     SCOPED_TRACE(partial ? "failure after min_safe_horizon" : "failure before min_safe_horizon");
@@ -346,7 +353,8 @@ TEST(SafetyCheck, DynamicMarginEvasive) {
     const PlannerOutput& out = r.step();
     EXPECT_EQ(out.status, PlanStatus::evasive);
     expect_reported_check(p, r.planner, out);
-    const Expected e = expected_check(p, r.planner.distance_field(), *out.trajectory, out.obstacles);
+    const Expected e =
+        expected_check(p, r.planner.distance_field(), *out.trajectory, out.obstacles);
     if (margin == 0.0) gap = e.min_gap;
     EXPECT_NEAR(out.candidate_dynamic_clearance, gap - margin, 1e-12);
     EXPECT_LT(out.candidate_dynamic_clearance, 0.0);
@@ -406,7 +414,8 @@ TEST(SafetyCheck, DynamicMarginKeepsThePreviousTrajectory) {
     } else {
       EXPECT_EQ(out.status, PlanStatus::replanned);
       expect_reported_check(p, r.planner, out);
-      const Expected e = expected_check(p, r.planner.distance_field(), *out.trajectory, out.obstacles);
+      const Expected e =
+          expected_check(p, r.planner.distance_field(), *out.trajectory, out.obstacles);
       EXPECT_GT(e.min_gap, 0.1);
       EXPECT_LT(e.min_gap, 0.6);
       EXPECT_NEAR(out.candidate_dynamic_clearance, e.min_gap - margin, 1e-12);

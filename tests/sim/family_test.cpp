@@ -34,7 +34,8 @@ double distance_to_static(const Scenario& s, const Eigen::Vector2d& p) {
     const double dy = std::max({b.min.y() - p.y(), 0.0, p.y() - b.max.y()});
     d = std::min(d, std::hypot(dx, dy));
   }
-  for (const StaticCylinder& c : s.cylinders) d = std::min(d, std::max(0.0, (p - c.center).norm() - c.radius));
+  for (const StaticCylinder& c : s.cylinders)
+    d = std::min(d, std::max(0.0, (p - c.center).norm() - c.radius));
   return d;
 }
 
@@ -42,7 +43,8 @@ double distance_to_static(const Scenario& s, const Eigen::Vector2d& p) {
 // of a footprint (or of the bounds) are blocked.
 bool reachable(const Scenario& s, double inflate) {
   const double res = 0.1;
-  const int nx = static_cast<int>((s.bounds[2] - s.bounds[0]) / res), ny = static_cast<int>((s.bounds[3] - s.bounds[1]) / res);
+  const int nx = static_cast<int>((s.bounds[2] - s.bounds[0]) / res),
+            ny = static_cast<int>((s.bounds[3] - s.bounds[1]) / res);
   std::vector<char> blocked(static_cast<std::size_t>(nx) * ny, 0);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
@@ -153,8 +155,9 @@ TEST_P(FamilyWorlds, FeasibleDeterministicAndRoundTrip) {
     // Deterministic; the next index, another seed differ.
     expect_same(s, generate_world(family, k, 7));
     if (k < 20) {
-      EXPECT_NE(scenario_to_yaml(s).substr(scenario_to_yaml(s).find('\n')),
-                scenario_to_yaml(generate_world(family, k, 8)).substr(scenario_to_yaml(s).find('\n')));
+      EXPECT_NE(
+          scenario_to_yaml(s).substr(scenario_to_yaml(s).find('\n')),
+          scenario_to_yaml(generate_world(family, k, 8)).substr(scenario_to_yaml(s).find('\n')));
     }
     if (::testing::Test::HasFailure()) return;
   }
@@ -173,7 +176,8 @@ TEST_P(FamilyWorlds, DifferentIndicesGiveDifferentWorlds) {
   EXPECT_EQ(std::adjacent_find(bodies.begin(), bodies.end()), bodies.end());
 }
 
-INSTANTIATE_TEST_SUITE_P(All, FamilyWorlds, ::testing::Values("street", "corridors", "corner", "forest"));
+INSTANTIATE_TEST_SUITE_P(All, FamilyWorlds,
+                         ::testing::Values("street", "corridors", "corner", "forest"));
 
 TEST(Family, NameAndSource) {
   const Scenario s = generate_world("corner", 17, 1);

@@ -35,13 +35,15 @@ constexpr bool kReleaseFloatingPoint = true;
 #endif
 
 TEST(Golden, DefaultEvaluationTrialZeroIsBitIdentical) {
-  const std::filesystem::path file = std::filesystem::path(SPOT_SOURCE_DIR) / "tests/sim/golden/default_trial0.json";
+  const std::filesystem::path file =
+      std::filesystem::path(SPOT_SOURCE_DIR) / "tests/sim/golden/default_trial0.json";
   std::ifstream in(file);
   ASSERT_TRUE(in) << file;
   const nlohmann::json golden = nlohmann::json::parse(in);
 
   EvalOptions o;
-  for (const char* name : {"street", "corner", "museum", "forest"}) o.scenarios.push_back(builtin_scenario(name));
+  for (const char* name : {"street", "corner", "museum", "forest"})
+    o.scenarios.push_back(builtin_scenario(name));
   o.methods = {Method::spot, Method::spot_star, Method::ego, Method::aasa};
   o.trials = 1;
   o.seed = 1;
@@ -56,7 +58,8 @@ TEST(Golden, DefaultEvaluationTrialZeroIsBitIdentical) {
   ASSERT_EQ(golden["trials"].size(), 16u);
   ASSERT_EQ(now.size(), 16u);
   for (const nlohmann::json& want : golden["trials"]) {
-    const std::string key = want["scenario"].get<std::string>() + "/" + want["method"].get<std::string>();
+    const std::string key =
+        want["scenario"].get<std::string>() + "/" + want["method"].get<std::string>();
     ASSERT_TRUE(by_key.count(key)) << key;
     if (!kReleaseFloatingPoint && want["method"] == "spot") continue;
     const nlohmann::json& got = *by_key.at(key);

@@ -155,7 +155,7 @@ TEST(ComputeMetrics, LeadTimeIsTheMeanOverEncountersAndCoveragePoolsTheirTime) {
   TrialLog log = straight_flight();
   log.obstacles.push_back(static_obstacle(log, {10.0, 0.0}, 5.0, kNever));  // lead 2, covered fully
   log.obstacles.push_back(static_obstacle(log, {10.0, 0.0}, kNever, kNever));  // lead 0, never seen
-  log.obstacles.push_back(static_obstacle(log, {10.0, 9.0}, 0.0, kNever));  // no encounter
+  log.obstacles.push_back(static_obstacle(log, {10.0, 9.0}, 0.0, kNever));     // no encounter
   const TrialMetrics m = compute_metrics(log, 3.0);
   EXPECT_EQ(m.encounters, 2);
   EXPECT_DOUBLE_EQ(m.lead_time, 1.0);
@@ -187,7 +187,8 @@ TEST(ComputeMetrics, MinDynamicClearance) {
   log.obstacles.push_back(static_obstacle(log, {4.0, -3.0}, kNever, kNever));
   EXPECT_DOUBLE_EQ(compute_metrics(log, 3.0).min_dynamic_clearance, 2.0 - 0.25 - 0.4);
   log.obstacles.clear();
-  EXPECT_EQ(compute_metrics(log, 3.0).min_dynamic_clearance, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(compute_metrics(log, 3.0).min_dynamic_clearance,
+            std::numeric_limits<double>::infinity());
 }
 
 TEST(ComputeMetrics, PathLengthIsHorizontal) {

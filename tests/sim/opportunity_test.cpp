@@ -61,8 +61,8 @@ double first_detectable(const Scenario& scenario, At at, double t_end) {
   for (double t = 0.0; t <= t_end; t += kFrame) {
     const std::vector<Eigen::Vector2d> positions = at(t);
     world.set_dynamic_positions(positions);
-    if (probe.hits(world, camera(std::numbers::pi), camera_intrinsics(), 0, positions[0], 0.3, 0.2, kRange) >=
-        kMinHits)
+    if (probe.hits(world, camera(std::numbers::pi), camera_intrinsics(), 0, positions[0], 0.3, 0.2,
+                   kRange) >= kMinHits)
       return t;
   }
   return -1.0;
@@ -78,11 +78,19 @@ TEST(OpportunityProbe, PedestrianBehindAWallIsDetectableWhenItStepsOut) {
   wall.max = {2.2, 10.0, 3.0};
   s.boxes.push_back(wall);
   const double t = first_detectable(
-      s, [](double time) { return std::vector<Eigen::Vector2d>{{5.0, 3.3 - time}}; }, 6.0);
+      s,
+      [](double time) {
+        return std::vector<Eigen::Vector2d>{{5.0, 3.3 - time}};
+      },
+      6.0);
   EXPECT_NEAR(t, 3.0, kTimeTolerance);
   // Without the wall it is detectable from the start: the wall is the cause.
-  EXPECT_EQ(first_detectable(open_world(1), [](double time) { return std::vector<Eigen::Vector2d>{{5.0, 3.3 - time}}; },
-                             6.0),
+  EXPECT_EQ(first_detectable(
+                open_world(1),
+                [](double time) {
+                  return std::vector<Eigen::Vector2d>{{5.0, 3.3 - time}};
+                },
+                6.0),
             0.0);
 }
 
@@ -91,7 +99,11 @@ TEST(OpportunityProbe, PedestrianInTheOpenIsDetectableAtTheFirstTimeInRange) {
   // camera's back (yaw π): its nearest surface is within the 6 m range from
   // d = 6.3 m, at t = 5.7 s.
   const double t = first_detectable(
-      open_world(1), [](double time) { return std::vector<Eigen::Vector2d>{{12.0 - time, 0.0}}; }, 10.0);
+      open_world(1),
+      [](double time) {
+        return std::vector<Eigen::Vector2d>{{12.0 - time, 0.0}};
+      },
+      10.0);
   EXPECT_NEAR(t, 5.7, kTimeTolerance);
 }
 
@@ -115,7 +127,8 @@ TEST(OpportunityProbe, PedestrianHiddenByAnotherPedestrian) {
   OpportunityProbe probe;
   world.set_dynamic_positions(at(0.0));
   EXPECT_EQ(probe.hits(world, camera(), camera_intrinsics(), 0, {5.0, 0.0}, 0.3, 0.2, kRange), 0);
-  EXPECT_GE(probe.hits(world, camera(), camera_intrinsics(), 1, {3.0, 0.0}, 0.3, 0.2, kRange), kMinHits);
+  EXPECT_GE(probe.hits(world, camera(), camera_intrinsics(), 1, {3.0, 0.0}, 0.3, 0.2, kRange),
+            kMinHits);
 }
 
 TEST(OpportunityProbe, CountsWhatTheCameraWouldCountLookingAtIt) {
@@ -130,7 +143,8 @@ TEST(OpportunityProbe, CountsWhatTheCameraWouldCountLookingAtIt) {
     const Eigen::Vector2d p(d * std::cos(0.4), d * std::sin(0.4));
     world.set_dynamic_positions(std::vector<Eigen::Vector2d>{p});
     world.render(camera(0.4), camera_intrinsics(), 0.2, kRange, render);
-    const int probe_hits = probe.hits(world, camera(-2.0), camera_intrinsics(), 0, p, 0.3, 0.2, kRange);
+    const int probe_hits =
+        probe.hits(world, camera(-2.0), camera_intrinsics(), 0, p, 0.3, 0.2, kRange);
     EXPECT_NEAR(probe_hits, render.dynamic_hits[0], 0.1 * render.dynamic_hits[0] + 90) << d;
     EXPECT_GE(probe_hits, kMinHits);
   }
@@ -223,8 +237,8 @@ TEST(OpportunityMetrics, CameraThatAlwaysLooksHasEfficiencyOne) {
 
 TEST(OpportunityMetrics, EncountersWithoutPossibleLeadAreLeftOutOfTheEfficiency) {
   // Detectable only 0.125 s before t_enter (<= 0.2 s): no efficiency unit.
-  const Results r = summarize({record(approach_log(8.875, 20.0, 20.0), "spot", 0)}, nlohmann::json::object(),
-                              {"approach"}, {"spot"});
+  const Results r = summarize({record(approach_log(8.875, 20.0, 20.0), "spot", 0)},
+                              nlohmann::json::object(), {"approach"}, {"spot"});
   const MethodSummary& s = r.scenarios.at("approach").at("spot");
   EXPECT_EQ(s.camera_efficiency.units, 0);
   EXPECT_TRUE(std::isnan(s.camera_efficiency.value));
@@ -238,17 +252,20 @@ TEST(OpportunityMetrics, VerdictsFollowTheirRules) {
     std::vector<TrialRecord> records;
     for (int k = 0; k < 6; ++k) {
       const double jitter = 0.125 * k;
-      records.push_back(record(approach_log(spot_from + jitter, std::max(spot_from, seen) + jitter, 20.0), "spot", k));
-      records.push_back(record(approach_log(ego_from + jitter, std::max(ego_from, seen) + jitter, 20.0), "ego", k));
+      records.push_back(record(
+          approach_log(spot_from + jitter, std::max(spot_from, seen) + jitter, 20.0), "spot", k));
+      records.push_back(record(
+          approach_log(ego_from + jitter, std::max(ego_from, seen) + jitter, 20.0), "ego", k));
     }
-    return verdict(summarize(records, nlohmann::json::object(), {"approach"}, {"spot", "ego"}), "approach");
+    return verdict(summarize(records, nlohmann::json::object(), {"approach"}, {"spot", "ego"}),
+                   "approach");
   };
-  EXPECT_EQ(verdict_of(5.0, 5.0), "none");                          // same bound, every camera gets it
-  EXPECT_EQ(verdict_of(7.0, 5.0), "trajectory-bound");              // SPOT could see 2 s earlier
-  EXPECT_EQ(verdict_of(5.125, 5.0), "none");                        // 0.125 s: below the 0.2 s floor
-  EXPECT_EQ(verdict_of(5.0, 8.0), "camera-bound");                  // both see 1 s of 4 possible
+  EXPECT_EQ(verdict_of(5.0, 5.0), "none");              // same bound, every camera gets it
+  EXPECT_EQ(verdict_of(7.0, 5.0), "trajectory-bound");  // SPOT could see 2 s earlier
+  EXPECT_EQ(verdict_of(5.125, 5.0), "none");            // 0.125 s: below the 0.2 s floor
+  EXPECT_EQ(verdict_of(5.0, 8.0), "camera-bound");      // both see 1 s of 4 possible
   EXPECT_EQ(verdict_of(7.0, 8.0), "trajectory-bound, camera-bound");
-  EXPECT_EQ(verdict_of(8.75, 8.75, 8.75), "geometry-bound");        // 0.25 s possible at best
+  EXPECT_EQ(verdict_of(8.75, 8.75, 8.75), "geometry-bound");  // 0.25 s possible at best
 }
 
 TEST(OpportunityTrial, OmniAchievesItsOwnBoundAndNoMethodExceedsIt) {

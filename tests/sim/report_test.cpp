@@ -27,8 +27,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const std::vector<std::string> kScenarioOrder = {"street", "corner", "museum", "forest"};
 const std::vector<std::string> kMethodOrder = {"spot", "spot_star", "ego", "aasa"};
 
-TrialRecord record(const std::string& scenario, const std::string& method, int trial, TrialOutcome outcome,
-                   int encounters, double lead, double coverage, double path = 30.0, double flight = 20.0) {
+TrialRecord record(const std::string& scenario, const std::string& method, int trial,
+                   TrialOutcome outcome, int encounters, double lead, double coverage,
+                   double path = 30.0, double flight = 20.0) {
   TrialRecord r;
   r.scenario = scenario;
   r.method = method;
@@ -51,7 +52,11 @@ TrialRecord record(const std::string& scenario, const std::string& method, int t
 }
 
 nlohmann::json test_config() {
-  return {{"scenarios", kScenarioOrder}, {"methods", kMethodOrder}, {"trials", 3}, {"seed", 7}, {"d_f", 3.0}};
+  return {{"scenarios", kScenarioOrder},
+          {"methods", kMethodOrder},
+          {"trials", 3},
+          {"seed", 7},
+          {"d_f", 3.0}};
 }
 
 // street/spot: three trials with hand-computable statistics.
@@ -112,8 +117,8 @@ TEST(Summarize, MeansAndSpreads) {
 }
 
 TEST(Summarize, NoSuccessOrEncounterGivesNaN) {
-  const Results r = summarize({record("museum", "ego", 0, TrialOutcome::timeout, 0, kNaN, kNaN)}, {},
-                              kScenarioOrder, kMethodOrder);
+  const Results r = summarize({record("museum", "ego", 0, TrialOutcome::timeout, 0, kNaN, kNaN)},
+                              {}, kScenarioOrder, kMethodOrder);
   const MethodSummary& s = r.scenarios.at("museum").at("ego");
   EXPECT_DOUBLE_EQ(s.success_ratio, 0.0);
   EXPECT_TRUE(std::isnan(s.path_length_m));
@@ -122,8 +127,8 @@ TEST(Summarize, NoSuccessOrEncounterGivesNaN) {
   EXPECT_TRUE(std::isnan(s.lead_time_sd));
   EXPECT_TRUE(std::isnan(s.coverage_ratio));
   // One value: spread 0.
-  const Results one = summarize({record("museum", "ego", 0, TrialOutcome::success, 1, 2.0, 0.5)}, {},
-                                kScenarioOrder, kMethodOrder);
+  const Results one = summarize({record("museum", "ego", 0, TrialOutcome::success, 1, 2.0, 0.5)},
+                                {}, kScenarioOrder, kMethodOrder);
   EXPECT_DOUBLE_EQ(one.scenarios.at("museum").at("ego").lead_time_sd, 0.0);
 }
 
@@ -243,7 +248,8 @@ TEST(ResultsJson, SchemaAndRoundTripWithNullForNaN) {
   EXPECT_EQ(j.at("average_over"), (nlohmann::json{"street", "corner"}));
   EXPECT_EQ(j.at("config"), test_config());
   ASSERT_EQ(j.at("trials").size(), records.size());
-  EXPECT_TRUE(j.at("trials").at(3).at("lead_time_s").is_null());  // street/spot trial 3: no encounter
+  EXPECT_TRUE(
+      j.at("trials").at(3).at("lead_time_s").is_null());  // street/spot trial 3: no encounter
   EXPECT_EQ(j.at("trials").at(3).at("outcome"), "timeout");
 
   const std::string text = j.dump();
@@ -258,7 +264,8 @@ TEST(ResultsJson, SchemaAndRoundTripWithNullForNaN) {
 }
 
 TEST(ResultsJson, ErrorsNameTheSourceAndTheKey) {
-  const nlohmann::json good = to_json(summarize(sample_records(), test_config(), kScenarioOrder, kMethodOrder));
+  const nlohmann::json good =
+      to_json(summarize(sample_records(), test_config(), kScenarioOrder, kMethodOrder));
   auto expect_error = [&](nlohmann::json j, const std::string& key) {
     SCOPED_TRACE(key);
     test::expect_throws_naming([&] { results_from_json(j, "shard_a.json"); }, "shard_a.json");
@@ -299,7 +306,8 @@ TEST(ResultsJson, ErrorsNameTheSourceAndTheKey) {
     j["trials"] = nlohmann::json::object();
     expect_error(j, "trials");
   }
-  test::expect_throws_naming([] { results_from_json(nlohmann::json::array(), "x.json"); }, "x.json");
+  test::expect_throws_naming([] { results_from_json(nlohmann::json::array(), "x.json"); },
+                             "x.json");
 }
 
 TEST(Merge, EqualsSummarizingAllRecordsAtOnce) {
@@ -336,8 +344,8 @@ TEST(Merge, DuplicateTrialOrDifferentConfigIsAnError) {
   }
   nlohmann::json other = test_config();
   other["trials"] = 10;
-  const Results c = summarize({record("corner", "spot", 0, TrialOutcome::success, 1, 1.0, 1.0)}, other,
-                              kScenarioOrder, kMethodOrder);
+  const Results c = summarize({record("corner", "spot", 0, TrialOutcome::success, 1, 1.0, 1.0)},
+                              other, kScenarioOrder, kMethodOrder);
   test::expect_throws_naming([&] { merge({a, c}); }, "config.trials");
   test::expect_throws_naming([] { merge({}); }, "no shard");
 }
@@ -362,24 +370,28 @@ TEST(WriteResults, WritesJsonCsvAndReport) {
   const std::filesystem::path dir = fresh_dir("write") / "nested";
   write_results(r, dir.string());
 
-  const Results back = results_from_json(nlohmann::json::parse(read_text(dir / "results.json")), "results.json");
+  const Results back =
+      results_from_json(nlohmann::json::parse(read_text(dir / "results.json")), "results.json");
   expect_same_results(r, back);
 
   const std::string csv = read_text(dir / "results.csv");
   std::istringstream lines(csv);
   std::string header, line;
   std::getline(lines, header);
-  EXPECT_EQ(header,
-            "scenario,method,trial,seed,outcome,success,encounters,lead_time_s,coverage_ratio,path_length_m,"
-            "flight_time_s,min_dynamic_clearance_m,planner_ms_median,planner_ms_p99,lead_possible_s,"
-            "coverage_possible_ratio,missed_lead_s");
+  EXPECT_EQ(
+      header,
+      "scenario,method,trial,seed,outcome,success,encounters,lead_time_s,coverage_ratio,path_"
+      "length_m,"
+      "flight_time_s,min_dynamic_clearance_m,planner_ms_median,planner_ms_p99,lead_possible_s,"
+      "coverage_possible_ratio,missed_lead_s");
   int rows = 0;
   while (std::getline(lines, line)) {
     ++rows;
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), 16) << line;
   }
   EXPECT_EQ(rows, static_cast<int>(r.trials.size()));
-  EXPECT_NE(csv.find("street,spot,0,1000,success,1,1,1,0.2,10,8,1,1,2,,,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("street,spot,0,1000,success,1,1,1,0.2,10,8,1,1,2,,,\n"), std::string::npos)
+      << csv;
   EXPECT_NE(csv.find("street,spot,3,1003,timeout,0,0,,,"), std::string::npos) << csv;  // NaN: empty
 
   const std::string md = read_text(dir / "report.md");
@@ -406,7 +418,8 @@ TEST(WriteResults, UnwritableDirectoryNamesThePath) {
 }
 
 TEST(TableText, ShowsEveryScenarioAndTheAverage) {
-  const std::string text = table_text(summarize(sample_records(), test_config(), kScenarioOrder, kMethodOrder));
+  const std::string text =
+      table_text(summarize(sample_records(), test_config(), kScenarioOrder, kMethodOrder));
   EXPECT_NE(text.find("street"), std::string::npos);
   EXPECT_NE(text.find("forest"), std::string::npos);
   EXPECT_NE(text.find("average over street, corner"), std::string::npos);

@@ -29,9 +29,11 @@ namespace {
 // ---------------------------------------------------------------- builtins
 
 TEST(Builtin, NamesInThePapersOrder) {
-  EXPECT_EQ(builtin_scenario_names(), (std::vector<std::string>{"street", "corner", "museum", "forest", "street_patrol",
-                                                                 "museum_patrol", "corner_near"}));
-  EXPECT_EQ(default_scenario_names(), (std::vector<std::string>{"street", "corner", "museum", "forest"}));
+  EXPECT_EQ(builtin_scenario_names(),
+            (std::vector<std::string>{"street", "corner", "museum", "forest", "street_patrol",
+                                      "museum_patrol", "corner_near"}));
+  EXPECT_EQ(default_scenario_names(),
+            (std::vector<std::string>{"street", "corner", "museum", "forest"}));
 }
 
 TEST(Builtin, EveryScenarioParsesAndValidates) {
@@ -105,7 +107,8 @@ TEST(Builtin, EmbeddedTextMatchesTheSourceFiles) {
     std::stringstream text;
     text << in.rdbuf();
     EXPECT_EQ(builtin_scenario_yaml(name), text.str()) << name;
-    EXPECT_EQ(load_scenario_file(file.string()).dynamics.size(), builtin_scenario(name).dynamics.size());
+    EXPECT_EQ(load_scenario_file(file.string()).dynamics.size(),
+              builtin_scenario(name).dynamics.size());
   }
 }
 
@@ -143,7 +146,8 @@ TEST(Builtin, StartAndGoalAreConnected) {
       }
     }
     const auto cell = [&](const Eigen::Vector3d& p) {
-      return static_cast<int>((p.x() - s.bounds[0]) / kCell) * ny + static_cast<int>((p.y() - s.bounds[1]) / kCell);
+      return static_cast<int>((p.x() - s.bounds[0]) / kCell) * ny +
+             static_cast<int>((p.y() - s.bounds[1]) / kCell);
     };
     const int from = cell(s.start), to = cell(s.goal);
     ASSERT_TRUE(free[static_cast<std::size_t>(from)]);
@@ -198,10 +202,10 @@ TEST(Builtin, PedestriansStartHiddenFromTheUav) {
     Eigen::Vector2d uav;
   };
   const std::vector<Case> cases = {
-      {"corner", 0, {5.0, 0.0}},     {"street", 0, {4.0, 0.0}},    {"street", 1, {11.0, 0.0}},
-      {"street", 2, {13.0, 0.0}},    {"street", 3, {20.0, 0.0}},   {"museum", 0, {2.5, 2.0}},
-      {"museum", 1, {6.5, 8.65}},    {"museum", 2, {10.0, 8.65}},  {"museum", 3, {20.0, 8.65}},
-      {"forest", 0, {0.5, 0.0}},     {"forest", 1, {4.0, 0.0}},    {"forest", 2, {10.0, 0.0}},
+      {"corner", 0, {5.0, 0.0}},  {"street", 0, {4.0, 0.0}},   {"street", 1, {11.0, 0.0}},
+      {"street", 2, {13.0, 0.0}}, {"street", 3, {20.0, 0.0}},  {"museum", 0, {2.5, 2.0}},
+      {"museum", 1, {6.5, 8.65}}, {"museum", 2, {10.0, 8.65}}, {"museum", 3, {20.0, 8.65}},
+      {"forest", 0, {0.5, 0.0}},  {"forest", 1, {4.0, 0.0}},   {"forest", 2, {10.0, 0.0}},
       {"forest", 3, {16.0, 0.0}},
   };
   for (const Case& c : cases) {
@@ -291,10 +295,12 @@ TEST(Parse, OptionalKeysHaveDefaults) {
 }
 
 TEST(Parse, OtherTriggers) {
-  const Scenario x_less = parse_scenario(replaced("uav_x_greater: 1.0", "uav_x_less: -1.0"), "t.yaml");
+  const Scenario x_less =
+      parse_scenario(replaced("uav_x_greater: 1.0", "uav_x_less: -1.0"), "t.yaml");
   EXPECT_FALSE(x_less.dynamics[0].trigger_uav_x_greater.has_value());
   EXPECT_DOUBLE_EQ(*x_less.dynamics[0].trigger_uav_x_less, -1.0);
-  const Scenario y_greater = parse_scenario(replaced("uav_x_greater: 1.0", "uav_y_greater: 2.5"), "t.yaml");
+  const Scenario y_greater =
+      parse_scenario(replaced("uav_x_greater: 1.0", "uav_y_greater: 2.5"), "t.yaml");
   EXPECT_DOUBLE_EQ(*y_greater.dynamics[0].trigger_uav_y_greater, 2.5);
   const Scenario y_less = parse_scenario(replaced("uav_x_greater: 1.0", "uav_y_less: 0"), "t.yaml");
   EXPECT_DOUBLE_EQ(*y_less.dynamics[0].trigger_uav_y_less, 0.0);
@@ -305,8 +311,8 @@ TEST(Parse, OtherTriggers) {
 TEST(Parse, UnknownKey) {
   expect_error(kValid + "colour: red\n", "colour", "unknown key");
   expect_error(replaced("speed: 1.0", "speed: 1.0\n    sped: 2"), "dynamic[0].sped", "unknown key");
-  expect_error(replaced("uav_x_greater: 1.0", "uav_z_greater: 1.0"), "dynamic[0].trigger.uav_z_greater",
-               "unknown key");
+  expect_error(replaced("uav_x_greater: 1.0", "uav_z_greater: 1.0"),
+               "dynamic[0].trigger.uav_z_greater", "unknown key");
 }
 
 TEST(Parse, MissingRequiredKey) {
@@ -316,34 +322,40 @@ TEST(Parse, MissingRequiredKey) {
 }
 
 TEST(Parse, NonFiniteNumbers) {
-  expect_error(replaced("start: [-3, 0, 1.2]", "start: [.nan, 0, 1.2]"), "start[0]", "must be finite");
-  expect_error(replaced("radius: 0.5", "radius: .inf"), "static[1].cylinder.radius", "must be finite");
+  expect_error(replaced("start: [-3, 0, 1.2]", "start: [.nan, 0, 1.2]"), "start[0]",
+               "must be finite");
+  expect_error(replaced("radius: 0.5", "radius: .inf"), "static[1].cylinder.radius",
+               "must be finite");
   expect_error(replaced("speed: 1.0", "speed: fast"), "dynamic[0].speed", "expected a number");
 }
 
 TEST(Parse, WrongShapes) {
-  expect_error(replaced("min: [-1, 1, 0]", "min: [-1, 1]"), "static[0].box.min", "expected 3 numbers");
-  expect_error(replaced("bounds: [-5, -5, 5, 5]", "bounds: [-5, -5, 5]"), "bounds", "expected 4 numbers");
+  expect_error(replaced("min: [-1, 1, 0]", "min: [-1, 1]"), "static[0].box.min",
+               "expected 3 numbers");
+  expect_error(replaced("bounds: [-5, -5, 5, 5]", "bounds: [-5, -5, 5]"), "bounds",
+               "expected 4 numbers");
   const std::string box = "  - box: {min: [-1, 1, 0], max: [1, 2, 3]}";
-  expect_error(replaced(box, box + "\n    cylinder: {center: [0, 0], radius: 1, height: 1}"), "static[0]",
-               "exactly one of box, cylinder");
+  expect_error(replaced(box, box + "\n    cylinder: {center: [0, 0], radius: 1, height: 1}"),
+               "static[0]", "exactly one of box, cylinder");
 }
 
 TEST(Parse, NegativeOrZeroSizes) {
   expect_error(replaced("radius: 0.5", "radius: -0.5"), "static[1].cylinder.radius", "must be > 0");
   expect_error(replaced("height: 4", "height: 0"), "static[1].cylinder.height", "must be > 0");
-  expect_error(replaced("{radius: 0.3, height: 1.8}", "{radius: 0, height: 1.8}"), "dynamic[0].cylinder.radius",
-               "must be > 0");
+  expect_error(replaced("{radius: 0.3, height: 1.8}", "{radius: 0, height: 1.8}"),
+               "dynamic[0].cylinder.radius", "must be > 0");
 }
 
 TEST(Parse, BoxMinAboveMax) {
   expect_error(replaced("max: [1, 2, 3]", "max: [-2, 2, 3]"), "static[0].box", "min must be < max");
   expect_error(replaced("max: [1, 2, 3]", "max: [1, 2, 0]"), "static[0].box", "z: 0 >= 0");
-  expect_error(replaced("bounds: [-5, -5, 5, 5]", "bounds: [5, -5, -5, 5]"), "bounds", "xmin < xmax");
+  expect_error(replaced("bounds: [-5, -5, 5, 5]", "bounds: [5, -5, -5, 5]"), "bounds",
+               "xmin < xmax");
 }
 
 TEST(Parse, PathNeedsTwoWaypoints) {
-  expect_error(replaced("path: [[0, 3], [0, -3]]", "path: [[0, 3]]"), "dynamic[0].path", "at least 2 waypoints");
+  expect_error(replaced("path: [[0, 3], [0, -3]]", "path: [[0, 3]]"), "dynamic[0].path",
+               "at least 2 waypoints");
   expect_error(replaced("path: [[0, 3], [0, -3]]", "path: [[0, 3], [0, 3]]"), "dynamic[0].path[1]",
                "repeats the previous waypoint");
   expect_error(replaced("path: [[0, 3], [0, -3]]", "path: [[0, 3], [0, -9]]"), "dynamic[0].path[1]",
@@ -356,14 +368,16 @@ TEST(Parse, SpeedMustBePositive) {
 }
 
 TEST(Parse, BadMode) {
-  expect_error(replaced("mode: pingpong", "mode: bounce"), "dynamic[0].mode", "expected pingpong, loop or once");
+  expect_error(replaced("mode: pingpong", "mode: bounce"), "dynamic[0].mode",
+               "expected pingpong, loop or once");
 }
 
 TEST(Parse, TriggerNeedsExactlyOneCondition) {
-  expect_error(replaced("{uav_x_greater: 1.0}", "{uav_x_greater: 1.0, uav_y_less: 2}"), "dynamic[0].trigger",
-               "exactly one of");
+  expect_error(replaced("{uav_x_greater: 1.0}", "{uav_x_greater: 1.0, uav_y_less: 2}"),
+               "dynamic[0].trigger", "exactly one of");
   expect_error(replaced("{uav_x_greater: 1.0}", "{}"), "dynamic[0].trigger", "exactly one of");
-  expect_error(replaced("start_delay: 0.5", "start_delay: -1"), "dynamic[0].start_delay", "must be >= 0");
+  expect_error(replaced("start_delay: 0.5", "start_delay: -1"), "dynamic[0].start_delay",
+               "must be >= 0");
 }
 
 TEST(Parse, StartOrGoalOutsideBounds) {
@@ -373,13 +387,16 @@ TEST(Parse, StartOrGoalOutsideBounds) {
 }
 
 TEST(Parse, StartOrGoalInsideAnObstacle) {
-  expect_error(replaced("goal: [3, 0, 1.2]", "goal: [0, 1.5, 1.2]"), "goal", "inside (or within the UAV radius");
+  expect_error(replaced("goal: [3, 0, 1.2]", "goal: [0, 1.5, 1.2]"), "goal",
+               "inside (or within the UAV radius");
   expect_error(replaced("goal: [3, 0, 1.2]", "goal: [0, 1.5, 1.2]"), "goal", "static[0] (box)");
   // 0.1 m from the box: within the UAV radius.
   expect_error(replaced("start: [-3, 0, 1.2]", "start: [0, 0.9, 1.2]"), "start", "static[0] (box)");
-  expect_error(replaced("start: [-3, 0, 1.2]", "start: [0, -2.6, 1.2]"), "start", "static[1] (cylinder)");
+  expect_error(replaced("start: [-3, 0, 1.2]", "start: [0, -2.6, 1.2]"), "start",
+               "static[1] (cylinder)");
   // With a zero UAV radius 0.1 m off is fine.
-  EXPECT_NO_THROW(parse_scenario(replaced("start: [-3, 0, 1.2]", "start: [0, 0.9, 1.2]"), "ok.yaml", 0.0));
+  EXPECT_NO_THROW(
+      parse_scenario(replaced("start: [-3, 0, 1.2]", "start: [0, 0.9, 1.2]"), "ok.yaml", 0.0));
 }
 
 TEST(Parse, TimeLimitMustBePositive) {
@@ -388,9 +405,12 @@ TEST(Parse, TimeLimitMustBePositive) {
 }
 
 TEST(Parse, RandomizeRanges) {
-  expect_error(replaced("speed_jitter: 0.2", "speed_jitter: 1.5"), "randomize.speed_jitter", "must be in [0, 1)");
-  expect_error(replaced("phase_jitter: 1.0", "phase_jitter: -1"), "randomize.phase_jitter", "must be >= 0");
-  expect_error(replaced("seed_offset: 7", "seed_offset: 1.5"), "randomize.seed_offset", "must be an integer");
+  expect_error(replaced("speed_jitter: 0.2", "speed_jitter: 1.5"), "randomize.speed_jitter",
+               "must be in [0, 1)");
+  expect_error(replaced("phase_jitter: 1.0", "phase_jitter: -1"), "randomize.phase_jitter",
+               "must be >= 0");
+  expect_error(replaced("seed_offset: 7", "seed_offset: 1.5"), "randomize.seed_offset",
+               "must be an integer");
 }
 
 TEST(Parse, SyntaxErrorAndEmptyFile) {
@@ -409,7 +429,8 @@ TEST(Parse, MissingFileNamesThePath) {
 }
 
 TEST(Parse, FileErrorsNameTheFile) {
-  const std::filesystem::path file = std::filesystem::temp_directory_path() / "spot_scenario_test_bad.yaml";
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "spot_scenario_test_bad.yaml";
   {
     std::ofstream out(file);
     out << replaced("speed: 1.0", "speed: 0");

@@ -147,10 +147,10 @@ TEST(PairedSuccess, MoreTablesAndSymmetry) {
     double d, lo, hi;
   };
   const Case cases[] = {
-      {36, 12, 2, 0, 0.2, 0.056929584003238692, 0.34042760297494068},   // φ < 0
+      {36, 12, 2, 0, 0.2, 0.056929584003238692, 0.34042760297494068},      // φ < 0
       {2, 1, 0, 3, 1.0 / 6.0, -0.22197062586532473, 0.48492957148175747},  // A > n/2
-      {3, 4, 1, 2, 0.3, -0.11773179727686722, 0.60113876605376704},   // 0 ≤ A ≤ n/2
-      {0, 0, 0, 4, 0.0, -0.4898908364545973, 0.4898908364545973},     // margin 0 → φ = 0
+      {3, 4, 1, 2, 0.3, -0.11773179727686722, 0.60113876605376704},        // 0 ≤ A ≤ n/2
+      {0, 0, 0, 4, 0.0, -0.4898908364545973, 0.4898908364545973},          // margin 0 → φ = 0
   };
   for (const Case& c : cases) {
     std::vector<std::uint8_t> a, b;
@@ -249,7 +249,8 @@ Interval replay_bootstrap(const std::vector<double>& v, std::uint64_t seed, int 
     means.push_back(sum / static_cast<double>(v.size()));
   }
   std::sort(means.begin(), means.end());
-  return {means[static_cast<std::size_t>(lo_rank - 1)], means[static_cast<std::size_t>(hi_rank - 1)]};
+  return {means[static_cast<std::size_t>(lo_rank - 1)],
+          means[static_cast<std::size_t>(hi_rank - 1)]};
 }
 
 TEST(BootstrapMean, NearestRankOnSortedResampleMeans) {

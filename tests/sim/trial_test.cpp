@@ -31,7 +31,8 @@ void expect_same_log(const TrialLog& a, const TrialLog& b) {
     ASSERT_EQ(a.camera_yaw[i], b.camera_yaw[i]) << "sample " << i;
   }
   ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
-  for (std::size_t o = 0; o < a.obstacles.size(); ++o) EXPECT_EQ(a.obstacles[o].detected, b.obstacles[o].detected);
+  for (std::size_t o = 0; o < a.obstacles.size(); ++o)
+    EXPECT_EQ(a.obstacles[o].detected, b.obstacles[o].detected);
 }
 
 TEST(Trial, SameResultForOneAndTwoPlannerThreads) {
@@ -58,7 +59,8 @@ TEST(Trial, SeedChangesThePedestrianAndTheNoise) {
   const TrialLog a = run_trial(corner, Method::ego, 1, {});
   const TrialLog b = run_trial(corner, Method::ego, 2, {});
   bool differs = a.time.size() != b.time.size();
-  for (std::size_t i = 0; !differs && i < a.time.size(); ++i) differs = a.position[i] != b.position[i];
+  for (std::size_t i = 0; !differs && i < a.time.size(); ++i)
+    differs = a.position[i] != b.position[i];
   EXPECT_TRUE(differs);
 }
 
@@ -133,8 +135,9 @@ TEST(Trial, BadInputNamesTheField) {
 TEST(Animation, WritesAFrameEveryOtherReplanThatDecodes) {
   Scenario corner = builtin_scenario("corner");
   corner.time_limit = 3.0;
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("spot_anim_" + std::to_string(::getpid()) + ".gif")).string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("spot_anim_" + std::to_string(::getpid()) + ".gif"))
+                               .string();
   Animation animation(corner, path);
   int replans = 0;
   run_trial(corner, Method::spot, 1, {}, [&](const ReplanView& v) {
@@ -180,10 +183,10 @@ TEST(Rng, DeterministicAndInRange) {
 
 TEST(Aasa, StalenessGrowsWithSpeedAndResetsWhenSeen) {
   AasaPolicy p;
-  p.observe(0.0, 0.0, 0.0);  // sees the sectors around +x
-  EXPECT_EQ(p.staleness(0), 0.0);        // centre 11.25°
-  EXPECT_EQ(p.staleness(15), 0.0);       // centre −11.25°
-  EXPECT_EQ(p.staleness(8), 1.0);        // behind: never seen
+  p.observe(0.0, 0.0, 0.0);               // sees the sectors around +x
+  EXPECT_EQ(p.staleness(0), 0.0);         // centre 11.25°
+  EXPECT_EQ(p.staleness(15), 0.0);        // centre −11.25°
+  EXPECT_EQ(p.staleness(8), 1.0);         // behind: never seen
   p.observe(1.0, 0.0, std::numbers::pi);  // look back, hovering
   EXPECT_EQ(p.staleness(8), 0.0);
   EXPECT_EQ(p.staleness(0), 0.0) << "no ageing at zero speed";

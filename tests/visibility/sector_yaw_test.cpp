@@ -194,8 +194,10 @@ TEST(SectorYaw, BadInputsThrowNamingTheField) {
   bad_camera = s.camera;
   bad_camera.y = std::numeric_limits<double>::infinity();
   expect_field(
-      [&] { sector_yaw_reference(s.occupancy.cview(), kThreshold, s.urgency.cview(), s.obstacles,
-                                 bad_camera, p, r); },
+      [&] {
+        sector_yaw_reference(s.occupancy.cview(), kThreshold, s.urgency.cview(), s.obstacles,
+                             bad_camera, p, r);
+      },
       "CameraPose2D.y");
   std::vector<ObstacleUrgency> bad = s.obstacles;
   bad[1].value = -1.0;
@@ -212,15 +214,19 @@ TEST(SectorYaw, BadInputsThrowNamingTheField) {
   const ConstGridView narrow(s.urgency.data(), s.urgency.nx() - 1, s.urgency.geometry());
   expect_field([&] { sector_yaw(scene, narrow, s.obstacles, s.camera, p, r); }, "urgency");
   expect_field(
-      [&] { sector_yaw_fan_reference(s.occupancy.cview(), std::numeric_limits<float>::quiet_NaN(),
-                                     s.urgency.cview(), s.obstacles, s.camera, p, r); },
+      [&] {
+        sector_yaw_fan_reference(s.occupancy.cview(), std::numeric_limits<float>::quiet_NaN(),
+                                 s.urgency.cview(), s.obstacles, s.camera, p, r);
+      },
       "occupied_threshold");
   expect_field([&] { scene.update(s.occupancy.cview(), std::numeric_limits<float>::infinity()); },
                "occupied_threshold");
   const std::vector<double> radii(10, 1.0);
-  expect_field([&] { sector_yaw_from_radii_reference(s.urgency.cview(), s.obstacles, s.camera, p,
-                                                     radii, r); },
-               "visible_radius");
+  expect_field(
+      [&] {
+        sector_yaw_from_radii_reference(s.urgency.cview(), s.obstacles, s.camera, p, radii, r);
+      },
+      "visible_radius");
   Grid nan_field = s.urgency;
   nan_field(30, 20) = std::numeric_limits<float>::quiet_NaN();  // 1 m from the camera
   CameraPose2D centre;
@@ -274,7 +280,7 @@ TEST(SectorYaw, HotCellAttractsTheCamera) {
 TEST(SectorYaw, WallHidesHotRegion) {
   Grid occupancy = make_grid(160, 160, -8.0, -8.0);
   Grid urgency = make_grid(160, 160, -8.0, -8.0);
-  add_blob(urgency, 3.5, 0.0, 0.6, 5.0f);                                    // strong, at 0°
+  add_blob(urgency, 3.5, 0.0, 0.6, 5.0f);                                  // strong, at 0°
   add_blob(urgency, 3.5 * std::cos(2.1), 3.5 * std::sin(2.1), 0.6, 1.0f);  // weak, at 120°
   CameraPose2D camera;
   camera.x = 0.02;
@@ -305,9 +311,10 @@ TEST(SectorYaw, ObstaclesCountOnlyWhenVisible) {
   CameraPose2D camera;
   camera.x = 0.02;
   camera.y = 0.03;
-  const std::vector<ObstacleUrgency> obstacles = {
-      {3.0, 0.0, 10.0}, {0.0, 3.0, 1.0}, {0.0, -7.0, 100.0} /* out of range */,
-      {0.1, 0.05, 50.0} /* inside r_min */};
+  const std::vector<ObstacleUrgency> obstacles = {{3.0, 0.0, 10.0},
+                                                  {0.0, 3.0, 1.0},
+                                                  {0.0, -7.0, 100.0} /* out of range */,
+                                                  {0.1, 0.05, 50.0} /* inside r_min */};
   const SectorYawParams p = default_params();
   OcclusionScene scene;
   SectorYawResult r;
@@ -360,8 +367,7 @@ TEST(SectorYaw, WindowSumsEqualDirectSums) {
       EXPECT_NEAR(r.best_value, best, 1e-12 * scale);
       EXPECT_GE(r.curve[r.best_window], best - 1e-12 * scale);
       // θ* is the middle of a run of tying windows that starts at best_window.
-      EXPECT_LE(angle_diff(r.best_yaw, r.window_yaw(r.best_window)),
-                0.5 * p.bin_width() + 1e-12);
+      EXPECT_LE(angle_diff(r.best_yaw, r.window_yaw(r.best_window)), 0.5 * p.bin_width() + 1e-12);
     }
   }
 }
@@ -530,8 +536,9 @@ TEST(OcclusionScene, BoxesCoverExactlyTheOccupiedCells) {
         for (int i = 0; i < nx; ++i) {
           const float v = u(rng);
           // Mixed runs, whole rows, values exactly at the threshold, NaN (free).
-          occ(i, j) = (j % 5 == 3) ? 1.0f : (v < 0.05f ? std::numeric_limits<float>::quiet_NaN()
-                                                       : (v < 0.1f ? kThreshold : v));
+          occ(i, j) = (j % 5 == 3) ? 1.0f
+                                   : (v < 0.05f ? std::numeric_limits<float>::quiet_NaN()
+                                                : (v < 0.1f ? kThreshold : v));
         }
       }
       std::vector<OccupancyBox> first;

@@ -81,8 +81,10 @@ void camera_at(double t, double& x, double& y, double& yaw) {
 }
 
 int run_belief_demo(const std::string& out_dir, int steps, int cells) {
-  if (steps < 1 || steps > 10000) throw InvalidArgument("demo belief --steps: must be in [1, 10000]");
-  if (cells < 16 || cells > 4000) throw InvalidArgument("demo belief --size: must be in [16, 4000]");
+  if (steps < 1 || steps > 10000)
+    throw InvalidArgument("demo belief --steps: must be in [1, 10000]");
+  if (cells < 16 || cells > 4000)
+    throw InvalidArgument("demo belief --size: must be in [16, 4000]");
   tools::make_output_dir(out_dir, "demo belief --out");
   BeliefParams params;
   FovParams fov;
@@ -138,11 +140,13 @@ int run_belief_demo(const std::string& out_dir, int steps, int cells) {
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i)
         if (occupancy(i, j) >= 0.5f)
-          img->fill_rect(i * scale, (g.ny - 1 - j) * scale, (i + 1) * scale, (g.ny - j) * scale, {0, 0, 0});
+          img->fill_rect(i * scale, (g.ny - 1 - j) * scale, (i + 1) * scale, (g.ny - j) * scale,
+                         {0, 0, 0});
     for (std::size_t k = 1; k < path.size(); ++k) {
       auto px = [&](double x) { return (x - g.origin_x) / g.resolution * scale; };
       auto py = [&](double y) { return (g.ny - (y - g.origin_y) / g.resolution) * scale; };
-      img->line(px(path[k - 1][0]), py(path[k - 1][1]), px(path[k][0]), py(path[k][1]), {255, 255, 255}, 2);
+      img->line(px(path[k - 1][0]), py(path[k - 1][1]), px(path[k][0]), py(path[k][1]),
+                {255, 255, 255}, 2);
     }
   }
   tools::Image both(mp.width() * 2 + 10, mp.height());
@@ -156,14 +160,17 @@ int run_belief_demo(const std::string& out_dir, int steps, int cells) {
       sum += potential(i, j);
       seen_cells += seen(i, j);
     }
-  std::printf("belief demo: %d steps of %.1f s on a %dx%d grid (%.1f m at %.2f m)\n", steps, params.dt,
-              cells, cells, cells * g.resolution, g.resolution);
-  std::printf("  cells ever seen        : %.0f (%.1f %%)\n", seen_cells, 100.0 * seen_cells / g.cells());
+  std::printf("belief demo: %d steps of %.1f s on a %dx%d grid (%.1f m at %.2f m)\n", steps,
+              params.dt, cells, cells, cells * g.resolution, g.resolution);
+  std::printf("  cells ever seen        : %.0f (%.1f %%)\n", seen_cells,
+              100.0 * seen_cells / g.cells());
   std::printf("  mean M_p               : %.4f (prior %.2f)\n", sum / g.cells(), params.prior);
-  std::printf("  per step, mean         : predict %.1f us, visibility+occupied %.1f us, M_r %.1f us\n",
-              t_predict / steps, t_clear / steps, t_raster / steps);
-  std::printf("  picture                : %s (left M_p, right M_r; walls black, camera path white)\n",
-              png.c_str());
+  std::printf(
+      "  per step, mean         : predict %.1f us, visibility+occupied %.1f us, M_r %.1f us\n",
+      t_predict / steps, t_clear / steps, t_raster / steps);
+  std::printf(
+      "  picture                : %s (left M_p, right M_r; walls black, camera path white)\n",
+      png.c_str());
   return 0;
 }
 
@@ -172,7 +179,8 @@ int run_belief_demo(const std::string& out_dir, int steps, int cells) {
 void register_demo(CLI::App& app, Action& action) {
   CLI::App* demo = app.add_subcommand("demo", "Small demonstrations of the kernels");
   demo->require_subcommand(1);
-  CLI::App* belief = demo->add_subcommand("belief", "Belief map around a blind corner, as a picture");
+  CLI::App* belief =
+      demo->add_subcommand("belief", "Belief map around a blind corner, as a picture");
   auto out = std::make_shared<std::string>("out");
   auto steps = std::make_shared<int>(150);
   auto size = std::make_shared<int>(400);

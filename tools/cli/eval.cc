@@ -343,7 +343,8 @@ int run_one(const RunArgs& a) {
   // The trace goes to a temporary file, renamed over --trace only once the
   // run's other outputs are written: a run that fails keeps an earlier trace.
   std::string trace_temp;
-  std::unique_ptr<std::FILE, void (*)(std::FILE*)> trace_file(nullptr, [](std::FILE* f) { std::fclose(f); });
+  std::unique_ptr<std::FILE, void (*)(std::FILE*)> trace_file(nullptr,
+                                                              [](std::FILE* f) { std::fclose(f); });
   struct RemoveTemp {
     const std::string& path;
     ~RemoveTemp() {

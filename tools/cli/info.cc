@@ -9,7 +9,8 @@
 namespace spot::cli {
 
 void register_info(CLI::App& app, Action& action) {
-  CLI::App* cmd = app.add_subcommand("info", "Print the version, the SIMD targets and the thread count in use");
+  CLI::App* cmd =
+      app.add_subcommand("info", "Print the version, the SIMD targets and the thread count in use");
   cmd->callback([&action] {
     action = [] {
       const tools::BuildInfo& build = tools::build_info();

@@ -58,7 +58,10 @@ std::string prepare_out(const std::string& dir) {
 }
 
 nlohmann::json grid_json(const GridGeometry& g) {
-  return {{"nx", g.nx}, {"ny", g.ny}, {"origin", {g.origin_x, g.origin_y}}, {"resolution", g.resolution}};
+  return {{"nx", g.nx},
+          {"ny", g.ny},
+          {"origin", {g.origin_x, g.origin_y}},
+          {"resolution", g.resolution}};
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {
@@ -101,7 +104,8 @@ int run_urgency(const UrgencyArgs& a) {
   } else {
     throw InvalidArgument("--impl: must be fast, reference or adaptive (got '" + a.impl + "')");
   }
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   tools::write_npy(dir + "/urgency_potential.npy", up.view());
   RecognizedUrgencyParams rparams;
   rparams.horizon_s = a.horizon;
@@ -115,12 +119,18 @@ int run_urgency(const UrgencyArgs& a) {
   nlohmann::json j = {{"kernel", "urgency"},
                       {"impl", a.impl},
                       {"grid", grid_json(mp.geometry())},
-                      {"trajectory", {{"file", a.trajectory}, {"control_points", traj.size()},
-                                      {"knot_span", traj.knot_span()}, {"duration", traj.duration()}}},
+                      {"trajectory",
+                       {{"file", a.trajectory},
+                        {"control_points", traj.size()},
+                        {"knot_span", traj.knot_span()},
+                        {"duration", traj.duration()}}},
                       {"horizon", params.horizon_s},
                       {"t_min", params.t_min},
-                      {"potential", {{"file", "urgency_potential.npy"}, {"integral", grid_sum(up) * res2},
-                                     {"nodes", nodes}, {"time_ms", ms}}},
+                      {"potential",
+                       {{"file", "urgency_potential.npy"},
+                        {"integral", grid_sum(up) * res2},
+                        {"nodes", nodes},
+                        {"time_ms", ms}}},
                       {"recognized", ur}};
   write_json(dir + "/urgency.json", j);
   std::printf("U_p: %s, integral %.6g, %.2f ms -> %s/urgency_potential.npy\n", a.impl.c_str(),
@@ -152,8 +162,12 @@ int run_diffuse(const DiffuseArgs& a) {
     throw InvalidArgument("--impl: must be fast or reference (got '" + a.impl + "')");
   }
   tools::write_npy(dir + "/diffused.npy", out.view());
-  write_json(dir + "/diffuse.json", {{"kernel", "diffuse"}, {"impl", a.impl}, {"grid", grid_json(mp.geometry())},
-                                     {"elapsed_s", a.elapsed}, {"sigma_cells", sigma}, {"border", params.prior}});
+  write_json(dir + "/diffuse.json", {{"kernel", "diffuse"},
+                                     {"impl", a.impl},
+                                     {"grid", grid_json(mp.geometry())},
+                                     {"elapsed_s", a.elapsed},
+                                     {"sigma_cells", sigma},
+                                     {"border", params.prior}});
   std::printf("diffused (sigma %.4f cells) -> %s/diffused.npy\n", sigma, dir.c_str());
   return 0;
 }
@@ -161,24 +175,29 @@ int run_diffuse(const DiffuseArgs& a) {
 }  // namespace
 
 void register_kernels(CLI::App& app, Action& action) {
-  CLI::App* kernels = app.add_subcommand("kernels", "Run one kernel on inputs from files (.npy, YAML)");
+  CLI::App* kernels =
+      app.add_subcommand("kernels", "Run one kernel on inputs from files (.npy, YAML)");
   kernels->require_subcommand(1);
 
   auto ua = std::make_shared<UrgencyArgs>();
-  CLI::App* urgency = kernels->add_subcommand("urgency", "U_p map (.npy) and U_r per obstacle (JSON)");
+  CLI::App* urgency =
+      kernels->add_subcommand("urgency", "U_p map (.npy) and U_r per obstacle (JSON)");
   add_grid_options(urgency, ua->grid);
-  urgency->add_option("--trajectory", ua->trajectory, "YAML: knot_span, control_points [[x,y,z],...]")
+  urgency
+      ->add_option("--trajectory", ua->trajectory, "YAML: knot_span, control_points [[x,y,z],...]")
       ->required();
   urgency->add_option("--obstacles", ua->obstacles,
                       "YAML: obstacles: [{position, velocity, covariance [xx,xy,yy], age}]");
-  urgency->add_option("--impl", ua->impl, "fast | reference | adaptive (SUNDIALS)")->capture_default_str();
+  urgency->add_option("--impl", ua->impl, "fast | reference | adaptive (SUNDIALS)")
+      ->capture_default_str();
   urgency->add_option("--horizon", ua->horizon, "T (s)")->capture_default_str();
   urgency->add_option("--t-min", ua->t_min, "t_min (s)")->capture_default_str();
   urgency->add_option("--out", ua->out, "Output directory")->capture_default_str();
   urgency->callback([&action, ua] { action = [ua] { return run_urgency(*ua); }; });
 
   auto da = std::make_shared<DiffuseArgs>();
-  CLI::App* diffuse = kernels->add_subcommand("diffuse", "Belief predict (B1, B2) of a grid (.npy)");
+  CLI::App* diffuse =
+      kernels->add_subcommand("diffuse", "Belief predict (B1, B2) of a grid (.npy)");
   add_grid_options(diffuse, da->grid);
   diffuse->add_option("--elapsed", da->elapsed, "Prediction time (s)")->capture_default_str();
   diffuse->add_option("--impl", da->impl, "fast | reference")->capture_default_str();

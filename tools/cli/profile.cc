@@ -42,9 +42,11 @@ sim::Scenario scenario_option(const std::string& value, const char* option) {
 int run_profile(const ProfileArgs& a) {
   sim::ProfileOptions o;
   if (a.scenarios.empty()) {
-    for (const std::string& n : sim::default_scenario_names()) o.scenarios.push_back(sim::builtin_scenario(n));
+    for (const std::string& n : sim::default_scenario_names())
+      o.scenarios.push_back(sim::builtin_scenario(n));
   } else {
-    for (const std::string& s : a.scenarios) o.scenarios.push_back(scenario_option(s, "--scenario"));
+    for (const std::string& s : a.scenarios)
+      o.scenarios.push_back(scenario_option(s, "--scenario"));
   }
   o.method = sim::parse_method(a.method, "--method");
   o.seed = a.seed;
@@ -76,9 +78,12 @@ int run_profile(const ProfileArgs& a) {
     for (const sim::ProfileStep& s : result.runs[static_cast<std::size_t>(i)].steps)
       if (s.replan) cycles.push_back(s.times.total);
   const sim::SampleStats st = sim::sample_stats(cycles);
-  std::printf("%zu trial(s) in %.1f s (wall); main runs: %d cycles, median %.3f ms, p99 %.3f ms, max %.3f ms\n",
-              result.runs.size(), result.wall_s, st.count, st.median * 1e3, st.p99 * 1e3, st.max * 1e3);
-  std::printf("wrote %s/report.md, %s/report.html, %s/trace.json\n", a.out.c_str(), a.out.c_str(), a.out.c_str());
+  std::printf(
+      "%zu trial(s) in %.1f s (wall); main runs: %d cycles, median %.3f ms, p99 %.3f ms, max %.3f "
+      "ms\n",
+      result.runs.size(), result.wall_s, st.count, st.median * 1e3, st.p99 * 1e3, st.max * 1e3);
+  std::printf("wrote %s/report.md, %s/report.html, %s/trace.json\n", a.out.c_str(), a.out.c_str(),
+              a.out.c_str());
   return 0;
 }
 
@@ -86,13 +91,17 @@ int run_profile(const ProfileArgs& a) {
 
 void register_profile(CLI::App& app, Action& action) {
   auto a = std::make_shared<ProfileArgs>();
-  CLI::App* p = app.add_subcommand("profile", "planner stage timings in closed loop: report.md/.html, trace.json (Perfetto)");
-  p->add_option("--scenario", a->scenarios, "scenario file or builtin name; repeatable; default: all builtins");
+  CLI::App* p = app.add_subcommand(
+      "profile", "planner stage timings in closed loop: report.md/.html, trace.json (Perfetto)");
+  p->add_option("--scenario", a->scenarios,
+                "scenario file or builtin name; repeatable; default: all builtins");
   p->add_option("--method", a->method, "spot, spot_star, ego or aasa")->capture_default_str();
   p->add_option("--seed", a->seed, "seed of the first trial")->capture_default_str();
-  p->add_option("--seeds", a->seeds, "trials per scenario (seeds seed .. seed+N-1)")->capture_default_str();
+  p->add_option("--seeds", a->seeds, "trials per scenario (seeds seed .. seed+N-1)")
+      ->capture_default_str();
   p->add_option("--time", a->time, "simulated seconds per trial at most")->capture_default_str();
-  p->add_option("--trial-wall", a->trial_wall, "wall seconds per trial at most (0: no cap); a trial past it stops")
+  p->add_option("--trial-wall", a->trial_wall,
+                "wall seconds per trial at most (0: no cap); a trial past it stops")
       ->capture_default_str();
   p->add_option("--threads", a->threads, "planner threads of the main runs")->capture_default_str();
   p->add_flag("!--no-scaling", a->scaling, "skip the thread and map-size scaling variants");

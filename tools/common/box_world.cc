@@ -44,7 +44,8 @@ double hit_cylinder(const WorldCylinder& c, const double o[3], const double d[3]
 
 }  // namespace
 
-double BoxWorld::cast(const double o[3], const double d[3], double max_range, int* dynamic_index) const {
+double BoxWorld::cast(const double o[3], const double d[3], double max_range,
+                      int* dynamic_index) const {
   double best = kInf;
   *dynamic_index = -1;
   for (const WorldBox& b : boxes) best = std::min(best, hit_box(b, o, d));
@@ -121,7 +122,8 @@ double BoxWorld::clearance(double x, double y, double r) const {
     best = std::min(best, d - r);
   }
   for (const auto* list : {&statics, &dynamics})
-    for (const WorldCylinder& c : *list) best = std::min(best, std::hypot(x - c.x, y - c.y) - c.radius - r);
+    for (const WorldCylinder& c : *list)
+      best = std::min(best, std::hypot(x - c.x, y - c.y) - c.radius - r);
   return best;
 }
 

@@ -14,8 +14,8 @@
 namespace spot::tools {
 
 struct WorldBox {
-  double x0, y0, x1, y1;     // m, footprint
-  double z0 = 0.0, z1 = 3.0; // m
+  double x0, y0, x1, y1;      // m, footprint
+  double z0 = 0.0, z1 = 3.0;  // m
 };
 
 struct WorldCylinder {
@@ -24,17 +24,18 @@ struct WorldCylinder {
 };
 
 struct DepthFrameBuffers {
-  std::vector<float> depth;         // width × height, z-depth in m (0 = no return)
+  std::vector<float> depth;                // width × height, z-depth in m (0 = no return)
   std::vector<std::uint8_t> dynamic_mask;  // 1 where the nearest hit is a dynamic cylinder
-  std::vector<int> dynamic_hits;    // per dynamic cylinder: pixels that hit it
-  std::vector<double> hit_sum_x, hit_sum_y;  // per dynamic cylinder: sum of hit points (for centroids)
+  std::vector<int> dynamic_hits;           // per dynamic cylinder: pixels that hit it
+  std::vector<double> hit_sum_x,
+      hit_sum_y;  // per dynamic cylinder: sum of hit points (for centroids)
 };
 
 class BoxWorld {
  public:
   std::vector<WorldBox> boxes;
-  std::vector<WorldCylinder> statics;  // static cylinders (trees)
-  std::vector<WorldCylinder> dynamics; // moving cylinders, positions set by the caller
+  std::vector<WorldCylinder> statics;   // static cylinders (trees)
+  std::vector<WorldCylinder> dynamics;  // moving cylinders, positions set by the caller
 
   // Distance along the ray (origin o, unit direction d, 3-D) to the first hit,
   // +inf if none within max_range; *dynamic_index = index of the dynamic

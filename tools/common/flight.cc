@@ -13,7 +13,8 @@ FlightResult fly(BoxWorld world, const PlannerParams& params, const FlightConfig
       intrinsics_for_hfov(params.fov.hfov_deg, cfg.image_width, cfg.image_height);
   DepthFrameBuffers buffers;
   std::vector<Detection> detections;
-  Eigen::Vector3d position = cfg.start, velocity = Eigen::Vector3d::Zero(), acceleration = Eigen::Vector3d::Zero();
+  Eigen::Vector3d position = cfg.start, velocity = Eigen::Vector3d::Zero(),
+                  acceleration = Eigen::Vector3d::Zero();
   double camera_yaw = std::atan2(cfg.goal.y() - cfg.start.y(), cfg.goal.x() - cfg.start.x());
   double yaw_target = camera_yaw;
   const double frame_dt = 1.0 / cfg.frame_rate;

@@ -19,8 +19,8 @@ namespace spot::tools {
 
 struct FlightConfig {
   Eigen::Vector3d start{0, 0, 1.2}, goal{10, 0, 1.2};
-  double duration = 20.0;        // s of simulated time at most
-  double frame_rate = 30.0;      // Hz
+  double duration = 20.0;    // s of simulated time at most
+  double frame_rate = 30.0;  // Hz
   int image_width = 160, image_height = 90;
   double uav_radius = 0.25;
   // Moves the world's dynamic cylinders for time t and UAV position.

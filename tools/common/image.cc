@@ -29,7 +29,8 @@ Rgb heat_colour(double t) {
 }
 
 Image::Image(int width, int height, Rgb background)
-    : width_(std::max(1, width)), height_(std::max(1, height)),
+    : width_(std::max(1, width)),
+      height_(std::max(1, height)),
       pixels_(static_cast<std::size_t>(width_) * height_ * 3) {
   fill_rect(0, 0, width_, height_, background);
 }
@@ -66,8 +67,10 @@ void Image::line(double x0, double y0, double x1, double y1, Rgb c, int thicknes
 }
 
 void Image::disk(double cx, double cy, double radius, Rgb c) {
-  const int x0 = static_cast<int>(std::floor(cx - radius)), x1 = static_cast<int>(std::ceil(cx + radius));
-  const int y0 = static_cast<int>(std::floor(cy - radius)), y1 = static_cast<int>(std::ceil(cy + radius));
+  const int x0 = static_cast<int>(std::floor(cx - radius)),
+            x1 = static_cast<int>(std::ceil(cx + radius));
+  const int y0 = static_cast<int>(std::floor(cy - radius)),
+            y1 = static_cast<int>(std::ceil(cy + radius));
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x)
       if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= radius * radius) set(x, y, c);

@@ -30,7 +30,8 @@ struct YamlNode {
   int integer(int lo, int hi) const;
   bool boolean() const;
   std::string string() const;
-  std::vector<double> numbers(std::size_t count) const;  // a sequence of exactly `count` finite numbers
+  std::vector<double> numbers(
+      std::size_t count) const;  // a sequence of exactly `count` finite numbers
   // Fails on any key of this map not in `allowed`.
   void only_keys(const std::vector<std::string>& allowed) const;
 };

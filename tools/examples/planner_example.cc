@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   // The world: corridor 3 m wide along +x, then left around the corner at
   // (6, 1.5); walls 3 m tall.
   spot::tools::BoxWorld world;
-  world.boxes = {{-4, -2.0, 9.5, -1.5}, {-4, 1.5, 6.0, 2.0}, {9.0, -2.0, 9.5, 16}, {5.5, 1.5, 6.0, 16}};
+  world.boxes = {
+      {-4, -2.0, 9.5, -1.5}, {-4, 1.5, 6.0, 2.0}, {9.0, -2.0, 9.5, 16}, {5.5, 1.5, 6.0, 16}};
   spot::PlannerParams params;  // paper Table I defaults: SPOT
   if (ego) {                   // the EGO-Planner-style baseline: no urgency, camera along the path
     params.optimizer.lambda_v = 0.0;
@@ -31,10 +32,12 @@ int main(int argc, char** argv) {
   std::vector<double> times = r.cycle_times;
   std::sort(times.begin(), times.end());
   const double median = times.empty() ? 0.0 : times[times.size() / 2];
-  std::printf("%s: %s after %.1f s, min clearance %.2f m, %d replans (%d kept previous, %d braking),\n"
-              "      planner cycle median %.2f ms, max %.2f ms\n",
-              ego ? "EGO " : "SPOT", r.reached_goal ? "reached the goal" : (r.collided ? "COLLIDED" : "timed out"),
-              r.samples.back().time, r.min_clearance, r.replans, r.kept_previous, r.braking, median * 1e3,
-              times.empty() ? 0.0 : times.back() * 1e3);
+  std::printf(
+      "%s: %s after %.1f s, min clearance %.2f m, %d replans (%d kept previous, %d braking),\n"
+      "      planner cycle median %.2f ms, max %.2f ms\n",
+      ego ? "EGO " : "SPOT",
+      r.reached_goal ? "reached the goal" : (r.collided ? "COLLIDED" : "timed out"),
+      r.samples.back().time, r.min_clearance, r.replans, r.kept_previous, r.braking, median * 1e3,
+      times.empty() ? 0.0 : times.back() * 1e3);
   return r.reached_goal ? 0 : 1;
 }

@@ -26,8 +26,10 @@ double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 }  // namespace
 
 AasaPolicy::AasaPolicy(const AasaParams& params) : params_(params) {
-  if (params.sectors < 4 || params.sectors > 64) throw InvalidArgument("AasaParams.sectors: must be in [4, 64]");
-  if (!(params.staleness_range > 0.0)) throw InvalidArgument("AasaParams.staleness_range: must be > 0");
+  if (params.sectors < 4 || params.sectors > 64)
+    throw InvalidArgument("AasaParams.sectors: must be in [4, 64]");
+  if (!(params.staleness_range > 0.0))
+    throw InvalidArgument("AasaParams.staleness_range: must be > 0");
   if (!(params.max_turn > 0.0)) throw InvalidArgument("AasaParams.max_turn: must be > 0");
   staleness_.fill(1.0);  // nothing seen yet
 }
@@ -67,7 +69,8 @@ double AasaPolicy::decide(const Eigen::Vector2d& position, const Eigen::Vector2d
       const double r = d.norm();
       if (r > params_.obstacle_range || r < 1e-6) continue;
       const double closeness = 1.0 - r / params_.obstacle_range;
-      if (std::abs(wrap(std::atan2(d.y(), d.x()) - yaw)) <= half) score += params_.weight_obstacles * closeness;
+      if (std::abs(wrap(std::atan2(d.y(), d.x()) - yaw)) <= half)
+        score += params_.weight_obstacles * closeness;
     }
     double stale = 0.0;
     int seen = 0;

@@ -39,7 +39,9 @@ void overlay(tools::Image& img, const ReplanView& v, int scale) {
   const ConstGridView inflated = v.planner->inflated_occupancy();
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
-      if (inflated.row(j)[i] >= 0.5f) img.fill_rect(i * scale, (g.ny - 1 - j) * scale, (i + 1) * scale, (g.ny - j) * scale, {128, 128, 128});
+      if (inflated.row(j)[i] >= 0.5f)
+        img.fill_rect(i * scale, (g.ny - 1 - j) * scale, (i + 1) * scale, (g.ny - j) * scale,
+                      {128, 128, 128});
   const UniformBSpline* traj = v.output->trajectory;
   if (traj != nullptr) {
     const double t0 = v.time - v.output->trajectory_start;
@@ -53,7 +55,8 @@ void overlay(tools::Image& img, const ReplanView& v, int scale) {
   const double half = 0.5 * v.planner->params().fov.hfov_deg * M_PI / 180.0;
   const auto c = px(v.position.x(), v.position.y());
   for (double s : {-half, half}) {
-    const auto e = px(v.position.x() + range * std::cos(v.camera_yaw + s), v.position.y() + range * std::sin(v.camera_yaw + s));
+    const auto e = px(v.position.x() + range * std::cos(v.camera_yaw + s),
+                      v.position.y() + range * std::sin(v.camera_yaw + s));
     img.line(c.first, c.second, e.first, e.second, {255, 255, 0}, 1);
   }
   const auto target = px(v.position.x() + range * std::cos(v.output->camera_yaw_target),
@@ -120,7 +123,8 @@ void Animation::add(const ReplanView& v) {
   impl_->height = both.height();
   std::vector<GifByteType> idx(static_cast<std::size_t>(both.width()) * both.height());
   for (int y = 0; y < both.height(); ++y)
-    for (int x = 0; x < both.width(); ++x) idx[static_cast<std::size_t>(y) * both.width() + x] = quantise(both.get(x, y));
+    for (int x = 0; x < both.width(); ++x)
+      idx[static_cast<std::size_t>(y) * both.width() + x] = quantise(both.get(x, y));
   impl_->frames.push_back(std::move(idx));
 }
 
@@ -131,7 +135,8 @@ void Animation::finish() {
   // Temporary file + rename (tools/common/atomic_file.hpp).
   const std::string temp = tools::temp_path_for(path);
   GifFileType* gif = EGifOpenFileName(temp.c_str(), false, &err);
-  if (gif == nullptr) throw std::runtime_error(path + ": cannot write (" + std::string(GifErrorString(err)) + ")");
+  if (gif == nullptr)
+    throw std::runtime_error(path + ": cannot write (" + std::string(GifErrorString(err)) + ")");
   std::vector<GifColorType> colours(256);
   for (int r = 0; r < 6; ++r)
     for (int g = 0; g < 6; ++g)
@@ -147,7 +152,8 @@ void Animation::finish() {
   const GifByteType loop[] = {1, 0, 0};
   ok = ok && EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE) == GIF_OK &&
        EGifPutExtensionBlock(gif, sizeof netscape, netscape) == GIF_OK &&
-       EGifPutExtensionBlock(gif, sizeof loop, loop) == GIF_OK && EGifPutExtensionTrailer(gif) == GIF_OK;
+       EGifPutExtensionBlock(gif, sizeof loop, loop) == GIF_OK &&
+       EGifPutExtensionTrailer(gif) == GIF_OK;
   const int delay_cs = 10 * impl_->every;  // replans are 0.1 s apart at 30 Hz frames
   for (const auto& frame : impl_->frames) {
     GraphicsControlBlock gcb{};
@@ -159,7 +165,10 @@ void Animation::finish() {
     ok = ok && EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, 4, ext) == GIF_OK;
     ok = ok && EGifPutImageDesc(gif, 0, 0, impl_->width, impl_->height, false, nullptr) == GIF_OK;
     for (int y = 0; ok && y < impl_->height; ++y)
-      ok = EGifPutLine(gif, const_cast<GifByteType*>(frame.data() + static_cast<std::size_t>(y) * impl_->width), impl_->width) == GIF_OK;
+      ok = EGifPutLine(
+               gif,
+               const_cast<GifByteType*>(frame.data() + static_cast<std::size_t>(y) * impl_->width),
+               impl_->width) == GIF_OK;
   }
   GifFreeMapObject(map);
   const int close = EGifCloseFile(gif, &err);

@@ -14,15 +14,19 @@
 
 namespace spot::sim {
 
-std::string family_group(const std::string& family) { return std::string("family-").append(family); }
+std::string family_group(const std::string& family) {
+  return std::string("family-").append(family);
+}
 
 EvalRun evaluate(const EvalOptions& o) {
-  if (o.scenarios.empty() && o.families.empty()) throw InvalidArgument("--scenario: no scenario to run");
+  if (o.scenarios.empty() && o.families.empty())
+    throw InvalidArgument("--scenario: no scenario to run");
   for (const FamilySpec& f : o.families) {
     const auto& names = family_names();
     if (std::find(names.begin(), names.end(), f.name) == names.end())
       generate_world(f.name, 0, f.world_seed, "--family");  // throws, naming the families
-    if (f.worlds < 1 || f.worlds > 100000) throw InvalidArgument("--worlds: must be in [1, 100000]");
+    if (f.worlds < 1 || f.worlds > 100000)
+      throw InvalidArgument("--worlds: must be in [1, 100000]");
   }
   if (o.methods.empty()) throw InvalidArgument("--methods: no method to run");
   if (o.trials < 1 || o.trials > 100000) throw InvalidArgument("--trials: must be in [1, 100000]");
@@ -75,7 +79,8 @@ EvalRun evaluate(const EvalOptions& o) {
         const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(job.trial);
         TrialLog log = run_trial(sc, job.method, seed, o.sim);
         TrialRecord rec;
-        rec.scenario = family ? family_group(o.families[job.scenario - o.scenarios.size()].name) : sc.name;
+        rec.scenario =
+            family ? family_group(o.families[job.scenario - o.scenarios.size()].name) : sc.name;
         rec.method = to_string(job.method);
         rec.seed = seed;
         rec.trial = job.trial;
@@ -92,7 +97,8 @@ EvalRun evaluate(const EvalOptions& o) {
       }
     }
   };
-  int threads = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int threads =
+      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::max(1, std::min<int>(threads, static_cast<int>(jobs.size())));
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
@@ -106,14 +112,16 @@ EvalRun evaluate(const EvalOptions& o) {
 nlohmann::json evaluation_config(const EvalOptions& o, const nlohmann::json& extra) {
   nlohmann::json config;
   config["scenarios"] = nlohmann::json::array();
-  for (const Scenario& s : o.scenarios) config["scenarios"].push_back({{"name", s.name}, {"source", s.source}});
+  for (const Scenario& s : o.scenarios)
+    config["scenarios"].push_back({{"name", s.name}, {"source", s.source}});
   config["methods"] = nlohmann::json::array();
   for (Method m : o.methods) config["methods"].push_back(to_string(m));
   config["trials"] = o.trials;
   if (!o.families.empty()) {  // absent without families: results.json as before them
     config["families"] = nlohmann::json::array();
     for (const FamilySpec& f : o.families)
-      config["families"].push_back({{"name", f.name}, {"worlds", f.worlds}, {"world_seed", f.world_seed}});
+      config["families"].push_back(
+          {{"name", f.name}, {"worlds", f.worlds}, {"world_seed", f.world_seed}});
   }
   config["seed"] = o.seed;
   config["d_f"] = o.sim.d_f;

@@ -24,8 +24,8 @@
 namespace spot::sim {
 
 struct FamilySpec {
-  std::string name;             // one of family_names()
-  int worlds = 0;               // worlds 0 .. worlds − 1, one trial each per method
+  std::string name;  // one of family_names()
+  int worlds = 0;    // worlds 0 .. worlds − 1, one trial each per method
   std::uint64_t world_seed = 1;
 };
 
@@ -38,11 +38,11 @@ struct EvalOptions {
   std::vector<Method> methods;
   int trials = 10;
   std::uint64_t seed = 1;
-  int jobs = 0;             // worker threads; 0 = the hardware's
-  int shard_index = 0;      // run jobs j with j % shard_count == shard_index
+  int jobs = 0;         // worker threads; 0 = the hardware's
+  int shard_index = 0;  // run jobs j with j % shard_count == shard_index
   int shard_count = 1;
   SimConfig sim;
-  bool keep_logs = true;    // keep every trial's log (for pictures); of a family only world 0's
+  bool keep_logs = true;  // keep every trial's log (for pictures); of a family only world 0's
   // Called after each finished trial (from the worker, under a lock).
   std::function<void(int done, int total, const TrialRecord& last)> progress;
 };
@@ -61,7 +61,8 @@ EvalRun evaluate(const EvalOptions& options);
 // keys of `extra` (e.g. "shard", "build") added; and the run summarized with
 // the tables' orders (fixed scenarios, then family groups; methods as
 // given). What `spot eval` and spot.sim.evaluate write.
-nlohmann::json evaluation_config(const EvalOptions& options, const nlohmann::json& extra = nlohmann::json::object());
+nlohmann::json evaluation_config(const EvalOptions& options,
+                                 const nlohmann::json& extra = nlohmann::json::object());
 Results summarize_run(const EvalOptions& options, const EvalRun& run,
                       const nlohmann::json& extra = nlohmann::json::object());
 

@@ -34,7 +34,9 @@ std::string cat(const T&... parts) {
 
 // To the nearest multiple of 1 / per_unit: k / per_unit is the double
 // nearest to the decimal, so the YAML shows "15.011", not 15.011000000000001.
-double round_to(double v, double per_unit) { return std::round(v * per_unit) / per_unit + 0.0; }  // + 0.0: no -0
+double round_to(double v, double per_unit) {
+  return std::round(v * per_unit) / per_unit + 0.0;
+}  // + 0.0: no -0
 double mm(double v) { return round_to(v, 1000.0); }
 
 // Integer in [lo, hi].
@@ -68,7 +70,8 @@ double box_distance(const StaticBox& b, const Vector2d& p) {
 double static_distance(const Scenario& s, const Vector2d& p) {
   double d = std::numeric_limits<double>::infinity();
   for (const StaticBox& b : s.boxes) d = std::min(d, box_distance(b, p));
-  for (const StaticCylinder& c : s.cylinders) d = std::min(d, std::max(0.0, (p - c.center).norm() - c.radius));
+  for (const StaticCylinder& c : s.cylinders)
+    d = std::min(d, std::max(0.0, (p - c.center).norm() - c.radius));
   return d;
 }
 
@@ -126,12 +129,14 @@ double grid_path_length(const Scenario& s, double inflate) {
   const int ny = static_cast<int>(std::floor((s.bounds[3] - y0) / res));
   if (nx < 2 || ny < 2) return -1.0;
   std::vector<unsigned char> blocked(static_cast<std::size_t>(nx) * ny, 0);
-  const auto centre = [&](int i, int j) { return Vector2d(x0 + (i + 0.5) * res, y0 + (j + 0.5) * res); };
+  const auto centre = [&](int i, int j) {
+    return Vector2d(x0 + (i + 0.5) * res, y0 + (j + 0.5) * res);
+  };
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const Vector2d c = centre(i, j);
-      if (c.x() < s.bounds[0] + inflate || c.x() > s.bounds[2] - inflate || c.y() < s.bounds[1] + inflate ||
-          c.y() > s.bounds[3] - inflate)
+      if (c.x() < s.bounds[0] + inflate || c.x() > s.bounds[2] - inflate ||
+          c.y() < s.bounds[1] + inflate || c.y() > s.bounds[3] - inflate)
         blocked[static_cast<std::size_t>(j) * nx + i] = 1;
     }
   const auto mark = [&](double bx0, double by0, double bx1, double by1, auto&& dist) {
@@ -144,9 +149,11 @@ double grid_path_length(const Scenario& s, double inflate) {
         if (dist(centre(i, j)) < inflate) blocked[static_cast<std::size_t>(j) * nx + i] = 1;
   };
   for (const StaticBox& b : s.boxes)
-    mark(b.min.x(), b.min.y(), b.max.x(), b.max.y(), [&](const Vector2d& p) { return box_distance(b, p); });
+    mark(b.min.x(), b.min.y(), b.max.x(), b.max.y(),
+         [&](const Vector2d& p) { return box_distance(b, p); });
   for (const StaticCylinder& c : s.cylinders)
-    mark(c.center.x() - c.radius, c.center.y() - c.radius, c.center.x() + c.radius, c.center.y() + c.radius,
+    mark(c.center.x() - c.radius, c.center.y() - c.radius, c.center.x() + c.radius,
+         c.center.y() + c.radius,
          [&](const Vector2d& p) { return (p - c.center).norm() - c.radius; });
   const auto cell = [&](const Vector3d& p, int& i, int& j) {
     i = std::clamp(static_cast<int>(std::floor((p.x() - x0) / res)), 0, nx - 1);
@@ -155,7 +162,8 @@ double grid_path_length(const Scenario& s, double inflate) {
   int si, sj, gi, gj;
   cell(s.start, si, sj);
   cell(s.goal, gi, gj);
-  const std::size_t start = static_cast<std::size_t>(sj) * nx + si, goal = static_cast<std::size_t>(gj) * nx + gi;
+  const std::size_t start = static_cast<std::size_t>(sj) * nx + si,
+                    goal = static_cast<std::size_t>(gj) * nx + gi;
   if (blocked[start] || blocked[goal]) return -1.0;
   std::vector<double> dist(blocked.size(), std::numeric_limits<double>::infinity());
   using Item = std::pair<double, std::size_t>;
@@ -177,7 +185,8 @@ double grid_path_length(const Scenario& s, double inflate) {
         if (blocked[n]) continue;
         // No corner cutting past a blocked cell.
         if (di != 0 && dj != 0 &&
-            (blocked[static_cast<std::size_t>(j) * nx + a] || blocked[static_cast<std::size_t>(b) * nx + i]))
+            (blocked[static_cast<std::size_t>(j) * nx + a] ||
+             blocked[static_cast<std::size_t>(b) * nx + i]))
           continue;
         const double nd = d + res * ((di != 0 && dj != 0) ? std::numbers::sqrt2 : 1.0);
         if (nd < dist[n]) {
@@ -197,8 +206,8 @@ bool finish_world(Scenario& s) {
   for (const DynamicSpec& d : s.dynamics) {
     if ((d.path.front() - s.start.head<2>()).norm() < 1.5) return false;
     for (std::size_t k = 0; k < d.path.size(); ++k) {
-      if (d.path[k].x() < s.bounds[0] || d.path[k].x() > s.bounds[2] || d.path[k].y() < s.bounds[1] ||
-          d.path[k].y() > s.bounds[3])
+      if (d.path[k].x() < s.bounds[0] || d.path[k].x() > s.bounds[2] ||
+          d.path[k].y() < s.bounds[1] || d.path[k].y() > s.bounds[3])
         return false;
       if (k > 0 && (d.path[k] - d.path[k - 1]).norm() < 0.05) return false;
     }
@@ -219,20 +228,24 @@ bool finish_world(Scenario& s) {
 bool same_spec(const DynamicSpec& a, const DynamicSpec& b) {
   return a.radius == b.radius && a.height == b.height && a.path == b.path && a.speed == b.speed &&
          a.mode == b.mode && a.trigger_uav_x_greater == b.trigger_uav_x_greater &&
-         a.trigger_uav_x_less == b.trigger_uav_x_less && a.trigger_uav_y_greater == b.trigger_uav_y_greater &&
+         a.trigger_uav_x_less == b.trigger_uav_x_less &&
+         a.trigger_uav_y_greater == b.trigger_uav_y_greater &&
          a.trigger_uav_y_less == b.trigger_uav_y_less && a.start_delay == b.start_delay;
 }
 
 bool same_scenario(const Scenario& a, const Scenario& b) {
   if (a.name != b.name || a.bounds != b.bounds || a.start != b.start || a.goal != b.goal ||
-      a.time_limit != b.time_limit || a.boxes.size() != b.boxes.size() || a.cylinders.size() != b.cylinders.size() ||
-      a.dynamics.size() != b.dynamics.size() || a.randomize.speed_jitter != b.randomize.speed_jitter ||
-      a.randomize.phase_jitter != b.randomize.phase_jitter || a.randomize.seed_offset != b.randomize.seed_offset)
+      a.time_limit != b.time_limit || a.boxes.size() != b.boxes.size() ||
+      a.cylinders.size() != b.cylinders.size() || a.dynamics.size() != b.dynamics.size() ||
+      a.randomize.speed_jitter != b.randomize.speed_jitter ||
+      a.randomize.phase_jitter != b.randomize.phase_jitter ||
+      a.randomize.seed_offset != b.randomize.seed_offset)
     return false;
   for (std::size_t i = 0; i < a.boxes.size(); ++i)
     if (a.boxes[i].min != b.boxes[i].min || a.boxes[i].max != b.boxes[i].max) return false;
   for (std::size_t i = 0; i < a.cylinders.size(); ++i)
-    if (a.cylinders[i].center != b.cylinders[i].center || a.cylinders[i].radius != b.cylinders[i].radius ||
+    if (a.cylinders[i].center != b.cylinders[i].center ||
+        a.cylinders[i].radius != b.cylinders[i].radius ||
         a.cylinders[i].height != b.cylinders[i].height)
       return false;
   for (std::size_t i = 0; i < a.dynamics.size(); ++i)
@@ -266,7 +279,8 @@ void generate_street(Scenario& s, Rng& rng) {
         if (x < a.x1 + 4.0 && x + w > a.x0 - 4.0) ok = false;
       if (ok) alleys[side].push_back({x, x + w});
     }
-    std::sort(alleys[side].begin(), alleys[side].end(), [](const Interval& a, const Interval& b) { return a.x0 < b.x0; });
+    std::sort(alleys[side].begin(), alleys[side].end(),
+              [](const Interval& a, const Interval& b) { return a.x0 < b.x0; });
     // Building fronts between the alleys.
     const double y0 = side == 0 ? -half - depth : half, y1 = side == 0 ? -half : half + depth;
     double x = -3.0;
@@ -284,7 +298,8 @@ void generate_street(Scenario& s, Rng& rng) {
   for (int side = 0; side < 2; ++side) {
     double x = rng.uniform(1.5, 4.0);
     while (true) {
-      const double len = rng.uniform(4.0, 5.5), w = rng.uniform(1.8, 2.0), h = rng.uniform(2.2, 2.8);
+      const double len = rng.uniform(4.0, 5.5), w = rng.uniform(1.8, 2.0),
+                   h = rng.uniform(2.2, 2.8);
       if (x + len > xe - 2.0) break;
       bool ok = true;
       for (const Interval& a : alleys[side])
@@ -293,7 +308,8 @@ void generate_street(Scenario& s, Rng& rng) {
         for (const Interval& v : vehicles[0])
           if (x < v.x1 + 0.5 && x + len > v.x0 - 0.5) ok = false;
       if (ok) {
-        const double y0 = side == 0 ? -half + 0.1 : half - 0.1 - w, y1 = side == 0 ? -half + 0.1 + w : half - 0.1;
+        const double y0 = side == 0 ? -half + 0.1 : half - 0.1 - w,
+                     y1 = side == 0 ? -half + 0.1 + w : half - 0.1;
         add_box(s, x, y0, x + len, y1, h);
         vehicles[side].push_back({x, x + len});
         vehicle_boxes[side].push_back(s.boxes.back());
@@ -316,19 +332,21 @@ void generate_street(Scenario& s, Rng& rng) {
       const Interval& v = vehicles[side][rng.next() % vehicles[side].size()];
       cross_x = v.x1 + rng.uniform(0.5, 1.0);
       const double y = side == 0 ? -kerb : kerb;
-      d = pedestrian({{cross_x, y}, {cross_x + rng.uniform(-1.0, 1.0), -y}}, speed, PathMode::pingpong);
+      d = pedestrian({{cross_x, y}, {cross_x + rng.uniform(-1.0, 1.0), -y}}, speed,
+                     PathMode::pingpong);
     } else if (kind < 0.8) {  // out of an alley across the street
       const int side = uniform_int(rng, 0, 1);
       if (alleys[side].empty()) continue;
       const Interval& a = alleys[side][rng.next() % alleys[side].size()];
       cross_x = (a.x0 + a.x1) / 2.0;
       const double y = side == 0 ? -half - depth + 0.8 : half + depth - 0.8;
-      d = pedestrian({{cross_x, y}, {cross_x + rng.uniform(-1.0, 1.0), side == 0 ? kerb : -kerb}}, speed,
-                     PathMode::pingpong);
+      d = pedestrian({{cross_x, y}, {cross_x + rng.uniform(-1.0, 1.0), side == 0 ? kerb : -kerb}},
+                     speed, PathMode::pingpong);
     } else {  // patrolling diagonally across the lane
       cross_x = rng.uniform(8.0, xe - 10.0);
       const double y = chance(rng, 0.5) ? kerb : -kerb, dx = rng.uniform(3.0, 5.0);
-      d = pedestrian({{cross_x, y}, {cross_x + dx, -y}, {cross_x + 2.0 * dx, y}}, speed, PathMode::pingpong);
+      d = pedestrian({{cross_x, y}, {cross_x + dx, -y}, {cross_x + 2.0 * dx, y}}, speed,
+                     PathMode::pingpong);
     }
     if (cross_x > s.goal.x() - 1.5) continue;  // not beyond the goal
     d.trigger_uav_x_greater = std::max(0.5, cross_x - rng.uniform(4.0, 8.0));
@@ -389,7 +407,8 @@ void generate_corridors(Scenario& s, Rng& rng) {
           const double dw = rng.uniform(1.2, 1.6);
           const double dx = rng.uniform(r0 + 0.8, inner1 - 0.8 - dw);
           openings.push_back({dx, dx + dw});
-          const double room_y = side == 0 ? ry1 - rng.uniform(1.2, 2.0) : ry0 + rng.uniform(1.2, 2.0);
+          const double room_y =
+              side == 0 ? ry1 - rng.uniform(1.2, 2.0) : ry0 + rng.uniform(1.2, 2.0);
           doors[side].push_back({dx, dx + dw, room_y});
           // Display cases, clear of the door and the walls.
           const int cases = uniform_int(rng, 1, 2);
@@ -397,12 +416,14 @@ void generate_corridors(Scenario& s, Rng& rng) {
             const bool along = chance(rng, 0.5);
             const double sx = along ? 2.0 : 1.0, sy = along ? 1.0 : 2.0;
             if (inner1 - r0 < sx + 1.4 || ry1 - ry0 < sy + 1.4) break;
-            const double cx = rng.uniform(r0 + 0.7, inner1 - 0.7 - sx), cy = rng.uniform(ry0 + 0.7, ry1 - 0.7 - sy);
+            const double cx = rng.uniform(r0 + 0.7, inner1 - 0.7 - sx),
+                         cy = rng.uniform(ry0 + 0.7, ry1 - 0.7 - sy);
             const Vector2d door_c((dx + dx + dw) / 2.0, side == 0 ? ry1 : ry0);
             StaticBox box;
             box.min = {cx, cy, 0.0};
             box.max = {cx + sx, cy + sy, 2.6};
-            if (box_distance(box, door_c) < 2.2 || box_distance(box, {door_c.x(), room_y}) < 1.0) continue;
+            if (box_distance(box, door_c) < 2.2 || box_distance(box, {door_c.x(), room_y}) < 1.0)
+              continue;
             s.boxes.push_back(box);
             ++c;
           }
@@ -433,7 +454,8 @@ void generate_corridors(Scenario& s, Rng& rng) {
       const double ax = (a.x0 + a.x1) / 2.0;
       const Door* best = nullptr;
       for (const Door& b : doors[1])
-        if (best == nullptr || std::abs((b.x0 + b.x1) / 2.0 - ax) < std::abs((best->x0 + best->x1) / 2.0 - ax))
+        if (best == nullptr ||
+            std::abs((b.x0 + b.x1) / 2.0 - ax) < std::abs((best->x0 + best->x1) / 2.0 - ax))
           best = &b;
       const double bx = (best->x0 + best->x1) / 2.0;
       if (std::abs(bx - ax) > 6.0) continue;
@@ -450,12 +472,14 @@ void generate_corridors(Scenario& s, Rng& rng) {
       const Door& a = doors[side][rng.next() % doors[side].size()];
       cross_x = (a.x0 + a.x1) / 2.0;
       const double out = rng.uniform(0.8, 1.4);
-      d = pedestrian({{cross_x, a.room_y}, {cross_x, side == 0 ? -hc + out : hc - out}}, speed, PathMode::pingpong);
+      d = pedestrian({{cross_x, a.room_y}, {cross_x, side == 0 ? -hc + out : hc - out}}, speed,
+                     PathMode::pingpong);
     } else {  // patrolling 3–5 m along a wall of a corridor at least 3.2 m wide
       if (wc < 3.2) continue;
       const double y = chance(rng, 0.5) ? hc - 0.4 : -hc + 0.4;
       cross_x = rng.uniform(6.0, std::max(7.0, xmax_way - 6.0));
-      d = pedestrian({{cross_x, y}, {cross_x + rng.uniform(3.0, 5.0), y}}, speed, PathMode::pingpong);
+      d = pedestrian({{cross_x, y}, {cross_x + rng.uniform(3.0, 5.0), y}}, speed,
+                     PathMode::pingpong);
     }
     if (cross_x > (side_corridor ? xs + ws : s.goal.x() - 1.5)) continue;  // not beyond the way
     // One encounter at a time: each pedestrian's x range 2.5 m from the others'.
@@ -524,9 +548,9 @@ void generate_corner(Scenario& s, Rng& rng) {
   const double alpha = rng.uniform(60.0, 120.0) * std::numbers::pi / 180.0;
   const double cx = rng.uniform(12.0, 18.0), l2 = rng.uniform(13.0, 22.0);
   const double x0 = -1.5;
-  const Vector2d c(cx, w1 / 2.0);                          // inner corner
-  const Vector2d d2(std::cos(alpha), std::sin(alpha));     // leg 2 direction
-  const Vector2d n2(d2.y(), -d2.x());                      // into leg 2 from its inner wall
+  const Vector2d c(cx, w1 / 2.0);                       // inner corner
+  const Vector2d d2(std::cos(alpha), std::sin(alpha));  // leg 2 direction
+  const Vector2d n2(d2.y(), -d2.x());                   // into leg 2 from its inner wall
   // Leg 1: x >= x0, |y| <= w1/2, u = (p - c)·n2 <= w2.
   // Leg 2: 0 <= u <= w2, s = (p - c)·d2 <= l2, y >= -w1/2.
   const double big = 200.0;
@@ -552,7 +576,8 @@ void generate_corner(Scenario& s, Rng& rng) {
     }
   // Wall squares on a 0.25 m grid, merged row by row.
   const double g = 0.25, band = 0.5;
-  const double gx0 = std::floor((bx0 - band - g) / g) * g, gy0 = std::floor((by0 - band - g) / g) * g;
+  const double gx0 = std::floor((bx0 - band - g) / g) * g,
+               gy0 = std::floor((by0 - band - g) / g) * g;
   const int nx = static_cast<int>(std::ceil((bx1 + band + g - gx0) / g));
   const int ny = static_cast<int>(std::ceil((by1 + band + g - gy0) / g));
   // Runs of wall squares per row; a run continued with the same extent in
@@ -584,7 +609,8 @@ void generate_corner(Scenario& s, Rng& rng) {
     }
     std::vector<Open> next;
     for (const Open& o : open) {
-      const bool continued = std::find(runs.begin(), runs.end(), std::make_pair(o.i0, o.i1)) != runs.end();
+      const bool continued =
+          std::find(runs.begin(), runs.end(), std::make_pair(o.i0, o.i1)) != runs.end();
       if (continued) {
         next.push_back(o);
       } else {
@@ -669,7 +695,8 @@ void generate_forest(Scenario& s, Rng& rng) {
     if (ok) break;
   }
   for (std::size_t k = 0; k < crossings.size(); ++k) {
-    DynamicSpec d = pedestrian({crossings[k].a, crossings[k].b}, rng.uniform(0.8, 1.6), PathMode::pingpong);
+    DynamicSpec d =
+        pedestrian({crossings[k].a, crossings[k].b}, rng.uniform(0.8, 1.6), PathMode::pingpong);
     d.trigger_uav_x_greater = std::max(0.5, crossings[k].a.x() - rng.uniform(5.0, 10.0));
     s.dynamics.push_back(d);
     s.cylinders.push_back(hiders[k]);
@@ -680,7 +707,8 @@ void generate_forest(Scenario& s, Rng& rng) {
     c.center = {rng.uniform(1.5, lf - 1.5), rng.uniform(-hw - 0.6, hw + 0.6)};
     c.radius = rng.uniform(0.2, 0.4);
     c.height = 5.0;
-    if ((c.center - s.start.head<2>()).norm() < 1.8 + c.radius || (c.center - s.goal.head<2>()).norm() < 1.8 + c.radius)
+    if ((c.center - s.start.head<2>()).norm() < 1.8 + c.radius ||
+        (c.center - s.goal.head<2>()).norm() < 1.8 + c.radius)
       continue;
     bool ok = true;
     for (const StaticCylinder& o : s.cylinders)
@@ -707,7 +735,9 @@ std::string number(double v) {
 }
 
 std::string point(const Vector2d& p) { return cat("[", number(p.x()), ", ", number(p.y()), "]"); }
-std::string point(const Vector3d& p) { return cat("[", number(p.x()), ", ", number(p.y()), ", ", number(p.z()), "]"); }
+std::string point(const Vector3d& p) {
+  return cat("[", number(p.x()), ", ", number(p.y()), ", ", number(p.z()), "]");
+}
 
 }  // namespace
 
@@ -716,18 +746,21 @@ const std::vector<std::string>& family_names() {
   return names;
 }
 
-Scenario generate_world(const std::string& family, int world_index, std::uint64_t world_seed, const std::string& key) {
+Scenario generate_world(const std::string& family, int world_index, std::uint64_t world_seed,
+                        const std::string& key) {
   const auto& names = family_names();
   if (std::find(names.begin(), names.end(), family) == names.end()) {
     std::ostringstream list;
     for (std::size_t i = 0; i < names.size(); ++i) list << (i ? ", " : "") << names[i];
     throw InvalidArgument(cat(key, ": unknown family '", family, "' (expected ", list.str(), ")"));
   }
-  if (world_index < 0) throw InvalidArgument(cat(key, ": world index must be >= 0 (got ", world_index, ")"));
+  if (world_index < 0)
+    throw InvalidArgument(cat(key, ": world index must be >= 0 (got ", world_index, ")"));
   char index[16];
   std::snprintf(index, sizeof index, "%03d", world_index);
   for (std::uint64_t attempt = 0; attempt < 64; ++attempt) {
-    Rng rng(splitmix64_mix(splitmix64_mix(world_seed ^ family_id(family)) + static_cast<std::uint64_t>(world_index)) +
+    Rng rng(splitmix64_mix(splitmix64_mix(world_seed ^ family_id(family)) +
+                           static_cast<std::uint64_t>(world_index)) +
             attempt * 0x632be59bd9b4e019ULL);
     Scenario s;
     s.name = cat(family, "_", index);
@@ -743,22 +776,23 @@ Scenario generate_world(const std::string& family, int world_index, std::uint64_
     }
     if (!s.dynamics.empty() && finish_world(s)) return s;
   }
-  throw InvalidArgument(
-      cat(key, ": could not generate a feasible ", family, " world ", world_index, " from seed ", world_seed));
+  throw InvalidArgument(cat(key, ": could not generate a feasible ", family, " world ", world_index,
+                            " from seed ", world_seed));
 }
 
 std::string scenario_to_yaml(const Scenario& s) {
   std::ostringstream y;
   y << "# " << s.name << " — generated (" << s.source << ")\n";
   y << "name: " << s.name << "\n";
-  y << "bounds: [" << number(s.bounds[0]) << ", " << number(s.bounds[1]) << ", " << number(s.bounds[2]) << ", "
-    << number(s.bounds[3]) << "]\n";
+  y << "bounds: [" << number(s.bounds[0]) << ", " << number(s.bounds[1]) << ", "
+    << number(s.bounds[2]) << ", " << number(s.bounds[3]) << "]\n";
   y << "start: " << point(s.start) << "\n";
   y << "goal: " << point(s.goal) << "\n";
   y << "time_limit: " << number(s.time_limit) << "\n";
   if (!s.boxes.empty() || !s.cylinders.empty()) {
     y << "static:\n";
-    for (const StaticBox& b : s.boxes) y << "  - box: {min: " << point(b.min) << ", max: " << point(b.max) << "}\n";
+    for (const StaticBox& b : s.boxes)
+      y << "  - box: {min: " << point(b.min) << ", max: " << point(b.max) << "}\n";
     for (const StaticCylinder& c : s.cylinders)
       y << "  - cylinder: {center: " << point(c.center) << ", radius: " << number(c.radius)
         << ", height: " << number(c.height) << "}\n";
@@ -766,7 +800,8 @@ std::string scenario_to_yaml(const Scenario& s) {
   if (!s.dynamics.empty()) {
     y << "dynamic:\n";
     for (const DynamicSpec& d : s.dynamics) {
-      y << "  - cylinder: {radius: " << number(d.radius) << ", height: " << number(d.height) << "}\n";
+      y << "  - cylinder: {radius: " << number(d.radius) << ", height: " << number(d.height)
+        << "}\n";
       y << "    path: [";
       for (std::size_t k = 0; k < d.path.size(); ++k) y << (k ? ", " : "") << point(d.path[k]);
       y << "]\n";
@@ -775,16 +810,23 @@ std::string scenario_to_yaml(const Scenario& s) {
       // The file format holds one condition; several (set in code) cannot be written.
       const int conditions = (d.trigger_uav_x_greater ? 1 : 0) + (d.trigger_uav_x_less ? 1 : 0) +
                              (d.trigger_uav_y_greater ? 1 : 0) + (d.trigger_uav_y_less ? 1 : 0);
-      if (conditions > 1) throw InvalidArgument(cat(s.name, ": a trigger with more than one condition cannot be written"));
-      if (d.trigger_uav_x_greater) y << "    trigger: {uav_x_greater: " << number(*d.trigger_uav_x_greater) << "}\n";
-      if (d.trigger_uav_x_less) y << "    trigger: {uav_x_less: " << number(*d.trigger_uav_x_less) << "}\n";
-      if (d.trigger_uav_y_greater) y << "    trigger: {uav_y_greater: " << number(*d.trigger_uav_y_greater) << "}\n";
-      if (d.trigger_uav_y_less) y << "    trigger: {uav_y_less: " << number(*d.trigger_uav_y_less) << "}\n";
+      if (conditions > 1)
+        throw InvalidArgument(
+            cat(s.name, ": a trigger with more than one condition cannot be written"));
+      if (d.trigger_uav_x_greater)
+        y << "    trigger: {uav_x_greater: " << number(*d.trigger_uav_x_greater) << "}\n";
+      if (d.trigger_uav_x_less)
+        y << "    trigger: {uav_x_less: " << number(*d.trigger_uav_x_less) << "}\n";
+      if (d.trigger_uav_y_greater)
+        y << "    trigger: {uav_y_greater: " << number(*d.trigger_uav_y_greater) << "}\n";
+      if (d.trigger_uav_y_less)
+        y << "    trigger: {uav_y_less: " << number(*d.trigger_uav_y_less) << "}\n";
       y << "    start_delay: " << number(d.start_delay) << "\n";
     }
   }
   y << "randomize: {speed_jitter: " << number(s.randomize.speed_jitter)
-    << ", phase_jitter: " << number(s.randomize.phase_jitter) << ", seed_offset: " << s.randomize.seed_offset << "}\n";
+    << ", phase_jitter: " << number(s.randomize.phase_jitter)
+    << ", seed_offset: " << s.randomize.seed_offset << "}\n";
   return y.str();
 }
 

@@ -25,9 +25,9 @@ class OpportunityProbe {
   // `obstacle` (centre `centre`, radius `radius`) within [range_min,
   // range_max] from `camera`, in a 360° cast. 0 when its centre is beyond
   // range_max + radius horizontally (no ray can reach it).
-  int hits(const SimWorld& world, const CameraPose3D& camera, const DepthIntrinsics& camera_intrinsics,
-           std::size_t obstacle, const Eigen::Vector2d& centre, double radius, double range_min,
-           double range_max);
+  int hits(const SimWorld& world, const CameraPose3D& camera,
+           const DepthIntrinsics& camera_intrinsics, std::size_t obstacle,
+           const Eigen::Vector2d& centre, double radius, double range_min, double range_max);
 
  private:
   DepthIntrinsics intrinsics_;

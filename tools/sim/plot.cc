@@ -47,8 +47,8 @@ class Canvas {
   Canvas(int width, int height, const std::string& path)
       : path_(path), surface_(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height)) {
     if (cairo_surface_status(surface_.get()) != CAIRO_STATUS_SUCCESS)
-      throw std::runtime_error("cannot create a " + std::to_string(width) + "x" + std::to_string(height) +
-                               " picture for " + path);
+      throw std::runtime_error("cannot create a " + std::to_string(width) + "x" +
+                               std::to_string(height) + " picture for " + path);
     cr_.reset(cairo_create(surface_.get()));
     cairo_set_source_rgb(cr(), 1.0, 1.0, 1.0);
     cairo_paint(cr());
@@ -59,7 +59,9 @@ class Canvas {
 
   cairo_t* cr() const { return cr_.get(); }
 
-  void colour(Colour c, double alpha = 1.0) const { cairo_set_source_rgba(cr(), c.r, c.g, c.b, alpha); }
+  void colour(Colour c, double alpha = 1.0) const {
+    cairo_set_source_rgba(cr(), c.r, c.g, c.b, alpha);
+  }
 
   // Text anchored at (x, y): align 0 left, 0.5 centred, 1 right; y is the
   // vertical middle of the text.
@@ -82,7 +84,8 @@ class Canvas {
     return e.x_advance;
   }
 
-  void line(double x0, double y0, double x1, double y1, Colour c, double width, double alpha = 1.0) const {
+  void line(double x0, double y0, double x1, double y1, Colour c, double width,
+            double alpha = 1.0) const {
     colour(c, alpha);
     cairo_set_line_width(cr(), width);
     cairo_move_to(cr(), x0, y0);
@@ -97,7 +100,8 @@ class Canvas {
     cairo_set_dash(cr(), nullptr, 0, 0.0);
   }
 
-  void disk(double x, double y, double radius, Colour fill, Colour outline, double outline_width = 1.0) const {
+  void disk(double x, double y, double radius, Colour fill, Colour outline,
+            double outline_width = 1.0) const {
     cairo_new_sub_path(cr());
     cairo_arc(cr(), x, y, radius, 0.0, 2.0 * kPi);
     colour(fill);
@@ -158,9 +162,12 @@ std::string tick_label(double value, double step) {
 
 Colour outcome_colour(TrialOutcome outcome) {
   switch (outcome) {
-    case TrialOutcome::success: return kSuccess;
-    case TrialOutcome::collision: return kCollision;
-    case TrialOutcome::timeout: return kTimeout;
+    case TrialOutcome::success:
+      return kSuccess;
+    case TrialOutcome::collision:
+      return kCollision;
+    case TrialOutcome::timeout:
+      return kTimeout;
   }
   return kBlack;
 }
@@ -219,7 +226,8 @@ void draw_axes(const Canvas& c, const MapFrame& f) {
 // A legend row by row from the left, wrapping at the picture's width.
 class Legend {
  public:
-  Legend(const Canvas& c, double left, double top, double right) : c_(c), left_(left), right_(right), x_(left), y_(top) {}
+  Legend(const Canvas& c, double left, double top, double right)
+      : c_(c), left_(left), right_(right), x_(left), y_(top) {}
 
   // `swatch` draws the symbol centred at (x, y).
   template <typename Swatch>
@@ -281,7 +289,8 @@ void plot_trials(const Scenario& scenario, const std::vector<const TrialLog*>& l
     for (const ObstacleTrace& obstacle : log->obstacles) {
       if (obstacle.position.empty()) continue;
       cairo_move_to(cr, f.px(obstacle.position[0].x()), f.py(obstacle.position[0].y()));
-      for (const Eigen::Vector2d& p : obstacle.position) cairo_line_to(cr, f.px(p.x()), f.py(p.y()));
+      for (const Eigen::Vector2d& p : obstacle.position)
+        cairo_line_to(cr, f.px(p.x()), f.py(p.y()));
       c.colour(kPedestrian, 0.45);
       cairo_set_line_width(cr, 1.0);
       cairo_stroke(cr);
@@ -316,7 +325,8 @@ void plot_trials(const Scenario& scenario, const std::vector<const TrialLog*>& l
       const Eigen::Vector2d& p = obstacle.position[static_cast<std::size_t>(k)];
       const Eigen::Vector3d& u = log->position[static_cast<std::size_t>(k)];
       c.dashed_line(f.px(u.x()), f.py(u.y()), f.px(p.x()), f.py(p.y()), {0.25, 0.25, 0.25}, 1.0);
-      c.disk(f.px(p.x()), f.py(p.y()), std::max(4.0, obstacle.radius * f.scale), kDetection, {1, 1, 1}, 1.0);
+      c.disk(f.px(p.x()), f.py(p.y()), std::max(4.0, obstacle.radius * f.scale), kDetection,
+             {1, 1, 1}, 1.0);
       c.disk(f.px(u.x()), f.py(u.y()), 3.0, kBlack, kBlack, 0.5);
     }
   }
@@ -335,9 +345,10 @@ void plot_trials(const Scenario& scenario, const std::vector<const TrialLog*>& l
   // Title and subtitle.
   c.text(title, 0.5 * size.width, 20, 17, 0.5, kText, true);
   char subtitle[200];
-  std::snprintf(subtitle, sizeof subtitle,
-                "%zu trials: %d success, %d collision, %d timeout; first detections shown (d_f = %.1f m)",
-                logs.size(), count[0], count[1], count[2], d_f);
+  std::snprintf(
+      subtitle, sizeof subtitle,
+      "%zu trials: %d success, %d collision, %d timeout; first detections shown (d_f = %.1f m)",
+      logs.size(), count[0], count[1], count[2], d_f);
   c.text(subtitle, 0.5 * size.width, 44, 12, 0.5);
 
   // Legend below the axes.
@@ -350,12 +361,14 @@ void plot_trials(const Scenario& scenario, const std::vector<const TrialLog*>& l
   });
   legend.item("timeout (" + std::to_string(count[2]) + ")",
               [&](double x, double y) { c.line(x - 10, y, x + 10, y, kTimeout, 2.5); });
-  legend.item("pedestrian path", [&](double x, double y) { c.line(x - 10, y, x + 10, y, kPedestrian, 1.0); });
+  legend.item("pedestrian path",
+              [&](double x, double y) { c.line(x - 10, y, x + 10, y, kPedestrian, 1.0); });
   legend.item("pedestrian at first detection", [&](double x, double y) {
     c.disk(x + 5, y, 5.0, kDetection, {1, 1, 1});
     c.dashed_line(x - 10, y, x + 1, y, {0.25, 0.25, 0.25}, 1.0);
   });
-  legend.item("UAV at that moment", [&](double x, double y) { c.disk(x, y, 3.0, kBlack, kBlack, 0.5); });
+  legend.item("UAV at that moment",
+              [&](double x, double y) { c.disk(x, y, 3.0, kBlack, kBlack, 0.5); });
   legend.item("start", [&](double x, double y) { c.disk(x, y, 6.0, {1, 1, 1}, kBlack, 2.0); });
   legend.item("goal", [&](double x, double y) { c.square(x, y, 5.0, {0.45, 0.1, 0.6}, kBlack); });
   legend.item("static obstacle", [&](double x, double y) {
@@ -449,7 +462,8 @@ void plot_table2(const Results& results, const std::string& png_path) {
         } else {
           std::snprintf(label, sizeof label, "n/a");
         }
-        c.text(label, x + 0.5 * bar, (std::isfinite(values[b]) ? py(values[b]) : bottom) - 9, 10, 0.5);
+        c.text(label, x + 0.5 * bar, (std::isfinite(values[b]) ? py(values[b]) : bottom) - 9, 10,
+               0.5);
       }
       c.text(method_display_name(methods[i]), centre, bottom + 16, 12, 0.5);
     }
@@ -458,7 +472,8 @@ void plot_table2(const Results& results, const std::string& png_path) {
   // Legend.
   const double y = size.height - 35.0;
   const std::string ours_label = "ours (this run)";
-  const double w1 = 24 + c.text_width(ours_label, 12), w2 = 24 + c.text_width("paper (Table II)", 12);
+  const double w1 = 24 + c.text_width(ours_label, 12),
+               w2 = 24 + c.text_width("paper (Table II)", 12);
   double x = 0.5 * (size.width - (w1 + 30 + w2));
   cairo_rectangle(cr, x, y - 7, 16, 14);
   c.colour(kOurs);
@@ -485,8 +500,10 @@ void plot_bound(const Results& results, const std::string& scenario, const std::
       if (sit->second.count(m)) methods.push_back(m);
   const PictureSize size = bound_picture_size(methods.size());
   const Canvas c(size.width, size.height, png_path);
-  c.text(scenario + ": lead time achieved against possible (360° camera from the flown path), per encounter",
-         0.5 * size.width, 20, 14, 0.5, kText, true);
+  c.text(
+      scenario +
+          ": lead time achieved against possible (360° camera from the flown path), per encounter",
+      0.5 * size.width, 20, 14, 0.5, kText, true);
   double vmax = 0.5;
   for (const TrialRecord& r : results.trials)
     if (r.scenario == scenario)
@@ -511,10 +528,11 @@ void plot_bound(const Results& results, const std::string& scenario, const std::
     const MethodSummary& s = sit->second.at(methods[k]);
     char title[96];
     if (std::isfinite(s.camera_efficiency.value)) {
-      std::snprintf(title, sizeof title, "%s: efficiency %.2f", method_display_name(methods[k]).c_str(),
-                    s.camera_efficiency.value);
+      std::snprintf(title, sizeof title, "%s: efficiency %.2f",
+                    method_display_name(methods[k]).c_str(), s.camera_efficiency.value);
     } else {
-      std::snprintf(title, sizeof title, "%s: efficiency n/a", method_display_name(methods[k]).c_str());
+      std::snprintf(title, sizeof title, "%s: efficiency n/a",
+                    method_display_name(methods[k]).c_str());
     }
     c.text(title, 0.5 * (left + right), top - 14, 12, 0.5, kText, true);
     c.text("possible lead s", 0.5 * (left + right), bottom + 30, 11, 0.5);

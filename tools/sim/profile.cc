@@ -25,8 +25,8 @@ struct RunSpec {
   double window_size_m = 40.0;
   std::uint64_t seed = 1;
   bool same(const RunSpec& o) const {
-    return scenario->source == o.scenario->source && scenario->name == o.scenario->name && threads == o.threads &&
-           window_size_m == o.window_size_m && seed == o.seed;
+    return scenario->source == o.scenario->source && scenario->name == o.scenario->name &&
+           threads == o.threads && window_size_m == o.window_size_m && seed == o.seed;
   }
 };
 
@@ -59,38 +59,51 @@ std::string first_line_value(const std::string& path, const std::string& key) {
 
 const std::array<const char*, kProfileStages>& profile_stage_names() {
   static const std::array<const char*, kProfileStages> names = {
-      "shift", "predict", "visibility", "occupancy", "tracks", "raster", "distance",
-      "guide", "urgency", "optimize", "recognized", "yaw", "other"};
+      "shift", "predict", "visibility", "occupancy",  "tracks", "raster", "distance",
+      "guide", "urgency", "optimize",   "recognized", "yaw",    "other"};
   return names;
 }
 
 double stage_seconds(const StageTimes& t, int index) {
   switch (index) {
-    case 0: return t.shift;
-    case 1: return t.predict;
-    case 2: return t.visibility;
-    case 3: return t.occupancy;
-    case 4: return t.tracks;
-    case 5: return t.raster;
-    case 6: return t.distance;
-    case 7: return t.guide;
-    case 8: return t.urgency;
-    case 9: return t.optimize;
-    case 10: return t.recognized;
-    case 11: return t.yaw;
+    case 0:
+      return t.shift;
+    case 1:
+      return t.predict;
+    case 2:
+      return t.visibility;
+    case 3:
+      return t.occupancy;
+    case 4:
+      return t.tracks;
+    case 5:
+      return t.raster;
+    case 6:
+      return t.distance;
+    case 7:
+      return t.guide;
+    case 8:
+      return t.urgency;
+    case 9:
+      return t.optimize;
+    case 10:
+      return t.recognized;
+    case 11:
+      return t.yaw;
     case 12: {
       double timed = 0.0;
       for (int i = 0; i < 12; ++i) timed += stage_seconds(t, i);
       return std::max(0.0, t.total - timed);
     }
-    default: return 0.0;
+    default:
+      return 0.0;
   }
 }
 
 std::string ProfileRun::label() const {
   char buf[64];
-  std::snprintf(buf, sizeof buf, " %d\xC2\xB2 %d thread%s seed %llu", cells, threads, threads == 1 ? "" : "s",
-                static_cast<unsigned long long>(seed));
+  std::snprintf(buf, sizeof buf, " %d\xC2\xB2 %d thread%s seed %llu", cells, threads,
+                threads == 1 ? "" : "s", static_cast<unsigned long long>(seed));
   std::string s = scenario;
   s.append(buf);
   return s;
@@ -98,16 +111,20 @@ std::string ProfileRun::label() const {
 
 void ProfileOptions::validate() const {
   if (scenarios.empty()) throw InvalidArgument("--scenario: no scenario to profile");
-  if (!(std::isfinite(time_cap_s) && time_cap_s > 0.0)) throw InvalidArgument("--time: must be finite and > 0");
+  if (!(std::isfinite(time_cap_s) && time_cap_s > 0.0))
+    throw InvalidArgument("--time: must be finite and > 0");
   if (seeds < 1 || seeds > 1000) throw InvalidArgument("--seeds: must be in [1, 1000]");
   if (threads < 1 || threads > 256) throw InvalidArgument("--threads: must be in [1, 256]");
-  if (!(std::isfinite(window_size_m) && window_size_m > 0.0)) throw InvalidArgument("--window: must be finite and > 0");
+  if (!(std::isfinite(window_size_m) && window_size_m > 0.0))
+    throw InvalidArgument("--window: must be finite and > 0");
   if (!(std::isfinite(trial_wall_cap_s) && trial_wall_cap_s >= 0.0))
     throw InvalidArgument("--trial-wall: must be finite and >= 0 (0: no cap)");
   for (int t : thread_counts)
-    if (t < 1 || t > 256) throw InvalidArgument("thread scaling: thread counts must be in [1, 256]");
+    if (t < 1 || t > 256)
+      throw InvalidArgument("thread scaling: thread counts must be in [1, 256]");
   for (double w : window_sizes_m)
-    if (!(std::isfinite(w) && w > 0.0)) throw InvalidArgument("map-size scaling: window sizes must be finite and > 0");
+    if (!(std::isfinite(w) && w > 0.0))
+      throw InvalidArgument("map-size scaling: window sizes must be finite and > 0");
 }
 
 MachineInfo machine_info() {
@@ -145,7 +162,8 @@ SampleStats sample_stats(std::vector<double> v) {
   s.min = v.front();
   s.max = v.back();
   s.median = n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  const std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));  // nearest rank
+  const std::size_t rank =
+      static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));  // nearest rank
   s.p99 = v[std::clamp<std::size_t>(rank, 1, n) - 1];
   for (double x : v) s.sum += x;
   s.mean = s.sum / static_cast<double>(n);
@@ -161,7 +179,8 @@ ProfileResult run_profile(const ProfileOptions& options) {
   std::vector<RunSpec> specs;
   for (const Scenario& s : options.scenarios)
     for (int k = 0; k < options.seeds; ++k)
-      result.main_runs.push_back(add_spec(specs, {&s, options.threads, options.window_size_m, options.seed + k}));
+      result.main_runs.push_back(
+          add_spec(specs, {&s, options.threads, options.window_size_m, options.seed + k}));
   if (options.scaling) {
     const Scenario* s = &options.scaling_scenario;
     for (int t : options.thread_counts)
@@ -171,7 +190,9 @@ ProfileResult run_profile(const ProfileOptions& options) {
   }
 
   const Clock::time_point epoch = Clock::now();
-  const auto since_epoch = [&epoch](Clock::time_point t) { return std::chrono::duration<double>(t - epoch).count(); };
+  const auto since_epoch = [&epoch](Clock::time_point t) {
+    return std::chrono::duration<double>(t - epoch).count();
+  };
   result.runs.resize(specs.size());
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const RunSpec& spec = specs[i];
@@ -187,9 +208,11 @@ ProfileResult run_profile(const ProfileOptions& options) {
     run.window_size_m = spec.window_size_m;
     run.cells = params.window_cells();
     run.seed = spec.seed;
-    if (options.progress) options.progress(static_cast<int>(i), static_cast<int>(specs.size()), run.label());
+    if (options.progress)
+      options.progress(static_cast<int>(i), static_cast<int>(specs.size()), run.label());
     // One step per frame: reserve them all, so recording allocates nothing.
-    const auto frames = static_cast<std::size_t>(std::ceil(scenario.time_limit * config.frame_rate));
+    const auto frames =
+        static_cast<std::size_t>(std::ceil(scenario.time_limit * config.frame_rate));
     run.steps.reserve(frames + 2);
     const Clock::time_point start = Clock::now();
     const double cap = options.trial_wall_cap_s;

@@ -39,35 +39,35 @@ struct ProfileRun {
   std::string scenario;
   int threads = 1;
   double window_size_m = 40.0;
-  int cells = 400;           // cells per side of the window
+  int cells = 400;  // cells per side of the window
   std::uint64_t seed = 1;
-  std::string outcome;       // success, collision, timeout (at the time cap), stopped (wall cap)
-  double end_time = 0.0;     // s of simulated time flown
-  double wall_s = 0.0;       // wall time of the whole trial (simulator included)
+  std::string outcome;    // success, collision, timeout (at the time cap), stopped (wall cap)
+  double end_time = 0.0;  // s of simulated time flown
+  double wall_s = 0.0;    // wall time of the whole trial (simulator included)
   std::vector<ProfileStep> steps;
   std::string label() const;  // e.g. "corner 400² 2 threads seed 1"
 };
 
 struct ProfileOptions {
-  std::vector<Scenario> scenarios;   // the main runs (SPEC targets: 400², 2 threads)
+  std::vector<Scenario> scenarios;  // the main runs (SPEC targets: 400², 2 threads)
   Method method = Method::spot;
   std::uint64_t seed = 1;
-  int seeds = 1;                     // seeds seed … seed + seeds − 1 per main scenario
-  double time_cap_s = 15.0;          // simulated seconds per trial at most
+  int seeds = 1;             // seeds seed … seed + seeds − 1 per main scenario
+  double time_cap_s = 15.0;  // simulated seconds per trial at most
   // Wall seconds per trial at most (0: no cap): a trial past it stops after
   // the step in progress (outcome "stopped"), which keeps the default run
   // under a minute on a loaded 2-core machine. Only steps already made count.
   double trial_wall_cap_s = 5.0;
-  int threads = 2;                   // planner threads of the main runs
-  double window_size_m = 40.0;       // window of the main runs
-  bool scaling = true;               // also run the scaling variants
-  Scenario scaling_scenario;         // the scenario of the variants (one seed: `seed`)
-  std::vector<int> thread_counts = {1, 2};               // at window_size_m
+  int threads = 2;                          // planner threads of the main runs
+  double window_size_m = 40.0;              // window of the main runs
+  bool scaling = true;                      // also run the scaling variants
+  Scenario scaling_scenario;                // the scenario of the variants (one seed: `seed`)
+  std::vector<int> thread_counts = {1, 2};  // at window_size_m
   std::vector<double> window_sizes_m = {20.0, 40.0, 100.0};  // at `threads`
-  SimConfig sim;                     // the rest of the simulator configuration
+  SimConfig sim;  // the rest of the simulator configuration
   // Called before each trial (not during one): index, count, label.
   std::function<void(int, int, const std::string&)> progress;
-  void validate() const;             // InvalidArgument naming the option
+  void validate() const;  // InvalidArgument naming the option
 };
 
 // What the report says about the machine and the build.
@@ -76,7 +76,8 @@ struct MachineInfo {
   int cores = 0;             // hardware threads the OS reports
   std::string load_average;  // /proc/loadavg at the start (the machine is shared)
   std::string dispatch_target;
-  std::string openmp_env;    // OMP_WAIT_POLICY, GOMP_SPINCOUNT, OMP_NUM_THREADS as set (they shape the timings)
+  std::string openmp_env;  // OMP_WAIT_POLICY, GOMP_SPINCOUNT, OMP_NUM_THREADS as set (they shape
+                           // the timings)
   std::string compiler, build_type, flags, commit;
   bool dirty = false;
 };
@@ -85,10 +86,10 @@ MachineInfo machine_info();
 struct ProfileResult {
   ProfileOptions options;
   MachineInfo machine;
-  std::vector<ProfileRun> runs;   // each distinct (scenario, threads, window, seed) once
-  std::vector<int> main_runs;     // indices into runs
-  std::vector<int> thread_runs;   // one per thread_counts entry (empty without scaling)
-  std::vector<int> window_runs;   // one per window_sizes_m entry
+  std::vector<ProfileRun> runs;  // each distinct (scenario, threads, window, seed) once
+  std::vector<int> main_runs;    // indices into runs
+  std::vector<int> thread_runs;  // one per thread_counts entry (empty without scaling)
+  std::vector<int> window_runs;  // one per window_sizes_m entry
   double wall_s = 0.0;
 };
 

@@ -63,7 +63,8 @@ Samples collect(const ProfileResult& r, const std::vector<int>& runs) {
     for (const ProfileStep& step : r.runs[static_cast<std::size_t>(i)].steps) {
       (step.replan ? s.cycle : s.frame).push_back(step.times.total);
       auto& stages = step.replan ? s.cycle_stage : s.frame_stage;
-      for (int k = 0; k < kProfileStages; ++k) stages[static_cast<std::size_t>(k)].push_back(stage_seconds(step.times, k));
+      for (int k = 0; k < kProfileStages; ++k)
+        stages[static_cast<std::size_t>(k)].push_back(stage_seconds(step.times, k));
     }
   }
   return s;
@@ -73,9 +74,13 @@ std::vector<std::string> stats_cells(const SampleStats& st) {
   return {ms(st.min), ms(st.median), ms(st.p99), ms(st.max), ms(st.mean)};
 }
 
-Table stage_table(const std::string& title, const std::string& intro, const std::vector<double>& total,
-                  const std::vector<std::vector<double>>& stages, bool frame_only) {
-  Table t{title, intro, {"stage", "min ms", "median ms", "p99 ms", "max ms", "mean ms", "share of step"}, {}};
+Table stage_table(const std::string& title, const std::string& intro,
+                  const std::vector<double>& total, const std::vector<std::vector<double>>& stages,
+                  bool frame_only) {
+  Table t{title,
+          intro,
+          {"stage", "min ms", "median ms", "p99 ms", "max ms", "mean ms", "share of step"},
+          {}};
   const SampleStats all = sample_stats(total);
   for (int k = 0; k < kProfileStages; ++k) {
     if (frame_only && k >= kFrameStages && k != kProfileStages - 1) continue;
@@ -98,93 +103,119 @@ std::vector<Table> build_tables(const ProfileResult& r, const Samples& main) {
   const ProfileOptions& o = r.options;
   std::vector<Table> tables;
   const SampleStats cycle = sample_stats(main.cycle);
-  const int main_cells = r.runs.empty() || r.main_runs.empty() ? 0 : r.runs[static_cast<std::size_t>(r.main_runs[0])].cells;
+  const int main_cells = r.runs.empty() || r.main_runs.empty()
+                             ? 0
+                             : r.runs[static_cast<std::size_t>(r.main_runs[0])].cells;
   {
     Table t{"Budget and targets", "", {"check", "measured", "target", "verdict"}, {}};
     char intro[256];
-    std::snprintf(intro, sizeof intro,
-                  "Full planner cycle = one replan step (integration of its frame + replan). Main runs: %s cells, %d "
-                  "planner thread%s, %d cycles. Targets from SPEC 6.2 (2 threads); budget from the paper.",
-                  cells_name(main_cells).c_str(), o.threads, o.threads == 1 ? "" : "s", cycle.count);
+    std::snprintf(
+        intro, sizeof intro,
+        "Full planner cycle = one replan step (integration of its frame + replan). Main runs: %s "
+        "cells, %d "
+        "planner thread%s, %d cycles. Targets from SPEC 6.2 (2 threads); budget from the paper.",
+        cells_name(main_cells).c_str(), o.threads, o.threads == 1 ? "" : "s", cycle.count);
     t.intro = intro;
     int stopped = 0;
     for (const ProfileRun& run : r.runs) stopped += run.outcome == "stopped" ? 1 : 0;
     if (stopped > 0) {
       char warn[320];
-      std::snprintf(warn, sizeof warn,
-                    " WARNING: %d of %zu trials stopped at the %.1f s wall cap (a slow or loaded machine): their "
-                    "statistics cover only the start of the flight; see the cycles column, and rerun with "
-                    "--trial-wall 0 on a quiet machine.",
-                    stopped, r.runs.size(), o.trial_wall_cap_s);
+      std::snprintf(
+          warn, sizeof warn,
+          " WARNING: %d of %zu trials stopped at the %.1f s wall cap (a slow or loaded machine): "
+          "their "
+          "statistics cover only the start of the flight; see the cycles column, and rerun with "
+          "--trial-wall 0 on a quiet machine.",
+          stopped, r.runs.size(), o.trial_wall_cap_s);
       t.intro.append(warn);
     }
     const std::string where = cells_name(main_cells) + ", " + std::to_string(o.threads) + " thr";
-    t.rows.push_back({"cycle median (" + where + ")", ms(cycle.median) + " ms", "<= 2 ms at 400\xC2\xB2",
-                      main_cells == 400 ? verdict(cycle.median * 1e3 <= kTargetMedian400Ms) : "n/a (not 400\xC2\xB2)"});
+    t.rows.push_back({"cycle median (" + where + ")", ms(cycle.median) + " ms",
+                      "<= 2 ms at 400\xC2\xB2",
+                      main_cells == 400 ? verdict(cycle.median * 1e3 <= kTargetMedian400Ms)
+                                        : "n/a (not 400\xC2\xB2)"});
     t.rows.push_back({"cycle p99 (" + where + ")", ms(cycle.p99) + " ms", "<= 4 ms at 400\xC2\xB2",
-                      main_cells == 400 ? verdict(cycle.p99 * 1e3 <= kTargetP99400Ms) : "n/a (not 400\xC2\xB2)"});
+                      main_cells == 400 ? verdict(cycle.p99 * 1e3 <= kTargetP99400Ms)
+                                        : "n/a (not 400\xC2\xB2)"});
     bool have_1000 = false;
     for (int i : r.window_runs) {
       const ProfileRun& run = r.runs[static_cast<std::size_t>(i)];
       if (run.cells != 1000) continue;
       const SampleStats s = sample_stats(collect(r, {i}).cycle);
-      t.rows.push_back({"cycle median (1000\xC2\xB2, " + std::to_string(run.threads) + " thr, " + run.scenario + ")",
-                        ms(s.median) + " ms", "<= 12 ms", verdict(s.median * 1e3 <= kTargetMedian1000Ms)});
+      t.rows.push_back({"cycle median (1000\xC2\xB2, " + std::to_string(run.threads) + " thr, " +
+                            run.scenario + ")",
+                        ms(s.median) + " ms", "<= 12 ms",
+                        verdict(s.median * 1e3 <= kTargetMedian1000Ms)});
       have_1000 = true;
     }
     if (!have_1000) t.rows.push_back({"cycle median (1000\xC2\xB2)", "not run", "<= 12 ms", "n/a"});
     long over = 0;
     for (double c : main.cycle) over += c * 1e3 > kBudgetMs ? 1 : 0;
     t.rows.push_back({"cycles over the budget (main runs)",
-                      std::to_string(over) + " of " + std::to_string(cycle.count), "10 ms each (paper)",
-                      verdict(over == 0)});
-    t.rows.push_back({"max cycle (main runs)", ms(cycle.max) + " ms", "10 ms (paper)", verdict(cycle.max * 1e3 <= kBudgetMs)});
+                      std::to_string(over) + " of " + std::to_string(cycle.count),
+                      "10 ms each (paper)", verdict(over == 0)});
+    t.rows.push_back({"max cycle (main runs)", ms(cycle.max) + " ms", "10 ms (paper)",
+                      verdict(cycle.max * 1e3 <= kBudgetMs)});
     tables.push_back(t);
   }
-  tables.push_back(stage_table("Stages of the full cycle (main runs)",
-                               "Every replan step of the main runs pooled. Share = stage time summed / cycle time "
-                               "summed; 'other' is the part no stage timer covers (safety checks, output). visibility and "
-                               "occupancy run at once on two threads, so shares can add up to more than 100 %.",
-                               main.cycle, main.cycle_stage, false));
-  tables.push_back(stage_table("Frame-only steps (main runs)",
-                               "The steps between replans: window shift and the integration of one depth frame "
-                               "(belief predict, visibility, occupancy, tracks).",
-                               main.frame, main.frame_stage, true));
+  tables.push_back(stage_table(
+      "Stages of the full cycle (main runs)",
+      "Every replan step of the main runs pooled. Share = stage time summed / cycle time "
+      "summed; 'other' is the part no stage timer covers (safety checks, output). visibility and "
+      "occupancy run at once on two threads, so shares can add up to more than 100 %.",
+      main.cycle, main.cycle_stage, false));
+  tables.push_back(
+      stage_table("Frame-only steps (main runs)",
+                  "The steps between replans: window shift and the integration of one depth frame "
+                  "(belief predict, visibility, occupancy, tracks).",
+                  main.frame, main.frame_stage, true));
   {
-    Table t{"Per scenario (main runs)", "",
-            {"run", "outcome", "simulated s", "cycles", "cycle median ms", "cycle p99 ms", "cycle max ms",
-             "frame step median ms", "trial wall s"},
+    Table t{"Per scenario (main runs)",
+            "",
+            {"run", "outcome", "simulated s", "cycles", "cycle median ms", "cycle p99 ms",
+             "cycle max ms", "frame step median ms", "trial wall s"},
             {}};
     for (int i : r.main_runs) {
       const ProfileRun& run = r.runs[static_cast<std::size_t>(i)];
       const Samples s = collect(r, {i});
       const SampleStats c = sample_stats(s.cycle), f = sample_stats(s.frame);
-      t.rows.push_back({run.label(), run.outcome, format("%.2f", run.end_time), integer(c.count), ms(c.median),
-                        ms(c.p99), ms(c.max), ms(f.median), format("%.2f", run.wall_s)});
+      t.rows.push_back({run.label(), run.outcome, format("%.2f", run.end_time), integer(c.count),
+                        ms(c.median), ms(c.p99), ms(c.max), ms(f.median),
+                        format("%.2f", run.wall_s)});
     }
     tables.push_back(t);
   }
   if (!r.thread_runs.empty()) {
     const ProfileRun& base = r.runs[static_cast<std::size_t>(r.thread_runs[0])];
     Table t{"Thread scaling (" + base.scenario + ", " + cells_name(base.cells) + ")",
-            "The simulator's results do not depend on the thread count, so these runs fly the same trajectory: "
-            "the rows compare the same cycles. Median stage times; speed-up = first column / this column.",
-            {"stage"}, {}};
+            "The simulator's results do not depend on the thread count, so these runs fly the same "
+            "trajectory: "
+            "the rows compare the same cycles. Median stage times; speed-up = first column / this "
+            "column.",
+            {"stage"},
+            {}};
     std::vector<Samples> s;
     for (int i : r.thread_runs) {
       s.push_back(collect(r, {i}));
-      t.header.push_back(std::to_string(r.runs[static_cast<std::size_t>(i)].threads) + " thr median ms");
+      t.header.push_back(std::to_string(r.runs[static_cast<std::size_t>(i)].threads) +
+                         " thr median ms");
     }
     for (std::size_t j = 1; j < s.size(); ++j)
-      t.header.push_back("speed-up " + std::to_string(r.runs[static_cast<std::size_t>(r.thread_runs[j])].threads) + " thr");
+      t.header.push_back(
+          "speed-up " + std::to_string(r.runs[static_cast<std::size_t>(r.thread_runs[j])].threads) +
+          " thr");
     for (int k = 0; k <= kProfileStages; ++k) {
-      std::vector<std::string> row = {k < kProfileStages ? profile_stage_names()[static_cast<std::size_t>(k)]
-                                                          : "cycle (total)"};
+      std::vector<std::string> row = {k < kProfileStages
+                                          ? profile_stage_names()[static_cast<std::size_t>(k)]
+                                          : "cycle (total)"};
       std::vector<double> med;
       for (const Samples& x : s)
-        med.push_back(sample_stats(k < kProfileStages ? x.cycle_stage[static_cast<std::size_t>(k)] : x.cycle).median);
+        med.push_back(
+            sample_stats(k < kProfileStages ? x.cycle_stage[static_cast<std::size_t>(k)] : x.cycle)
+                .median);
       for (double m : med) row.push_back(ms(m));
-      for (std::size_t j = 1; j < med.size(); ++j) row.push_back(med[j] > 0.0 ? format("%.2f", med[0] / med[j]) : "-");
+      for (std::size_t j = 1; j < med.size(); ++j)
+        row.push_back(med[j] > 0.0 ? format("%.2f", med[0] / med[j]) : "-");
       t.rows.push_back(row);
     }
     std::vector<std::string> p99 = {"cycle p99"};
@@ -196,16 +227,19 @@ std::vector<Table> build_tables(const ProfileResult& r, const Samples& main) {
   if (!r.window_runs.empty()) {
     const ProfileRun& base = r.runs[static_cast<std::size_t>(r.window_runs[0])];
     Table t{"Map-size scaling (" + base.scenario + ", " + std::to_string(base.threads) + " thr)",
-            "Window side 20 / 40 / 100 m at 0.1 m. A larger window changes what the planner sees, so the flights "
+            "Window side 20 / 40 / 100 m at 0.1 m. A larger window changes what the planner sees, "
+            "so the flights "
             "differ a little; ns/cell = cycle median / cells.",
-            {"window", "cells", "outcome", "cycles", "cycle median ms", "cycle p99 ms", "cycle max ms", "ns/cell"},
+            {"window", "cells", "outcome", "cycles", "cycle median ms", "cycle p99 ms",
+             "cycle max ms", "ns/cell"},
             {}};
     for (int i : r.window_runs) {
       const ProfileRun& run = r.runs[static_cast<std::size_t>(i)];
       const SampleStats c = sample_stats(collect(r, {i}).cycle);
       const double n = static_cast<double>(run.cells) * run.cells;
-      t.rows.push_back({format("%.0f m", run.window_size_m), cells_name(run.cells), run.outcome, integer(c.count),
-                        ms(c.median), ms(c.p99), ms(c.max), format("%.1f", c.median * 1e9 / n)});
+      t.rows.push_back({format("%.0f m", run.window_size_m), cells_name(run.cells), run.outcome,
+                        integer(c.count), ms(c.median), ms(c.p99), ms(c.max),
+                        format("%.1f", c.median * 1e9 / n)});
     }
     tables.push_back(t);
     Table st{"Stage medians by map size", "", {"stage"}, {}};
@@ -215,21 +249,27 @@ std::vector<Table> build_tables(const ProfileResult& r, const Samples& main) {
       st.header.push_back(cells_name(r.runs[static_cast<std::size_t>(i)].cells) + " ms");
     }
     for (int k = 0; k <= kProfileStages; ++k) {
-      std::vector<std::string> row = {k < kProfileStages ? profile_stage_names()[static_cast<std::size_t>(k)]
-                                                          : "cycle (total)"};
+      std::vector<std::string> row = {k < kProfileStages
+                                          ? profile_stage_names()[static_cast<std::size_t>(k)]
+                                          : "cycle (total)"};
       for (const Samples& x : s)
-        row.push_back(ms(sample_stats(k < kProfileStages ? x.cycle_stage[static_cast<std::size_t>(k)] : x.cycle).median));
+        row.push_back(ms(
+            sample_stats(k < kProfileStages ? x.cycle_stage[static_cast<std::size_t>(k)] : x.cycle)
+                .median));
       st.rows.push_back(row);
     }
     tables.push_back(st);
   }
   {
     const MachineInfo& m = r.machine;
-    Table t{"Machine and build", "Shared machines are noisy: compare medians, and rerun before trusting a p99.",
-            {"item", "value"}, {}};
+    Table t{"Machine and build",
+            "Shared machines are noisy: compare medians, and rerun before trusting a p99.",
+            {"item", "value"},
+            {}};
     t.rows.push_back({"CPU", m.cpu_model});
     t.rows.push_back({"hardware threads", integer(m.cores)});
-    t.rows.push_back({"load average at start", m.load_average.empty() ? "unknown" : m.load_average});
+    t.rows.push_back(
+        {"load average at start", m.load_average.empty() ? "unknown" : m.load_average});
     t.rows.push_back({"dispatch target", m.dispatch_target});
     t.rows.push_back({"OpenMP environment", m.openmp_env.empty() ? "(defaults)" : m.openmp_env});
     t.rows.push_back({"compiler", m.compiler});
@@ -238,15 +278,17 @@ std::vector<Table> build_tables(const ProfileResult& r, const Samples& main) {
     t.rows.push_back({"commit", m.commit + (m.dirty ? " (uncommitted changes)" : "")});
     char run[256];
     std::snprintf(run, sizeof run,
-                  "method %s, seed %llu, %d seed(s) per scenario, trials capped at %.1f s simulated and %.1f s wall "
+                  "method %s, seed %llu, %d seed(s) per scenario, trials capped at %.1f s "
+                  "simulated and %.1f s wall "
                   "(0: no wall cap)",
-                  to_string(o.method), static_cast<unsigned long long>(o.seed), o.seeds, o.time_cap_s,
-                  o.trial_wall_cap_s);
+                  to_string(o.method), static_cast<unsigned long long>(o.seed), o.seeds,
+                  o.time_cap_s, o.trial_wall_cap_s);
     t.rows.push_back({"run", run});
     t.rows.push_back({"profile wall time", format("%.1f s", r.wall_s)});
     t.rows.push_back({"optimizer budget",
                       "the simulator caps iterations only (SimConfig.optimizer_time_budget_s = " +
-                          format("%g", o.sim.optimizer_time_budget_s) + " s), so a slow cycle shows in full"});
+                          format("%g", o.sim.optimizer_time_budget_s) +
+                          " s), so a slow cycle shows in full"});
     tables.push_back(t);
   }
   return tables;
@@ -255,8 +297,10 @@ std::vector<Table> build_tables(const ProfileResult& r, const Samples& main) {
 std::string md_cell(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out.append("\\|");
-    else out.push_back(c);
+    if (c == '|')
+      out.append("\\|");
+    else
+      out.push_back(c);
   }
   return out;
 }
@@ -265,11 +309,20 @@ std::string html_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out.append("&amp;"); break;
-      case '<': out.append("&lt;"); break;
-      case '>': out.append("&gt;"); break;
-      case '"': out.append("&quot;"); break;
-      default: out.push_back(c);
+      case '&':
+        out.append("&amp;");
+        break;
+      case '<':
+        out.append("&lt;");
+        break;
+      case '>':
+        out.append("&gt;");
+        break;
+      case '"':
+        out.append("&quot;");
+        break;
+      default:
+        out.push_back(c);
     }
   }
   return out;
@@ -308,7 +361,6 @@ void write_html_table(std::ostream& f, const Table& t) {
   f << "</tbody></table>\n";
 }
 
-
 nlohmann::json plot_data(const ProfileResult& r, const Samples& main) {
   nlohmann::json d;
   d["budget_ms"] = kBudgetMs;
@@ -340,7 +392,8 @@ nlohmann::json plot_data(const ProfileResult& r, const Samples& main) {
   for (int i : r.window_runs) {
     const ProfileRun& run = r.runs[static_cast<std::size_t>(i)];
     const SampleStats s = sample_stats(collect(r, {i}).cycle);
-    d["windows"].push_back({{"cells", run.cells}, {"median_ms", s.median * 1e3}, {"p99_ms", s.p99 * 1e3}});
+    d["windows"].push_back(
+        {{"cells", run.cells}, {"median_ms", s.median * 1e3}, {"p99_ms", s.p99 * 1e3}});
   }
   return d;
 }
@@ -528,7 +581,9 @@ void write_trace(const ProfileResult& r, const std::string& path) {
   std::FILE* f = std::fopen(temp.c_str(), "w");
   if (f == nullptr) throw std::runtime_error("cannot write " + path);
   std::fprintf(f, "{\"traceEvents\": [\n");
-  std::fprintf(f, "{\"name\": \"process_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": 0, \"ts\": 0, \"args\": {\"name\": \"spot profile\"}}");
+  std::fprintf(f,
+               "{\"name\": \"process_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": 0, \"ts\": 0, "
+               "\"args\": {\"name\": \"spot profile\"}}");
   const auto us = [](std::int64_t ns) {
     char buf[40];
     std::snprintf(buf, sizeof buf, "%" PRId64 ".%03d", ns / 1000, static_cast<int>(ns % 1000));
@@ -537,15 +592,22 @@ void write_trace(const ProfileResult& r, const std::string& path) {
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
     const ProfileRun& run = r.runs[i];
     const int tid = static_cast<int>(i) + 1;
-    std::fprintf(f, ",\n{\"name\": \"thread_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": %d, \"ts\": 0, \"args\": {\"name\": %s}}",
+    std::fprintf(f,
+                 ",\n{\"name\": \"thread_name\", \"ph\": \"M\", \"pid\": 1, \"tid\": %d, \"ts\": "
+                 "0, \"args\": {\"name\": %s}}",
                  tid, nlohmann::json(run.label()).dump().c_str());
-    std::fprintf(f, ",\n{\"name\": \"thread_sort_index\", \"ph\": \"M\", \"pid\": 1, \"tid\": %d, \"ts\": 0, \"args\": {\"sort_index\": %d}}",
+    std::fprintf(f,
+                 ",\n{\"name\": \"thread_sort_index\", \"ph\": \"M\", \"pid\": 1, \"tid\": %d, "
+                 "\"ts\": 0, \"args\": {\"sort_index\": %d}}",
                  tid, tid);
     for (const ProfileStep& s : run.steps) {
       // Integer nanoseconds, so the stages nest exactly inside their step.
-      const std::int64_t start = std::llround(s.wall_start * 1e9), dur = std::llround(s.times.total * 1e9);
-      std::fprintf(f, ",\n{\"name\": \"%s\", \"cat\": \"planner\", \"ph\": \"X\", \"pid\": 1, \"tid\": %d, \"ts\": %s, "
-                      "\"dur\": %s, \"args\": {\"sim_time_s\": %.4f}}",
+      const std::int64_t start = std::llround(s.wall_start * 1e9),
+                         dur = std::llround(s.times.total * 1e9);
+      std::fprintf(f,
+                   ",\n{\"name\": \"%s\", \"cat\": \"planner\", \"ph\": \"X\", \"pid\": 1, "
+                   "\"tid\": %d, \"ts\": %s, "
+                   "\"dur\": %s, \"args\": {\"sim_time_s\": %.4f}}",
                    s.replan ? "cycle" : "frame", tid, us(start).c_str(), us(dur).c_str(), s.time);
       std::int64_t at = start;
       const std::int64_t end = start + dur;
@@ -553,8 +615,11 @@ void write_trace(const ProfileResult& r, const std::string& path) {
         std::int64_t d = std::llround(stage_seconds(s.times, k) * 1e9);
         d = std::min(d, end - at);
         if (d <= 0) continue;
-        std::fprintf(f, ",\n{\"name\": \"%s\", \"cat\": \"stage\", \"ph\": \"X\", \"pid\": 1, \"tid\": %d, \"ts\": %s, \"dur\": %s}",
-                     profile_stage_names()[static_cast<std::size_t>(k)], tid, us(at).c_str(), us(d).c_str());
+        std::fprintf(f,
+                     ",\n{\"name\": \"%s\", \"cat\": \"stage\", \"ph\": \"X\", \"pid\": 1, "
+                     "\"tid\": %d, \"ts\": %s, \"dur\": %s}",
+                     profile_stage_names()[static_cast<std::size_t>(k)], tid, us(at).c_str(),
+                     us(d).c_str());
         at += d;
       }
     }
@@ -574,8 +639,10 @@ void write_profile(const ProfileResult& r, const std::string& out_dir) {
   const Samples main = collect(r, r.main_runs);
   const std::vector<Table> tables = build_tables(r, main);
   const std::string plots_md =
-      "Plots (histogram of the cycle time, cycle time over simulated time, mean time per stage, map-size scaling) "
-      "are in report.html; the per-step timeline is trace.json (open it in https://ui.perfetto.dev).";
+      "Plots (histogram of the cycle time, cycle time over simulated time, mean time per stage, "
+      "map-size scaling) "
+      "are in report.html; the per-step timeline is trace.json (open it in "
+      "https://ui.perfetto.dev).";
   {
     tools::AtomicFile file(out_dir + "/report.md");  // temporary file + rename
     std::ofstream& f = file.stream();
@@ -594,22 +661,26 @@ void write_profile(const ProfileResult& r, const std::string& out_dir) {
       safe.push_back(data[i]);
       if (data[i] == '<' && i + 1 < data.size() && data[i + 1] == '/') safe.push_back('\\');
     }
-    f << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>SPOT planner profile</title>\n<style>"
+    f << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>SPOT planner "
+         "profile</title>\n<style>"
       << kStyle << "</style></head>\n<body>\n<h1>SPOT planner profile</h1>\n";
-    f << "<p>Trace: <code>trace.json</code> next to this file (open it in Perfetto, ui.perfetto.dev, "
+    f << "<p>Trace: <code>trace.json</code> next to this file (open it in Perfetto, "
+         "ui.perfetto.dev, "
          "&ldquo;Open trace file&rdquo;). How to read this report: docs/profiling.md.</p>\n";
     write_html_table(f, tables[0]);
     f << "<h2>Cycle time histogram (main runs)</h2>\n<svg id=\"histogram\" role=\"img\"></svg>\n";
-    f << "<h2>Cycle time over simulated time (main runs)</h2>\n<svg id=\"timeseries\" role=\"img\"></svg>\n";
+    f << "<h2>Cycle time over simulated time (main runs)</h2>\n<svg id=\"timeseries\" "
+         "role=\"img\"></svg>\n";
     for (std::size_t i = 1; i < tables.size(); ++i) {
       write_html_table(f, tables[i]);
-      if (i == 1) f << "<h3>Mean time per stage in one cycle</h3>\n<svg id=\"stages\" role=\"img\"></svg>\n";
+      if (i == 1)
+        f << "<h3>Mean time per stage in one cycle</h3>\n<svg id=\"stages\" role=\"img\"></svg>\n";
       if (tables[i].title.rfind("Map-size scaling", 0) == 0)
         f << "<h3>Cycle time against map size</h3>\n<svg id=\"map-scaling\" role=\"img\"></svg>\n";
     }
     if (r.window_runs.empty()) f << "<svg id=\"map-scaling\" role=\"img\"></svg>\n";
-    f << "<script type=\"application/json\" id=\"profile-data\">" << safe << "</script>\n<script>" << kScript
-      << "</script>\n</body></html>\n";
+    f << "<script type=\"application/json\" id=\"profile-data\">" << safe << "</script>\n<script>"
+      << kScript << "</script>\n</body></html>\n";
     file.commit();
   }
   write_trace(r, out_dir + "/trace.json");

@@ -27,12 +27,12 @@ struct TrialRecord {
 // no values is NaN (null in JSON).
 struct MethodSummary {
   int trials = 0;
-  double success_ratio = 0.0;              // [0, 1]
+  double success_ratio = 0.0;                      // [0, 1]
   double lead_time_s = 0.0, lead_time_sd = 0.0;    // over trials with an encounter
   double coverage_ratio = 0.0, coverage_sd = 0.0;  // [0, 1], over trials with an encounter
   int trials_with_encounter = 0;
   double path_length_m = 0.0, flight_time_s = 0.0;  // means over successful trials (NaN if none)
-  double min_dynamic_clearance_m = 0.0;            // min over trials (+inf without pedestrians)
+  double min_dynamic_clearance_m = 0.0;             // min over trials (+inf without pedestrians)
   // Means over the trials of each trial's median / p99 planner time (ms).
   double planner_ms_median = 0.0, planner_ms_p99 = 0.0;
   int collisions = 0, timeouts = 0;
@@ -41,9 +41,9 @@ struct MethodSummary {
   // bound" and "Statistics"; tools/sim/stats.hpp). Per scenario they are
   // over its trials; in `average` over the pooled trials of the averaged
   // scenarios (the fields above stay means of the per-scenario values).
-  Interval success_ci;                  // Wilson 95 %
-  Interval lead_time_ci, coverage_ci;   // bootstrap 95 % of the means above
-  int encounters = 0;                   // over all trials
+  Interval success_ci;                 // Wilson 95 %
+  Interval lead_time_ci, coverage_ci;  // bootstrap 95 % of the means above
+  int encounters = 0;                  // over all trials
   // Means over the trials with an encounter of each trial's possible lead
   // and possible coverage (NaN without the bound), with bootstrap 95 %.
   double lead_possible_s = 0.0, coverage_possible_ratio = 0.0;
@@ -97,7 +97,8 @@ std::string verdict(const Results& results, const std::string& scenario);
 struct PaperRow {
   double success, lead_time_s, coverage;
 };
-const std::map<std::string, PaperRow>& paper_table2();  // keys spot, spot_star, ego, aasa; ratios in [0, 1]
+const std::map<std::string, PaperRow>&
+paper_table2();  // keys spot, spot_star, ego, aasa; ratios in [0, 1]
 
 // How tables and pictures name a method: "SPOT", "SPOT*", "EGO", "AASA";
 // any other name unchanged.

@@ -75,7 +75,8 @@ double footprint_distance(const StaticCylinder& c, const Eigen::Vector2d& p) {
 }
 
 bool inside_bounds(const std::array<double, 4>& b, const Eigen::Vector2d& p, double margin) {
-  return p.x() >= b[0] + margin && p.x() <= b[2] - margin && p.y() >= b[1] + margin && p.y() <= b[3] - margin;
+  return p.x() >= b[0] + margin && p.x() <= b[2] - margin && p.y() >= b[1] + margin &&
+         p.y() <= b[3] - margin;
 }
 
 std::string bounds_text(const std::array<double, 4>& b) {
@@ -91,17 +92,18 @@ struct StaticLabels {
 
 // Start and goal: within the bounds and clear of every static footprint by
 // the UAV radius.
-Eigen::Vector3d parse_endpoint(const YamlNode& n, const Scenario& s, const StaticLabels& labels, double uav_radius) {
+Eigen::Vector3d parse_endpoint(const YamlNode& n, const Scenario& s, const StaticLabels& labels,
+                               double uav_radius) {
   const Eigen::Vector3d p = point3(n);
   if (p.z() < 0.0) n.fail("z must be >= 0 (got " + format_number(p.z()) + ")");
   const Eigen::Vector2d xy = p.head<2>();
   if (!inside_bounds(s.bounds, xy, uav_radius)) {
-    n.fail(format_point(xy) + " is outside bounds " + bounds_text(s.bounds) + " (with the UAV radius " +
-           format_number(uav_radius) + " m as margin)");
+    n.fail(format_point(xy) + " is outside bounds " + bounds_text(s.bounds) +
+           " (with the UAV radius " + format_number(uav_radius) + " m as margin)");
   }
   const auto blocked = [&](const std::string& label) {
-    n.fail(format_point(xy) + " is inside (or within the UAV radius " + format_number(uav_radius) + " m of) " +
-           label);
+    n.fail(format_point(xy) + " is inside (or within the UAV radius " + format_number(uav_radius) +
+           " m of) " + label);
   };
   for (std::size_t k = 0; k < s.boxes.size(); ++k) {
     if (footprint_distance(s.boxes[k], xy) < uav_radius) blocked(labels.boxes[k]);
@@ -127,8 +129,8 @@ void parse_static(const YamlNode& list, Scenario& s, StaticLabels& labels) {
       static const char* const kAxis[] = {"x", "y", "z"};
       for (int a = 0; a < 3; ++a) {
         if (!(b.min[a] < b.max[a])) {
-          box.fail(std::string("min must be < max on every axis (") + kAxis[a] + ": " + format_number(b.min[a]) +
-                   " >= " + format_number(b.max[a]) + ")");
+          box.fail(std::string("min must be < max on every axis (") + kAxis[a] + ": " +
+                   format_number(b.min[a]) + " >= " + format_number(b.max[a]) + ")");
         }
       }
       s.boxes.push_back(b);
@@ -147,11 +149,13 @@ void parse_static(const YamlNode& list, Scenario& s, StaticLabels& labels) {
 }
 
 void parse_trigger(const YamlNode& n, DynamicSpec& d) {
-  static const std::vector<std::string> kKeys = {"uav_x_greater", "uav_x_less", "uav_y_greater", "uav_y_less"};
+  static const std::vector<std::string> kKeys = {"uav_x_greater", "uav_x_less", "uav_y_greater",
+                                                 "uav_y_less"};
   n.only_keys(kKeys);
   int count = 0;
   for (const auto& k : kKeys) count += n.has(k) ? 1 : 0;
-  if (count != 1) n.fail("expected exactly one of uav_x_greater, uav_x_less, uav_y_greater, uav_y_less");
+  if (count != 1)
+    n.fail("expected exactly one of uav_x_greater, uav_x_less, uav_y_greater, uav_y_less");
   if (n.has("uav_x_greater")) d.trigger_uav_x_greater = n["uav_x_greater"].number();
   if (n.has("uav_x_less")) d.trigger_uav_x_less = n["uav_x_less"].number();
   if (n.has("uav_y_greater")) d.trigger_uav_y_greater = n["uav_y_greater"].number();
@@ -172,13 +176,16 @@ void parse_dynamic(const YamlNode& list, Scenario& s) {
     }
     const YamlNode path = item["path"];
     if (!path.is_sequence() || path.size() < 2) {
-      path.fail("expected at least 2 waypoints [[x, y], [x, y], ...] (got " + std::to_string(path.size()) + ")");
+      path.fail("expected at least 2 waypoints [[x, y], [x, y], ...] (got " +
+                std::to_string(path.size()) + ")");
     }
     for (std::size_t k = 0; k < path.size(); ++k) {
       const YamlNode w = path.at(k);
       const Eigen::Vector2d p = point2(w);
-      if (!inside_bounds(s.bounds, p, 0.0)) w.fail(format_point(p) + " is outside bounds " + bounds_text(s.bounds));
-      if (!d.path.empty() && (p - d.path.back()).norm() < 1e-9) w.fail("repeats the previous waypoint");
+      if (!inside_bounds(s.bounds, p, 0.0))
+        w.fail(format_point(p) + " is outside bounds " + bounds_text(s.bounds));
+      if (!d.path.empty() && (p - d.path.back()).norm() < 1e-9)
+        w.fail("repeats the previous waypoint");
       d.path.push_back(p);
     }
     d.speed = positive(item["speed"]);
@@ -225,9 +232,11 @@ void parse_randomize(const YamlNode& n, Randomize& r) {
 
 Scenario parse_root(const YamlNode& root, const std::string& source, double uav_radius) {
   if (!std::isfinite(uav_radius) || uav_radius < 0.0) {
-    throw InvalidArgument(source + ": uav_radius must be finite and >= 0 (got " + format_number(uav_radius) + ")");
+    throw InvalidArgument(source + ": uav_radius must be finite and >= 0 (got " +
+                          format_number(uav_radius) + ")");
   }
-  root.only_keys({"name", "bounds", "start", "goal", "time_limit", "static", "dynamic", "randomize"});
+  root.only_keys(
+      {"name", "bounds", "start", "goal", "time_limit", "static", "dynamic", "randomize"});
   Scenario s;
   s.source = source;
   {
@@ -281,12 +290,14 @@ bool DynamicSpec::trigger_holds(const Eigen::Vector3d& uav) const {
   return true;
 }
 
-Scenario parse_scenario(const std::string& yaml_text, const std::string& source, double uav_radius) {
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
+                        double uav_radius) {
   YAML::Node node;
   try {
     node = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
-    throw InvalidArgument(source + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw InvalidArgument(source + ": YAML syntax error at line " +
+                          std::to_string(e.mark.line + 1) + ": " + e.msg);
   } catch (const YAML::Exception& e) {
     throw InvalidArgument(source + ": " + e.what());
   }
@@ -298,8 +309,8 @@ Scenario load_scenario_file(const std::string& path, double uav_radius) {
 }
 
 const std::vector<std::string>& builtin_scenario_names() {
-  static const std::vector<std::string> names(detail::kBuiltinScenarioNames,
-                                              detail::kBuiltinScenarioNames + detail::kBuiltinScenarioCount);
+  static const std::vector<std::string> names(
+      detail::kBuiltinScenarioNames, detail::kBuiltinScenarioNames + detail::kBuiltinScenarioCount);
   return names;
 }
 
@@ -309,14 +320,15 @@ const std::vector<std::string>& default_scenario_names() {
 }
 
 const std::string& builtin_scenario_yaml(const std::string& name) {
-  static const std::vector<std::string> texts(detail::kBuiltinScenarioYaml,
-                                              detail::kBuiltinScenarioYaml + detail::kBuiltinScenarioCount);
+  static const std::vector<std::string> texts(
+      detail::kBuiltinScenarioYaml, detail::kBuiltinScenarioYaml + detail::kBuiltinScenarioCount);
   const auto& names = builtin_scenario_names();
   const auto it = std::find(names.begin(), names.end(), name);
   if (it == names.end()) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw InvalidArgument("scenario '" + name + "': no such builtin scenario (builtins: " + list + ")");
+    throw InvalidArgument("scenario '" + name + "': no such builtin scenario (builtins: " + list +
+                          ")");
   }
   return texts[static_cast<std::size_t>(it - names.begin())];
 }
@@ -327,35 +339,44 @@ Scenario builtin_scenario(const std::string& name) {
 
 Scenario resolve_scenario(const std::string& file_or_name, double uav_radius) {
   std::error_code ec;
-  if (std::filesystem::is_regular_file(file_or_name, ec)) return load_scenario_file(file_or_name, uav_radius);
+  if (std::filesystem::is_regular_file(file_or_name, ec))
+    return load_scenario_file(file_or_name, uav_radius);
   const auto& names = builtin_scenario_names();
   if (std::find(names.begin(), names.end(), file_or_name) != names.end()) {
-    return parse_scenario(builtin_scenario_yaml(file_or_name), "builtin:" + file_or_name, uav_radius);
+    return parse_scenario(builtin_scenario_yaml(file_or_name), "builtin:" + file_or_name,
+                          uav_radius);
   }
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  throw InvalidArgument(file_or_name + ": not a scenario file nor a builtin scenario (builtins: " + list + ")");
+  throw InvalidArgument(file_or_name +
+                        ": not a scenario file nor a builtin scenario (builtins: " + list + ")");
 }
 
 DynamicMotion::DynamicMotion(const DynamicSpec& spec, double speed, double delay)
-    : spec_(spec), speed_(speed), delay_(delay), position_(Eigen::Vector2d::Zero()),
+    : spec_(spec),
+      speed_(speed),
+      delay_(delay),
+      position_(Eigen::Vector2d::Zero()),
       velocity_(Eigen::Vector2d::Zero()) {
   if (!std::isfinite(speed) || speed <= 0.0) {
-    throw InvalidArgument("DynamicMotion.speed: must be finite and > 0 (got " + format_number(speed) + ")");
+    throw InvalidArgument("DynamicMotion.speed: must be finite and > 0 (got " +
+                          format_number(speed) + ")");
   }
   if (!std::isfinite(delay) || delay < 0.0) {
-    throw InvalidArgument("DynamicMotion.delay: must be finite and >= 0 (got " + format_number(delay) + ")");
+    throw InvalidArgument("DynamicMotion.delay: must be finite and >= 0 (got " +
+                          format_number(delay) + ")");
   }
   if (spec.path.size() < 2) {
-    throw InvalidArgument("DynamicMotion.path: needs at least 2 waypoints (got " + std::to_string(spec.path.size()) +
-                          ")");
+    throw InvalidArgument("DynamicMotion.path: needs at least 2 waypoints (got " +
+                          std::to_string(spec.path.size()) + ")");
   }
   cumulative_.push_back(0.0);
   for (std::size_t k = 1; k < spec.path.size(); ++k) {
     cumulative_.push_back(cumulative_.back() + (spec.path[k] - spec.path[k - 1]).norm());
   }
   const double open_length = cumulative_.back();
-  if (spec.mode == PathMode::loop) cumulative_.push_back(open_length + (spec.path.front() - spec.path.back()).norm());
+  if (spec.mode == PathMode::loop)
+    cumulative_.push_back(open_length + (spec.path.front() - spec.path.back()).norm());
   if (!(cumulative_.back() > 0.0) || !(open_length > 0.0)) {
     throw InvalidArgument("DynamicMotion.path: has zero length");
   }
@@ -363,7 +384,8 @@ DynamicMotion::DynamicMotion(const DynamicSpec& spec, double speed, double delay
   if (!spec.has_trigger()) start_time_ = delay_;
 }
 
-void DynamicMotion::place(double s, bool closed, Eigen::Vector2d& position, Eigen::Vector2d& direction) const {
+void DynamicMotion::place(double s, bool closed, Eigen::Vector2d& position,
+                          Eigen::Vector2d& direction) const {
   const std::size_t n = spec_.path.size();
   const std::size_t segments = closed ? n : n - 1;
   // The segment holding s; zero-length segments (only the loop's closing one

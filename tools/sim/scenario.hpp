@@ -39,7 +39,7 @@ struct DynamicSpec {
   // Several set in code must all hold.
   std::optional<double> trigger_uav_x_greater;  // starts moving when the UAV's x exceeds this
   std::optional<double> trigger_uav_x_less, trigger_uav_y_greater, trigger_uav_y_less;
-  double start_delay = 0.0;           // s after t = 0 (or after the trigger fires)
+  double start_delay = 0.0;  // s after t = 0 (or after the trigger fires)
 
   bool has_trigger() const;
   bool trigger_holds(const Eigen::Vector3d& uav) const;  // true when there is no trigger
@@ -53,10 +53,10 @@ struct Randomize {
 
 struct Scenario {
   std::string name;
-  std::string source;                    // file path or "builtin:<name>", for messages
-  std::array<double, 4> bounds{};        // xmin, ymin, xmax, ymax (m)
+  std::string source;              // file path or "builtin:<name>", for messages
+  std::array<double, 4> bounds{};  // xmin, ymin, xmax, ymax (m)
   Eigen::Vector3d start = Eigen::Vector3d::Zero(), goal = Eigen::Vector3d::Zero();
-  double time_limit = 40.0;              // s of simulated time
+  double time_limit = 40.0;  // s of simulated time
   std::vector<StaticBox> boxes;
   std::vector<StaticCylinder> cylinders;
   std::vector<DynamicSpec> dynamics;
@@ -72,7 +72,8 @@ struct Scenario {
 // other than one condition, speed_jitter outside [0, 1). Required keys: name,
 // bounds, start, goal and, per dynamic obstacle, path and speed; the others
 // default as in the structs above. Throws spot::InvalidArgument.
-Scenario parse_scenario(const std::string& yaml_text, const std::string& source, double uav_radius = 0.25);
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
+                        double uav_radius = 0.25);
 Scenario load_scenario_file(const std::string& path, double uav_radius = 0.25);
 
 // The shipped scenarios: those of the paper's table in its order (street,
@@ -82,7 +83,7 @@ const std::vector<std::string>& builtin_scenario_names();
 // What `spot eval` and `spot profile` run by default: street, corner,
 // museum, forest.
 const std::vector<std::string>& default_scenario_names();
-Scenario builtin_scenario(const std::string& name);       // throws InvalidArgument for unknown names
+Scenario builtin_scenario(const std::string& name);  // throws InvalidArgument for unknown names
 const std::string& builtin_scenario_yaml(const std::string& name);
 // A path to an existing file, or a builtin name.
 Scenario resolve_scenario(const std::string& file_or_name, double uav_radius = 0.25);
@@ -118,7 +119,7 @@ class DynamicMotion {
   std::optional<double> start_time_;  // when motion starts (after trigger + delay)
   Eigen::Vector2d position_, velocity_;
   bool moving_ = false;
-  std::vector<double> cumulative_;    // arc length at each waypoint, then (loop) back at the first
+  std::vector<double> cumulative_;  // arc length at each waypoint, then (loop) back at the first
 };
 
 // One DynamicMotion per dynamic obstacle with speeds and delays drawn from

@@ -145,12 +145,12 @@ PairedSuccess paired_success(std::span<const std::uint8_t> a, std::span<const st
   r.difference = (r.only_a - r.only_b) / n;
   const Interval w1 = wilson_interval(s1, r.pairs), w2 = wilson_interval(s2, r.pairs);
   // Margins: A yes, A no, B yes, B no.
-  const double margins = static_cast<double>(s1) * (r.pairs - s1) * static_cast<double>(s2) *
-                         (r.pairs - s2);
+  const double margins =
+      static_cast<double>(s1) * (r.pairs - s1) * static_cast<double>(s2) * (r.pairs - s2);
   double phi = 0.0;
   if (margins > 0.0) {
-    const double cross = static_cast<double>(r.both) * r.neither -
-                         static_cast<double>(r.only_a) * r.only_b;
+    const double cross =
+        static_cast<double>(r.both) * r.neither - static_cast<double>(r.only_a) * r.only_b;
     if (cross > n / 2.0)
       phi = (cross - n / 2.0) / std::sqrt(margins);
     else if (cross < 0.0)

@@ -41,7 +41,7 @@ constexpr double kRigHfovDeg = 90.0;
 struct Rig {
   DepthIntrinsics intrinsics;
   std::array<DepthRender, kRigCameras> renders;
-  std::vector<int> hits;                // per obstacle, over the four renders
+  std::vector<int> hits;  // per obstacle, over the four renders
   std::vector<Eigen::Vector3d> hit_sum;
 
   Rig(const DepthIntrinsics& camera, int height) {
@@ -53,8 +53,10 @@ struct Rig {
     p.yaw = wrap(camera.yaw + c * 0.5 * std::numbers::pi);
     return p;
   }
-  void render(const SimWorld& world, const CameraPose3D& camera, double range_min, double range_max) {
-    for (int c = 0; c < kRigCameras; ++c) world.render(pose(camera, c), intrinsics, range_min, range_max, renders[c]);
+  void render(const SimWorld& world, const CameraPose3D& camera, double range_min,
+              double range_max) {
+    for (int c = 0; c < kRigCameras; ++c)
+      world.render(pose(camera, c), intrinsics, range_min, range_max, renders[c]);
     const std::size_t n = renders[0].dynamic_hits.size();
     hits.assign(n, 0);
     hit_sum.assign(n, Eigen::Vector3d::Zero());
@@ -86,11 +88,16 @@ const std::vector<std::string>& method_names() {
 
 const char* to_string(Method m) {
   switch (m) {
-    case Method::spot: return "spot";
-    case Method::spot_star: return "spot_star";
-    case Method::ego: return "ego";
-    case Method::aasa: return "aasa";
-    case Method::omni: return "omni";
+    case Method::spot:
+      return "spot";
+    case Method::spot_star:
+      return "spot_star";
+    case Method::ego:
+      return "ego";
+    case Method::aasa:
+      return "aasa";
+    case Method::omni:
+      return "omni";
   }
   return "?";
 }
@@ -101,12 +108,14 @@ Method parse_method(const std::string& name, const std::string& key) {
   if (name == "ego") return Method::ego;
   if (name == "aasa") return Method::aasa;
   if (name == "omni") return Method::omni;
-  throw InvalidArgument(key + ": unknown method '" + name + "' (expected spot, spot_star, ego, aasa or omni)");
+  throw InvalidArgument(key + ": unknown method '" + name +
+                        "' (expected spot, spot_star, ego, aasa or omni)");
 }
 
 void SimConfig::validate() const {
   const auto positive = [](const char* field, double v) {
-    if (!(std::isfinite(v) && v > 0.0)) throw InvalidArgument(std::string("SimConfig.") + field + ": must be finite and > 0");
+    if (!(std::isfinite(v) && v > 0.0))
+      throw InvalidArgument(std::string("SimConfig.") + field + ": must be finite and > 0");
   };
   positive("d_f", d_f);
   positive("frame_rate", frame_rate);
@@ -122,13 +131,17 @@ void SimConfig::validate() const {
   positive("optimizer_time_budget_s", optimizer_time_budget_s);
   if (!(std::isfinite(detection_noise) && detection_noise >= 0.0))
     throw InvalidArgument("SimConfig.detection_noise: must be finite and >= 0");
-  if (!std::isnan(recognized_weight) && !(std::isfinite(recognized_weight) && recognized_weight >= 0.0))
-    throw InvalidArgument("--recognized-weight (SimConfig.recognized_weight): must be finite and >= 0");
-  if (substeps < 1 || substeps > 100) throw InvalidArgument("SimConfig.substeps: must be in [1, 100]");
+  if (!std::isnan(recognized_weight) &&
+      !(std::isfinite(recognized_weight) && recognized_weight >= 0.0))
+    throw InvalidArgument(
+        "--recognized-weight (SimConfig.recognized_weight): must be finite and >= 0");
+  if (substeps < 1 || substeps > 100)
+    throw InvalidArgument("SimConfig.substeps: must be in [1, 100]");
   if (min_hits < 1) throw InvalidArgument("SimConfig.min_hits: must be >= 1");
   if (image_width < 8 || image_height < 8 || image_width > 4096 || image_height > 4096)
     throw InvalidArgument("SimConfig.image_width/image_height: must be in [8, 4096]");
-  if (planner_threads < 1 || planner_threads > 256) throw InvalidArgument("SimConfig.planner_threads: must be in [1, 256]");
+  if (planner_threads < 1 || planner_threads > 256)
+    throw InvalidArgument("SimConfig.planner_threads: must be in [1, 256]");
   faults.validate();
 }
 
@@ -168,8 +181,8 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   return p;
 }
 
-TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, const SimConfig& config,
-                   const std::function<void(const ReplanView&)>& on_replan,
+TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed,
+                   const SimConfig& config, const std::function<void(const ReplanView&)>& on_replan,
                    const std::function<void(double, const PlannerOutput&)>& on_step) {
   config.validate();
   omp_set_num_threads(config.planner_threads);  // this thread's ICV only
@@ -191,13 +204,15 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
   log.uav_radius = config.uav_radius;
   log.goal = scenario.goal;
   log.obstacles.resize(scenario.dynamics.size());
-  for (std::size_t i = 0; i < scenario.dynamics.size(); ++i) log.obstacles[i].radius = scenario.dynamics[i].radius;
+  for (std::size_t i = 0; i < scenario.dynamics.size(); ++i)
+    log.obstacles[i].radius = scenario.dynamics[i].radius;
 
   Planner planner(params, scenario.start);
   // The camera of every method (omni's planner has 90° frames; its rig keeps
   // the camera's focal length, so its pixels are as dense as the camera's).
-  const DepthIntrinsics intrinsics = tools::intrinsics_for_hfov(
-      method_params(Method::spot_star, config).fov.hfov_deg, config.image_width, config.image_height);
+  const DepthIntrinsics intrinsics =
+      tools::intrinsics_for_hfov(method_params(Method::spot_star, config).fov.hfov_deg,
+                                 config.image_width, config.image_height);
   DepthRender render;
   std::vector<Detection> detections;
   std::vector<Eigen::Vector2d> positions(motions.size());
@@ -250,7 +265,8 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
         a = acc;
         if (!faulty) {
           const double err = wrap(yaw_target - camera_yaw);
-          camera_yaw = wrap(camera_yaw + std::clamp(err, -config.servo_rate * h, config.servo_rate * h));
+          camera_yaw =
+              wrap(camera_yaw + std::clamp(err, -config.servo_rate * h, config.servo_rate * h));
         } else if (!faults.servo_stuck(ts)) {  // a lagging, slow or stuck servo
           const double err = wrap(faults.servo_target(ts, yaw_target) - camera_yaw);
           const double step = faults.servo_rate(config.servo_rate) * h;
@@ -295,20 +311,23 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
       for (std::size_t o = 0; o < motions.size(); ++o) {
         bool detectable = hits[o] >= config.min_hits;
         if (!detectable) {
-          detectable = probe.hits(world, camera, intrinsics, o, positions[o], scenario.dynamics[o].radius,
-                                  range_min, range_max) >= config.min_hits;
+          detectable =
+              probe.hits(world, camera, intrinsics, o, positions[o], scenario.dynamics[o].radius,
+                         range_min, range_max) >= config.min_hits;
         }
         log.obstacles[o].detectable.push_back(detectable ? 1 : 0);
       }
     } else if (config.opportunity_bound) {
-      for (std::size_t o = 0; o < motions.size(); ++o) log.obstacles[o].detectable.push_back(hits[o] >= config.min_hits);
+      for (std::size_t o = 0; o < motions.size(); ++o)
+        log.obstacles[o].detectable.push_back(hits[o] >= config.min_hits);
     }
     for (SensorFrame& f : sensor_frames) f.time = t;
     detections.clear();
     for (std::vector<Detection>& d : rig_detections) d.clear();
     for (std::size_t o = 0; o < motions.size(); ++o) {
       // (Faults: a detection counts only when it reaches the planner.)
-      const bool seen = hits[o] >= config.min_hits && !(faulty && (dropped || faults.miss_detection()));
+      const bool seen =
+          hits[o] >= config.min_hits && !(faulty && (dropped || faults.miss_detection()));
       log.obstacles[o].position.push_back(positions[o]);
       log.obstacles[o].detected.push_back(seen ? 1 : 0);
       if (!seen) continue;
@@ -387,8 +406,8 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
       if (dropped) {
         log.robustness.frames_dropped += n;
       } else {
-        faults.push_frames(t, std::span(sensor_frames.data(), n), omni ? rig.intrinsics.width : config.image_width,
-                           config.image_height);
+        faults.push_frames(t, std::span(sensor_frames.data(), n),
+                           omni ? rig.intrinsics.width : config.image_width, config.image_height);
       }
       in.position = p + faults.position_error();
       in.camera_yaw = wrap(camera_yaw + faults.yaw_error());
@@ -421,7 +440,8 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
       finite = std::isfinite(out.camera_yaw_target) && out.trajectory != nullptr &&
                std::isfinite(out.trajectory_start);
       if (finite)
-        for (const Eigen::Vector3d& c : out.trajectory->control_points()) finite = finite && c.allFinite();
+        for (const Eigen::Vector3d& c : out.trajectory->control_points())
+          finite = finite && c.allFinite();
       if (!finite) {
         ++log.robustness.nonfinite_outputs;
         trajectory = nullptr;
@@ -459,7 +479,8 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, 
       }
     }
   }
-  log.robustness.max_replan_gap = std::max(log.robustness.max_replan_gap, log.end_time - last_good_replan);
+  log.robustness.max_replan_gap =
+      std::max(log.robustness.max_replan_gap, log.end_time - last_good_replan);
   return log;
 }
 

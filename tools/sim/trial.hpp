@@ -33,17 +33,17 @@ const char* to_string(Method method);
 Method parse_method(const std::string& name, const std::string& key = "--methods");
 
 struct SimConfig {
-  double d_f = 3.0;                 // m, metrics' encounter distance
-  double frame_rate = 30.0;         // Hz, depth camera
-  int substeps = 6;                 // controller steps per frame (180 Hz at 30 Hz)
+  double d_f = 3.0;          // m, metrics' encounter distance
+  double frame_rate = 30.0;  // Hz, depth camera
+  int substeps = 6;          // controller steps per frame (180 Hz at 30 Hz)
   int image_width = 160, image_height = 90;
-  double uav_radius = 0.25;         // m
-  double detection_noise = 0.05;    // m, σ of the detection centroid per axis
-  int min_hits = 3;                 // pixels on an obstacle for a detection
+  double uav_radius = 0.25;                      // m
+  double detection_noise = 0.05;                 // m, σ of the detection centroid per axis
+  int min_hits = 3;                              // pixels on an obstacle for a detection
   double tracking_kp = 16.0, tracking_kd = 8.0;  // 1/s², 1/s: second-order tracking
-  double accel_limit = 6.0;         // m/s², actuator limit of the tracking controller
-  double speed_limit = 3.0;         // m/s
-  double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera servo
+  double accel_limit = 6.0;                      // m/s², actuator limit of the tracking controller
+  double speed_limit = 3.0;                      // m/s
+  double servo_rate = 3.14159265358979;          // rad/s, ω_max of the camera servo
   // m: the camera's maximum return range (spot eval --range), applied alike
   // to every method: the rendered depth, the belief clearing (fov), the
   // sector (Y2) and J_v disk (O1) radius r_s, the occupancy's ray length and
@@ -53,8 +53,8 @@ struct SimConfig {
   // four 90° cameras rendered at the camera's position whenever a pedestrian
   // is within range and the camera did not detect it. Changes no flight.
   bool opportunity_bound = true;
-  int planner_threads = 1;          // OpenMP threads inside one trial's planner
-  double window_size = 40.0;        // m, PlannerParams.window_size (side of the local map)
+  int planner_threads = 1;    // OpenMP threads inside one trial's planner
+  double window_size = 40.0;  // m, PlannerParams.window_size (side of the local map)
   // The planner's per-solve wall-time budget (and its replan_budget, set to
   // 1000× this) binds on a loaded machine and would make results
   // machine-dependent: the simulator caps iterations only.
@@ -64,7 +64,7 @@ struct SimConfig {
   double recognized_weight = std::numeric_limits<double>::quiet_NaN();
   // What the planner's inputs suffer (spot eval --faults; none by default).
   FaultConfig faults;
-  void validate() const;            // InvalidArgument naming the field
+  void validate() const;  // InvalidArgument naming the field
 };
 
 // The planner parameters of a method (SPEC §4: SPOT λ_v 0.25 + θ*; SPOT* λ_v
@@ -87,7 +87,8 @@ struct ReplanView {
 // `on_step` (profiling) is called after every planner step, replan or not,
 // with the frame time and the step's output (its StageTimes); it may throw
 // to end the trial early (spot profile's wall cap), which leaves run_trial.
-TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed, const SimConfig& config,
+TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed,
+                   const SimConfig& config,
                    const std::function<void(const ReplanView&)>& on_replan = {},
                    const std::function<void(double, const PlannerOutput&)>& on_step = {});
 

@@ -12,9 +12,12 @@ namespace spot::sim {
 
 const char* to_string(TrialOutcome outcome) {
   switch (outcome) {
-    case TrialOutcome::success: return "success";
-    case TrialOutcome::collision: return "collision";
-    case TrialOutcome::timeout: return "timeout";
+    case TrialOutcome::success:
+      return "success";
+    case TrialOutcome::collision:
+      return "collision";
+    case TrialOutcome::timeout:
+      return "timeout";
   }
   return "unknown";
 }
@@ -120,7 +123,8 @@ TrialMetrics compute_metrics(const TrialLog& log, double d_f) {
   const bool with_bound = bound && m.encounters > 0;
   m.lead_possible = with_bound ? lead_possible_sum / m.encounters : nan;
   m.missed_lead = with_bound ? missed_sum / m.encounters : nan;
-  m.coverage_possible = with_bound && within_time > 0.0 ? within_detectable_time / within_time : nan;
+  m.coverage_possible =
+      with_bound && within_time > 0.0 ? within_detectable_time / within_time : nan;
 
   m.planner_time_median = nearest_rank_percentile(log.planner_time, 0.5);
   m.planner_time_p99 = nearest_rank_percentile(log.planner_time, 0.99);

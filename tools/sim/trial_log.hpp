@@ -33,21 +33,22 @@ struct ObstacleTrace {
 // sample weights.
 struct Encounter {
   int obstacle = 0;
-  double t_enter = 0.0;        // s
-  double lead = 0.0;           // s, achieved
-  double lead_possible = 0.0;  // s, by the bound (NaN without it)
-  double within = 0.0;         // s within d_f
+  double t_enter = 0.0;                                   // s
+  double lead = 0.0;                                      // s, achieved
+  double lead_possible = 0.0;                             // s, by the bound (NaN without it)
+  double within = 0.0;                                    // s within d_f
   double within_detected = 0.0, within_detectable = 0.0;  // s of those (NaN without the bound)
 };
 
 // What a trial counts of its planner's failures (spot eval --faults writes
 // them per trial as "robustness"; tools/sim/faults.hpp).
 struct RobustnessCounters {
-  int planner_exceptions = 0;   // planner.step threw (the UAV then brakes)
-  int nonfinite_outputs = 0;    // a replan's trajectory or camera target was not finite
-  double max_replan_gap = 0.0;  // s, longest time without a successful replan, start and end included
-  int frames_dropped = 0;       // frames the planner never received (faults)
-  int frames_delivered = 0;     // frames it received (counted with faults only)
+  int planner_exceptions = 0;  // planner.step threw (the UAV then brakes)
+  int nonfinite_outputs = 0;   // a replan's trajectory or camera target was not finite
+  double max_replan_gap =
+      0.0;                   // s, longest time without a successful replan, start and end included
+  int frames_dropped = 0;    // frames the planner never received (faults)
+  int frames_delivered = 0;  // frames it received (counted with faults only)
   std::string first_exception;  // what() of the first exception
   bool any_failure() const { return planner_exceptions > 0 || nonfinite_outputs > 0; }
 };
@@ -58,14 +59,14 @@ struct TrialLog {
   double uav_radius = 0.25;
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
   TrialOutcome outcome = TrialOutcome::timeout;
-  double end_time = 0.0;                  // s of simulated time when the trial ended
-  std::string collision_with;             // "static" or "dynamic <i>" when outcome == collision
+  double end_time = 0.0;       // s of simulated time when the trial ended
+  std::string collision_with;  // "static" or "dynamic <i>" when outcome == collision
   // Per sample:
   std::vector<double> time;               // s
   std::vector<Eigen::Vector3d> position;  // UAV
   std::vector<Eigen::Vector3d> velocity;
-  std::vector<double> camera_yaw;         // rad, world
-  std::vector<ObstacleTrace> obstacles;   // one per dynamic obstacle
+  std::vector<double> camera_yaw;        // rad, world
+  std::vector<ObstacleTrace> obstacles;  // one per dynamic obstacle
   // Per replan: the planner's wall time of that step, s.
   std::vector<double> planner_time;
   RobustnessCounters robustness;

@@ -28,10 +28,12 @@ void check(bool ok, const char* what) {
 
 int main() {
   std::printf("spot %s (headers %s)\n", spot::version(), SPOT_VERSION_STRING);
-  check(std::strcmp(spot::version(), SPOT_VERSION_STRING) == 0, "library and header versions agree");
+  check(std::strcmp(spot::version(), SPOT_VERSION_STRING) == 0,
+        "library and header versions agree");
 
   // M_p = prior everywhere but a 16 x 16 block seen empty (0) in the middle.
-  const spot::GridGeometry g{.origin_x = -3.2, .origin_y = -3.2, .resolution = 0.1, .nx = 64, .ny = 64};
+  const spot::GridGeometry g{
+      .origin_x = -3.2, .origin_y = -3.2, .resolution = 0.1, .nx = 64, .ny = 64};
   spot::BeliefParams params;  // Table I defaults: prior 0.2
   spot::Grid potential(g, params.prior);
   for (int j = 24; j < 40; ++j)
@@ -50,12 +52,14 @@ int main() {
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i)
       max_error = std::max(max_error, std::fabs(double(potential(i, j)) - reference(i, j)));
-  std::printf("sigma %.3f cells, M_p centre %.6f, corner %.6f, block edge %.6f, max |fast-ref| %.2e\n",
-              sigma, potential(32, 32), potential(0, 0), potential(24, 32), max_error);
+  std::printf(
+      "sigma %.3f cells, M_p centre %.6f, corner %.6f, block edge %.6f, max |fast-ref| %.2e\n",
+      sigma, potential(32, 32), potential(0, 0), potential(24, 32), max_error);
   check(max_error <= 1e-5, "predict_potential_belief matches diffuse_reference");
   check(std::fabs(potential(0, 0) - params.prior) < 1e-6f, "far cells stay at the prior");
   check(potential(24, 32) > 0.01f && potential(24, 32) < params.prior, "the block's edge fills in");
-  check(potential(32, 32) >= 0.0f && potential(32, 32) < potential(24, 32), "the centre fills less");
+  check(potential(32, 32) >= 0.0f && potential(32, 32) < potential(24, 32),
+        "the centre fills less");
 
   const std::vector<double> taps = spot::gaussian_taps(sigma, params.truncation_sigmas);
   check(std::fabs(std::accumulate(taps.begin(), taps.end(), 0.0) - 1.0) < 1e-12, "taps sum to 1");
