@@ -9,13 +9,12 @@
 #include <numbers>
 #include <sstream>
 
+#include "spot/angle.hpp"
 #include "spot/error.hpp"
 #include "tools/common/yaml_input.hpp"
 
 namespace spot::sim {
 namespace {
-
-double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 // One field of FaultConfig: its YAML section and key, and its range.
 struct Field {
@@ -443,7 +442,7 @@ double FaultInjector::servo_target(double ts, double current_target) const {
     else
       break;
   }
-  return wrap(target);
+  return spot::wrap_angle(target);
 }
 
 bool FaultInjector::servo_stuck(double ts) const {

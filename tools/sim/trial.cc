@@ -8,6 +8,7 @@
 #include <numbers>
 #include <omp.h>
 
+#include "spot/angle.hpp"
 #include "spot/error.hpp"
 #include "tools/common/box_world.hpp"
 #include "tools/sim/aasa.hpp"
@@ -16,19 +17,6 @@
 
 namespace spot::sim {
 namespace {
-
-// Not spot::wrap_angle (include/spot/angle.hpp), on purpose: the two are not
-// bit-identical (tried 2026-12-24: wrap_angle here moves the pinned output).
-// std::remainder(a, 2π) is exact: for |a| < π it returns a itself, and π
-// stays π. wrap_angle computes fmod(a + π, 2π) − π, whose a + π and − π each
-// round: 0.1 → 0.10000000000000009, π → −π, and about 7 in 10 of the values
-// in (−2π, 2π) sampled log-uniformly differ in the last bit(s) — exactly the
-// yaws and yaw differences wrapped here. One function cannot match both: the
-// planner (kernels/planner, digest-pinned) sees the same kind of inputs
-// through wrap_angle. Swapping it in trial.cc fails the bit-identical Golden
-// trial, in aasa.cc the pinned digest (tests/sim/golden): unify only with a
-// re-pin.
-double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 // The 360° rig (omni's sensor and the opportunity bound): four pinhole
 // cameras at yaw offsets 0, 90°, 180°, 270° from the servo, 90° wide each, so
@@ -50,7 +38,7 @@ struct Rig {
   }
   CameraPose3D pose(const CameraPose3D& camera, int c) const {
     CameraPose3D p = camera;
-    p.yaw = wrap(camera.yaw + c * 0.5 * std::numbers::pi);
+    p.yaw = wrap_angle(camera.yaw + c * 0.5 * std::numbers::pi);
     return p;
   }
   void render(const SimWorld& world, const CameraPose3D& camera, double range_min,
@@ -264,13 +252,13 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed,
         p += h * v;
         a = acc;
         if (!faulty) {
-          const double err = wrap(yaw_target - camera_yaw);
-          camera_yaw =
-              wrap(camera_yaw + std::clamp(err, -config.servo_rate * h, config.servo_rate * h));
+          const double err = wrap_angle(yaw_target - camera_yaw);
+          camera_yaw = wrap_angle(camera_yaw +
+                                  std::clamp(err, -config.servo_rate * h, config.servo_rate * h));
         } else if (!faults.servo_stuck(ts)) {  // a lagging, slow or stuck servo
-          const double err = wrap(faults.servo_target(ts, yaw_target) - camera_yaw);
+          const double err = wrap_angle(faults.servo_target(ts, yaw_target) - camera_yaw);
           const double step = faults.servo_rate(config.servo_rate) * h;
-          camera_yaw = wrap(camera_yaw + std::clamp(err, -step, step));
+          camera_yaw = wrap_angle(camera_yaw + std::clamp(err, -step, step));
         }
         move_obstacles(ts);
         const Eigen::Vector2d q0 = p0.head<2>(), q1 = p.head<2>();
@@ -401,7 +389,7 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed,
       for (int r = 0; r < n; ++r) {
         sensor_frames[r].camera.x += faults.position_error().x();
         sensor_frames[r].camera.y += faults.position_error().y();
-        sensor_frames[r].camera.yaw = wrap(sensor_frames[r].camera.yaw + faults.yaw_error());
+        sensor_frames[r].camera.yaw = wrap_angle(sensor_frames[r].camera.yaw + faults.yaw_error());
       }
       if (dropped) {
         log.robustness.frames_dropped += n;
@@ -410,7 +398,7 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed,
                            omni ? rig.intrinsics.width : config.image_width, config.image_height);
       }
       in.position = p + faults.position_error();
-      in.camera_yaw = wrap(camera_yaw + faults.yaw_error());
+      in.camera_yaw = wrap_angle(camera_yaw + faults.yaw_error());
     }
     if (method == Method::aasa) aasa.observe(frame_dt, v.head<2>().norm(), camera_yaw);
     if (faulty) {

@@ -54,6 +54,7 @@
 #include <execinfo.h>
 #include <unistd.h>
 
+#include "spot/angle.hpp"
 #include "spot/error.hpp"
 #include "spot/planner.hpp"
 #include "spot/version.hpp"
@@ -210,8 +211,6 @@ long rss_bytes() {
   }
   return resident * sysconf(_SC_PAGESIZE);
 }
-
-double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 // Step wall times: exact percentiles from the stored samples (reserved up
 // front) and a log-spaced histogram, 10 bins per decade from 1 µs to 100 s.
@@ -477,8 +476,8 @@ int run(const Options& o) {
         if (v.norm() > config.speed_limit) v *= config.speed_limit / v.norm();
         p += h * v;
         a = acc;
-        yaw = wrap(yaw + std::clamp(wrap(yaw_target - yaw), -config.servo_rate * h,
-                                    config.servo_rate * h));
+        yaw = spot::wrap_angle(yaw + std::clamp(spot::wrap_angle(yaw_target - yaw),
+                                                -config.servo_rate * h, config.servo_rate * h));
         for (std::size_t i = 0; i < motions.size(); ++i)
           positions[i] = motions[i].update((k - 1) * frame_dt + s * h, p);
         world.set_dynamic_positions(positions);
