@@ -82,6 +82,8 @@ enum class OptimizerStatus {
   time_budget,         // wall-time budget ran out (best point so far kept)
   line_search_failed,  // the line search could not progress (best point so far kept)
   too_few_points,      // fewer than 7 control points: nothing to optimize
+  non_finite_step,     // the line search stepped to a point evaluate() rejects (a
+                       // non-finite control point: InvalidArgument); best point so far kept
 };
 const char* to_string(OptimizerStatus status);
 

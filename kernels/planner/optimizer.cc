@@ -56,6 +56,8 @@ const char* to_string(OptimizerStatus status) {
       return "line_search_failed";
     case OptimizerStatus::too_few_points:
       return "too_few_points";
+    case OptimizerStatus::non_finite_step:
+      return "non_finite_step";
   }
   return "unknown";
 }
@@ -507,10 +509,13 @@ OptimizerReport TrajectoryOptimizer::optimize(std::span<Eigen::Vector3d> q,
       report.status = OptimizerStatus::iteration_limit;
   } catch (const BudgetExceeded&) {
     report.status = OptimizerStatus::time_budget;
+  } catch (const InvalidArgument&) {
+    // The line search stepped to a non-finite point that evaluate() rejects
+    // (the default eval meets one): best point kept, reported as what it is.
+    // Rethrowing would end the replan (docs/planner.md, optimizer).
+    report.status = OptimizerStatus::non_finite_step;
   } catch (const std::exception&) {
-    // The line search gave up, or stepped to a non-finite point evaluate()
-    // rejected (InvalidArgument; the default eval meets one): best point
-    // kept. Rethrowing would end the replan (docs/planner.md, optimizer).
+    // LBFGSpp's line search gave up (std::runtime_error): best point kept.
     report.status = OptimizerStatus::line_search_failed;
   }
   if (std::isfinite(best_f)) {
