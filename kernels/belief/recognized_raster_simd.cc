@@ -8,6 +8,7 @@
 #include "hwy/highway.h"
 #include "hwy/contrib/math/math-inl.h"
 
+#include "kernels/common/parallel.hpp"
 #include "kernels/belief/recognized_raster_internal.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -159,11 +160,17 @@ void RasterizeRecognizedImpl(float* data, std::ptrdiff_t stride, const GridGeome
                              const rr::Gaussian* gaussians, std::size_t count, bool zero_first) {
   const int ny = geometry.ny;
   const int nx = geometry.nx;
-#pragma omp parallel for schedule(static)
-  for (int j = 0; j < ny; ++j) {
+  const auto one = [&](int j) {
     float* row = data + static_cast<std::ptrdiff_t>(j) * stride;
     if (zero_first) std::fill_n(row, nx, 0.0f);
     for (std::size_t o = 0; o < count; ++o) AccumulateRow(row, j, gaussians[o], geometry);
+  };
+  // No region at one thread (libgomp allocates a team for each one entered).
+  if (spot::detail::team_worthwhile()) {
+#pragma omp parallel for schedule(static)
+    for (int j = 0; j < ny; ++j) one(j);
+  } else {
+    for (int j = 0; j < ny; ++j) one(j);
   }
 }
 

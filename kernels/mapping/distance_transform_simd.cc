@@ -32,6 +32,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "kernels/common/parallel.hpp"
 #include "kernels/mapping/distance_transform_internal.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -453,8 +454,9 @@ void DistanceTransformImpl(const float* occ, std::ptrdiff_t os, float* out, std:
   // At most max_threads threads: the envelopes are sized for that many (a
   // plain region may get more than omp_get_max_threads() said under LLVM's
   // libomp; docs/testing.md, "ThreadSanitizer").
-#pragma omp parallel num_threads(max_threads) if (max_threads > 1)
-  {
+  // No region at one thread (libgomp allocates a team for each one entered):
+  // the body runs as is, its worksharing loops orphaned (serial).
+  const auto team = [&]() {
     const int thread = omp_get_thread_num();
     std::int32_t* env = envelope + thread * envelope_stride;
     if (lockstep) {
@@ -530,6 +532,12 @@ void DistanceTransformImpl(const float* occ, std::ptrdiff_t os, float* out, std:
         }
       }
     }
+  };
+  if (spot::detail::team_region_needed(max_threads)) {
+#pragma omp parallel num_threads(max_threads) if (max_threads > 1)
+    team();
+  } else {
+    team();
   }
 }
 

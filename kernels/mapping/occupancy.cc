@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <sstream>
 
+#include "kernels/common/parallel.hpp"
 #include "kernels/mapping/occupancy_internal.hpp"
 #include "spot/error.hpp"
 #include "spot/occupancy.hpp"
@@ -185,11 +186,17 @@ void OccupancyMap::occupied_mask(GridView out) const {
   // "History").
   const float threshold = l_occupied_;
   // Bandwidth-bound: both threads' memory bandwidth for a large grid.
-#pragma omp parallel for schedule(static) if (geometry().cells() >= kParallelMinCells)
-  for (int j = 0; j < out.ny(); ++j) {
+  const auto row = [&](int j) {
     const float* __restrict l = log_odds_.row(j);
     float* __restrict o = out.row(j);
     for (int i = 0; i < out.nx(); ++i) o[i] = l[i] > threshold ? 1.0f : 0.0f;
+  };
+  // No region at one thread (libgomp allocates a team for each one entered).
+  if (geometry().cells() >= kParallelMinCells && detail::team_worthwhile()) {
+#pragma omp parallel for schedule(static)
+    for (int j = 0; j < out.ny(); ++j) row(j);
+  } else {
+    for (int j = 0; j < out.ny(); ++j) row(j);
   }
 }
 

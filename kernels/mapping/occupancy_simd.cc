@@ -33,6 +33,8 @@
 #include <cstddef>
 #include <limits>
 
+#include "kernels/common/parallel.hpp"
+
 HWY_BEFORE_NAMESPACE();
 namespace spot {
 namespace HWY_NAMESPACE {
@@ -97,8 +99,9 @@ void InflateImpl(const float* log_odds, std::ptrdiff_t ls, float l_occupied, flo
   // plain region may get more than omp_get_max_threads() said (LLVM's libomp
   // carries over the num_threads clause of an earlier region of this thread
   // that did not fork; docs/testing.md, "ThreadSanitizer").
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
+  // No region at one thread (libgomp allocates a team for each one entered):
+  // the body runs as is, its worksharing loops orphaned (serial).
+  const auto team = [&]() {
     const int thread = omp_get_thread_num();
     float* gv = rows + thread * rs;
     const float* zeros = gv + zeros_offset;
@@ -134,6 +137,12 @@ void InflateImpl(const float* log_odds, std::ptrdiff_t ls, float l_occupied, flo
           break;
       }
     }
+  };
+  if (spot::detail::team_region_needed(threads)) {
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    team();
+  } else {
+    team();
   }
 }
 

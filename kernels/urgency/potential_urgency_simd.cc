@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "kernels/common/parallel.hpp"
 #include "kernels/urgency/potential_urgency_internal.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -242,8 +243,9 @@ int PotentialUrgencyKernel(const float* mp_data, std::ptrdiff_t mp_stride, float
   // region more threads than omp_get_max_threads() said (it carries over the
   // num_threads clause of an earlier region of this thread that did not fork;
   // tests/urgency/potential_urgency_team_test.cpp).
-#pragma omp parallel num_threads(w.threads)
-  {
+  // No region at one thread (libgomp allocates a team for each one entered):
+  // the body runs as is, its worksharing loops orphaned (serial).
+  const auto team = [&]() {
 #pragma omp for schedule(static) nowait
     for (int j = 0; j < ny; ++j) {
       ScanRow(d, mp_data + static_cast<std::ptrdiff_t>(j) * mp_stride, nx, chunks, w.threshold,
@@ -269,6 +271,12 @@ int PotentialUrgencyKernel(const float* mp_data, std::ptrdiff_t mp_stride, float
                    w.row_cells[j]);
       }
     }
+  };
+  if (spot::detail::team_region_needed(w.threads)) {
+#pragma omp parallel num_threads(w.threads)
+    team();
+  } else {
+    team();
   }
   if (!any_bad.load()) return -1;
   for (int j = 0; j < ny; ++j) {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "kernels/common/dispatch_internal.hpp"
+#include "kernels/common/parallel.hpp"
 #include "kernels/urgency/region_internal.hpp"
 #include "spot/error.hpp"
 #include "spot/region.hpp"
@@ -83,14 +84,21 @@ void DiskIntegrator::set_field(ConstGridView urgency, const DiskParams& params) 
   double* prefix = prefix_.data();
   float* field = field_.data();
   const std::ptrdiff_t ps = prefix_stride_, fs = field_stride_;
-#pragma omp parallel for schedule(static) if (g.cells() >= 65536)
-  for (int group = 0; group < groups; ++group) {
+  const auto rows = [&](int group) {
     const int j = group * kInterleave;
     if (j + kInterleave <= g.ny) {
       PrefixRows<kInterleave>(urgency, j, prefix, ps, field, fs);
     } else {
       for (int jj = j; jj < g.ny; ++jj) PrefixRows<1>(urgency, jj, prefix, ps, field, fs);
     }
+  };
+  // Groups are independent. No region at one thread (libgomp allocates a
+  // team for each one entered).
+  if (g.cells() >= 65536 && detail::team_worthwhile()) {
+#pragma omp parallel for schedule(static)
+    for (int group = 0; group < groups; ++group) rows(group);
+  } else {
+    for (int group = 0; group < groups; ++group) rows(group);
   }
   // Border rows replicate the first and last rows (corners included).
   std::copy_n(field + fs, fs, field);

@@ -31,6 +31,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "kernels/common/parallel.hpp"
 #include "kernels/urgency/region_internal.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -439,8 +440,7 @@ HWY_INLINE std::array<double, 2> ContourOne(const detail::DiskKernelArgs& a, dou
 
 void DiskEvaluateImpl(const detail::DiskKernelArgs& a, const std::array<double, 2>* centres,
                       std::int64_t n, double* values, std::array<double, 2>* gradients) {
-#pragma omp parallel for schedule(static) if (n >= kParallelMinCentres)
-  for (std::int64_t k = 0; k < n; ++k) {
+  const auto one = [&](std::int64_t k) {
     const double cx = centres[k][0], cy = centres[k][1];
     const GridGeometry g{a.origin_x, a.origin_y, a.resolution, a.nx, a.ny};
     const bool miss = detail::disk_misses_window(g, cx, cy, a.radius);
@@ -453,6 +453,15 @@ void DiskEvaluateImpl(const detail::DiskKernelArgs& a, const std::array<double, 
                      : clip ? ContourOne<true>(a, cx, cy)
                             : ContourOne<false>(a, cx, cy);
     }
+  };
+  // Centres are independent: the same values serial or in a team. A region
+  // that would run on one thread is not entered (libgomp allocates its team
+  // for every such region: the planner's steady-state allocations).
+  if (n >= kParallelMinCentres && spot::detail::team_worthwhile()) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < n; ++k) one(k);
+  } else {
+    for (std::int64_t k = 0; k < n; ++k) one(k);
   }
 }
 

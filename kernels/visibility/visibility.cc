@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "kernels/common/dispatch_internal.hpp"
+#include "kernels/common/parallel.hpp"
 #include "kernels/visibility/visibility_internal.hpp"
 #include "kernels/visibility/visibility_sector.hpp"
 #include "spot/error.hpp"
@@ -121,11 +122,16 @@ int next_bit(const uint64_t* bits, int count, int pos, bool set) {
 void fill_visible(GridView view, const Sector& s, float value) {
   int j0 = 0, j1 = -1;
   s.candidate_rows(j0, j1);
-  const bool parallel = s.sector_cells() > kParallelSectorCells && omp_get_max_threads() > 1;
-#pragma omp parallel for schedule(static) if (parallel)
-  for (int j = j0; j <= j1; ++j) {
+  const auto row = [&](int j) {
     int count = 0;
     classify_row(s, j, view.row(j), value, nullptr, count);
+  };
+  // No region at one thread (libgomp allocates a team for each one entered).
+  if (s.sector_cells() > kParallelSectorCells && detail::team_worthwhile()) {
+#pragma omp parallel for schedule(static)
+    for (int j = j0; j <= j1; ++j) row(j);
+  } else {
+    for (int j = j0; j <= j1; ++j) row(j);
   }
 }
 
