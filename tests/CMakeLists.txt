@@ -63,7 +63,7 @@ add_test(NAME cli.atomic_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/
 # report, bounded RSS growth after warm-up (properties, never timings).
 add_test(NAME tools.soak COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/soak_test.sh $<TARGET_FILE:spot_soak>)
 # The same with 0 steady-state heap allocations per cycle required. Disabled:
-# in closed loop the planner allocates in steady state (~165 per cycle at 1
+# in closed loop the planner allocates in steady state (~162 per cycle at 1
 # thread; SPOT_SOAK_SITES=FILE spot_soak ... lists every call stack, see
 # docs/performance.md "Soak": LBFGSpp's add_correction temporaries in
 # TrajectoryOptimizer::optimize, libgomp's team for the parallel regions still

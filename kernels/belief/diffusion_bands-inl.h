@@ -51,8 +51,9 @@ void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, con
   constexpr int kLanes = 16;
   const int nq = (nx + kLanes - 1) / kLanes;
   const std::ptrdiff_t hstride = static_cast<std::ptrdiff_t>(nq) * kLanes;
-#pragma omp parallel num_threads(max_threads) if (parallel)
-  {
+  // No region at one thread (libgomp allocates a team for each one entered):
+  // the body runs as is, its worksharing loops orphaned (serial).
+  const auto team = [&]() {
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
     const RowRange range(ny, thread, threads);
     const TransposedLayout layout(nx, ny, threads, r);
@@ -143,5 +144,11 @@ void DiffuseTwoVertical(float* field, std::ptrdiff_t stride, int nx, int ny, con
       VerticalPassFromT(tt, layout, nx, range.y0, range.y1, w, r, field, stride, tile, rows, shared,
                         before_strip);
     }
+  };
+  if (spot::detail::team_region_needed(parallel ? max_threads : 1)) {
+#pragma omp parallel num_threads(max_threads) if (parallel)
+    team();
+  } else {
+    team();
   }
 }

@@ -22,6 +22,8 @@
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
 
+#include "kernels/common/parallel.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -235,8 +237,9 @@ void DiffuseImpl(float* field, std::ptrdiff_t stride, int nx, int ny, const floa
   const int vec_end = nx / N * N;
   constexpr int kBlock = 8;  // output rows per vertical block
   const int blocks = (ny + kBlock - 1) / kBlock;
-#pragma omp parallel num_threads(max_threads) if (parallel)
-  {
+  // No region at one thread (libgomp allocates a team for each one entered):
+  // the body runs as is, its worksharing loops orphaned (serial).
+  const auto team = [&]() {
     const int thread = omp_get_thread_num();
     float* pad = pads + thread * pad_len;
 #if SPOT_DIFFUSION_TRANSPOSED_HORIZONTAL
@@ -275,6 +278,12 @@ void DiffuseImpl(float* field, std::ptrdiff_t stride, int nx, int ny, const floa
           VerticalRow(src + (j - j0), field + j * stride, nx, vec_end, w, r);
       }
     }
+  };
+  if (spot::detail::team_region_needed(parallel ? max_threads : 1)) {
+#pragma omp parallel num_threads(max_threads) if (parallel)
+    team();
+  } else {
+    team();
   }
 }
 

@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "kernels/common/parallel.hpp"
 #include "kernels/planner/stage_clock.hpp"
 #include "spot/angle.hpp"
 #include "spot/error.hpp"
@@ -66,9 +67,7 @@ void Perception::predict(double time, StageTimes& times) {
 void Perception::clear_and_map(const SensorFrame& f, const CameraPose2D& cam, StageTimes& times) {
   std::exception_ptr errors[2];
   double visibility_s = 0.0, occupancy_s = 0.0;
-#pragma omp parallel sections num_threads(2) if (f.depth != nullptr && omp_get_max_threads() > 1)
-  {
-#pragma omp section
+  const auto visibility = [&]() {
     {
       const auto ts = Clock::now();
       try {
@@ -84,7 +83,8 @@ void Perception::clear_and_map(const SensorFrame& f, const CameraPose2D& cam, St
       }
       visibility_s = seconds_since(ts);
     }
-#pragma omp section
+  };
+  const auto occupancy = [&]() {
     {
       const auto ts = Clock::now();
       try {
@@ -97,6 +97,22 @@ void Perception::clear_and_map(const SensorFrame& f, const CameraPose2D& cam, St
       }
       occupancy_s = seconds_since(ts);
     }
+  };
+  // A region that would run on one thread is not entered (libgomp allocates
+  // a team for each one; LLVM's libomp carries a non-forking region's
+  // num_threads(2) over to this thread's next plain region): the two in
+  // sequence, in the order a one-thread team runs them.
+  if (f.depth != nullptr && spot::detail::team_worthwhile()) {
+#pragma omp parallel sections num_threads(2)
+    {
+#pragma omp section
+      visibility();
+#pragma omp section
+      occupancy();
+    }
+  } else {
+    visibility();
+    occupancy();
   }
   for (const std::exception_ptr& e : errors) {
     if (e) std::rethrow_exception(e);

@@ -15,6 +15,7 @@
 #include <limits>
 #include <string>
 
+#include "kernels/common/parallel.hpp"
 #include "kernels/planner/acceptance.hpp"
 #include "kernels/planner/camera_policy.hpp"
 #include "kernels/planner/local_map.hpp"
@@ -302,24 +303,35 @@ struct Planner::Impl {
   void guide_and_scene(const Eigen::Vector3d& p, const Eigen::Vector3d& goal) {
     const auto t0 = Clock::now();
     std::exception_ptr errors[2];
-#pragma omp parallel sections num_threads(2) if (omp_get_max_threads() > 1)
-    {
-#pragma omp section
-      {
-        try {
-          camera.update_scene(map.occupied().view());
-        } catch (...) {
-          errors[0] = std::current_exception();
-        }
+    const auto scene = [&]() {
+      try {
+        camera.update_scene(map.occupied().view());
+      } catch (...) {
+        errors[0] = std::current_exception();
       }
-#pragma omp section
-      {
-        try {
-          plan_guide(p, goal);
-        } catch (...) {
-          errors[1] = std::current_exception();
-        }
+    };
+    const auto guide = [&]() {
+      try {
+        plan_guide(p, goal);
+      } catch (...) {
+        errors[1] = std::current_exception();
       }
+    };
+    // A region that would run on one thread is not entered (libgomp
+    // allocates a team for each one; LLVM's libomp carries a non-forking
+    // region's num_threads(2) over to this thread's next plain region): the
+    // two in sequence, in the order a one-thread team runs them.
+    if (spot::detail::team_worthwhile()) {
+#pragma omp parallel sections num_threads(2)
+      {
+#pragma omp section
+        scene();
+#pragma omp section
+        guide();
+      }
+    } else {
+      scene();
+      guide();
     }
     for (const std::exception_ptr& e : errors) {
       if (e) std::rethrow_exception(e);

@@ -143,6 +143,7 @@ HWY_AFTER_NAMESPACE();
 #include <cstdint>
 #include <span>
 
+#include "kernels/common/parallel.hpp"
 #include "kernels/visibility/sector_yaw_internal.hpp"
 #include "spot/camera_yaw.hpp"
 
@@ -240,11 +241,18 @@ void bin_cells_disk(ConstGridView urgency, const CameraPose2D& camera, double ra
   const int* spans = s.row_spans.data();
   const std::int64_t* offsets = s.row_offsets.data();
   std::int64_t* cell_bins = s.row_bins.data();
-#pragma omp parallel for schedule(static) if (total >= kParallelCells)
-  for (int r = 0; r < rows; ++r) {
+  const auto row_bins = [&](int r) {
     const double dy = g.cell_centre_y(spans[3 * r]) - camera.y;
     HWY_DYNAMIC_DISPATCH(RowBinsImpl)
     (args, spans[3 * r + 1], spans[3 * r + 2], dy, dy * dy, cell_bins + offsets[r]);
+  };
+  // Rows are independent. No region at one thread (libgomp allocates a team
+  // for each one entered).
+  if (total >= kParallelCells && detail::team_worthwhile()) {
+#pragma omp parallel for schedule(static)
+    for (int r = 0; r < rows; ++r) row_bins(r);
+  } else {
+    for (int r = 0; r < rows; ++r) row_bins(r);
   }
   double* accum = s.accum.data();
   for (int r = 0; r < rows; ++r) {
