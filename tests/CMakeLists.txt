@@ -63,12 +63,13 @@ add_test(NAME cli.atomic_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/
 # report, bounded RSS growth after warm-up (properties, never timings).
 add_test(NAME tools.soak COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/soak_test.sh $<TARGET_FILE:spot_soak>)
 # The same with 0 steady-state heap allocations per cycle required. Disabled:
-# in closed loop the planner allocates in steady state (~162 per cycle at 1
-# thread; SPOT_SOAK_SITES=FILE spot_soak ... lists every call stack, see
-# docs/performance.md "Soak": LBFGSpp's add_correction temporaries in
-# TrajectoryOptimizer::optimize, libgomp's team for the parallel regions still
-# entered at 1 thread, Embree's geometry and BVH on each occlusion-scene
-# rebuild). Enable once those are fixed: ctest -R tools.soak_strict.
+# in closed loop the planner allocates in steady state (~8 per cycle at 1
+# thread, 1500 cycles; SPOT_SOAK_SITES=FILE spot_soak ... lists every call
+# stack, see docs/performance.md "Soak"; not re-listed at ~8, the sites left
+# from the earlier list: growing buffers in trajectory.cc and optimizer.cc,
+# Embree's geometry and BVH on each occlusion-scene rebuild, ARKODE's vectors
+# in recognized_urgency). Enable once those are fixed:
+# ctest -R tools.soak_strict.
 add_test(NAME tools.soak_strict
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/soak_test.sh $<TARGET_FILE:spot_soak> --strict)
 set_tests_properties(tools.soak_strict PROPERTIES DISABLED TRUE)

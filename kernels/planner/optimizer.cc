@@ -231,9 +231,85 @@ double feasibility_ratio(std::span<const Eigen::Vector3d> q, double ts, const Op
   return ratio;
 }
 
+namespace {
+
+// LBFGSpp's LBFGSSolver<double, LineSearchNocedalWright>::minimize
+// (LBFGSpp 0.2, LBFGS.h; Copyright (C) 2016-2021 Yixuan Qiu, MIT license),
+// copied with its structure and arithmetic unchanged but for one point: the
+// correction pair s = x − x_p, y = g − g_p is evaluated into vectors s_, y_
+// owned here before BFGSMat::add_correction copies it, where LBFGSpp passes
+// the expressions and Eigen makes a temporary vector of each (two heap
+// allocations per iteration: issue #17 item 4). Element-wise differences:
+// the same values bit for bit.
+class LbfgsSolver {
+ public:
+  using Vector = Eigen::VectorXd;
+  explicit LbfgsSolver(const LBFGSpp::LBFGSParam<double>& param) : param_(param) {
+    param_.check_param();
+  }
+
+  // Minimises f from x (in: the initial guess, out: the last point); fx: out,
+  // f(x). Returns the iterations used. Throws what the line search throws.
+  template <typename Foo>
+  int minimize(Foo& f, Vector& x, double& fx) {
+    const int n = static_cast<int>(x.size());
+    reset(n);
+    const int fpast = param_.past;
+    fx = f(x, grad_);
+    double gnorm = grad_.norm();
+    if (fpast > 0) fx_[0] = fx;
+    if (gnorm <= param_.epsilon || gnorm <= param_.epsilon_rel * x.norm()) return 1;
+    drt_.noalias() = -grad_;
+    double step = 1.0 / drt_.norm();
+    int k = 1;
+    for (;;) {
+      xp_.noalias() = x;
+      gradp_.noalias() = grad_;
+      LBFGSpp::LineSearchNocedalWright<double>::LineSearch(f, fx, x, grad_, step, drt_, xp_,
+                                                           param_);
+      gnorm = grad_.norm();
+      if (gnorm <= param_.epsilon || gnorm <= param_.epsilon_rel * x.norm()) return k;
+      if (fpast > 0) {
+        const double fxd = fx_[k % fpast];
+        if (k >= fpast && std::abs(fxd - fx) <=
+                              param_.delta * std::max(std::max(std::abs(fx), std::abs(fxd)), 1.0)) {
+          return k;
+        }
+        fx_[k % fpast] = fx;
+      }
+      if (param_.max_iterations != 0 && k >= param_.max_iterations) return k;
+      s_.noalias() = x - xp_;
+      y_.noalias() = grad_ - gradp_;
+      bfgs_.add_correction(s_, y_);
+      bfgs_.apply_Hv(grad_, -1.0, drt_);
+      step = 1.0;
+      k++;
+    }
+  }
+
+ private:
+  // Sizes that do not change are kept (Eigen's resize is then a no-op).
+  void reset(int n) {
+    bfgs_.reset(n, param_.m);
+    xp_.resize(n);
+    grad_.resize(n);
+    gradp_.resize(n);
+    drt_.resize(n);
+    s_.resize(n);
+    y_.resize(n);
+    if (param_.past > 0) fx_.resize(param_.past);
+  }
+
+  const LBFGSpp::LBFGSParam<double>& param_;
+  LBFGSpp::BFGSMat<double> bfgs_;
+  Vector fx_, xp_, grad_, gradp_, drt_, s_, y_;
+};
+
+}  // namespace
+
 struct TrajectoryOptimizer::Impl {
   LBFGSpp::LBFGSParam<double> lbfgs_params;
-  LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver{lbfgs_params};
+  LbfgsSolver solver{lbfgs_params};
 };
 
 TrajectoryOptimizer::TrajectoryOptimizer(const OptimizerParams& params, int max_control_points)
