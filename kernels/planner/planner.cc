@@ -541,6 +541,30 @@ struct Planner::Impl {
   }
 };
 
+namespace {
+
+// The frames' times, checked before any frame is integrated so that a
+// rejected step leaves the planner as it was: each finite, not after the
+// step's time, in time order and not before the last integrated frame
+// (`integrated`, s; -inf before the first).
+void validate_frame_times(const PlannerInput& in, double integrated) {
+  double previous = integrated;
+  for (const SensorFrame& f : in.frames) {
+    if (!std::isfinite(f.time)) throw InvalidArgument("SensorFrame.time: must be finite");
+    if (f.time > in.time) {
+      throw InvalidArgument(
+          "SensorFrame.time: after PlannerInput.time (frames come before the step)");
+    }
+    if (f.time < previous) {
+      throw InvalidArgument(
+          "SensorFrame.time: out of order (before the previous frame or an integrated one)");
+    }
+    previous = f.time;
+  }
+}
+
+}  // namespace
+
 Planner::Planner(const PlannerParams& params, const Eigen::Vector3d& start) {
   params.validate();
   if (!start.allFinite()) throw InvalidArgument("Planner.start: must be finite");
@@ -561,6 +585,7 @@ const PlannerOutput& Planner::step(const PlannerInput& in) {
         "PlannerInput: time, position, velocity, acceleration, goal and camera_yaw must be finite");
   }
   if (in.time < m.last_time) throw InvalidArgument("PlannerInput.time: went backwards");
+  validate_frame_times(in, m.perception.tracker().time());
   m.last_time = in.time;
   m.out.times = StageTimes{};
   m.out.status = PlanStatus::no_replan;

@@ -367,9 +367,10 @@ void corrupted_steps(int w, bool draw_huge, Corrupted& n) {
     double latest_stamp = 0.0;  // the latest frame time given to the planner, valid or not
     for (int k = 0; k < 8; ++k, t += kDt) {
       // A valid step first (the planner keeps working after a bad one). Its
-      // time is after every frame stamp given so far: a frame stamped after
-      // its step time is integrated before the step throws, so earlier
-      // times stay rejected (see DISABLED_RejectedStepLeavesThePlannerAsItWas).
+      // time is after every frame stamp given so far (kept from when a frame
+      // stamped after its step time was integrated before the step threw;
+      // the draws, and so the huge_position case below, depend on it; see
+      // RejectedStepLeavesThePlannerAsItWas).
       t = std::max(t, latest_stamp + kDt);
       f.prepare(t, p, Eigen::Vector3d::Zero(), yaw);
       try {
@@ -522,7 +523,7 @@ TEST(SafetyProperty, DISABLED_HugePositionReturns) {
   EXPECT_EQ(n.cases, 8);
 }
 
-TEST(SafetyProperty, DISABLED_RejectedStepLeavesThePlannerAsItWas) {
+TEST(SafetyProperty, RejectedStepLeavesThePlannerAsItWas) {
   Flight f(3, world_seed(3));
   Planner planner(f.params, f.scenario.start);
   const Eigen::Vector3d p = f.scenario.start;
