@@ -111,6 +111,14 @@ struct PlannerParams {
   // never asks for more than the start's distance less safety_start_slack.
   double safety_dt = 0.05;
   double safety_start_slack = 0.02;
+  // (O5) at most this many samples per check: a longer check spreads them
+  // (step (t_end − t_from)/safety_max_samples instead of safety_dt).
+  int safety_max_samples = 4096;
+  // The input the window can follow (step() throws spot::InvalidArgument
+  // beyond): m, the largest |x|, |y|, |z| of the position and the goal;
+  // ratio, the largest |velocity| as a multiple of optimizer.v_max.
+  double max_abs_position = 1e6;
+  double max_speed_ratio = 10.0;
   // (O8) m: the dodge seeds' bump spans at least this (along the path).
   double dodge_min_width = 1.0;
   // Control points of the braking trajectory and of the hover (at_goal) one.
@@ -222,8 +230,9 @@ class Planner {
 
   // Integrates the frames, then replans if replan_period has passed since
   // the last replan (or there is no trajectory yet). Throws
-  // spot::InvalidArgument for non-finite state, time going backwards or bad
-  // frames.
+  // spot::InvalidArgument for non-finite state, a state beyond
+  // max_abs_position or max_speed_ratio, time going backwards or bad frames
+  // (checked before any frame is integrated).
   const PlannerOutput& step(const PlannerInput& input);
 
   // Forces the next step to replan.

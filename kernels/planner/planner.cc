@@ -88,6 +88,9 @@ void validate_thresholds(const PlannerParams& p) {
   detail::require_range(o, "max_reallocation_rounds", p.max_reallocation_rounds, 0, 100);
   detail::require_range(o, "safety_dt", p.safety_dt, 1e-3, 10.0);
   detail::require_range(o, "safety_start_slack", p.safety_start_slack, 0.0, 10.0);
+  detail::require_range(o, "safety_max_samples", p.safety_max_samples, 1, 1 << 24);
+  detail::require_range(o, "max_abs_position", p.max_abs_position, 1.0, 1e9);
+  detail::require_range(o, "max_speed_ratio", p.max_speed_ratio, 1.0, 1e3);
   detail::require_range(o, "dodge_min_width", p.dodge_min_width, 0.0, 1e3);
   detail::require_range(o, "brake_control_points", p.brake_control_points,
                         planner::kMinControlPoints, planner::kMaxControlPoints);
@@ -543,6 +546,21 @@ struct Planner::Impl {
 
 namespace {
 
+// The state the window can follow: position and goal within
+// max_abs_position (m) on each axis, speed within max_speed_ratio · v_max.
+void validate_state_bounds(const PlannerInput& in, const PlannerParams& p) {
+  if (in.position.cwiseAbs().maxCoeff() > p.max_abs_position) {
+    throw InvalidArgument("PlannerInput.position: beyond PlannerParams.max_abs_position");
+  }
+  if (in.goal.cwiseAbs().maxCoeff() > p.max_abs_position) {
+    throw InvalidArgument("PlannerInput.goal: beyond PlannerParams.max_abs_position");
+  }
+  if (in.velocity.norm() > p.max_speed_ratio * p.optimizer.v_max) {
+    throw InvalidArgument(
+        "PlannerInput.velocity: faster than PlannerParams.max_speed_ratio * optimizer.v_max");
+  }
+}
+
 // The frames' times, checked before any frame is integrated so that a
 // rejected step leaves the planner as it was: each finite, not after the
 // step's time, in time order and not before the last integrated frame
@@ -585,6 +603,7 @@ const PlannerOutput& Planner::step(const PlannerInput& in) {
         "PlannerInput: time, position, velocity, acceleration, goal and camera_yaw must be finite");
   }
   if (in.time < m.last_time) throw InvalidArgument("PlannerInput.time: went backwards");
+  validate_state_bounds(in, m.params);
   validate_frame_times(in, m.perception.tracker().time());
   m.last_time = in.time;
   m.out.times = StageTimes{};

@@ -21,6 +21,7 @@ SafetyParams safety_params(const PlannerParams& p) {
   s.dynamic_margin = p.dynamic_margin;
   s.uav_radius = p.optimizer.uav_radius;
   s.dt = p.safety_dt;
+  s.max_samples = p.safety_max_samples;
   return s;
 }
 
@@ -32,7 +33,8 @@ Safety check_safety(const UniformBSpline& traj, double t_from, const DistanceFie
   const Eigen::Vector3d p0 = traj.position(t_from);
   const double margin =
       std::min(params.margin, distance.distance(p0.x(), p0.y()) - params.start_slack);
-  for (double t = t_from; t <= t_end + kTimeEpsilon; t += params.dt) {
+  const double step = std::max(params.dt, (t_end - t_from) / params.max_samples);
+  for (double t = t_from; t <= t_end + kTimeEpsilon; t += step) {
     const Eigen::Vector3d p = traj.position(t);
     const double d = distance.distance(p.x(), p.y()) - margin;
     r.static_clearance = std::min(r.static_clearance, d);

@@ -27,14 +27,16 @@ struct SafetyParams {
   double dynamic_margin = 0.2;  // dynamic_margin, m
   double uav_radius = 0.25;     // optimizer.uav_radius, m
   double dt = 0.05;             // safety_dt, s
+  int max_samples = 4096;       // safety_max_samples
 };
 SafetyParams safety_params(const PlannerParams& params);
 
 // Checks `traj` from local time t_from over `fraction` of its remaining
-// duration every dt: p(t) against the field (less the margin, which never
-// asks for more than the start's distance less start_slack: a UAV closer to
-// a wall than the margin may move along it or away, not closer) and against
-// each obstacle predicted as p + v·(t − t_from).
+// duration every dt (every (t_end − t_from)/max_samples when that is longer,
+// so that a check takes at most max_samples + 1 samples): p(t) against the field (less the margin,
+// which never asks for more than the start's distance less start_slack: a UAV closer to a wall than
+// the margin may move along it or away, not closer) and against each obstacle predicted as p + v·(t
+// − t_from).
 Safety check_safety(const UniformBSpline& traj, double t_from, const DistanceField& distance,
                     std::span<const RecognizedObstacle> obstacles, const SafetyParams& params);
 

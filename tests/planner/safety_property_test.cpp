@@ -339,7 +339,7 @@ enum Corruption {
   nan_covariance,
   bad_pixels,
   kCorruptions,
-  huge_position,  // not drawn: see DISABLED_HugePositionReturns
+  huge_position,  // not drawn (kept out of the draw order): see HugePositionReturns
 };
 
 struct Corrupted {
@@ -517,7 +517,7 @@ TEST(SafetyProperty, OutOfContractInputReturnsOrThrowsInvalidArgument) {
 // at once). Fix in the planner: reject positions (and goals) farther than
 // the window can follow with InvalidArgument, or bound the work of a solve;
 // enable then. Run it with a timeout: SPOT_PROPERTY_SEED is not used here.
-TEST(SafetyProperty, DISABLED_HugePositionReturns) {
+TEST(SafetyProperty, HugePositionReturns) {
   Corrupted n;
   corrupted_steps(181, true, n);
   EXPECT_EQ(n.cases, 8);
