@@ -62,6 +62,12 @@ add_test(NAME cli.atomic_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/
 # spot_soak (docs/performance.md "Soak"): option errors, a 2000-cycle soak's
 # report, bounded RSS growth after warm-up (properties, never timings).
 add_test(NAME tools.soak COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/soak_test.sh $<TARGET_FILE:spot_soak>)
+# Under the sanitizers RSS says nothing about leaks (ASan's quarantine keeps
+# freed memory: +120 MiB over the 2000 cycles; LeakSanitizer checks leaks
+# there): the RSS bound is checked in release only.
+if(SPOT_SANITIZE)
+  set_tests_properties(tools.soak PROPERTIES ENVIRONMENT "SPOT_SOAK_SKIP_RSS=sanitizer build")
+endif()
 # The same with 0 steady-state heap allocations per cycle required. Disabled:
 # in closed loop the planner allocates in steady state (~8 per cycle at 1
 # thread, 1500 cycles; SPOT_SOAK_SITES=FILE spot_soak ... lists every call
