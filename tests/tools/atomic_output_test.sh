@@ -10,20 +10,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 source "$(dirname "$0")/cli_check.sh"
 
-cat >"$work/short.yaml" <<YAML
-name: short
-bounds: [-2, -3, 12, 3]
-start: [0, 0, 1.2]
-goal: [8, 0, 1.2]
-time_limit: 8
-static:
-  - box: {min: [3, 1, 0], max: [4, 3, 2.5]}
-dynamic:
-  - cylinder: {radius: 0.3, height: 1.8}
-    path: [[5, 2.5], [5, -2.5]]
-    speed: 1.0
-    mode: pingpong
-YAML
+write_short_scenario "$work/short.yaml"
 sed 's/speed: 1.0/speed: -1/' "$work/short.yaml" >"$work/neg.yaml"
 printf 'x' >"$work/afile"
 

@@ -21,3 +21,22 @@ check() {  # check NAME EXPECTED_STATUS PATTERN -- command...
   fi
   echo "ok   $name"; pass=$((pass + 1))
 }
+
+# write_short_scenario FILE: a short scenario (one box, one pedestrian) that
+# flies in a second or two; the CLI tests' shared fixture.
+write_short_scenario() {
+  cat >"$1" <<YAML
+name: short
+bounds: [-2, -3, 12, 3]
+start: [0, 0, 1.2]
+goal: [8, 0, 1.2]
+time_limit: 8
+static:
+  - box: {min: [3, 1, 0], max: [4, 3, 2.5]}
+dynamic:
+  - cylinder: {radius: 0.3, height: 1.8}
+    path: [[5, 2.5], [5, -2.5]]
+    speed: 1.0
+    mode: pingpong
+YAML
+}

@@ -56,20 +56,7 @@ check horizon 2 "horizon|t_min" -- "$spot" kernels urgency --grid "$work/mp.npy"
 check bad_steps 2 "steps" -- "$spot" demo belief --steps 0
 
 # The simulator: one short trial, two shards merged, and bad input.
-cat >"$work/short.yaml" <<YAML
-name: short
-bounds: [-2, -3, 12, 3]
-start: [0, 0, 1.2]
-goal: [8, 0, 1.2]
-time_limit: 8
-static:
-  - box: {min: [3, 1, 0], max: [4, 3, 2.5]}
-dynamic:
-  - cylinder: {radius: 0.3, height: 1.8}
-    path: [[5, 2.5], [5, -2.5]]
-    speed: 1.0
-    mode: pingpong
-YAML
+write_short_scenario "$work/short.yaml"
 check run 0 "short spot seed 4: (success|collision|timeout)" -- "$spot" run --scenario "$work/short.yaml" --method spot --seed 4 \
   --out "$work/run" --trace "$work/run/trace.csv"
 [ -s "$work/run/short_spot_4.json" ] && [ -s "$work/run/short_spot_4.png" ] && [ "$(wc -l <"$work/run/trace.csv")" -gt 10 ] \
