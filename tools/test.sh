@@ -3,7 +3,7 @@
 # packages), builds the `release` preset and runs CTest, then does the same
 # under AddressSanitizer + UndefinedBehaviorSanitizer (`asan` preset), then
 # the bounded libFuzzer runs (`fuzz` preset: the fuzz targets only, ctest
-# label fuzz, SPOT_FUZZ_SECONDS per target) and ThreadSanitizer (`tsan`
+# label fuzz, a fixed seed and number of inputs per target) and ThreadSanitizer (`tsan`
 # preset: the parallel kernels' and the planner's tests and a one-trial
 # `spot eval`, ctest label tsan) only when asked: `tools/test.sh tsan` (not
 # in CI: it adds a third full library build, and its one-trial eval still has

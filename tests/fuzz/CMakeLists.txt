@@ -3,7 +3,9 @@
 # libFuzzer entry point.
 #  - SPOT_FUZZ=ON (the fuzz preset: clang, ASan + UBSan + fuzzer coverage):
 #    one libFuzzer executable fuzz_<target> each, and ctest fuzz.<target>
-#    (label fuzz): a bounded run, tools/fuzz.sh.
+#    (label fuzz): a bounded, reproducible run, tools/fuzz.sh: a fixed seed and
+#    a fixed number of inputs per target (about 25 s each on a quiet machine),
+#    so CI tries exactly the inputs a local run tries.
 #  - Otherwise (release, asan): test_fuzz_replay, a GoogleTest that runs every
 #    target on its seed corpus and its regressions (tests/fuzz/corpus/<target>,
 #    tests/fuzz/regressions/<target>), so inputs that once crashed stay fixed
@@ -11,7 +13,13 @@
 set(SPOT_FUZZ_TARGETS scenario npy kernel_inputs planner_step cli)
 
 if(SPOT_FUZZ)
-  set(SPOT_FUZZ_SECONDS 25 CACHE STRING "Seconds per target of the ctest fuzz runs")
+  # Inputs per target of the ctest fuzz runs (SPOT_FUZZ_RUNS in the
+  # environment overrides them all).
+  set(SPOT_FUZZ_RUNS_scenario 6000)
+  set(SPOT_FUZZ_RUNS_npy 15000)
+  set(SPOT_FUZZ_RUNS_kernel_inputs 12000)
+  set(SPOT_FUZZ_RUNS_planner_step 1000)
+  set(SPOT_FUZZ_RUNS_cli 12000)
   foreach(target IN LISTS SPOT_FUZZ_TARGETS)
     set(exe fuzz_${target})
     add_executable(${exe} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${target}.cc)
@@ -23,7 +31,7 @@ if(SPOT_FUZZ)
     target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
     add_test(NAME fuzz.${target}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz.sh $<TARGET_FILE:${exe}> ${target}
-                     ${PROJECT_SOURCE_DIR}/tests/fuzz ${SPOT_FUZZ_SECONDS}
+                     ${PROJECT_SOURCE_DIR}/tests/fuzz ${SPOT_FUZZ_RUNS_${target}}
                      ${PROJECT_BINARY_DIR}/fuzz-artifacts)
     set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz TIMEOUT 900)
   endforeach()

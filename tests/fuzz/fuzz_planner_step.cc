@@ -12,7 +12,7 @@
 // special value NaN, ±inf, 1e300, 1e-300 or 8 raw bytes):
 //   u8 flags: bits 0-1 camera policy (0, 3 sector_urgency; 1 trajectory_ahead;
 //             2 external), bit 2 urgency_update_period 0.2 s (else 0),
-//             bit 3 dodge_clearance 0.5 m (else 0)
+//             bit 3 dodge_clearance 0.5 m (else 0), bit 4 budgets (below)
 //   num ×3   start position
 //   then up to kMaxSteps steps, while input is left:
 //     num      dt: the step's time is the previous one + dt (any sign)
@@ -35,8 +35,19 @@
 // The depth buffer holds exactly stride × (height − 1) + width floats when
 // the geometry is valid (one float otherwise), so ASan sees any read past
 // the image. The planner is small (12 m window at 0.2 m) to keep inputs fast.
+// Budgets: the planner's wall-time budgets would make a run depend on the
+// machine's speed (a crash found in CI could not be replayed). So they are
+// either never binding (flags bit 4 clear: replan_budget 1000 s, per solve
+// 10 s, as the simulator does) or always exhausted (bit 4 set: replan_budget
+// 1e-9 s, so every solve stops after its first evaluation, the planner's path
+// on an overloaded computer). Either way a run is a function of its input.
+// For exploratory runs only, SPOT_FUZZ_REPLAN_BUDGET=S in the environment
+// gives every input the real budgets (replan_budget S, the optimizer's
+// default per solve): budgets that run out part-way, as in flight, at the
+// price of runs that depend on the machine's speed.
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include "spot/error.hpp"
@@ -112,6 +123,15 @@ int planner_step_one_input(const std::uint8_t* data, std::size_t size) {
                                        : CameraPolicy::sector_urgency;
   if (flags & 4) params.urgency_update_period = 0.2;
   if (flags & 8) params.dodge_clearance = 0.5;
+  static const char* const real_budget = std::getenv("SPOT_FUZZ_REPLAN_BUDGET");
+  if (real_budget != nullptr) {
+    params.replan_budget = std::atof(real_budget);
+  } else if (flags & 16) {
+    params.replan_budget = 1e-9;
+  } else {
+    params.replan_budget = 1e3;
+    params.optimizer.time_budget_s = 10.0;
+  }
   const double sx = in.num(), sy = in.num(), sz = in.num();
   const Eigen::Vector3d start(sx, sy, sz);
   std::unique_ptr<Planner> planner;
