@@ -13,15 +13,40 @@
 //                                           Counter bytes/s (12 bytes per
 //                                           element, STREAM's convention: the
 //                                           write-allocate read is not counted).
+//   BM_Machine/core_to_core/64/threads:2    two threads bounce one 64-byte cache
+//                                           line (a counter each writes in turn,
+//                                           the other spins on it). Counter
+//                                           round_trip_ns; the label names the
+//                                           two CPUs the threads ran on and
+//                                           whether the OS says they share an L3
+//                                           (sysfs cache/index3/shared_cpu_list).
+//                                           Same CCX/L3 on Zen: ~50–100 ns; across
+//                                           CCDs or sockets: several times more.
+//   BM_Machine/handoff/<size>/threads:2     thread 0 writes <size> bytes, thread 1
+//                                           then reads them, and back (the halo
+//                                           and band hand-offs of the kernels,
+//                                           enlarged). Counter bytes/s of what
+//                                           moved between the cores: 256 KiB
+//                                           fits a core's L2, 4 MiB a shared
+//                                           L3 (if there is one), else it moves
+//                                           through memory.
 // The size field is the per-thread working set: 1 = registers only. Threads
 // are OpenMP threads (omp parallel num_threads(N)), as in the kernels.
 // tools/bench_report.py divides the kernels' rates by these (frac_of_limit).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
 #include <vector>
+
+#include <sched.h>
 
 #include "bench/common/bench_util.hpp"
 
@@ -192,6 +217,121 @@ void BM_Bandwidth(benchmark::State& state, int threads) {
   state.SetLabel(measured_target());
 }
 
+// The CPUs sharing `cpu`'s L3 as the OS reports it ("" when unknown).
+std::string l3_shared_list(int cpu) {
+  std::ifstream in("/sys/devices/system/cpu/cpu" + std::to_string(cpu) +
+                   "/cache/index3/shared_cpu_list");
+  std::string s;
+  std::getline(in, s);
+  return s;
+}
+
+// Whether `other` is in a sysfs CPU list such as "0-3,8".
+bool in_cpu_list(const std::string& list, int other) {
+  std::stringstream ss(list);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    const std::size_t dash = part.find('-');
+    try {
+      const int lo = std::stoi(part.substr(0, dash));
+      const int hi = dash == std::string::npos ? lo : std::stoi(part.substr(dash + 1));
+      if (other >= lo && other <= hi) return true;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return false;
+}
+
+std::string placement_label(const int cpus[2]) {
+  const std::string list = l3_shared_list(cpus[0]);
+  const char* l3 = list.empty()                 ? "L3 unknown"
+                   : cpus[0] == cpus[1]         ? "same CPU"
+                   : in_cpu_list(list, cpus[1]) ? "L3 shared"
+                                                : "L3 separate";
+  return "cpus " + std::to_string(cpus[0]) + "," + std::to_string(cpus[1]) + " " + l3;
+}
+
+constexpr std::int64_t kBounces = 20000;  // round trips per iteration
+
+void BM_CoreToCore(benchmark::State& state) {
+  alignas(64) std::atomic<std::int64_t> line{0};
+  int cpus[2] = {-1, -1};
+  std::int64_t trips = 0;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    line.store(0, std::memory_order_relaxed);
+    const auto start = std::chrono::steady_clock::now();
+    bool two = true;
+#pragma omp parallel num_threads(2)
+    {
+      const int t = omp_get_thread_num();
+      if (omp_get_num_threads() < 2) {
+        two = false;
+      } else {
+        cpus[t] = sched_getcpu();
+        // Thread 0 writes odd values, thread 1 even ones: each waits for the
+        // other's last write, so every step is one cache-line transfer.
+        for (std::int64_t k = 0; k < kBounces; ++k) {
+          const std::int64_t mine = 2 * k + t;
+          while (line.load(std::memory_order_acquire) != mine) {
+          }
+          line.store(mine + 1, std::memory_order_release);
+        }
+      }
+    }
+    if (!two) {
+      state.SkipWithError("needs two OpenMP threads");
+      break;
+    }
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    trips += kBounces;
+  }
+  // Includes the region's fork and join once per 20 000 round trips.
+  state.counters["round_trip_ns"] = trips > 0 ? 1e9 * seconds / static_cast<double>(trips) : 0.0;
+  state.SetLabel(placement_label(cpus));
+}
+
+void BM_Handoff(benchmark::State& state, std::size_t bytes) {
+  std::vector<float> buffer(bytes / sizeof(float), 1.0f);
+  std::vector<double> sums(2 * 8, 0.0);
+  int cpus[2] = {-1, -1};
+  std::int64_t moved = 0;
+  for (auto _ : state) {
+    bool two = true;
+#pragma omp parallel num_threads(2)
+    {
+      const int t = omp_get_thread_num();
+      if (omp_get_num_threads() < 2) {
+        two = false;
+      } else {
+        cpus[t] = sched_getcpu();
+        for (int turn = 0; turn < 2; ++turn) {
+          if (t == turn) {  // the writer of this turn
+            for (float& x : buffer) x += 1.0f;
+          }
+#pragma omp barrier
+          if (t != turn) {  // the reader: every byte crosses from the writer's core
+            double sum = 0.0;
+            for (float x : buffer) sum += x;
+            sums[static_cast<std::size_t>(t) * 8] += sum;
+          }
+#pragma omp barrier
+        }
+      }
+    }
+    if (!two) {
+      state.SkipWithError("needs two OpenMP threads");
+      break;
+    }
+    moved += 2 * static_cast<std::int64_t>(bytes);
+    benchmark::DoNotOptimize(sums.data());
+  }
+  state.counters["bytes/s"] =
+      benchmark::Counter(static_cast<double>(moved), benchmark::Counter::kIsRate);
+  state.SetLabel(placement_label(cpus));
+}
+
 int register_all() {
   using spot::bench::name;
   for (int threads : {1, 2}) {
@@ -207,6 +347,16 @@ int register_all() {
     benchmark::RegisterBenchmark(name("Machine", "bandwidth", "96MiB", suffix).c_str(),
                                  BM_Bandwidth, threads)
         ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
+  benchmark::RegisterBenchmark(name("Machine", "core_to_core", 64, 2).c_str(), BM_CoreToCore)
+      ->Unit(benchmark::kMicrosecond)
+      ->UseRealTime();
+  for (const auto& [label, bytes] :
+       {std::pair<const char*, std::size_t>{"256KiB", std::size_t{256} << 10},
+        std::pair<const char*, std::size_t>{"4MiB", std::size_t{4} << 20}}) {
+    benchmark::RegisterBenchmark(name("Machine", "handoff", label, 2).c_str(), BM_Handoff, bytes)
+        ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
   }
   return 0;
