@@ -22,7 +22,12 @@
 // (<stage>_us), the median and p99 of the cycle time over the iterations
 // (median_us, p99_us; the reported time is the mean), the
 // share of cycles whose new trajectory passed the safety check (replanned),
-// and the mean optimizer iterations per cycle (opt_iterations).
+// the mean optimizer iterations per cycle (opt_iterations) and the mean
+// OpenMP threads a cycle ran with (threads: below the asked count when the
+// planner's LoadGovernor saw the machine busy, PlannerParams::
+// adapt_threads_to_load).
+//   BM_PlannerCycle/spot_fixed/400/threads:2 — the same with
+//     adapt_threads_to_load = false (two threads whatever the load).
 // The loop allocates nothing besides what the library does (buffers are
 // sized during warm-up; BoxWorld::render reuses its vectors).
 #include <benchmark/benchmark.h>
@@ -173,15 +178,16 @@ class Flight {
   const spot::PlannerOutput* output_ = nullptr;
 };
 
-void BM_PlannerCycle(benchmark::State& state, int cells, int threads) {
+void BM_PlannerCycle(benchmark::State& state, int cells, int threads, bool adapt) {
   omp_set_num_threads(threads);
   spot::PlannerParams params;
   params.window_size = cells * params.resolution;
+  params.adapt_threads_to_load = adapt;
   Flight flight(params);
   while (flight.time() < kWarmup) flight.cycle();
   std::vector<double> wall(static_cast<std::size_t>(state.max_iterations), 0.0);
   spot::StageTimes sum;
-  long replanned = 0, opt_iterations = 0;
+  long replanned = 0, opt_iterations = 0, step_threads = 0;
   std::size_t k = 0;
   for (auto _ : state) {
     const double w = flight.cycle();
@@ -204,6 +210,7 @@ void BM_PlannerCycle(benchmark::State& state, int cells, int threads) {
     sum.total += t.total;
     replanned += out.status == spot::PlanStatus::replanned;
     opt_iterations += out.optimizer.iterations;
+    step_threads += out.threads;
   }
   const double n = static_cast<double>(state.iterations());
   const auto mean_us = [&](double s) { return 1e6 * s / n; };
@@ -227,6 +234,7 @@ void BM_PlannerCycle(benchmark::State& state, int cells, int threads) {
   }
   state.counters["replanned"] = static_cast<double>(replanned) / n;
   state.counters["opt_iterations"] = static_cast<double>(opt_iterations) / n;
+  state.counters["threads"] = static_cast<double>(step_threads) / n;
 }
 
 int register_all() {
@@ -234,12 +242,20 @@ int register_all() {
     for (const int threads : {1, 2}) {
       benchmark::RegisterBenchmark(
           spot::bench::name("PlannerCycle", "spot", cells, threads).c_str(), BM_PlannerCycle, cells,
-          threads)
+          threads, true)
           ->Unit(benchmark::kMicrosecond)
           ->Iterations(kCycles)
           ->UseManualTime();
     }
   }
+  // The same at 400² on two threads that never adapt to the load
+  // (adapt_threads_to_load = false: every region waits for its second
+  // thread, as before issue #18).
+  benchmark::RegisterBenchmark(spot::bench::name("PlannerCycle", "spot_fixed", 400, 2).c_str(),
+                               BM_PlannerCycle, 400, 2, false)
+      ->Unit(benchmark::kMicrosecond)
+      ->Iterations(kCycles)
+      ->UseManualTime();
   return 0;
 }
 const int registered = register_all();

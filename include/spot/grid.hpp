@@ -41,7 +41,9 @@ struct GridGeometry {
   bool contains(int i, int j) const { return i >= 0 && j >= 0 && i < nx && j < ny; }
   double cell_centre_x(int i) const { return origin_x + (i + 0.5) * resolution; }
   double cell_centre_y(int j) const { return origin_y + (j + 0.5) * resolution; }
-  // Cell holding world point (x, y) (floor); may be outside the grid.
+  // Cell holding world point (x, y) (floor); may be outside the grid. A
+  // point farther than 2^30 cells away (or NaN) gives ∓2^30 (NaN: −2^30):
+  // outside any grid, never an integer overflow.
   int cell_x(double x) const;
   int cell_y(double y) const;
   double width() const { return nx * resolution; }

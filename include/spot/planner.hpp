@@ -129,6 +129,18 @@ struct PlannerParams {
   int window_recentre_cells = 10;
   // m: the camera's look-ahead direction needs a point at least this far.
   double yaw_ahead_min_distance = 0.1;
+  // Threads on a shared computer (docs/performance.md "Under load"): before
+  // each step the planner samples how many other tasks are runnable
+  // (/proc/loadavg less its own threads; Linux) and, when in at least
+  // load_trigger of the last load_window samples they left fewer CPUs free
+  // than its helper threads need, runs the step on the CPUs that are free
+  // (down to one thread) instead of waiting in every parallel region for a
+  // thread the OS is not running. Results are the same for any thread
+  // count; PlannerOutput::threads says what a step used. false: always
+  // omp_get_max_threads().
+  bool adapt_threads_to_load = true;
+  int load_window = 4;   // samples (steps), 1..64
+  int load_trigger = 2;  // 1..load_window
   CameraPolicy camera_policy = CameraPolicy::sector_urgency;
   BeliefParams belief;
   FovParams fov;
@@ -215,6 +227,7 @@ struct PlannerOutput {
   double candidate_dynamic_clearance = 0.0;
   double candidate_failure_time = -1.0;
   StageTimes times;
+  int threads = 1;  // OpenMP threads this step ran with (adapt_threads_to_load)
   std::span<const RecognizedObstacle> obstacles;  // tracks at the step time
   std::span<const double> obstacle_urgency;       // U_r per track, same order
 };

@@ -19,12 +19,19 @@ void GridGeometry::validate() const {
   detail::require_range("GridGeometry", "ny", ny, 0, kMaxGridSide);
 }
 
-int GridGeometry::cell_x(double x) const {
-  return static_cast<int>(std::floor((x - origin_x) / resolution));
+namespace {
+// floor(c) as an int, saturated at ±2^30 (NaN: −2^30): far outside any grid
+// (kMaxGridSide), and far from int's limits so callers may add offsets.
+int saturated_cell(double c) {
+  constexpr double kFar = 1 << 30;
+  if (!(c > -kFar)) return -(1 << 30);
+  if (c >= kFar) return 1 << 30;
+  return static_cast<int>(std::floor(c));
 }
-int GridGeometry::cell_y(double y) const {
-  return static_cast<int>(std::floor((y - origin_y) / resolution));
-}
+}  // namespace
+
+int GridGeometry::cell_x(double x) const { return saturated_cell((x - origin_x) / resolution); }
+int GridGeometry::cell_y(double y) const { return saturated_cell((y - origin_y) / resolution); }
 
 WindowShift window_shift_to_centre(const GridGeometry& g, double x, double y,
                                    int hysteresis_cells) {

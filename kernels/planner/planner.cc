@@ -15,6 +15,7 @@
 #include <limits>
 #include <string>
 
+#include "kernels/common/load_governor.hpp"
 #include "kernels/common/parallel.hpp"
 #include "kernels/planner/acceptance.hpp"
 #include "kernels/planner/camera_policy.hpp"
@@ -37,6 +38,25 @@ namespace {
 constexpr double kTimeEpsilon = 1e-9;
 // m/s: slower than this the braking trajectory has no direction (holds).
 constexpr double kMinBrakeSpeed = 1e-6;
+
+// The calling thread's OpenMP thread count for one step, restored on exit
+// (also when the step throws).
+class ThreadScope {
+ public:
+  ThreadScope(int user_threads, int step_threads)
+      : user_(user_threads), changed_(step_threads != user_threads) {
+    if (changed_) omp_set_num_threads(step_threads);
+  }
+  ~ThreadScope() {
+    if (changed_) omp_set_num_threads(user_);
+  }
+  ThreadScope(const ThreadScope&) = delete;
+  ThreadScope& operator=(const ThreadScope&) = delete;
+
+ private:
+  int user_;
+  bool changed_;
+};
 }  // namespace
 
 const char* to_string(CameraPolicy policy) {
@@ -100,6 +120,8 @@ void validate_thresholds(const PlannerParams& p) {
   detail::require_range(o, "window_recentre_cells", p.window_recentre_cells, 0,
                         p.window_cells() / 2);
   detail::require_range(o, "yaw_ahead_min_distance", p.yaw_ahead_min_distance, 0.0, 1e6);
+  detail::require_range(o, "load_window", p.load_window, 1, 64);
+  detail::require_range(o, "load_trigger", p.load_trigger, 1, p.load_window);
 }
 
 // A quantity the nested structs hold twice must agree (issue 15: one sensor
@@ -226,6 +248,7 @@ struct Planner::Impl {
   bool force_replan = true;
   PlannerOutput out;
   planner::Budget budget;  // replan_budget from step()'s entry
+  detail::LoadGovernor governor;
 
   static std::vector<Eigen::Vector3d> hover(const Eigen::Vector3d& start) {
     return std::vector<Eigen::Vector3d>(planner::kMaxControlPoints, start);
@@ -242,7 +265,8 @@ struct Planner::Impl {
         q(hover(start)),
         q_init(hover(start)),
         safety(planner::safety_params(p)),
-        pool(p, q) {
+        pool(p, q),
+        governor(p.load_window, p.load_trigger) {
     const int n = p.window_cells();
     guide.reserve(n, n);
     path.reserve(4 * n);
@@ -598,6 +622,9 @@ void validate_frame_times(const PlannerInput& in, double integrated) {
 Planner::Planner(const PlannerParams& params, const Eigen::Vector3d& start) {
   params.validate();
   if (!start.allFinite()) throw InvalidArgument("Planner.start: must be finite");
+  if (start.cwiseAbs().maxCoeff() > params.max_abs_position) {
+    throw InvalidArgument("Planner.start: beyond PlannerParams.max_abs_position");
+  }
   impl_ = std::make_unique<Impl>(params, start);
 }
 
@@ -618,6 +645,11 @@ const PlannerOutput& Planner::step(const PlannerInput& in) {
   validate_state_bounds(in, m.params);
   validate_frame_times(in, m.perception.tracker().time());
   m.last_time = in.time;
+  const int user_threads = omp_get_max_threads();
+  const int threads =
+      m.params.adapt_threads_to_load ? m.governor.threads(user_threads) : user_threads;
+  const ThreadScope thread_scope(user_threads, threads);
+  m.out.threads = threads;
   m.out.times = StageTimes{};
   m.out.status = PlanStatus::no_replan;
   const auto t0 = Clock::now();

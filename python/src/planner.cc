@@ -89,6 +89,7 @@ py::dict output_dict(const PlannerOutput& o) {
   d["optimizer"] = opt;
   d["feasibility_rounds"] = o.feasibility_rounds;
   d["dodge_attempts"] = o.dodge_attempts;
+  d["threads"] = o.threads;
   d["warm_started"] = o.warm_started;
   d["candidate_static_clearance"] = o.candidate_static_clearance;
   d["candidate_dynamic_clearance"] = o.candidate_dynamic_clearance;
@@ -239,6 +240,9 @@ void bind_planner(py::module_& m) {
       .rw("hold_control_points", &PlannerParams::hold_control_points, "")
       .rw("window_recentre_cells", &PlannerParams::window_recentre_cells, "cells")
       .rw("yaw_ahead_min_distance", &PlannerParams::yaw_ahead_min_distance, "m")
+      .rw("adapt_threads_to_load", &PlannerParams::adapt_threads_to_load, "")
+      .rw("load_window", &PlannerParams::load_window, "samples")
+      .rw("load_trigger", &PlannerParams::load_trigger, "samples")
       .rw("camera_policy", &PlannerParams::camera_policy, "CameraPolicy")
       .rw("belief", &PlannerParams::belief, "BeliefParams")
       .rw("fov", &PlannerParams::fov, "FovParams")
@@ -389,7 +393,8 @@ void bind_planner(py::module_& m) {
           "a copy), "
           "trajectory_start, camera_yaw_target, camera_yaw_command, sector_value, ahead_yaw, "
           "guide_status, optimizer, "
-          "feasibility_rounds, dodge_attempts, warm_started, candidate_* clearances, times (per "
+          "feasibility_rounds, dodge_attempts, threads, warm_started, candidate_* clearances, "
+          "times (per "
           "stage, s), obstacles "
           "((n, 9) array: x, y, vx, vy, cov_xx, cov_xy, cov_yy, age_s, radius), obstacle_urgency "
           "((n,)).")

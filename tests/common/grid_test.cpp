@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cstdint>
 
 #include "spot/dispatch.hpp"
@@ -32,6 +34,20 @@ TEST(Grid, WorldCellTransforms) {
   EXPECT_EQ(g.cell_x(-2.01), -1);
   EXPECT_EQ(g.cell_y(2.99), 3);
   for (int i = 0; i < 10; ++i) EXPECT_EQ(g.cell_x(g.cell_centre_x(i)), i);
+}
+
+// Far points saturate at ±2^30 instead of overflowing int (undefined
+// behaviour; the planner_step fuzzer found it with a start at −5e300 m).
+TEST(Grid, FarPointsSaturateOutsideEveryGrid) {
+  const GridGeometry g = kWindow.with_cells(10, 10);
+  EXPECT_EQ(g.cell_x(-5e300), -(1 << 30));
+  EXPECT_EQ(g.cell_x(5e300), 1 << 30);
+  EXPECT_EQ(g.cell_y(-3.7e248), -(1 << 30));
+  EXPECT_EQ(g.cell_y(std::numeric_limits<double>::infinity()), 1 << 30);
+  EXPECT_EQ(g.cell_x(std::numeric_limits<double>::quiet_NaN()), -(1 << 30));
+  EXPECT_FALSE(g.contains(g.cell_x(1e300), 0));
+  // Inside the saturation bound the floor is exact.
+  EXPECT_EQ(g.cell_x(g.origin_x + 1e8 * g.resolution + 0.5 * g.resolution), 100000000);
 }
 
 TEST(Grid, ValidateNamesTheField) {

@@ -30,6 +30,7 @@ PlannerParams test_params() {
   p.window_size = 24.0;              // smaller window: faster tests, same behaviour here
   p.optimizer.time_budget_s = 10.0;  // never binding: results must not depend on the clock
   p.replan_budget = 100.0;
+  p.adapt_threads_to_load = false;  // two threads means two, whatever the machine's load
   return p;
 }
 
@@ -42,6 +43,15 @@ TEST(Planner, FliesDownTheCorridorToTheGoal) {
   EXPECT_FALSE(r.collided) << "min clearance " << r.min_clearance;
   EXPECT_TRUE(r.reached_goal) << "stopped at " << r.samples.back().position.transpose();
   EXPECT_GT(r.replans, 10);
+}
+
+// The start is held to the bound of every later position (the planner_step
+// fuzzer found a start at 1e300 m overflowing the window's cell index).
+TEST(Planner, StartBeyondMaxAbsPositionIsRejected) {
+  PlannerParams p = test_params();
+  EXPECT_THROW(Planner(p, Eigen::Vector3d(1e300, 0, 1)), InvalidArgument);
+  EXPECT_THROW(Planner(p, Eigen::Vector3d(0, -2 * p.max_abs_position, 1)), InvalidArgument);
+  EXPECT_NO_THROW(Planner(p, Eigen::Vector3d(0.5 * p.max_abs_position, 0, 1)));
 }
 
 TEST(Planner, SameFlightWithOneAndTwoThreads) {

@@ -41,6 +41,7 @@ TEST(Trial, SameResultForOneAndTwoPlannerThreads) {
   SimConfig one, two;
   one.planner_threads = 1;
   two.planner_threads = 2;
+  two.adapt_planner_threads = false;  // two threads, also on a busy machine
   for (Method m : {Method::spot, Method::aasa}) {
     const TrialLog a = run_trial(corner, m, 3, one);
     const TrialLog b = run_trial(corner, m, 3, two);

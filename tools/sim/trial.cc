@@ -141,6 +141,7 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   p.occupancy.inflation_radius = config.uav_radius;
   p.optimizer.time_budget_s = config.optimizer_time_budget_s;
   p.replan_budget = 1e3 * config.optimizer_time_budget_s;  // lifted as well: never binding
+  p.adapt_threads_to_load = config.adapt_planner_threads;
   if (!std::isnan(config.recognized_weight)) p.recognized_weight = config.recognized_weight;
   // One sensing range for every consumer (the defaults are all 6 m).
   p.fov.range_max = config.camera_range;

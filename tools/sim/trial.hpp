@@ -53,7 +53,10 @@ struct SimConfig {
   // four 90° cameras rendered at the camera's position whenever a pedestrian
   // is within range and the camera did not detect it. Changes no flight.
   bool opportunity_bound = true;
-  int planner_threads = 1;    // OpenMP threads inside one trial's planner
+  int planner_threads = 1;  // OpenMP threads inside one trial's planner
+  // PlannerParams::adapt_threads_to_load (fewer threads when the machine is
+  // busy; results are the same either way).
+  bool adapt_planner_threads = true;
   double window_size = 40.0;  // m, PlannerParams.window_size (side of the local map)
   // The planner's per-solve wall-time budget (and its replan_budget, set to
   // 1000× this) binds on a loaded machine and would make results

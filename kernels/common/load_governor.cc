@@ -1,0 +1,92 @@
+#include "kernels/common/load_governor.hpp"
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace spot::detail {
+namespace {
+
+// Reads a small /proc file into buf (NUL-terminated); false on failure.
+bool read_small(const char* path, char* buf, std::size_t size) {
+  const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const ssize_t n = ::read(fd, buf, size - 1);
+  ::close(fd);
+  if (n <= 0) return false;
+  buf[n] = '\0';
+  return true;
+}
+
+// This process's threads in state R (running or runnable), or -1.
+int own_runnable() {
+  DIR* dir = ::opendir("/proc/self/task");
+  if (dir == nullptr) return -1;
+  int running = 0;
+  char path[64], buf[512];
+  while (const dirent* e = ::readdir(dir)) {
+    if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
+    std::snprintf(path, sizeof path, "/proc/self/task/%.20s/stat", e->d_name);
+    if (!read_small(path, buf, sizeof buf)) continue;  // the thread ended meanwhile
+    const char* close_paren = std::strrchr(buf, ')');  // the name may hold spaces or ')'
+    if (close_paren != nullptr && close_paren[1] == ' ' && close_paren[2] == 'R') ++running;
+  }
+  ::closedir(dir);
+  return running;
+}
+
+}  // namespace
+
+bool sample_load(LoadSample& out) {
+#ifdef __linux__
+  char buf[128];
+  if (!read_small("/proc/loadavg", buf, sizeof buf)) return false;
+  // "0.50 0.40 0.30 R/T last_pid": R counts the runnable tasks, this one too.
+  double l1 = 0, l5 = 0, l15 = 0;
+  int runnable = 0, total = 0;
+  if (std::sscanf(buf, "%lf %lf %lf %d/%d", &l1, &l5, &l15, &runnable, &total) != 5) return false;
+  const int own = own_runnable();
+  if (own < 1) return false;  // at least the calling thread is running
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return false;
+  out.cpus = CPU_COUNT(&set);
+  // The two reads are not one snapshot: clamp a count that moved between.
+  out.others_runnable = std::max(0, runnable - own);
+  return out.cpus > 0;
+#else
+  (void)out;
+  return false;
+#endif
+}
+
+LoadGovernor::LoadGovernor(int window, int trigger, Sampler sampler)
+    : window_(window), trigger_(trigger), sampler_(std::move(sampler)), free_(window, -1) {}
+
+int LoadGovernor::threads(int max_threads) {
+  if (max_threads <= 1) return 1;
+  LoadSample s;
+  int free_cpus = -1;  // no sample: counts as "all free"
+  if (sampler_ && sampler_(s)) free_cpus = std::max(0, s.cpus - 1 - s.others_runnable);
+  free_[next_] = free_cpus;
+  next_ = (next_ + 1) % window_;
+  count_ = std::min(count_ + 1, window_);
+  const int helpers = max_threads - 1;
+  int short_samples = 0, fewest = helpers;
+  for (int k = 0; k < count_; ++k) {
+    const int f = free_[k];
+    if (f >= 0 && f < helpers) {
+      ++short_samples;
+      fewest = std::min(fewest, f);
+    }
+  }
+  return short_samples >= trigger_ ? 1 + fewest : max_threads;
+}
+
+}  // namespace spot::detail
