@@ -67,7 +67,7 @@ class Flight {
       : params_(params),
         planner_(params, start_),
         world_(slalom_world()),
-        intrinsics_(spot::tools::intrinsics_for_hfov(params.fov.hfov_deg, kWidth, kHeight)) {
+        intrinsics_(spot::tools::intrinsics_for_hfov(params.sensor.hfov_deg, kWidth, kHeight)) {
     for (auto& d : detections_) d.reserve(world_.dynamics.size());
     input_.goal = {1000.0, 0.0, start_.z()};
     input_.position = start_;

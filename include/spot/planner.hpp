@@ -42,6 +42,28 @@ enum class CameraPolicy {
 };
 const char* to_string(CameraPolicy policy);
 
+// The sensor and vehicle model (docs/planner.md, "One sensor and vehicle
+// model"): the depth camera's field of view, sensing range and height band,
+// each held once. The nested kernel structs of PlannerParams do not hold
+// their own values of these: PlannerParams::derived() fills their copies
+// from here (the Planner does at construction), as listed per field.
+struct SensorModel {
+  // Horizontal field of view, in (0, 180); one return bin per degree (ceil).
+  // → fov.hfov_deg (V1, V2), sector.fov.hfov_deg (the window W of Y3).
+  double hfov_deg = 87.0;
+  // m, r_min >= 0: nearer cells are not cleared, nearer obstacles not
+  // counted. → fov.range_min, sector.fov.range_min.
+  double range_min = 0.2;
+  // m, the sensing range r_s, in (range_min, kMaxCameraRange]. → fov.range_max
+  // (V2), sector.fov.range_max (Y2), disk.radius (R1), occupancy.max_range (M2).
+  double range_max = 6.0;
+  // m: height band of the returns that occlude (V1) and are mapped (M2),
+  // finite, z_max > z_min. → occupancy.z_min, occupancy.z_max.
+  double z_min = 0.3;
+  double z_max = 2.5;
+  void validate() const;  // spot::InvalidArgument naming SensorModel.<field>
+};
+
 struct PlannerParams {
   double window_size = 40.0;    // m, side of the square local window
   double resolution = 0.1;      // m, cell side
@@ -58,11 +80,14 @@ struct PlannerParams {
   // there (no guide_clearance). As Fast-Planner's local ESDF range: the
   // optimizer and the safety check only look within about horizon_m + a few m.
   double distance_window = 24.0;
-  double urgency_update_period = 0.0;           // s; 0: U_p map every replan
-  double servo_rate = 3.14159265358979;         // rad/s, ω_max of the camera yaw servo
-  double camera_height = 0.0;                   // m above the UAV position (depth camera mount)
-  double depth_z_min = 0.3, depth_z_max = 2.5;  // m: height band of returns that occlude (V1)
-  double yaw_lookahead = 1.0;                   // s, for CameraPolicy::trajectory_ahead (and Y7)
+  double urgency_update_period = 0.0;    // s; 0: U_p map every replan
+  double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera yaw servo
+  double camera_height = 0.0;            // m above the UAV position (depth camera mount)
+  double yaw_lookahead = 1.0;            // s, for CameraPolicy::trajectory_ahead (and Y7)
+  SensorModel sensor;                    // range, FoV, height band: once (derived() copies them)
+  // m, in [0, 100]: the UAV's radius, once. → optimizer.uav_radius (added to a
+  // dynamic obstacle's radius, O2), occupancy.inflation_radius (M3).
+  double uav_radius = 0.25;
   // CameraPolicy::sector_urgency (docs/model.md Y6, Y7): keep the previous
   // target while its window holds at least (1 − yaw_hysteresis) of the best
   // window's urgency, so that near-ties do not swing the servo back and
@@ -140,7 +165,17 @@ struct PlannerParams {
   OptimizerParams optimizer;
   GuidePathParams guide;
   TrackerParams tracker;
-  void validate() const;  // nested too; their copies of one quantity agree (docs/planner.md)
+  // The nested structs above hold copies of `sensor` and `uav_radius` (the
+  // kernels take them): leave those copies at their struct's defaults.
+  // Throws spot::InvalidArgument naming the field: every field and nested
+  // struct of derived(), and a copy that is neither at its struct's default
+  // nor equal to its owner, naming both (a copy set to exactly its struct's
+  // default cannot be told from one left alone: derived() replaces it).
+  void validate() const;
+  // A copy with every copy of `sensor` and `uav_radius` in the nested structs
+  // set from them (sector.range: 0 stays 0, i.e. sector.fov.range_max). The
+  // Planner runs on derived(); derived().derived() == derived().
+  PlannerParams derived() const;
   int window_cells() const;
 };
 
@@ -221,8 +256,9 @@ struct PlannerOutput {
 
 class Planner {
  public:
-  // Validates `params` (spot::InvalidArgument naming the field) and
-  // allocates every buffer. `start` centres the first window.
+  // Validates `params` (spot::InvalidArgument naming the field), derives the
+  // nested structs' sensor fields (PlannerParams::derived()) and allocates
+  // every buffer. `start` centres the first window.
   Planner(const PlannerParams& params, const Eigen::Vector3d& start);
   ~Planner();
   Planner(const Planner&) = delete;
@@ -238,6 +274,7 @@ class Planner {
   // Forces the next step to replan.
   void request_replan();
 
+  // The parameters the planner runs on: params.derived().
   const PlannerParams& params() const;
   // The layers, for pictures and diagnostics.
   ConstGridView potential_belief() const;

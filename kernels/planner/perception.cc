@@ -73,7 +73,8 @@ void Perception::clear_and_map(const SensorFrame& f, const CameraPose2D& cam, St
       try {
         if (f.depth != nullptr) {
           depth_to_azimuth_returns(f.depth, f.depth_stride, f.intrinsics, f.camera,
-                                   params_.depth_z_min, params_.depth_z_max, params_.fov, returns_);
+                                   params_.sensor.z_min, params_.sensor.z_max, params_.fov,
+                                   returns_);
         } else {
           std::copy(f.returns.begin(), f.returns.end(), returns_.begin());
         }

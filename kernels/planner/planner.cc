@@ -102,27 +102,44 @@ void validate_thresholds(const PlannerParams& p) {
   detail::require_range(o, "yaw_ahead_min_distance", p.yaw_ahead_min_distance, 0.0, 1e6);
 }
 
-// A quantity the nested structs hold twice must agree (issue 15: one sensor
-// and vehicle model); the message names both fields.
-void require_same(const char* a, double va, const char* b, double vb) {
-  if (!(va == vb)) {
-    throw InvalidArgument(std::string("PlannerParams.") + b + ": must equal PlannerParams." + a +
-                          " = " + std::to_string(va) + " (got " + std::to_string(vb) + ")");
-  }
+// One sensor and vehicle model (issue 15; docs/planner.md): a nested copy of
+// a quantity that PlannerParams owns must be left at its struct's default
+// (derived() sets it) or equal the owner; the message names both fields.
+void require_copy(const char* owner, double owner_value, const char* copy, double copy_value,
+                  double copy_default) {
+  if (copy_value == copy_default || copy_value == owner_value) return;
+  throw InvalidArgument(std::string("PlannerParams.") + copy + ": must equal PlannerParams." +
+                        owner + " = " + std::to_string(owner_value) + " (got " +
+                        std::to_string(copy_value) + "; set " + owner +
+                        " only, derived() copies it)");
 }
 
-// The sensing range, the height band and the UAV radius, set once for every
-// consumer (tools/sim/trial.cc's method_params sets them together).
-void validate_sensor_model(const PlannerParams& p) {
-  require_same("fov.range_max", p.fov.range_max, "sector.fov.range_max", p.sector.fov.range_max);
-  require_same("fov.range_max", p.fov.range_max, "sector.range (its sensing_range())",
-               p.sector.sensing_range());
-  require_same("fov.range_max", p.fov.range_max, "disk.radius", p.disk.radius);
-  require_same("fov.range_max", p.fov.range_max, "occupancy.max_range", p.occupancy.max_range);
-  require_same("depth_z_min", p.depth_z_min, "occupancy.z_min", p.occupancy.z_min);
-  require_same("depth_z_max", p.depth_z_max, "occupancy.z_max", p.occupancy.z_max);
-  require_same("optimizer.uav_radius", p.optimizer.uav_radius, "occupancy.inflation_radius",
-               p.occupancy.inflation_radius);
+void validate_copies(const PlannerParams& p) {
+  const SensorModel& s = p.sensor;
+  const FovParams fov{};
+  const SectorYawParams sector{};
+  const DiskParams disk{};
+  const OccupancyParams occupancy{};
+  const OptimizerParams optimizer{};
+  require_copy("sensor.hfov_deg", s.hfov_deg, "fov.hfov_deg", p.fov.hfov_deg, fov.hfov_deg);
+  require_copy("sensor.hfov_deg", s.hfov_deg, "sector.fov.hfov_deg", p.sector.fov.hfov_deg,
+               sector.fov.hfov_deg);
+  require_copy("sensor.range_min", s.range_min, "fov.range_min", p.fov.range_min, fov.range_min);
+  require_copy("sensor.range_min", s.range_min, "sector.fov.range_min", p.sector.fov.range_min,
+               sector.fov.range_min);
+  require_copy("sensor.range_max", s.range_max, "fov.range_max", p.fov.range_max, fov.range_max);
+  require_copy("sensor.range_max", s.range_max, "sector.fov.range_max", p.sector.fov.range_max,
+               sector.fov.range_max);
+  require_copy("sensor.range_max", s.range_max, "sector.range", p.sector.range, sector.range);
+  require_copy("sensor.range_max", s.range_max, "disk.radius", p.disk.radius, disk.radius);
+  require_copy("sensor.range_max", s.range_max, "occupancy.max_range", p.occupancy.max_range,
+               occupancy.max_range);
+  require_copy("sensor.z_min", s.z_min, "occupancy.z_min", p.occupancy.z_min, occupancy.z_min);
+  require_copy("sensor.z_max", s.z_max, "occupancy.z_max", p.occupancy.z_max, occupancy.z_max);
+  require_copy("uav_radius", p.uav_radius, "optimizer.uav_radius", p.optimizer.uav_radius,
+               optimizer.uav_radius);
+  require_copy("uav_radius", p.uav_radius, "occupancy.inflation_radius",
+               p.occupancy.inflation_radius, occupancy.inflation_radius);
 }
 
 void validate_nested(const PlannerParams& p) {
@@ -135,18 +152,49 @@ void validate_nested(const PlannerParams& p) {
   p.disk.validate();
   p.optimizer.validate();
   const double lattice = p.optimizer.urgency_lattice, res = p.resolution;
-  if (lattice > 0.0 && !(lattice >= 0.25 * res && lattice <= p.disk.radius)) {
+  if (lattice > 0.0 && !(lattice >= 0.25 * res && lattice <= p.sensor.range_max)) {
     throw InvalidArgument(
-        "PlannerParams.optimizer.urgency_lattice: must be 0 or in [resolution/4, disk.radius] = [" +
-        std::to_string(0.25 * res) + ", " + std::to_string(p.disk.radius) + "] m (got " +
+        "PlannerParams.optimizer.urgency_lattice: must be 0 or in [resolution/4, "
+        "sensor.range_max] = [" +
+        std::to_string(0.25 * res) + ", " + std::to_string(p.sensor.range_max) + "] m (got " +
         std::to_string(lattice) + ")");
   }
   p.guide.validate();
   p.tracker.validate();
-  validate_sensor_model(p);
 }
 
 }  // namespace
+
+void SensorModel::validate() const {
+  const char* o = "SensorModel";
+  if (!(std::isfinite(hfov_deg) && hfov_deg > 0.0 && hfov_deg < 180.0)) {
+    throw InvalidArgument("SensorModel.hfov_deg: must be finite and in (0, 180) (got " +
+                          std::to_string(hfov_deg) + ")");
+  }
+  detail::require_non_negative(o, "range_min", range_min);
+  if (!(std::isfinite(range_max) && range_max > range_min && range_max <= kMaxCameraRange)) {
+    throw InvalidArgument(
+        "SensorModel.range_max: must be finite, > range_min and <= kMaxCameraRange (got " +
+        std::to_string(range_max) + ")");
+  }
+  detail::require_finite(o, "z_min", z_min);
+  detail::require_finite(o, "z_max", z_max);
+  if (!(z_max > z_min)) throw InvalidArgument("SensorModel.z_max: must be > z_min");
+}
+
+PlannerParams PlannerParams::derived() const {
+  PlannerParams p = *this;
+  p.fov.hfov_deg = p.sector.fov.hfov_deg = sensor.hfov_deg;
+  p.fov.range_min = p.sector.fov.range_min = sensor.range_min;
+  p.fov.range_max = p.sector.fov.range_max = sensor.range_max;
+  if (p.sector.range != 0.0) p.sector.range = sensor.range_max;
+  p.disk.radius = sensor.range_max;
+  p.occupancy.max_range = sensor.range_max;
+  p.occupancy.z_min = sensor.z_min;
+  p.occupancy.z_max = sensor.z_max;
+  p.optimizer.uav_radius = p.occupancy.inflation_radius = uav_radius;
+  return p;
+}
 
 void PlannerParams::validate() const {
   const char* o = "PlannerParams";
@@ -159,11 +207,8 @@ void PlannerParams::validate() const {
   detail::require_non_negative(o, "urgency_update_period", urgency_update_period);
   detail::require_positive(o, "servo_rate", servo_rate);
   detail::require_finite(o, "camera_height", camera_height);
-  detail::require_finite(o, "depth_z_min", depth_z_min);
-  detail::require_finite(o, "depth_z_max", depth_z_max);
-  if (!(depth_z_max > depth_z_min)) {
-    throw InvalidArgument("PlannerParams.depth_z_max: must be > depth_z_min");
-  }
+  sensor.validate();
+  detail::require_range(o, "uav_radius", uav_radius, 0.0, 100.0);
   detail::require_non_negative(o, "yaw_lookahead", yaw_lookahead);
   detail::require_range(o, "yaw_hysteresis", yaw_hysteresis, 0.0, 1.0);
   detail::require_range(o, "recognized_weight", recognized_weight, 0.0, 1e6);
@@ -176,7 +221,8 @@ void PlannerParams::validate() const {
   detail::require_non_negative(o, "guide_clearance", guide_clearance);
   detail::require_non_negative(o, "goal_tolerance", goal_tolerance);
   validate_thresholds(*this);
-  validate_nested(*this);
+  validate_copies(*this);
+  validate_nested(derived());
 }
 
 namespace {
@@ -598,7 +644,7 @@ void validate_frame_times(const PlannerInput& in, double integrated) {
 Planner::Planner(const PlannerParams& params, const Eigen::Vector3d& start) {
   params.validate();
   if (!start.allFinite()) throw InvalidArgument("Planner.start: must be finite");
-  impl_ = std::make_unique<Impl>(params, start);
+  impl_ = std::make_unique<Impl>(params.derived(), start);
 }
 
 Planner::~Planner() = default;

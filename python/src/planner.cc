@@ -125,6 +125,17 @@ void bind_planner(py::module_& m) {
       .value("trajectory_ahead", CameraPolicy::trajectory_ahead)
       .value("external", CameraPolicy::external);
 
+  Params<SensorModel>(m, "SensorModel",
+                      "The depth camera's FoV, sensing range and height band, once "
+                      "(spot/planner.hpp); PlannerParams.derived() copies them into the nested "
+                      "structs.")
+      .rw("hfov_deg", &SensorModel::hfov_deg, "degrees, in (0, 180)")
+      .rw("range_min", &SensorModel::range_min, "m, r_min >= 0")
+      .rw("range_max", &SensorModel::range_max, "m, the sensing range r_s")
+      .rw("z_min", &SensorModel::z_min, "m, height band")
+      .rw("z_max", &SensorModel::z_max, "m, height band, > z_min")
+      .def("validate", &SensorModel::validate, "Raises spot.InvalidArgument naming a bad field.")
+      .done();
   Params<OccupancyParams>(m, "OccupancyParams",
                           "Occupancy mapping parameters (spot/occupancy.hpp).")
       .rw("p_hit", &OccupancyParams::p_hit, "")
@@ -209,8 +220,8 @@ void bind_planner(py::module_& m) {
       .rw("urgency_update_period", &PlannerParams::urgency_update_period, "s")
       .rw("servo_rate", &PlannerParams::servo_rate, "rad/s")
       .rw("camera_height", &PlannerParams::camera_height, "m")
-      .rw("depth_z_min", &PlannerParams::depth_z_min, "m")
-      .rw("depth_z_max", &PlannerParams::depth_z_max, "m")
+      .rw("sensor", &PlannerParams::sensor, "SensorModel: range, FoV, height band (once)")
+      .rw("uav_radius", &PlannerParams::uav_radius, "m (once)")
       .rw("yaw_lookahead", &PlannerParams::yaw_lookahead, "s")
       .rw("yaw_hysteresis", &PlannerParams::yaw_hysteresis, "")
       .rw("recognized_weight", &PlannerParams::recognized_weight, "")
@@ -251,7 +262,11 @@ void bind_planner(py::module_& m) {
       .rw("guide", &PlannerParams::guide, "GuidePathParams")
       .rw("tracker", &PlannerParams::tracker, "TrackerParams")
       .def("validate", &PlannerParams::validate,
-           "Raises spot.InvalidArgument naming a bad field (nested too).")
+           "Raises spot.InvalidArgument naming a bad field (nested too; a nested copy of "
+           "sensor or uav_radius that disagrees, naming both).")
+      .def("derived", &PlannerParams::derived,
+           "A copy with the nested structs' copies of sensor and uav_radius set from them "
+           "(what the Planner runs on).")
       .def("window_cells", &PlannerParams::window_cells, "Cells per side of the window.")
       .done();
 

@@ -70,6 +70,24 @@ def test_returns_frames():
     assert out["status"] != "no_replan"
 
 
+def test_sensor_model_set_once():
+    """sensor and uav_radius are set once; the planner runs on derived()."""
+    params = spot.PlannerParams(window_size=10.0)
+    params.sensor.range_max = 5.0
+    params.uav_radius = 0.3
+    params.validate()
+    d = params.derived()
+    assert d.fov.range_max == d.sector.fov.range_max == d.disk.radius == d.occupancy.max_range == 5.0
+    assert d.optimizer.uav_radius == d.occupancy.inflation_radius == 0.3
+    assert spot.Planner(params, [0.0, 0.0, 1.0]).params.disk.radius == 5.0
+    params.disk.radius = 4.0
+    try:
+        params.validate()
+        raise AssertionError("a disagreeing copy was accepted")
+    except spot.InvalidArgument as e:
+        assert "PlannerParams.disk.radius" in str(e) and "PlannerParams.sensor.range_max" in str(e)
+
+
 def test_threads_share_one_workspace():
     """Two threads calling kernels on one workspace (GIL released inside) wait
     for each other: same results as one after the other, no crash."""

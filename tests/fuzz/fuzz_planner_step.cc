@@ -120,7 +120,7 @@ int planner_step_one_input(const std::uint8_t* data, std::size_t size) {
   } catch (const InvalidArgument&) {
     return 0;
   }
-  const std::size_t bins = static_cast<std::size_t>(std::ceil(params.fov.hfov_deg));
+  const std::size_t bins = static_cast<std::size_t>(std::ceil(params.sensor.hfov_deg));
   double time = 0.0;
   std::vector<FrameStorage> storage(3);
   std::vector<SensorFrame> frames(3);

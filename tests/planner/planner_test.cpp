@@ -14,6 +14,7 @@
 #include "spot/distance_field.hpp"
 #include "spot/error.hpp"
 #include "tests/common/allocation_counter.hpp"
+#include "tests/common/targets.hpp"
 #include "tools/common/flight.hpp"
 
 namespace spot {
@@ -102,8 +103,8 @@ struct FixedView {
   tools::DepthFrameBuffers buffers;
   SensorFrame frame;
   FixedView(const PlannerParams& params, const Eigen::Vector3d& start) {
-    const DepthIntrinsics in = tools::intrinsics_for_hfov(params.fov.hfov_deg, 160, 90);
-    corner_world().render({start.x(), start.y(), start.z(), 0.0}, in, params.fov.range_max,
+    const DepthIntrinsics in = tools::intrinsics_for_hfov(params.sensor.hfov_deg, 160, 90);
+    corner_world().render({start.x(), start.y(), start.z(), 0.0}, in, params.sensor.range_max,
                           buffers);
     frame.camera = {start.x(), start.y(), start.z(), 0.0};
     frame.depth = buffers.depth.data();
@@ -268,12 +269,13 @@ TEST(Planner, BadInputIsRejected) {
   EXPECT_THROW(planner.step(in), InvalidArgument);  // time went backwards
 }
 
-// One sensor and vehicle model: a nested copy of the sensing range, the
-// height band or the UAV radius that disagrees is rejected, naming both.
+// One sensor and vehicle model: PlannerParams::sensor and uav_radius are set
+// once and derived() copies them into every nested struct; a nested copy set
+// to another value is rejected, naming both fields.
 TEST(Planner, SensorModelMismatchNamesBothFields) {
   EXPECT_NO_THROW(test_params().validate());
   const auto rejects = [](void (*edit)(PlannerParams&), const std::string& field,
-                          const std::string& other) {
+                          const std::string& owner) {
     PlannerParams p = test_params();
     edit(p);
     try {
@@ -281,24 +283,73 @@ TEST(Planner, SensorModelMismatchNamesBothFields) {
       ADD_FAILURE() << field << " mismatch accepted";
     } catch (const InvalidArgument& e) {
       const std::string what = e.what();
-      EXPECT_NE(what.find("PlannerParams." + field), std::string::npos) << what;
-      EXPECT_NE(what.find("PlannerParams." + other), std::string::npos) << what;
+      EXPECT_NE(what.find("PlannerParams." + field + ":"), std::string::npos) << what;
+      EXPECT_NE(what.find("PlannerParams." + owner), std::string::npos) << what;
     }
   };
+  rejects([](PlannerParams& p) { p.fov.hfov_deg = 90.0; }, "fov.hfov_deg", "sensor.hfov_deg");
+  rejects([](PlannerParams& p) { p.sector.fov.hfov_deg = 90.0; }, "sector.fov.hfov_deg",
+          "sensor.hfov_deg");
+  rejects([](PlannerParams& p) { p.fov.range_min = 0.3; }, "fov.range_min", "sensor.range_min");
+  rejects([](PlannerParams& p) { p.sector.fov.range_min = 0.3; }, "sector.fov.range_min",
+          "sensor.range_min");
+  rejects([](PlannerParams& p) { p.fov.range_max = 5.0; }, "fov.range_max", "sensor.range_max");
   rejects([](PlannerParams& p) { p.sector.fov.range_max = 5.0; }, "sector.fov.range_max",
-          "fov.range_max");
-  rejects([](PlannerParams& p) { p.sector.range = 5.0; }, "sector.range", "fov.range_max");
-  rejects([](PlannerParams& p) { p.disk.radius = 5.0; }, "disk.radius", "fov.range_max");
+          "sensor.range_max");
+  rejects([](PlannerParams& p) { p.sector.range = 5.0; }, "sector.range", "sensor.range_max");
+  rejects([](PlannerParams& p) { p.disk.radius = 5.0; }, "disk.radius", "sensor.range_max");
   rejects([](PlannerParams& p) { p.occupancy.max_range = 5.0; }, "occupancy.max_range",
-          "fov.range_max");
-  rejects([](PlannerParams& p) { p.occupancy.z_min = 0.2; }, "occupancy.z_min", "depth_z_min");
-  rejects([](PlannerParams& p) { p.occupancy.z_max = 2.0; }, "occupancy.z_max", "depth_z_max");
+          "sensor.range_max");
+  rejects([](PlannerParams& p) { p.occupancy.z_min = 0.2; }, "occupancy.z_min", "sensor.z_min");
+  rejects([](PlannerParams& p) { p.occupancy.z_max = 2.0; }, "occupancy.z_max", "sensor.z_max");
+  rejects([](PlannerParams& p) { p.optimizer.uav_radius = 0.3; }, "optimizer.uav_radius",
+          "uav_radius");
   rejects([](PlannerParams& p) { p.occupancy.inflation_radius = 0.3; },
-          "occupancy.inflation_radius", "optimizer.uav_radius");
-  // Set together, they are accepted.
+          "occupancy.inflation_radius", "uav_radius");
+  // The owner changed, the copies left alone: accepted. A copy set to the
+  // owner's value is accepted too.
   PlannerParams p = test_params();
-  p.fov.range_max = p.sector.fov.range_max = p.disk.radius = p.occupancy.max_range = 5.0;
+  p.sensor.range_max = 5.0;
+  p.disk.radius = 5.0;
   EXPECT_NO_THROW(p.validate());
+  // The owner's own fields are validated under its name.
+  p.sensor.z_max = p.sensor.z_min;
+  test::expect_throws_naming([&] { p.validate(); }, "SensorModel.z_max");
+}
+
+// derived() sets every copy of the sensor model and the UAV radius from the
+// one field, is idempotent, and is what the Planner runs on.
+TEST(Planner, DerivedCopiesTheSensorModelIntoEveryNestedStruct) {
+  PlannerParams p = test_params();
+  p.sensor.hfov_deg = 90.0;
+  p.sensor.range_min = 0.25;
+  p.sensor.range_max = 8.0;
+  p.sensor.z_min = 0.5;
+  p.sensor.z_max = 2.0;
+  p.uav_radius = 0.3;
+  p.validate();
+  const PlannerParams d = p.derived();
+  EXPECT_EQ(d.fov.hfov_deg, 90.0);
+  EXPECT_EQ(d.sector.fov.hfov_deg, 90.0);
+  EXPECT_EQ(d.fov.range_min, 0.25);
+  EXPECT_EQ(d.sector.fov.range_min, 0.25);
+  EXPECT_EQ(d.fov.range_max, 8.0);
+  EXPECT_EQ(d.sector.fov.range_max, 8.0);
+  EXPECT_EQ(d.sector.sensing_range(), 8.0);
+  EXPECT_EQ(d.disk.radius, 8.0);
+  EXPECT_EQ(d.occupancy.max_range, 8.0);
+  EXPECT_EQ(d.occupancy.z_min, 0.5);
+  EXPECT_EQ(d.occupancy.z_max, 2.0);
+  EXPECT_EQ(d.optimizer.uav_radius, 0.3);
+  EXPECT_EQ(d.occupancy.inflation_radius, 0.3);
+  EXPECT_NO_THROW(d.validate());
+  const PlannerParams dd = d.derived();
+  EXPECT_EQ(dd.disk.radius, d.disk.radius);
+  EXPECT_EQ(dd.sector.range, d.sector.range);
+  const Planner planner(p, {0, 0, 1});
+  EXPECT_EQ(planner.params().disk.radius, 8.0);
+  EXPECT_EQ(planner.params().sector.fov.hfov_deg, 90.0);
+  EXPECT_EQ(planner.params().occupancy.inflation_radius, 0.3);
 }
 
 }  // namespace

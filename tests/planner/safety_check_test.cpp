@@ -88,8 +88,8 @@ struct FirstReplan {
               const Eigen::Vector3d& goal, int count = 8, std::vector<Detection> seen = {},
               Eigen::Vector2d velocity = Eigen::Vector2d::Zero())
       : params(p), planner(p, start) {
-    const DepthIntrinsics in = tools::intrinsics_for_hfov(p.fov.hfov_deg, 160, 90);
-    world.render({start.x(), start.y(), start.z(), 0.0}, in, p.fov.range_max, buffers);
+    const DepthIntrinsics in = tools::intrinsics_for_hfov(p.sensor.hfov_deg, 160, 90);
+    world.render({start.x(), start.y(), start.z(), 0.0}, in, p.sensor.range_max, buffers);
     frames.resize(count);
     detections.resize(count);
     for (int k = 0; k < count; ++k) {

@@ -124,7 +124,7 @@ struct Flight {
             sim::generate_world(sim::family_names()[static_cast<std::size_t>(w) % 4], w, seed)),
         world(scenario),
         params(sim::method_params(sim::Method::spot, config)),
-        intrinsics(tools::intrinsics_for_hfov(params.fov.hfov_deg, config.image_width,
+        intrinsics(tools::intrinsics_for_hfov(params.sensor.hfov_deg, config.image_width,
                                               config.image_height)),
         motions(sim::make_motions(scenario, seed)),
         positions(motions.size()),
@@ -136,7 +136,7 @@ struct Flight {
     for (std::size_t i = 0; i < motions.size(); ++i) positions[i] = motions[i].update(t, p);
     world.set_dynamic_positions(positions);
     const CameraPose3D camera{p.x(), p.y(), p.z() + params.camera_height, yaw};
-    world.render(camera, intrinsics, params.fov.range_min, params.fov.range_max, render);
+    world.render(camera, intrinsics, params.sensor.range_min, params.sensor.range_max, render);
     detections.clear();
     for (std::size_t i = 0; i < motions.size(); ++i) {
       if (render.dynamic_hits[i] < config.min_hits) continue;

@@ -10,7 +10,7 @@ FlightResult fly(BoxWorld world, const PlannerParams& params, const FlightConfig
   FlightResult result;
   Planner planner(params, cfg.start);
   const DepthIntrinsics intrinsics =
-      intrinsics_for_hfov(params.fov.hfov_deg, cfg.image_width, cfg.image_height);
+      intrinsics_for_hfov(params.sensor.hfov_deg, cfg.image_width, cfg.image_height);
   DepthFrameBuffers buffers;
   std::vector<Detection> detections;
   Eigen::Vector3d position = cfg.start, velocity = Eigen::Vector3d::Zero(),
@@ -48,7 +48,7 @@ FlightResult fly(BoxWorld world, const PlannerParams& params, const FlightConfig
     // Render and detect.
     frame.time = t;
     frame.camera = {position.x(), position.y(), position.z() + params.camera_height, camera_yaw};
-    world.render(frame.camera, intrinsics, params.fov.range_max, buffers);
+    world.render(frame.camera, intrinsics, params.sensor.range_max, buffers);
     detections.clear();
     for (std::size_t o = 0; o < world.dynamics.size(); ++o) {
       if (buffers.dynamic_hits[o] >= 3) {

@@ -137,16 +137,11 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   PlannerParams p;  // the paper's defaults (SPOT)
   p.servo_rate = config.servo_rate;
   p.window_size = config.window_size;
-  p.optimizer.uav_radius = config.uav_radius;
-  p.occupancy.inflation_radius = config.uav_radius;
+  p.uav_radius = config.uav_radius;  // the planner derives optimizer's and occupancy's copies
   p.optimizer.time_budget_s = config.optimizer_time_budget_s;
   p.replan_budget = 1e3 * config.optimizer_time_budget_s;  // lifted as well: never binding
   if (!std::isnan(config.recognized_weight)) p.recognized_weight = config.recognized_weight;
-  // One sensing range for every consumer (the defaults are all 6 m).
-  p.fov.range_max = config.camera_range;
-  p.sector.fov.range_max = config.camera_range;
-  p.disk.radius = config.camera_range;
-  p.occupancy.max_range = config.camera_range;
+  p.sensor.range_max = config.camera_range;  // --range: once (PlannerParams::derived())
   switch (method) {
     case Method::spot:
       break;
@@ -163,7 +158,7 @@ PlannerParams method_params(Method method, const SimConfig& config) {
       break;
     case Method::omni:  // SPOT* with four 90° frames per step: each clears its own quarter
       p.optimizer.lambda_v = 0.0;
-      p.fov.hfov_deg = kRigHfovDeg;
+      p.sensor.hfov_deg = kRigHfovDeg;  // the frames' and the sector policy's FoV
       break;
   }
   return p;
@@ -199,7 +194,7 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed,
   // The camera of every method (omni's planner has 90° frames; its rig keeps
   // the camera's focal length, so its pixels are as dense as the camera's).
   const DepthIntrinsics intrinsics =
-      tools::intrinsics_for_hfov(method_params(Method::spot_star, config).fov.hfov_deg,
+      tools::intrinsics_for_hfov(method_params(Method::spot_star, config).sensor.hfov_deg,
                                  config.image_width, config.image_height);
   DepthRender render;
   std::vector<Detection> detections;
@@ -283,7 +278,7 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed,
     if (faulty) faults.draw_pose_error(t);
     // Render and detect: the camera, or for omni the rig.
     const CameraPose3D camera{p.x(), p.y(), p.z() + params.camera_height, camera_yaw};
-    const double range_min = params.fov.range_min, range_max = params.fov.range_max;
+    const double range_min = params.sensor.range_min, range_max = params.sensor.range_max;
     if (omni) {
       rig.render(world, camera, range_min, range_max);
     } else {
@@ -343,7 +338,7 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed,
     }
     if (faulty && !dropped) {
       const double var = std::max(config.detection_noise * config.detection_noise, 1e-6);
-      faults.add_false_positives(camera, params.fov.hfov_deg, range_min, range_max, var,
+      faults.add_false_positives(camera, params.sensor.hfov_deg, range_min, range_max, var,
                                  omni ? rig_detections[0] : detections);
     }
     log.time.push_back(t);

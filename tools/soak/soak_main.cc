@@ -417,7 +417,7 @@ int run(const Options& o) {
   omp_set_num_threads(o.threads);
   const spot::PlannerParams params = spot::sim::method_params(spot::sim::Method::spot, config);
   const spot::DepthIntrinsics intrinsics = spot::tools::intrinsics_for_hfov(
-      params.fov.hfov_deg, config.image_width, config.image_height);
+      params.sensor.hfov_deg, config.image_width, config.image_height);
   std::vector<spot::sim::Scenario> worlds;
   const std::vector<std::string>& families = spot::sim::family_names();
   for (int i = 0; i < o.worlds; ++i)
@@ -497,7 +497,7 @@ int run(const Options& o) {
         break;
       }
       const spot::CameraPose3D camera{p.x(), p.y(), p.z() + params.camera_height, yaw};
-      world.render(camera, intrinsics, params.fov.range_min, params.fov.range_max, render);
+      world.render(camera, intrinsics, params.sensor.range_min, params.sensor.range_max, render);
       detections.clear();
       for (std::size_t i = 0; i < motions.size(); ++i) {
         if (render.dynamic_hits[i] < config.min_hits) continue;

@@ -390,8 +390,9 @@ class PlannerParams:
     brake_control_points: typing.Any
     camera_height: typing.Any
     camera_policy: typing.Any
-    depth_z_max: typing.Any
-    depth_z_min: typing.Any
+    def derived(self: PlannerParams) -> PlannerParams:
+        """A copy with the nested structs' copies of sensor and uav_radius set from them (what the Planner runs on)."""
+        ...
     disk: typing.Any
     distance_window: typing.Any
     dodge_clearance: typing.Any
@@ -404,7 +405,9 @@ class PlannerParams:
     guide_clearance: typing.Any
     hold_control_points: typing.Any
     horizon_m: typing.Any
+    max_abs_position: typing.Any
     max_reallocation_rounds: typing.Any
+    max_speed_ratio: typing.Any
     min_safe_horizon: typing.Any
     occupancy: typing.Any
     optimizer: typing.Any
@@ -417,18 +420,21 @@ class PlannerParams:
     safety_dt: typing.Any
     safety_fraction: typing.Any
     safety_margin: typing.Any
+    safety_max_samples: typing.Any
     safety_start_slack: typing.Any
     sector: typing.Any
+    sensor: typing.Any
     servo_rate: typing.Any
     start_snap_distance: typing.Any
     def to_dict(self: object) -> dict:
         """The fields as a dict (nested parameter structs as dicts)."""
         ...
     tracker: typing.Any
+    uav_radius: typing.Any
     urgency: typing.Any
     urgency_update_period: typing.Any
     def validate(self: PlannerParams) -> None:
-        """Raises spot.InvalidArgument naming a bad field (nested too)."""
+        """Raises spot.InvalidArgument naming a bad field (nested too; a nested copy of sensor or uav_radius that disagrees, naming both)."""
         ...
     warm_min_length: typing.Any
     warm_min_remaining: typing.Any
@@ -550,6 +556,23 @@ class SensorFrame:
     intrinsics: typing.Any
     returns: typing.Any
     time: typing.Any
+
+class SensorModel:
+    """The depth camera's FoV, sensing range and height band, once (spot/planner.hpp); PlannerParams.derived() copies them into the nested structs."""
+    def __init__(self: SensorModel, **kwargs) -> None:
+        """Keyword constructor: SensorModel(field=value, ...); unset fields keep the C++ defaults."""
+        ...
+    hfov_deg: typing.Any
+    range_max: typing.Any
+    range_min: typing.Any
+    def to_dict(self: object) -> dict:
+        """The fields as a dict (nested parameter structs as dicts)."""
+        ...
+    def validate(self: SensorModel) -> None:
+        """Raises spot.InvalidArgument naming a bad field."""
+        ...
+    z_max: typing.Any
+    z_min: typing.Any
 
 class TrackerParams:
     """Tracker parameters (spot/tracker.hpp)."""
