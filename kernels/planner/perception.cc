@@ -11,7 +11,7 @@
 
 #include "kernels/common/parallel.hpp"
 #include "kernels/planner/stage_clock.hpp"
-#include "spot/angle.hpp"
+#include "kernels/visibility/point_visibility.hpp"
 #include "spot/error.hpp"
 
 namespace spot::planner {
@@ -37,17 +37,6 @@ Perception::Perception(const PlannerParams& p, const GridGeometry& geometry)
 void Perception::shift(const WindowShift& s) {
   potential_.shift(s, params_.belief.prior);
   occupancy_.shift(s);
-}
-
-bool Perception::visible(const CameraPose2D& cam, double x, double y) const {
-  const double dx = x - cam.x, dy = y - cam.y, r = std::hypot(dx, dy);
-  if (r < params_.fov.range_min || r > params_.fov.range_max) return false;
-  const double hfov = params_.fov.hfov_deg * M_PI / 180.0;
-  const double off = wrap_angle(std::atan2(dy, dx) - cam.yaw) + 0.5 * hfov;
-  if (off < 0.0 || off >= hfov) return false;
-  const std::size_t bins = returns_.size();
-  const std::size_t bin = std::min(bins - 1, static_cast<std::size_t>(off / hfov * bins));
-  return r < returns_[bin];
 }
 
 void Perception::predict(double time, StageTimes& times) {
@@ -136,8 +125,10 @@ void Perception::integrate(const SensorFrame& f, StageTimes& times) {
   }
   clear_and_map(f, cam, times);
   const auto t0 = Clock::now();
-  tracker_.update(f.time, f.detections,
-                  [this, &cam](double x, double y) { return visible(cam, x, y); });
+  // The tracker's replace rule asks V2 at points: the FoV test of
+  // clear_visible, on this frame's returns.
+  const visibility_internal::PointVisibility fov(cam, params_.fov, returns_);
+  tracker_.update(f.time, f.detections, [&fov](double x, double y) { return fov.visible(x, y); });
   times.tracks += seconds_since(t0);
 }
 

@@ -30,8 +30,6 @@ class Perception {
 
  private:
   void predict(double time, StageTimes& times);
-  // (V2) for one point, with the frame's returns: the tracker's replace rule.
-  bool visible(const CameraPose2D& cam, double x, double y) const;
   void clear_and_map(const SensorFrame& frame, const CameraPose2D& cam, StageTimes& times);
 
   PlannerParams params_;

@@ -1,7 +1,8 @@
 // Visibility of grid cells from the camera wedge, and the belief clearing
 // (include/spot/visibility.hpp, docs/model.md V2, V3): the validation, the
 // public entries and the row schedule of the fast kernel (rows in parallel,
-// runs of visible bits to spans). The rows are classified by
+// runs of visible bits to spans), and V2 at points (PointVisibility,
+// point_visibility.hpp). The rows are classified by
 // visibility_detail::classify_row (visibility_simd.cc); the per-cell
 // reference is in visibility_reference.cc.
 //
@@ -27,6 +28,7 @@
 
 #include "kernels/common/dispatch_internal.hpp"
 #include "kernels/common/parallel.hpp"
+#include "kernels/visibility/point_visibility.hpp"
 #include "kernels/visibility/visibility_internal.hpp"
 #include "kernels/visibility/visibility_sector.hpp"
 #include "spot/error.hpp"
@@ -136,6 +138,20 @@ void fill_visible(GridView view, const Sector& s, float value) {
 }
 
 }  // namespace
+
+namespace visibility_internal {
+
+// Sector reads the geometry only for cell centres (dx(i), dy(j), rows and
+// columns), which a point does not use: an empty grid.
+PointVisibility::PointVisibility(const CameraPose2D& camera, const FovParams& fov,
+                                 AzimuthReturns ranges)
+    : sector_(GridGeometry{}, camera, fov, ranges), camera_x_(camera.x), camera_y_(camera.y) {}
+
+bool PointVisibility::visible(double x, double y) const {
+  return sector_.visible(x - camera_x_, y - camera_y_);
+}
+
+}  // namespace visibility_internal
 
 void FovParams::validate() const {
   if (!(std::isfinite(hfov_deg) && hfov_deg > 0.0 && hfov_deg < 180.0)) {

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "kernels/visibility/point_visibility.hpp"
 #include "spot/error.hpp"
 #include "spot/visibility.hpp"
 #include "tests/common/targets.hpp"
@@ -167,6 +168,29 @@ TEST(Visibility, FastEqualsReferenceOnRandomCases) {
     }
   });
   EXPECT_GT(visible_total, 10000);  // the cases are not trivially empty
+}
+
+// The one FoV test at points (kernels/visibility/point_visibility.hpp, the
+// planner's tracker uses it): at a cell centre it answers what mark_visible
+// marks there, exactly, boundaries included.
+TEST(Visibility, PointVisibilityEqualsMarkVisibleAtCellCentres) {
+  std::mt19937 rng(13);
+  long visible_total = 0;
+  for (int k = 0; k < 300; ++k) {
+    const Case c = random_case(rng);
+    SCOPED_TRACE("case " + std::to_string(k));
+    const Grid ref = mask_ref(c.g, c.camera, c.fov, c.ranges);
+    const visibility_internal::PointVisibility fov(c.camera, c.fov, c.ranges);
+    for (int j = 0; j < c.g.ny; ++j)
+      for (int i = 0; i < c.g.nx; ++i) {
+        // The centre as the kernel computes it (origin + (i + ½)·res).
+        const double x = c.g.origin_x + (i + 0.5) * c.g.resolution;
+        const double y = c.g.origin_y + (j + 0.5) * c.g.resolution;
+        ASSERT_EQ(fov.visible(x, y), ref(i, j) == 1.0f) << "cell " << i << ", " << j;
+        visible_total += ref(i, j) == 1.0f;
+      }
+  }
+  EXPECT_GT(visible_total, 5000);  // the cases are not trivially empty
 }
 
 TEST(Visibility, ReferenceMatchesAtan2OracleAwayFromBoundaries) {
