@@ -10,6 +10,9 @@ shipped scenarios), --families (a `spot eval --family ...` run), --range
 (DIR/r<metres>/ of a range sweep), --sweep (DIR/w<weight>/ of a
 recognized-weight sweep), --faults (DIR/nominal/ and DIR/<fault>_<level>/ of
 tools/faults_sweep.sh). tools/results_sweep.sh makes the others. The
+metrics' column labels come from the simulator's metric table
+(`SPOT eval --list-metrics`, SPOT = --spot, default build/release/tools/spot),
+where each metric is named once. The
 pictures are copied into docs/results/. The acceptance checks of issue #5
 are evaluated on the averaged row. Standard library only, except the fault
 picture (matplotlib). With --faults and no --eval only the page's "Faults"
@@ -30,6 +33,26 @@ PAPER = {"spot": (100.0, 4.02, 49.67), "spot_star": (64.0, 2.76, 41.59),
          "ego": (40.0, 1.15, 10.98), "aasa": (72.0, 3.06, 48.53)}
 
 
+# The simulator's metric table (tools/sim/metric_table.cc) by results.json
+# key: each metric's label (unit included) is named there once and read here
+# from `spot eval --list-metrics` (load_metrics()).
+METRICS = {}
+
+
+def load_metrics(spot):
+    """Fills METRICS from `SPOT eval --list-metrics`; exits when it cannot."""
+    try:
+        out = subprocess.run([spot, "eval", "--list-metrics"], capture_output=True, text=True, check=True).stdout
+        METRICS.update({m["key"]: m for m in json.loads(out)})
+    except (OSError, subprocess.CalledProcessError, ValueError, KeyError) as e:
+        sys.exit(f"results_doc.py: the metric labels come from `{spot} eval --list-metrics` (--spot): {e}")
+
+
+def label(key, suffix=""):
+    """The metric table's label of KEY (e.g. "lead time s"), then SUFFIX."""
+    return METRICS[key]["label"] + suffix
+
+
 def num(x, fmt="{:.2f}"):
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return "n/a"
@@ -44,10 +67,11 @@ def row(m, s):
 
 
 def table(block, methods, with_paper=False):
-    head = "| method | success % | lead time s (± sd) | coverage % | collisions | timeouts | planner ms median |"
+    head = (f"| method | {label('success_ratio')} | {label('lead_time_s', ' (± sd)')} | {label('coverage_ratio')} | "
+            f"collisions | timeouts | {label('planner_ms_median')} |")
     sep = "|---|---|---|---|---|---|---|"
     if with_paper:
-        head += " paper: success % / lead s / coverage % |"
+        head += f" paper: {label('success_ratio')} / {label('lead_time_s')} / {label('coverage_ratio')} |"
         sep += "---|"
     out = [head, sep]
     for m in methods:
@@ -78,8 +102,9 @@ def pval(p):
 
 def bound_table(block, methods):
     """The opportunity bound and the intervals of one block of summaries."""
-    out = ["| method | trials | success % [Wilson 95 %] | lead s [95 %] | possible lead s [95 %] | "
-           "camera efficiency [95 %] | missed s | coverage % [95 %] | possible coverage % [95 %] | "
+    out = [f"| method | trials | {label('success_ratio', ' [Wilson 95 %]')} | {label('lead_time_s', ' [95 %]')} | "
+           f"{label('lead_possible_s', ' [95 %]')} | camera efficiency [95 %] | {label('missed_lead_s')} | "
+           f"{label('coverage_ratio', ' [95 %]')} | {label('coverage_possible_ratio', ' [95 %]')} | "
            "coverage efficiency [95 %] |",
            "|---|---|---|---|---|---|---|---|---|---|"]
     for m in methods:
@@ -100,8 +125,8 @@ def paired_table(pairs):
     """SPOT against each competitor on the same worlds and seeds."""
     if not pairs:
         return ""
-    out = ["| pair | pairs | success points (McNemar p) | lead s (sign p) | possible lead s (vantage) | "
-           "coverage points (sign p) |", "|---|---|---|---|---|---|"]
+    out = ["| pair | pairs | success points (McNemar p) | lead s (sign p) | "
+           f"{label('lead_possible_s', ' (vantage)')} | coverage points (sign p) |", "|---|---|---|---|---|---|"]
     for c in pairs:
         su, le, lp, co = c["success"], c["lead_time_s"], c["lead_possible_s"], c["coverage_ratio"]
         out.append(f"| {NAMES.get(c['a'], c['a'])} − {NAMES.get(c['b'], c['b'])} | {su['pairs']} | "
@@ -301,8 +326,9 @@ def faults_section(fdir, pics, spot=None):
         L.append("![Success against fault level, SPOT and EGO](results/faults_success.png)\n")
     for f in FAULTS:
         L.append(f"### {f}\n")
-        L.append("| level | fault | success % SPOT / EGO | collisions SPOT / EGO | min clearance m SPOT / EGO | "
-                 "lead s SPOT / EGO | coverage % SPOT / EGO | frames dropped % | throws | non-finite | "
+        L.append(f"| level | fault | {label('success_ratio')} SPOT / EGO | collisions SPOT / EGO | "
+                 f"{label('min_dynamic_clearance_m')} SPOT / EGO | {label('lead_time_s')} SPOT / EGO | "
+                 f"{label('coverage_ratio')} SPOT / EGO | frames dropped % | throws | non-finite | "
                  "longest replan gap s |")
         L.append("|---|---|---|---|---|---|---|---|---|---|---|")
         for lv in ["nominal"] + LEVELS:
@@ -344,13 +370,15 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--eval")
     ap.add_argument("--faults", help="DIR of tools/faults_sweep.sh (DIR/nominal, DIR/<fault>_<level>)")
-    ap.add_argument("--spot", default="build/release/tools/spot", help="the binary for the faults' descriptions")
+    ap.add_argument("--spot", default="build/release/tools/spot",
+                    help="the binary for the metric labels (eval --list-metrics) and the faults' descriptions")
     ap.add_argument("--sweep")
     ap.add_argument("--families")
     ap.add_argument("--range")
     ap.add_argument("--out", default="docs/results.md")
     ap.add_argument("--command", default="tools/run.sh   # = spot eval --out out/eval")
     a = ap.parse_args()
+    load_metrics(a.spot)
     pics = os.path.join(os.path.dirname(a.out), "results")
     if not a.eval:
         if not a.faults:
@@ -423,7 +451,7 @@ def main():
                  "possible lead is under 0.5 s for every method; *trajectory-bound* — a paired difference of the "
                  "possible lead between SPOT and a competitor of at least 0.2 s whose interval excludes 0; *camera-bound* — a method's camera "
                  "efficiency is under 0.8; *none* — every camera achieves what the geometry allows.\n")
-        L.append("| scenario | verdict | possible lead s, per method |\n|---|---|---|")
+        L.append(f"| scenario | verdict | {label('lead_possible_s', ', per method')} |\n|---|---|---|")
         for k in res.get("scenario_order", []):
             blk = res["scenarios"].get(k, {})
             L.append(f"| {k} | {verdicts.get(k, 'n/a')} | " +
@@ -470,7 +498,7 @@ def main():
                      "then coverage achieved / possible (%).\n")
             for k in r0.get("scenario_order", []):
                 L.append(f"### {k}\n")
-                L.append("| range m | " + " | ".join(NAMES.get(m, m) for m in rm) + " | SPOT − EGO lead s [95 %] | SPOT − SPOT* possible lead s [95 %] |")
+                L.append("| range m | " + " | ".join(NAMES.get(m, m) for m in rm) + f" | SPOT − EGO lead s [95 %] | SPOT − SPOT* {label('lead_possible_s', ' [95 %]')} |")
                 L.append("|---|" + "---|" * (len(rm) + 2))
                 for rng, rr in runs:
                     blk = rr["scenarios"].get(k, {})
@@ -511,7 +539,8 @@ def main():
                      "`spot eval --methods spot --seed 101 --recognized-weight W`. The paper's weight is 1; the default "
                      "is 0.001.\n")
             scen = [k for k in rows[0][2].keys()]
-            L.append("| w_r | success % (avg) | lead time s (avg) | coverage % (avg) | " +
+            L.append(f"| w_r | {label('success_ratio', ' (avg)')} | {label('lead_time_s', ' (avg)')} | "
+                     f"{label('coverage_ratio', ' (avg)')} | " +
                      " | ".join(f"{k} success %" for k in scen) + " |")
             L.append("|---|---|---|---|" + "---|" * len(scen))
             for w, s, per, _ in rows:

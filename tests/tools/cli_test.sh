@@ -67,6 +67,7 @@ check merge 0 "merged 2 shard\(s\), 4 trials" -- "$spot" merge "$work/s0/results
 grep -q '"trials": 2' "$work/m/results.json" && [ -s "$work/m/results.csv" ] && [ -s "$work/m/report.md" ] && [ -s "$work/m/short_bound.png" ] \
   || { echo "FAIL merge: merged results lack 2 trials per method"; fails=$((fails + 1)); }
 check merge_duplicate 2 "s0/results.json|twice|duplicate" -- "$spot" merge "$work/s0/results.json" "$work/s0/results.json" --out "$work/m2"
+check eval_list_metrics 0 '"label": "lead time s"' -- "$spot" eval --list-metrics
 check eval_unknown_scenario 2 "nope" -- "$spot" eval --scenario nope --quiet
 check eval_bad_methods 2 "--methods: unknown method 'rrt'" -- "$spot" eval --methods spot,rrt --quiet
 check eval_bad_shard 2 "--shard" -- "$spot" eval --shard 3/2 --quiet

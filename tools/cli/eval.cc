@@ -27,6 +27,7 @@
 #include "tools/sim/evaluate.hpp"
 #include "tools/sim/family.hpp"
 #include "tools/sim/faults.hpp"
+#include "tools/sim/metric_table.hpp"
 #include "tools/sim/plot.hpp"
 #include "tools/sim/report.hpp"
 #include "tools/sim/scenario.hpp"
@@ -158,6 +159,7 @@ struct EvalArgs {
   bool pictures = true;
   bool bound = true;
   bool quiet = false;
+  bool list_metrics = false;  // --list-metrics
 };
 
 // `spot eval --faults list`: the presets, one line per fault and level.
@@ -180,8 +182,26 @@ std::string fault_names_text() {
   return s;
 }
 
+// `spot eval --list-metrics`: the metric table (tools/sim/metric_table.hpp)
+// as JSON, one object per metric in results.csv's order, for tools that
+// label results.json's keys (tools/results_doc.py).
+int list_metrics() {
+  nlohmann::json table = nlohmann::json::array();
+  for (const sim::Metric& m : sim::metrics()) {
+    table.push_back({{"key", std::string(m.key)},
+                     {"label", std::string(m.label)},
+                     {"unit", std::string(m.unit)},
+                     {"decimals", m.decimals},
+                     {"display_scale", m.display_scale},
+                     {"aggregation", sim::to_string(m.aggregation)}});
+  }
+  std::printf("%s\n", table.dump(2).c_str());
+  return 0;
+}
+
 int run_eval(const EvalArgs& a) {
   if (a.faults == "list") return list_faults();
+  if (a.list_metrics) return list_metrics();
   sim::EvalOptions o;
   if (a.families.empty()) {
     if (!a.worlds.empty()) throw InvalidArgument("--worlds: needs --family");
@@ -532,6 +552,9 @@ void register_eval(CLI::App& app, Action& action) {
   e->add_flag("!--no-bound", a->bound,
               "skip the opportunity bound (the 360° detectability casts); its keys are then null");
   e->add_flag("--quiet", a->quiet, "no progress lines");
+  e->add_flag("--list-metrics", a->list_metrics,
+              "print the metric table (key, label, unit, decimals, display scale, aggregation) "
+              "as JSON and exit");
   e->callback([&action, a]() { action = [a]() { return run_eval(*a); }; });
 
   auto r = std::make_shared<RunArgs>();

@@ -706,9 +706,10 @@ void bound_and_paired_markdown(std::ostringstream& md, const Results& results,
                     with_ci(s.coverage_efficiency.value, s.coverage_efficiency.ci, 2)});
   }
   md << markdown_table(
-            {"method", "success % [Wilson 95 %]", "encounters", "lead s [95 %]",
-             "possible lead s [95 %]", "camera efficiency [95 %]", label("missed_lead_s"),
-             "coverage % [95 %]", "possible coverage % [95 %]", "coverage efficiency [95 %]"},
+            {"method", label("success_ratio", " [Wilson 95 %]"), "encounters",
+             label("lead_time_s", " [95 %]"), label("lead_possible_s", " [95 %]"),
+             "camera efficiency [95 %]", label("missed_lead_s"), label("coverage_ratio", " [95 %]"),
+             label("coverage_possible_ratio", " [95 %]"), "coverage efficiency [95 %]"},
             rows)
      << '\n';
   const auto pit = results.paired.find(key);
@@ -729,9 +730,10 @@ void bound_and_paired_markdown(std::ostringstream& md, const Results& results,
   md << "Paired differences (same world and seed; 95 % intervals; p: McNemar for success, sign "
         "test "
         "otherwise):\n\n"
-     << markdown_table({"pair", "pairs", "success points", "lead s", "possible lead s (vantage)",
-                        "coverage points", "possible coverage points"},
-                       rows)
+     << markdown_table(
+            {"pair", "pairs", "success points", "lead s", label("lead_possible_s", " (vantage)"),
+             "coverage points", "possible coverage points"},
+            rows)
      << '\n';
 }
 
@@ -1070,7 +1072,8 @@ std::string table_text(const Results& results) {
     rows.push_back(cells);
   }
   std::vector<std::string> average_header = header;
-  average_header.push_back("paper success % / lead s / coverage %");
+  average_header.push_back("paper " + label("success_ratio") + " / " + label("lead_time_s") +
+                           " / " + label("coverage_ratio"));
   out << "average over " << joined(results.average_over, ", ") << '\n'
       << text_table(average_header, rows);
   return out.str();
