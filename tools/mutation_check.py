@@ -29,6 +29,7 @@ import argparse
 import dataclasses
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -303,12 +304,44 @@ def check_patterns(mutants) -> list[str]:
     return errors
 
 
+# A function definition's first line, at the top level or one indent deep (a
+# member defined in its class): return type or qualified name, the name, "(".
+DEFINITION = re.compile(r"^(?: {0,2})(?:[\w:<>,*&~\[\]]+\s+)*?(?:[\w:<>,*&~]+\s+)?"
+                        r"(?P<name>~?[A-Za-z_][\w]*(?:::~?[A-Za-z_]\w*)*)\s*\(")
+CONSTANT = re.compile(r"^(?:static\s+)?(?:inline\s+)?constexpr\s+[\w:<>]+\s+(?P<name>\w+)\s*=")
+NOT_FUNCTIONS = {"if", "for", "while", "switch", "return", "catch", "sizeof", "static_assert",
+                 "defined", "HWY_EXPORT", "HWY_DYNAMIC_DISPATCH", "TEST"}
+
+
+def enclosing_function(text: str, index: int) -> str:
+    """The name of the function definition that holds text[index] ("" if none
+    found): the nearest line above, at most one indent deep, that opens a
+    definition (a name and "(", then "{" on it or a following line before ";")."""
+    lines = text[:index].split("\n")
+    for k in range(len(lines) - 1, -1, -1):
+        m = DEFINITION.match(lines[k])
+        if (not m or "=" in lines[k][:m.start("name")] or m.group("name") in NOT_FUNCTIONS
+                or m.group("name").startswith("std::")):
+            continue
+        rest = "\n".join(lines[k:k + 8])
+        brace, semi = rest.find("{"), rest.find(";")
+        if brace >= 0 and (semi < 0 or brace < semi):
+            return m.group("name")
+    return ""
+
+
 def location(m: Mutant) -> str:
+    """file:function of the mutated code (stable across unrelated edits, unlike a
+    line number); a namespace-scope constant is named by itself."""
     path = ROOT / m.file
     try:
         text = path.read_text(encoding="utf-8")
         i = text.find(m.pattern)
-        return f"{m.file}:{line_of(text, i)}" if i >= 0 else m.file
+        if i < 0:
+            return m.file
+        constant = CONSTANT.match(text[text.rfind("\n", 0, i) + 1:])
+        name = constant.group("name") if constant else enclosing_function(text, i)
+        return f"{m.file}:{name}" if name else m.file
     except OSError:
         return m.file
 
