@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "bench/common/bench_util.hpp"
+#include "spot/angle.hpp"
 #include "spot/planner.hpp"
 #include "tools/common/box_world.hpp"
 
@@ -113,10 +114,9 @@ class Flight {
     }
     const double dt = t - servo_time_;
     servo_time_ = t;
-    const double err = std::remainder(yaw_target_ - input_.camera_yaw, 2.0 * M_PI);
+    const double err = spot::wrap_angle(yaw_target_ - input_.camera_yaw);
     const double step = params_.servo_rate * dt;
-    input_.camera_yaw =
-        std::remainder(input_.camera_yaw + std::clamp(err, -step, step), 2.0 * M_PI);
+    input_.camera_yaw = spot::wrap_angle(input_.camera_yaw + std::clamp(err, -step, step));
   }
 
   void animate(double t) {

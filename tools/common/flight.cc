@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "spot/angle.hpp"
+
 namespace spot::tools {
 
 FlightResult fly(BoxWorld world, const PlannerParams& params, const FlightConfig& cfg) {
@@ -30,9 +32,9 @@ FlightResult fly(BoxWorld world, const PlannerParams& params, const FlightConfig
       acceleration = trajectory->acceleration(tl);
     }
     // Servo toward the target at ω_max.
-    const double err = std::remainder(yaw_target - camera_yaw, 2.0 * M_PI);
+    const double err = wrap_angle(yaw_target - camera_yaw);
     const double step = params.servo_rate * frame_dt;
-    camera_yaw = std::remainder(camera_yaw + std::clamp(err, -step, step), 2.0 * M_PI);
+    camera_yaw = wrap_angle(camera_yaw + std::clamp(err, -step, step));
     if (cfg.animate) cfg.animate(t, position, world);
     const double clearance = world.clearance(position.x(), position.y(), cfg.uav_radius);
     result.samples.push_back({t, position, camera_yaw, clearance});
