@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/common/targets.hpp"
+#include "tests/common/test_geometry.hpp"
 
 #include <cmath>
 #include <limits>
@@ -21,16 +22,6 @@ namespace spot {
 namespace {
 
 constexpr double kSqrt2 = 1.41421356237309505;
-
-Grid make_grid(int nx, int ny, double res = 0.1, double ox = 0.0, double oy = 0.0) {
-  GridGeometry g;
-  g.nx = nx;
-  g.ny = ny;
-  g.resolution = res;
-  g.origin_x = ox;
-  g.origin_y = oy;
-  return Grid(g, 0.0f);
-}
 
 PathPoint centre(const Grid& grid, int i, int j) {
   return {grid.geometry().cell_centre_x(i), grid.geometry().cell_centre_y(j)};
@@ -108,7 +99,7 @@ void expect_valid_raw_path(const Grid& grid, const std::vector<PathPoint>& path,
 using test::expect_throws_naming;
 
 TEST(GuidePath, StraightLineInFreeSpaceHasEuclideanLength) {
-  const Grid grid = make_grid(120, 90, 0.1, -3.0, 2.0);
+  const Grid grid(test::geometry().with_cells(120, 90).with_origin(-3.0, 2.0), 0.0f);
   GuidePlanner planner;
   std::vector<PathPoint> path;
   std::mt19937 rng(3);
@@ -130,7 +121,7 @@ TEST(GuidePath, StraightLineInFreeSpaceHasEuclideanLength) {
 }
 
 TEST(GuidePath, StartEqualsGoalGivesOnePoint) {
-  const Grid grid = make_grid(10, 10);
+  const Grid grid(test::geometry().with_cells(10, 10), 0.0f);
   GuidePlanner planner;
   std::vector<PathPoint> path;
   EXPECT_EQ(planner.plan(grid.cview(), {0.33, 0.41}, {0.36, 0.44}, path), GuidePathStatus::ok);
@@ -141,7 +132,7 @@ TEST(GuidePath, StartEqualsGoalGivesOnePoint) {
 }
 
 TEST(GuidePath, GoesAroundAWall) {
-  Grid grid = make_grid(60, 40);
+  Grid grid(test::geometry().with_cells(60, 40), 0.0f);
   for (int j = 0; j < 32; ++j) grid(30, j) = 1.0f;  // wall with a gap at the top
   GuidePathParams raw_params;
   raw_params.shortcut = false;
@@ -171,7 +162,7 @@ TEST(GuidePath, OctileOptimalOnRandomMapsMatchesDijkstra) {
   int reachable = 0, unreachable = 0;
   for (int trial = 0; trial < 120; ++trial) {
     const int nx = 5 + static_cast<int>(rng() % 36), ny = 1 + static_cast<int>(rng() % 30);
-    Grid grid = make_grid(nx, ny, 0.2);
+    Grid grid(test::geometry().with_cells(nx, ny).with_resolution(0.2), 0.0f);
     std::bernoulli_distribution wall(0.1 + 0.3 * (trial % 4) / 3.0);
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i)
@@ -217,7 +208,7 @@ TEST(GuidePath, OctileOptimalOnRandomMapsMatchesDijkstra) {
 }
 
 TEST(GuidePath, NoPathWhenGoalIsWalledOff) {
-  Grid grid = make_grid(50, 30);
+  Grid grid(test::geometry().with_cells(50, 30), 0.0f);
   for (int j = 0; j < 30; ++j) grid(25, j) = 1.0f;
   GuidePlanner planner;
   std::vector<PathPoint> path = {{1.0, 1.0}};
@@ -231,7 +222,7 @@ TEST(GuidePath, NoPathWhenGoalIsWalledOff) {
 
 TEST(GuidePath, DiagonalGapIsNotPassable) {
   // Two blocked cells touching at a corner: no corner cutting between them.
-  Grid grid = make_grid(2, 2);
+  Grid grid(test::geometry().with_cells(2, 2), 0.0f);
   grid(1, 0) = 1.0f;
   grid(0, 1) = 1.0f;
   GuidePlanner planner;
@@ -243,7 +234,7 @@ TEST(GuidePath, DiagonalGapIsNotPassable) {
 }
 
 TEST(GuidePath, NanAndThresholdCellsAreBlocked) {
-  Grid grid = make_grid(20, 3);
+  Grid grid(test::geometry().with_cells(20, 3), 0.0f);
   for (int j = 0; j < 3; ++j)
     grid(10, j) = (j == 1) ? std::numeric_limits<float>::quiet_NaN() : 0.5f;
   GuidePlanner planner;
@@ -256,7 +247,7 @@ TEST(GuidePath, NanAndThresholdCellsAreBlocked) {
 }
 
 TEST(GuidePath, BlockedStartSnapsToNearestFreeCell) {
-  Grid grid = make_grid(60, 60);
+  Grid grid(test::geometry().with_cells(60, 60), 0.0f);
   for (int j = 20; j < 40; ++j)
     for (int i = 20; i < 30; ++i) grid(i, j) = 1.0f;
   GuidePlanner planner;
@@ -279,7 +270,7 @@ TEST(GuidePath, BlockedStartSnapsToNearestFreeCell) {
 }
 
 TEST(GuidePath, BlockedGoalSnapsToNearestFreeCell) {
-  Grid grid = make_grid(60, 60);
+  Grid grid(test::geometry().with_cells(60, 60), 0.0f);
   for (int j = 20; j < 40; ++j)
     for (int i = 20; i < 30; ++i) grid(i, j) = 1.0f;
   GuidePlanner planner;
@@ -294,7 +285,7 @@ TEST(GuidePath, BlockedGoalSnapsToNearestFreeCell) {
 }
 
 TEST(GuidePath, GoalOutsideWindowIsClampedToTheBoundary) {
-  const Grid grid = make_grid(100, 80, 0.1, -5.0, -4.0);
+  const Grid grid(test::geometry().with_cells(100, 80).with_origin(-5.0, -4.0), 0.0f);
   GuidePlanner planner;
   std::vector<PathPoint> path;
   // Straight along +x: the goal cell is the last column, same row.
@@ -319,7 +310,7 @@ TEST(GuidePath, GoalOutsideWindowIsClampedToTheBoundary) {
 }
 
 TEST(GuidePath, GoalOutsideWindowBehindAWallSnaps) {
-  Grid grid = make_grid(60, 60);
+  Grid grid(test::geometry().with_cells(60, 60), 0.0f);
   for (int j = 25; j < 35; ++j)
     for (int i = 57; i < 60; ++i) grid(i, j) = 1.0f;
   GuidePlanner planner;
@@ -333,7 +324,7 @@ TEST(GuidePath, GoalOutsideWindowBehindAWallSnaps) {
 }
 
 TEST(GuidePath, StartOutsideWindow) {
-  const Grid grid = make_grid(20, 20);
+  const Grid grid(test::geometry().with_cells(20, 20), 0.0f);
   GuidePlanner planner;
   std::vector<PathPoint> path;
   EXPECT_EQ(planner.plan(grid.cview(), {-0.01, 1.0}, {1.0, 1.0}, path),
@@ -344,7 +335,7 @@ TEST(GuidePath, StartOutsideWindow) {
 }
 
 TEST(GuidePath, ExpansionLimitLeavesPartialPath) {
-  Grid grid = make_grid(200, 200);
+  Grid grid(test::geometry().with_cells(200, 200), 0.0f);
   for (int j = 0; j < 190; ++j) grid(100, j) = 1.0f;
   GuidePathParams params;
   params.max_expansions = 500;
@@ -362,7 +353,7 @@ TEST(GuidePath, ExpansionLimitLeavesPartialPath) {
 }
 
 TEST(GuidePath, FourConnectedPathIsManhattan) {
-  const Grid grid = make_grid(30, 30);
+  const Grid grid(test::geometry().with_cells(30, 30), 0.0f);
   GuidePathParams params;
   params.allow_diagonal = false;
   params.shortcut = false;
@@ -375,7 +366,7 @@ TEST(GuidePath, FourConnectedPathIsManhattan) {
 }
 
 TEST(GuidePath, DeterministicAcrossPlannersAndRepeats) {
-  Grid grid = make_grid(150, 150);
+  Grid grid(test::geometry().with_cells(150, 150), 0.0f);
   std::mt19937 rng(5);
   for (int k = 0; k < 3000; ++k)
     grid(static_cast<int>(rng() % 150), static_cast<int>(rng() % 150)) = 1.0f;
@@ -400,7 +391,7 @@ TEST(GuidePath, DeterministicAcrossPlannersAndRepeats) {
 }
 
 TEST(GuidePath, SecondPlanOfSameSizeDoesNotAllocate) {
-  Grid grid = make_grid(200, 200);
+  Grid grid(test::geometry().with_cells(200, 200), 0.0f);
   for (int j = 0; j < 150; ++j) grid(100, j) = 1.0f;
   GuidePlanner planner;
   planner.reserve(200, 200);
@@ -423,7 +414,7 @@ TEST(GuidePath, SecondPlanOfSameSizeDoesNotAllocate) {
 }
 
 TEST(GuidePath, PlanReusingKeepsValidPathAndReplansWhenBlocked) {
-  Grid grid = make_grid(100, 60);
+  Grid grid(test::geometry().with_cells(100, 60), 0.0f);
   for (int j = 0; j < 45; ++j) grid(50, j) = 1.0f;
   GuidePlanner planner;
   std::vector<PathPoint> path;
@@ -466,7 +457,7 @@ TEST(GuidePath, PlanReusingKeepsValidPathAndReplansWhenBlocked) {
 // path start by turning back, and every replan prepended one more step of
 // that backward trail until the UAV stalled.
 TEST(GuidePath, PlanReusingNeverStartsByTurningBack) {
-  Grid grid = make_grid(100, 60);
+  Grid grid(test::geometry().with_cells(100, 60), 0.0f);
   GuidePlanner planner;
   const PathPoint goal = centre(grid, 90, 40);
   std::vector<PathPoint> path = {centre(grid, 20, 10), centre(grid, 19, 11), centre(grid, 45, 14),
@@ -513,7 +504,7 @@ TEST(GuidePath, LocalGoalAtArcLength) {
 }
 
 TEST(GuidePath, PathStillValidChecks) {
-  Grid grid = make_grid(40, 40);
+  Grid grid(test::geometry().with_cells(40, 40), 0.0f);
   grid(20, 20) = 1.0f;
   const auto v = grid.cview();
   EXPECT_FALSE(path_still_valid(std::vector<PathPoint>{}, v));
@@ -567,7 +558,7 @@ TEST(GuidePath, BadInputsThrowNamingTheField) {
   std::vector<PathPoint> path;
   const Grid empty;
   expect_throws_naming([&] { planner.plan(empty.cview(), {0, 0}, {1, 1}, path); }, "inflated");
-  const Grid grid = make_grid(10, 10);
+  const Grid grid(test::geometry().with_cells(10, 10), 0.0f);
   expect_throws_naming(
       [&] {
         planner.plan(grid.cview(), {std::nan(""), 0}, {1, 1}, path);

@@ -22,6 +22,7 @@
 #include "spot/error.hpp"
 #include "tests/common/allocation_counter.hpp"
 #include "tests/common/targets.hpp"
+#include "tests/common/test_geometry.hpp"
 
 namespace spot {
 namespace {
@@ -31,16 +32,6 @@ constexpr float kOccupied = 1.0f;
 constexpr float kThreshold = 0.5f;
 
 double angle_diff(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * kPi)); }
-
-Grid make_grid(int nx, int ny, double origin_x = 0.0, double origin_y = 0.0, double res = 0.1) {
-  GridGeometry g;
-  g.nx = nx;
-  g.ny = ny;
-  g.origin_x = origin_x;
-  g.origin_y = origin_y;
-  g.resolution = res;
-  return Grid(g, 0.0f);
-}
 
 // Occupies the cells whose centres lie in [x0, x1] × [y0, y1].
 void add_wall(Grid& occupancy, double x0, double y0, double x1, double y1) {
@@ -77,7 +68,8 @@ Scene random_scene(unsigned seed, int n, int walls) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double half = 0.05 * n;
-  Scene s{make_grid(n, n, -half, -half), make_grid(n, n, -half, -half), {}, {}};
+  const test::Geometry g = test::geometry().with_cells(n, n).with_origin(-half, -half);
+  Scene s{Grid(g, 0.0f), Grid(g, 0.0f), {}, {}};
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) s.urgency(i, j) = static_cast<float>(u(rng));
   for (int w = 0; w < walls; ++w) {
@@ -241,7 +233,7 @@ TEST(SectorYaw, BadInputsThrowNamingTheField) {
 // With nothing occluding, a single hot cell at azimuth φ puts θ* within half
 // a bin of φ, for φ all around the circle including the wrap at ±π.
 TEST(SectorYaw, HotCellAttractsTheCamera) {
-  Grid occupancy = make_grid(160, 160, -8.0, -8.0);
+  Grid occupancy(test::geometry().with_cells(160, 160).with_origin(-8.0, -8.0), 0.0f);
   OcclusionScene scene;
   scene.update(occupancy.cview(), kThreshold);
   CameraPose2D camera;
@@ -252,7 +244,7 @@ TEST(SectorYaw, HotCellAttractsTheCamera) {
   std::vector<double> angles;
   for (double a = -180.0; a < 180.0; a += 7.3) angles.push_back(a);
   for (double a : {-180.0, -179.9, 179.95, 180.0, 0.0, 0.2, -0.2, 90.0, -90.0}) angles.push_back(a);
-  Grid urgency = make_grid(160, 160, -8.0, -8.0);
+  Grid urgency(test::geometry().with_cells(160, 160).with_origin(-8.0, -8.0), 0.0f);
   SectorYawResult fast, ref;
   for (double deg : angles) {
     const double a = deg * kPi / 180.0;
@@ -278,8 +270,8 @@ TEST(SectorYaw, HotCellAttractsTheCamera) {
 // A wall between the camera and the strongest region hides it: θ* turns to
 // a weaker, unoccluded region. All three definitions agree on that.
 TEST(SectorYaw, WallHidesHotRegion) {
-  Grid occupancy = make_grid(160, 160, -8.0, -8.0);
-  Grid urgency = make_grid(160, 160, -8.0, -8.0);
+  Grid occupancy(test::geometry().with_cells(160, 160).with_origin(-8.0, -8.0), 0.0f);
+  Grid urgency(test::geometry().with_cells(160, 160).with_origin(-8.0, -8.0), 0.0f);
   add_blob(urgency, 3.5, 0.0, 0.6, 5.0f);                                  // strong, at 0°
   add_blob(urgency, 3.5 * std::cos(2.1), 3.5 * std::sin(2.1), 0.6, 1.0f);  // weak, at 120°
   CameraPose2D camera;
@@ -306,8 +298,8 @@ TEST(SectorYaw, WallHidesHotRegion) {
 
 // U_r^o counts only when the obstacle is in range and unoccluded.
 TEST(SectorYaw, ObstaclesCountOnlyWhenVisible) {
-  Grid occupancy = make_grid(100, 100, -5.0, -5.0);
-  const Grid urgency = make_grid(100, 100, -5.0, -5.0);
+  Grid occupancy(test::geometry().with_cells(100, 100).with_origin(-5.0, -5.0), 0.0f);
+  const Grid urgency(test::geometry().with_cells(100, 100).with_origin(-5.0, -5.0), 0.0f);
   CameraPose2D camera;
   camera.x = 0.02;
   camera.y = 0.03;
@@ -373,7 +365,7 @@ TEST(SectorYaw, WindowSumsEqualDirectSums) {
 }
 
 TEST(SectorYaw, AllZeroTiesToWindowZero) {
-  const Grid urgency = make_grid(50, 50, -2.5, -2.5);
+  const Grid urgency(test::geometry().with_cells(50, 50).with_origin(-2.5, -2.5), 0.0f);
   OcclusionScene scene;
   SectorYawResult r;
   sector_yaw(scene, urgency.cview(), {}, CameraPose2D{}, default_params(), r);
@@ -394,8 +386,8 @@ TEST(SectorYaw, FastEqualsReferenceWithoutOccluders) {
     for (int n : {0, 1, 15, 16, 17, 63, 131}) {
       for (int trial = 0; trial < 3; ++trial) {
         const double half = 0.05 * n;
-        Grid urgency = make_grid(n, n + 2, -half, -half);
-        const Grid occupancy = make_grid(n, n + 2, -half, -half);
+        Grid urgency(test::geometry().with_cells(n, n + 2).with_origin(-half, -half), 0.0f);
+        const Grid occupancy(test::geometry().with_cells(n, n + 2).with_origin(-half, -half), 0.0f);
         for (int j = 0; j < urgency.ny(); ++j)
           for (int i = 0; i < n; ++i) urgency(i, j) = static_cast<float>(u(rng));
         CameraPose2D camera;
@@ -423,8 +415,8 @@ TEST(SectorYaw, FastEqualsReferenceWithoutOccluders) {
 // directions, and the camera's own cell with r_min = 0) get the same bin in
 // the SIMD pass as in the reference, for fine and coarse bins.
 TEST(SectorYaw, CellsOnBinEdgesBinLikeTheReference) {
-  Grid urgency = make_grid(121, 121, -6.05, -6.05);
-  const Grid occupancy = make_grid(121, 121, -6.05, -6.05);
+  Grid urgency(test::geometry().with_cells(121, 121).with_origin(-6.05, -6.05), 0.0f);
+  const Grid occupancy(test::geometry().with_cells(121, 121).with_origin(-6.05, -6.05), 0.0f);
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(0.1f, 1.0f);
   for (int j = 0; j < 121; ++j)
@@ -531,7 +523,8 @@ TEST(OcclusionScene, BoxesCoverExactlyTheOccupiedCells) {
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   for (int nx : {1, 15, 16, 17, 63, 64, 65, 130}) {
     for (int ny : {1, 7, 40}) {
-      Grid occ = make_grid(nx, ny, 1.5, -2.0, 0.2);
+      Grid occ(test::geometry().with_cells(nx, ny).with_resolution(0.2).with_origin(1.5, -2.0),
+               0.0f);
       for (int j = 0; j < ny; ++j) {
         for (int i = 0; i < nx; ++i) {
           const float v = u(rng);
@@ -577,8 +570,8 @@ TEST(OcclusionScene, BoxesCoverExactlyTheOccupiedCells) {
 }
 
 TEST(OcclusionScene, RebuildsOnlyWhenTheMapChanges) {
-  Grid occupancy = make_grid(120, 120, -6.0, -6.0);
-  Grid urgency = make_grid(120, 120, -6.0, -6.0);
+  Grid occupancy(test::geometry().with_cells(120, 120).with_origin(-6.0, -6.0), 0.0f);
+  Grid urgency(test::geometry().with_cells(120, 120).with_origin(-6.0, -6.0), 0.0f);
   add_blob(urgency, 3.0, 0.0, 0.5, 1.0f);
   CameraPose2D camera;
   camera.x = 0.01;
@@ -623,7 +616,7 @@ TEST(OcclusionScene, RebuildsOnlyWhenTheMapChanges) {
 // The scene is relative to the grid origin: moving a map with a wall moves
 // the wall with it.
 TEST(OcclusionScene, SceneFollowsTheOrigin) {
-  Grid occupancy = make_grid(80, 80, 100.0, 200.0);
+  Grid occupancy(test::geometry().with_cells(80, 80).with_origin(100.0, 200.0), 0.0f);
   add_wall(occupancy, 103.0, 200.0, 103.3, 208.0);
   OcclusionScene scene;
   scene.update(occupancy.cview(), kThreshold);
@@ -640,8 +633,8 @@ TEST(OcclusionScene, SceneFollowsTheOrigin) {
 // ------------------------------------------------------------- degenerate
 
 TEST(SectorYaw, EmptyGrids) {
-  const Grid empty = make_grid(0, 0);
-  const Grid no_rows = make_grid(30, 0);
+  const Grid empty(test::geometry().with_cells(0, 0), 0.0f);
+  const Grid no_rows(test::geometry().with_cells(30, 0), 0.0f);
   const std::vector<ObstacleUrgency> obstacles = {{1.0, 0.0, 2.0}};
   const SectorYawParams p = default_params();
   OcclusionScene scene;
@@ -660,8 +653,8 @@ TEST(SectorYaw, EmptyGrids) {
 }
 
 TEST(SectorYaw, CameraOutsideTheGrid) {
-  Grid occupancy = make_grid(80, 80, 0.0, 0.0);
-  Grid urgency = make_grid(80, 80, 0.0, 0.0);
+  Grid occupancy(test::geometry().with_cells(80, 80), 0.0f);
+  Grid urgency(test::geometry().with_cells(80, 80), 0.0f);
   add_blob(urgency, 2.0, 4.0, 0.4, 1.0f);  // at 0°, 4 m from the camera
   CameraPose2D camera;
   camera.x = -2.0;
@@ -694,8 +687,8 @@ TEST(SectorYaw, CameraOutsideTheGrid) {
 }
 
 TEST(SectorYaw, CameraInsideAWallSeesNothing) {
-  Grid occupancy = make_grid(60, 60, -3.0, -3.0);
-  Grid urgency = make_grid(60, 60, -3.0, -3.0, 0.1);
+  Grid occupancy(test::geometry().with_cells(60, 60).with_origin(-3.0, -3.0), 0.0f);
+  Grid urgency(test::geometry().with_cells(60, 60).with_origin(-3.0, -3.0), 0.0f);
   urgency.fill(1.0f);
   add_wall(occupancy, -0.5, -0.5, 0.5, 0.5);
   CameraPose2D camera;
