@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "bench/common/bench_util.hpp"
+#include "spot/angle.hpp"
 #include "spot/planner.hpp"
 #include "tools/common/box_world.hpp"
 
@@ -72,7 +73,7 @@ class Flight {
       : params_(params),
         planner_(params, start_),
         world_(slalom_world()),
-        intrinsics_(spot::tools::intrinsics_for_hfov(params.fov.hfov_deg, kWidth, kHeight)) {
+        intrinsics_(spot::tools::intrinsics_for_hfov(params.sensor.hfov_deg, kWidth, kHeight)) {
     for (auto& d : detections_) d.reserve(world_.dynamics.size());
     input_.goal = {1000.0, 0.0, start_.z()};
     input_.position = start_;
@@ -118,10 +119,9 @@ class Flight {
     }
     const double dt = t - servo_time_;
     servo_time_ = t;
-    const double err = std::remainder(yaw_target_ - input_.camera_yaw, 2.0 * M_PI);
+    const double err = spot::wrap_angle(yaw_target_ - input_.camera_yaw);
     const double step = params_.servo_rate * dt;
-    input_.camera_yaw =
-        std::remainder(input_.camera_yaw + std::clamp(err, -step, step), 2.0 * M_PI);
+    input_.camera_yaw = spot::wrap_angle(input_.camera_yaw + std::clamp(err, -step, step));
   }
 
   void animate(double t) {

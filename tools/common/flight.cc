@@ -4,13 +4,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "spot/angle.hpp"
+
 namespace spot::tools {
 
 FlightResult fly(BoxWorld world, const PlannerParams& params, const FlightConfig& cfg) {
   FlightResult result;
   Planner planner(params, cfg.start);
   const DepthIntrinsics intrinsics =
-      intrinsics_for_hfov(params.fov.hfov_deg, cfg.image_width, cfg.image_height);
+      intrinsics_for_hfov(params.sensor.hfov_deg, cfg.image_width, cfg.image_height);
   DepthFrameBuffers buffers;
   std::vector<Detection> detections;
   Eigen::Vector3d position = cfg.start, velocity = Eigen::Vector3d::Zero(),
@@ -30,9 +32,9 @@ FlightResult fly(BoxWorld world, const PlannerParams& params, const FlightConfig
       acceleration = trajectory->acceleration(tl);
     }
     // Servo toward the target at ω_max.
-    const double err = std::remainder(yaw_target - camera_yaw, 2.0 * M_PI);
+    const double err = wrap_angle(yaw_target - camera_yaw);
     const double step = params.servo_rate * frame_dt;
-    camera_yaw = std::remainder(camera_yaw + std::clamp(err, -step, step), 2.0 * M_PI);
+    camera_yaw = wrap_angle(camera_yaw + std::clamp(err, -step, step));
     if (cfg.animate) cfg.animate(t, position, world);
     const double clearance = world.clearance(position.x(), position.y(), cfg.uav_radius);
     result.samples.push_back({t, position, camera_yaw, clearance});
@@ -48,7 +50,7 @@ FlightResult fly(BoxWorld world, const PlannerParams& params, const FlightConfig
     // Render and detect.
     frame.time = t;
     frame.camera = {position.x(), position.y(), position.z() + params.camera_height, camera_yaw};
-    world.render(frame.camera, intrinsics, params.fov.range_max, buffers);
+    world.render(frame.camera, intrinsics, params.sensor.range_max, buffers);
     detections.clear();
     for (std::size_t o = 0; o < world.dynamics.size(); ++o) {
       if (buffers.dynamic_hits[o] >= 3) {
