@@ -1,9 +1,11 @@
 #include "kernels/common/load_governor.hpp"
 
-#include <dirent.h>
+#ifdef __linux__
 #include <fcntl.h>
 #include <sched.h>
+#include <sys/syscall.h>
 #include <unistd.h>
+#endif
 
 #include <algorithm>
 #include <cstdio>
@@ -11,6 +13,7 @@
 #include <cstring>
 
 namespace spot::detail {
+#ifdef __linux__
 namespace {
 
 // Reads a small /proc file into buf (NUL-terminated); false on failure.
@@ -24,24 +27,42 @@ bool read_small(const char* path, char* buf, std::size_t size) {
   return true;
 }
 
+// The entries of the open directory `fd`, read with getdents64 into a
+// buffer on the stack (opendir would allocate: a step allocates nothing).
+struct LinuxDirent64 {
+  ino64_t d_ino;
+  off64_t d_off;
+  unsigned short d_reclen;
+  unsigned char d_type;
+  char d_name[];
+};
+
 // This process's threads in state R (running or runnable), or -1.
 int own_runnable() {
-  DIR* dir = ::opendir("/proc/self/task");
-  if (dir == nullptr) return -1;
+  const int dir = ::open("/proc/self/task", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir < 0) return -1;
   int running = 0;
-  char path[64], buf[512];
-  while (const dirent* e = ::readdir(dir)) {
-    if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
-    std::snprintf(path, sizeof path, "/proc/self/task/%.20s/stat", e->d_name);
-    if (!read_small(path, buf, sizeof buf)) continue;  // the thread ended meanwhile
-    const char* close_paren = std::strrchr(buf, ')');  // the name may hold spaces or ')'
-    if (close_paren != nullptr && close_paren[1] == ' ' && close_paren[2] == 'R') ++running;
+  alignas(8) char entries[4096];
+  char path[64], stat[512];
+  for (;;) {
+    const long n = ::syscall(SYS_getdents64, dir, entries, sizeof entries);
+    if (n <= 0) break;
+    for (long off = 0; off < n;) {
+      const auto* e = reinterpret_cast<const LinuxDirent64*>(entries + off);
+      off += e->d_reclen;
+      if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
+      std::snprintf(path, sizeof path, "/proc/self/task/%.20s/stat", e->d_name);
+      if (!read_small(path, stat, sizeof stat)) continue;  // the thread ended meanwhile
+      const char* close_paren = std::strrchr(stat, ')');   // the name may hold spaces or ')'
+      if (close_paren != nullptr && close_paren[1] == ' ' && close_paren[2] == 'R') ++running;
+    }
   }
-  ::closedir(dir);
+  ::close(dir);
   return running;
 }
 
 }  // namespace
+#endif
 
 bool sample_load(LoadSample& out) {
 #ifdef __linux__
