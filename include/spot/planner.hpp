@@ -42,6 +42,32 @@ enum class CameraPolicy {
 };
 const char* to_string(CameraPolicy policy);
 
+// (Y9) How the sector score weighs a tracked obstacle's U_r (docs/model.md
+// Y8, Y9). CameraPolicy::sector_urgency only.
+enum class CameraKeep {
+  off,       // every track weighs recognized_weight (Y8): today's camera, the default
+  approach,  // a track closing in on the planned trajectory (Y9) weighs keep.weight instead
+};
+const char* to_string(CameraKeep keep);
+
+// (Y9) CameraKeep::approach: track o is *kept* when it closes in now and its
+// predicted path comes within `distance` of the planned trajectory inside
+// `horizon`:
+//   e(t) = p_o + v_o·t − τ(t),  kept ⇔ e(0)·ė(0) < 0  and  min_{t ∈ {0, dt, …} ≤ horizon} ‖e(t)‖ ≤
+//   distance,
+// t from now along the chosen trajectory τ (xy), p_o, v_o the track's
+// estimate now. A kept track enters B_k with w = weight, any other with
+// recognized_weight. validate() throws spot::InvalidArgument naming
+// PlannerParams.keep.<field>.
+struct CameraKeepParams {
+  CameraKeep mode = CameraKeep::off;
+  double weight = 0.1;    // w_k, weight of a kept track's U_r in B_k; in [0, 1e6]
+  double distance = 3.0;  // m, d_k, closest approach that makes a track matter; in (0, 1e3]
+  double horizon = 2.0;   // s, T_k, how far ahead along τ the approach is looked for; in [0, 60]
+  double dt = 0.1;        // s, sampling step of the closest approach; in [1e-3, 10]
+  void validate() const;
+};
+
 struct PlannerParams {
   double window_size = 40.0;    // m, side of the square local window
   double resolution = 0.1;      // m, cell side
@@ -76,6 +102,9 @@ struct PlannerParams {
   // became a tracker, staring at pedestrians it had passed (docs/results.md
   // has the sweep that chose 0.001, on seeds held out from the defaults).
   double recognized_weight = 0.001;
+  // (Y9) Which tracks outweigh unseen space in the sector score: off (the
+  // default) weighs all of them by recognized_weight.
+  CameraKeepParams keep;
   double yaw_min_urgency = 1e-3;
   double safety_fraction = 2.0 / 3.0;  // share of the duration checked densely (O5)
   double safety_margin = 0.1;          // m: required distance to the inflated map in the check

@@ -46,18 +46,39 @@ void CameraPolicyStage::update_scene(ConstGridView occupied) {
   scene_.update(occupied, kOccupiedLevel);
 }
 
-// U_r on the chosen trajectory, and the obstacles as weighted points (Y8).
-void CameraPolicyStage::recognized(const UniformBSpline& trajectory,
+bool keeps_track(const UniformBSpline& trajectory, double t0, const RecognizedObstacle& obstacle,
+                 const CameraKeepParams& keep) {
+  const Eigen::Vector2d p_o{obstacle.x, obstacle.y}, v_o{obstacle.vx, obstacle.vy};
+  const Eigen::Vector2d e0 = p_o - trajectory.position(t0).head<2>();
+  const Eigen::Vector2d de0 = v_o - trajectory.velocity(t0).head<2>();
+  if (!(e0.dot(de0) < 0.0)) return false;  // receding or keeping its distance
+  const int steps = static_cast<int>(std::floor(keep.horizon / keep.dt));
+  for (int j = 0; j <= steps; ++j) {
+    const double t = j * keep.dt;
+    const Eigen::Vector2d e = p_o + v_o * t - trajectory.position(t0 + t).head<2>();
+    if (e.norm() <= keep.distance) return true;
+  }
+  return false;
+}
+
+// U_r on the chosen trajectory, and the obstacles as weighted points (Y8,
+// and Y9 when keep.mode is approach).
+void CameraPolicyStage::recognized(const YawInputs& in,
                                    std::span<const RecognizedObstacle> obstacles) {
+  const UniformBSpline& trajectory = *in.trajectory;
   obstacle_urgency_.resize(obstacles.size());
   obstacle_points_.resize(obstacles.size());
   if (!obstacles.empty()) {
     recognized_urgency_.evaluate(trajectory, obstacles, params_.recognized_urgency,
                                  obstacle_urgency_);
   }
+  const bool keep = params_.keep.mode == CameraKeep::approach;
+  const double t0 = std::max(0.0, in.now - in.trajectory_start);
   for (std::size_t k = 0; k < obstacles.size(); ++k) {
-    obstacle_points_[k] = {obstacles[k].x, obstacles[k].y,
-                           params_.recognized_weight * obstacle_urgency_[k]};
+    const double w = keep && keeps_track(trajectory, t0, obstacles[k], params_.keep)
+                         ? params_.keep.weight
+                         : params_.recognized_weight;
+    obstacle_points_[k] = {obstacles[k].x, obstacles[k].y, w * obstacle_urgency_[k]};
   }
 }
 
@@ -82,7 +103,7 @@ double CameraPolicyStage::sector_target(const YawInputs& in, double ahead, Plann
 void CameraPolicyStage::run(const YawInputs& in, std::span<const RecognizedObstacle> obstacles,
                             PlannerOutput& out) {
   auto t0 = Clock::now();
-  recognized(*in.trajectory, obstacles);
+  recognized(in, obstacles);
   out.times.recognized = seconds_since(t0);
   t0 = Clock::now();
   const PlannerInput& pin = *in.input;

@@ -36,6 +36,13 @@ double ahead_yaw(const YawInputs& in, const PlannerParams& params);
 bool keep_previous_target(const SectorYawResult& sector, double previous_target, double hysteresis,
                           double* value);
 
+// (Y9) Whether CameraKeep::approach keeps `obstacle`: it closes in on the
+// trajectory now, e(0)·ė(0) < 0, and min ‖e(t)‖ over t = 0, dt, … ≤ horizon
+// is at most keep.distance, with e(t) = p_o + v_o·t − τ(t0 + t) (xy), t0 the
+// trajectory's time now (s, >= 0). Independent of keep.mode.
+bool keeps_track(const UniformBSpline& trajectory, double t0, const RecognizedObstacle& obstacle,
+                 const CameraKeepParams& keep);
+
 class CameraPolicyStage {
  public:
   explicit CameraPolicyStage(const PlannerParams& params);
@@ -51,7 +58,7 @@ class CameraPolicyStage {
   const SectorYawResult& sector() const { return sector_; }
 
  private:
-  void recognized(const UniformBSpline& trajectory, std::span<const RecognizedObstacle> obstacles);
+  void recognized(const YawInputs& in, std::span<const RecognizedObstacle> obstacles);
   double sector_target(const YawInputs& in, double ahead, PlannerOutput& out);
 
   PlannerParams params_;

@@ -51,6 +51,28 @@ const char* to_string(CameraPolicy policy) {
   return "unknown";
 }
 
+const char* to_string(CameraKeep keep) {
+  switch (keep) {
+    case CameraKeep::off:
+      return "off";
+    case CameraKeep::approach:
+      return "approach";
+  }
+  return "unknown";
+}
+
+void CameraKeepParams::validate() const {
+  const char* o = "PlannerParams.keep";
+  if (mode != CameraKeep::off && mode != CameraKeep::approach) {
+    throw InvalidArgument("PlannerParams.keep.mode: must be off or approach");
+  }
+  detail::require_range(o, "weight", weight, 0.0, 1e6);
+  detail::require_range(o, "distance", distance, 0.0, 1e3);
+  detail::require_positive(o, "distance", distance);
+  detail::require_range(o, "horizon", horizon, 0.0, 60.0);
+  detail::require_range(o, "dt", dt, 1e-3, 10.0);
+}
+
 const char* to_string(PlanStatus status) {
   switch (status) {
     case PlanStatus::replanned:
@@ -143,6 +165,7 @@ void validate_nested(const PlannerParams& p) {
   }
   p.guide.validate();
   p.tracker.validate();
+  p.keep.validate();
   validate_sensor_model(p);
 }
 

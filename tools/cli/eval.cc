@@ -154,7 +154,9 @@ struct EvalArgs {
   double d_f = 3.0;
   double range = 6.0;
   double recognized_weight = std::numeric_limits<double>::quiet_NaN();
-  std::string faults;  // --faults; empty: none
+  std::string camera_keep = "off";  // --camera-keep: off | approach (docs/model.md Y9)
+  CameraKeepParams keep;            // --keep-weight, --keep-distance, --keep-horizon
+  std::string faults;               // --faults; empty: none
   bool pictures = true;
   bool bound = true;
   bool quiet = false;
@@ -210,6 +212,12 @@ int run_eval(const EvalArgs& a) {
   o.sim.camera_range = a.range;
   o.sim.opportunity_bound = a.bound;
   o.sim.recognized_weight = a.recognized_weight;
+  o.sim.camera_keep = a.keep;
+  if (a.camera_keep == "approach") {
+    o.sim.camera_keep.mode = CameraKeep::approach;
+  } else if (a.camera_keep != "off") {
+    throw InvalidArgument("--camera-keep: must be off or approach (got " + a.camera_keep + ")");
+  }
   if (!a.faults.empty()) o.sim.faults = sim::parse_faults(a.faults, "--faults");
   if (!a.shard.empty()) parse_shard(a.shard, o.shard_index, o.shard_count);
   o.keep_logs = a.pictures;
@@ -522,6 +530,20 @@ void register_eval(CLI::App& app, Action& action) {
   e->add_option(
       "--recognized-weight", a->recognized_weight,
       "SPOT/SPOT*: weight of the tracks' U_r in the camera's sector score (docs/model.md Y8)");
+  e->add_option("--camera-keep", a->camera_keep,
+                "SPOT/SPOT*: off (today's camera) or approach: a track closing in to within "
+                "--keep-distance of the planned path inside --keep-horizon weighs --keep-weight "
+                "in the sector score instead of --recognized-weight (docs/model.md Y9)")
+      ->capture_default_str();
+  e->add_option("--keep-weight", a->keep.weight,
+                "--camera-keep approach: weight w_k of a kept track's U_r")
+      ->capture_default_str();
+  e->add_option("--keep-distance", a->keep.distance,
+                "--camera-keep approach: closest approach d_k that keeps a track, m")
+      ->capture_default_str();
+  e->add_option("--keep-horizon", a->keep.horizon,
+                "--camera-keep approach: look-ahead T_k along the planned path, s")
+      ->capture_default_str();
   e->add_option(
       "--faults", a->faults,
       "faults in the planner's inputs, alike for every method: nominal, NAME:LEVEL[,NAME:LEVEL...] "

@@ -128,6 +128,14 @@ nlohmann::json evaluation_config(const EvalOptions& o, const nlohmann::json& ext
   config["camera_range"] = o.sim.camera_range;
   if (!o.sim.opportunity_bound) config["opportunity_bound"] = false;
   if (!std::isnan(o.sim.recognized_weight)) config["recognized_weight"] = o.sim.recognized_weight;
+  if (o.sim.camera_keep.mode != CameraKeep::off) {  // absent when off: results.json as before
+    const CameraKeepParams& k = o.sim.camera_keep;
+    config["camera_keep"] = {{"mode", to_string(k.mode)},
+                             {"weight", k.weight},
+                             {"distance", k.distance},
+                             {"horizon", k.horizon},
+                             {"dt", k.dt}};
+  }
   if (o.sim.faults.enabled) config["faults"] = o.sim.faults.to_json();  // absent without --faults
   for (const auto& [key, value] : extra.items()) config[key] = value;
   return config;

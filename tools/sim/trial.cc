@@ -123,6 +123,12 @@ void SimConfig::validate() const {
       !(std::isfinite(recognized_weight) && recognized_weight >= 0.0))
     throw InvalidArgument(
         "--recognized-weight (SimConfig.recognized_weight): must be finite and >= 0");
+  try {
+    camera_keep.validate();
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(std::string("--camera-keep/--keep-* (SimConfig.camera_keep): ") +
+                          e.what());
+  }
   if (substeps < 1 || substeps > 100)
     throw InvalidArgument("SimConfig.substeps: must be in [1, 100]");
   if (min_hits < 1) throw InvalidArgument("SimConfig.min_hits: must be >= 1");
@@ -142,6 +148,7 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   p.optimizer.time_budget_s = config.optimizer_time_budget_s;
   p.replan_budget = 1e3 * config.optimizer_time_budget_s;  // lifted as well: never binding
   if (!std::isnan(config.recognized_weight)) p.recognized_weight = config.recognized_weight;
+  p.keep = config.camera_keep;
   // One sensing range for every consumer (the defaults are all 6 m).
   p.fov.range_max = config.camera_range;
   p.sector.fov.range_max = config.camera_range;

@@ -62,6 +62,10 @@ struct SimConfig {
   // SPOT and SPOT*: PlannerParams::recognized_weight (docs/model.md Y8);
   // NaN keeps the planner's default.
   double recognized_weight = std::numeric_limits<double>::quiet_NaN();
+  // SPOT and SPOT*: PlannerParams::keep (docs/model.md Y9; spot eval
+  // --camera-keep, --keep-weight, --keep-distance, --keep-horizon); the
+  // default is the planner's (off).
+  CameraKeepParams camera_keep;
   // What the planner's inputs suffer (spot eval --faults; none by default).
   FaultConfig faults;
   void validate() const;  // InvalidArgument naming the field
