@@ -47,14 +47,15 @@ const char* to_string(CameraPolicy policy);
 enum class CameraKeep {
   off,       // every track weighs recognized_weight (Y8): today's camera, the default
   approach,  // a track closing in on the planned trajectory (Y9) weighs keep.weight instead
+  near,      // a track within keep.distance of it now or inside keep.horizon, closing or not (Y9)
 };
 const char* to_string(CameraKeep keep);
 
-// (Y9) CameraKeep::approach: track o is *kept* when it closes in now and its
-// predicted path comes within `distance` of the planned trajectory inside
-// `horizon`:
-//   e(t) = p_o + v_o·t − τ(t),  kept ⇔ e(0)·ė(0) < 0  and  min_{t ∈ {0, dt, …} ≤ horizon} ‖e(t)‖ ≤
-//   distance,
+// (Y9) Track o is *kept* when its predicted path comes within `distance`
+// of the planned trajectory inside `horizon` and, for CameraKeep::approach,
+// it closes in now:
+//   e(t) = p_o + v_o·t − τ(t),  d_o = min_{t = 0, dt, … ≤ horizon} ‖e(t)‖,
+//   approach: kept ⇔ e(0)·ė(0) < 0 and d_o ≤ distance;  near: kept ⇔ d_o ≤ distance,
 // t from now along the chosen trajectory τ (xy), p_o, v_o the track's
 // estimate now. A kept track enters B_k with w = weight, any other with
 // recognized_weight. validate() throws spot::InvalidArgument naming

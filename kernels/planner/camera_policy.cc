@@ -48,10 +48,13 @@ void CameraPolicyStage::update_scene(ConstGridView occupied) {
 
 bool keeps_track(const UniformBSpline& trajectory, double t0, const RecognizedObstacle& obstacle,
                  const CameraKeepParams& keep) {
+  if (keep.mode == CameraKeep::off) return false;
   const Eigen::Vector2d p_o{obstacle.x, obstacle.y}, v_o{obstacle.vx, obstacle.vy};
-  const Eigen::Vector2d e0 = p_o - trajectory.position(t0).head<2>();
-  const Eigen::Vector2d de0 = v_o - trajectory.velocity(t0).head<2>();
-  if (!(e0.dot(de0) < 0.0)) return false;  // receding or keeping its distance
+  if (keep.mode == CameraKeep::approach) {
+    const Eigen::Vector2d e0 = p_o - trajectory.position(t0).head<2>();
+    const Eigen::Vector2d de0 = v_o - trajectory.velocity(t0).head<2>();
+    if (!(e0.dot(de0) < 0.0)) return false;  // receding or keeping its distance
+  }
   const int steps = static_cast<int>(std::floor(keep.horizon / keep.dt));
   for (int j = 0; j <= steps; ++j) {
     const double t = j * keep.dt;
@@ -62,7 +65,7 @@ bool keeps_track(const UniformBSpline& trajectory, double t0, const RecognizedOb
 }
 
 // U_r on the chosen trajectory, and the obstacles as weighted points (Y8,
-// and Y9 when keep.mode is approach).
+// and Y9 unless keep.mode is off).
 void CameraPolicyStage::recognized(const YawInputs& in,
                                    std::span<const RecognizedObstacle> obstacles) {
   const UniformBSpline& trajectory = *in.trajectory;
@@ -72,7 +75,7 @@ void CameraPolicyStage::recognized(const YawInputs& in,
     recognized_urgency_.evaluate(trajectory, obstacles, params_.recognized_urgency,
                                  obstacle_urgency_);
   }
-  const bool keep = params_.keep.mode == CameraKeep::approach;
+  const bool keep = params_.keep.mode != CameraKeep::off;
   const double t0 = std::max(0.0, in.now - in.trajectory_start);
   for (std::size_t k = 0; k < obstacles.size(); ++k) {
     const double w = keep && keeps_track(trajectory, t0, obstacles[k], params_.keep)

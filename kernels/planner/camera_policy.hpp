@@ -36,10 +36,11 @@ double ahead_yaw(const YawInputs& in, const PlannerParams& params);
 bool keep_previous_target(const SectorYawResult& sector, double previous_target, double hysteresis,
                           double* value);
 
-// (Y9) Whether CameraKeep::approach keeps `obstacle`: it closes in on the
-// trajectory now, e(0)·ė(0) < 0, and min ‖e(t)‖ over t = 0, dt, … ≤ horizon
-// is at most keep.distance, with e(t) = p_o + v_o·t − τ(t0 + t) (xy), t0 the
-// trajectory's time now (s, >= 0). Independent of keep.mode.
+// (Y9) Whether keep.mode keeps `obstacle`: min ‖e(t)‖ over t = 0, dt, … ≤
+// horizon is at most keep.distance, with e(t) = p_o + v_o·t − τ(t0 + t)
+// (xy), t0 the trajectory's time now (s, >= 0), and, for
+// CameraKeep::approach, the track closes in now, e(0)·ė(0) < 0. Never for
+// CameraKeep::off.
 bool keeps_track(const UniformBSpline& trajectory, double t0, const RecognizedObstacle& obstacle,
                  const CameraKeepParams& keep);
 

@@ -57,14 +57,16 @@ const char* to_string(CameraKeep keep) {
       return "off";
     case CameraKeep::approach:
       return "approach";
+    case CameraKeep::near:
+      return "near";
   }
   return "unknown";
 }
 
 void CameraKeepParams::validate() const {
   const char* o = "PlannerParams.keep";
-  if (mode != CameraKeep::off && mode != CameraKeep::approach) {
-    throw InvalidArgument("PlannerParams.keep.mode: must be off or approach");
+  if (mode != CameraKeep::off && mode != CameraKeep::approach && mode != CameraKeep::near) {
+    throw InvalidArgument("PlannerParams.keep.mode: must be off, approach or near");
   }
   detail::require_range(o, "weight", weight, 0.0, 1e6);
   detail::require_range(o, "distance", distance, 0.0, 1e3);

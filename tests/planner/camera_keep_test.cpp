@@ -74,6 +74,22 @@ TEST(CameraKeep, RecedingOrDistantTrackIsNotKept) {
   EXPECT_TRUE(keeps_track(path, 0.0, pedestrian(8.0, 0.0, 0.0, 0.0), longer));
 }
 
+TEST(CameraKeep, NearKeepsATrackInsideTheDistanceClosingOrNot) {
+  const UniformBSpline path = straight_path();
+  CameraKeepParams near = approach_keep();
+  near.mode = CameraKeep::near;
+  const RecognizedObstacle receding = pedestrian(-1.0, 0.5, -1.0, 0.0);
+  EXPECT_TRUE(keeps_track(path, 0.0, receding, near));
+  // Receding at 3 m/s, but 1.5 m away now.
+  EXPECT_TRUE(keeps_track(path, 0.0, pedestrian(-1.5, 0.0, -2.0, 0.0), near));
+  EXPECT_FALSE(keeps_track(path, 0.0, pedestrian(-3.5, 0.0, -1.0, 0.0), near));
+  EXPECT_FALSE(keeps_track(path, 0.0, pedestrian(4.5, 3.5, 0.0, 0.0), near));
+  CameraKeepParams off = near;
+  off.mode = CameraKeep::off;
+  EXPECT_FALSE(keeps_track(path, 0.0, receding, off));
+  EXPECT_FALSE(keeps_track(path, 0.0, pedestrian(4.0, 0.5, 0.0, 0.0), off));
+}
+
 TEST(CameraKeep, TimeAlongTheTrajectoryIsNow) {
   // 1 s into the trajectory the UAV is at x = 1: a pedestrian at x = 0.5 is
   // behind it then (receding), although ahead of the trajectory's start.
@@ -198,6 +214,7 @@ TEST(CameraKeep, BadValuesThrowNamingTheField) {
   EXPECT_NO_THROW(ok.validate());
   EXPECT_STREQ(to_string(CameraKeep::off), "off");
   EXPECT_STREQ(to_string(CameraKeep::approach), "approach");
+  EXPECT_STREQ(to_string(CameraKeep::near), "near");
 }
 
 }  // namespace

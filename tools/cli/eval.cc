@@ -215,8 +215,11 @@ int run_eval(const EvalArgs& a) {
   o.sim.camera_keep = a.keep;
   if (a.camera_keep == "approach") {
     o.sim.camera_keep.mode = CameraKeep::approach;
+  } else if (a.camera_keep == "near") {
+    o.sim.camera_keep.mode = CameraKeep::near;
   } else if (a.camera_keep != "off") {
-    throw InvalidArgument("--camera-keep: must be off or approach (got " + a.camera_keep + ")");
+    throw InvalidArgument("--camera-keep: must be off, approach or near (got " + a.camera_keep +
+                          ")");
   }
   if (!a.faults.empty()) o.sim.faults = sim::parse_faults(a.faults, "--faults");
   if (!a.shard.empty()) parse_shard(a.shard, o.shard_index, o.shard_count);
@@ -531,9 +534,10 @@ void register_eval(CLI::App& app, Action& action) {
       "--recognized-weight", a->recognized_weight,
       "SPOT/SPOT*: weight of the tracks' U_r in the camera's sector score (docs/model.md Y8)");
   e->add_option("--camera-keep", a->camera_keep,
-                "SPOT/SPOT*: off (today's camera) or approach: a track closing in to within "
+                "SPOT/SPOT*: off (today's camera); approach: a track closing in to within "
                 "--keep-distance of the planned path inside --keep-horizon weighs --keep-weight "
-                "in the sector score instead of --recognized-weight (docs/model.md Y9)")
+                "in the sector score instead of --recognized-weight; near: the same, closing or "
+                "not (docs/model.md Y9)")
       ->capture_default_str();
   e->add_option("--keep-weight", a->keep.weight,
                 "--camera-keep approach: weight w_k of a kept track's U_r")
