@@ -62,7 +62,7 @@ const char* to_string(CameraKeep keep);
 // PlannerParams.keep.<field>.
 struct CameraKeepParams {
   CameraKeep mode = CameraKeep::off;
-  double weight = 0.1;    // w_k, weight of a kept track's U_r in B_k; in [0, 1e6]
+  double weight = 0.01;   // w_k, weight of a kept track's U_r in B_k; in [0, 1e6]
   double distance = 3.0;  // m, d_k, closest approach that makes a track matter; in (0, 1e3]
   double horizon = 2.0;   // s, T_k, how far ahead along τ the approach is looked for; in [0, 60]
   double dt = 0.1;        // s, sampling step of the closest approach; in [1e-3, 10]

@@ -109,6 +109,7 @@ struct Scene {
   static constexpr double kHotAngle = 2.0 * kPi / 3.0;
 
   Scene() {
+    params.yaw_min_urgency = 0.0;  // no Y7 fallback: a far track's U_r is small
     GridGeometry g;
     g.nx = g.ny = 160;
     g.origin_x = g.origin_y = -8.0;
@@ -167,6 +168,18 @@ TEST(CameraKeep, RecedingTrackDoesNotTurnTheCamera) {
   const double half_fov = 0.5 * s.params.sector.fov.hfov_deg * kPi / 180.0;
   // 2.5 m away behind on the right (113° from the hot cell), walking away.
   EXPECT_LT(angle_diff(s.target(pedestrian(-1.5, -2.0, -1.0, -1.0)), Scene::kHotAngle), half_fov);
+}
+
+TEST(CameraKeep, NearTurnsTheCameraToARecedingTrackOnlyInsideTheDistance) {
+  Scene s;
+  s.params.keep = approach_keep();
+  s.params.keep.mode = CameraKeep::near;
+  const double half_fov = 0.5 * s.params.sector.fov.hfov_deg * kPi / 180.0;
+  // 2.5 m away behind on the right, walking away: kept, the camera turns to it.
+  const double t = s.target(pedestrian(-1.5, -2.0, -1.0, -1.0));
+  EXPECT_GT(angle_diff(t, Scene::kHotAngle), half_fov) << t;
+  // 3.5 m away and walking away: not kept, the unseen cell wins.
+  EXPECT_LT(angle_diff(s.target(pedestrian(-2.1, -2.8, -1.0, -1.0)), Scene::kHotAngle), half_fov);
 }
 
 TEST(CameraKeep, UnseenSpaceWinsWhenNoTrackComesNear) {
