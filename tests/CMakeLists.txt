@@ -52,6 +52,8 @@ add_subdirectory(fuzz)
 add_test(NAME cli.end_to_end COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:spot_cli>)
 # The generated families: spot generate, spot eval --family and their errors.
 add_test(NAME cli.family COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/family_cli_test.sh $<TARGET_FILE:spot_cli>)
+# spot eval --camera-keep (docs/model.md Y9): bad values, one short run (~10 s).
+add_test(NAME cli.keep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/keep_cli_test.sh $<TARGET_FILE:spot_cli>)
 # spot eval --faults: the presets, a short faulty run and bad fault values/files.
 add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/faults_cli_test.sh $<TARGET_FILE:spot_cli>)
 
