@@ -104,7 +104,8 @@ struct PlannerParams {
   // has the sweep that chose 0.001, on seeds held out from the defaults).
   double recognized_weight = 0.001;
   // (Y9) Which tracks outweigh unseen space in the sector score: off (the
-  // default) weighs all of them by recognized_weight.
+  // default) weighs all of them by recognized_weight. The held-out sweep
+  // (docs/results/keep.md) chose mode near with the defaults below.
   CameraKeepParams keep;
   double yaw_min_urgency = 1e-3;
   double safety_fraction = 2.0 / 3.0;  // share of the duration checked densely (O5)

@@ -540,13 +540,13 @@ void register_eval(CLI::App& app, Action& action) {
                 "not (docs/model.md Y9)")
       ->capture_default_str();
   e->add_option("--keep-weight", a->keep.weight,
-                "--camera-keep approach: weight w_k of a kept track's U_r")
+                "--camera-keep approach|near: weight w_k of a kept track's U_r")
       ->capture_default_str();
   e->add_option("--keep-distance", a->keep.distance,
-                "--camera-keep approach: closest approach d_k that keeps a track, m")
+                "--camera-keep approach|near: closest approach d_k that keeps a track, m")
       ->capture_default_str();
   e->add_option("--keep-horizon", a->keep.horizon,
-                "--camera-keep approach: look-ahead T_k along the planned path, s")
+                "--camera-keep approach|near: look-ahead T_k along the planned path, s")
       ->capture_default_str();
   e->add_option(
       "--faults", a->faults,
