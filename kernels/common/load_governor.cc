@@ -27,15 +27,11 @@ bool read_small(const char* path, char* buf, std::size_t size) {
   return true;
 }
 
-// The entries of the open directory `fd`, read with getdents64 into a
-// buffer on the stack (opendir would allocate: a step allocates nothing).
-struct LinuxDirent64 {
-  ino64_t d_ino;
-  off64_t d_off;
-  unsigned short d_reclen;
-  unsigned char d_type;
-  char d_name[];
-};
+// The entries of /proc/self/task are read with getdents64 into a buffer on
+// the stack (opendir would allocate: a step allocates nothing). A record of
+// struct linux_dirent64: u64 d_ino, s64 d_off, u16 d_reclen, u8 d_type,
+// then the NUL-terminated name.
+constexpr std::size_t kReclenOffset = 16, kNameOffset = 19;
 
 // This process's threads in state R (running or runnable), or -1.
 int own_runnable() {
@@ -48,10 +44,13 @@ int own_runnable() {
     const long n = ::syscall(SYS_getdents64, dir, entries, sizeof entries);
     if (n <= 0) break;
     for (long off = 0; off < n;) {
-      const auto* e = reinterpret_cast<const LinuxDirent64*>(entries + off);
-      off += e->d_reclen;
-      if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
-      std::snprintf(path, sizeof path, "/proc/self/task/%.20s/stat", e->d_name);
+      unsigned short reclen = 0;
+      std::memcpy(&reclen, entries + off + kReclenOffset, sizeof reclen);
+      const char* name = entries + off + kNameOffset;
+      off += reclen;
+      if (reclen == 0) break;
+      if (name[0] < '0' || name[0] > '9') continue;
+      std::snprintf(path, sizeof path, "/proc/self/task/%.20s/stat", name);
       if (!read_small(path, stat, sizeof stat)) continue;  // the thread ended meanwhile
       const char* close_paren = std::strrchr(stat, ')');   // the name may hold spaces or ')'
       if (close_paren != nullptr && close_paren[1] == ' ' && close_paren[2] == 'R') ++running;
