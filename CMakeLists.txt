@@ -16,6 +16,21 @@ option(SPOT_BUILD_EXAMPLES "Build examples/cpp (and test them)" ON)
 option(SPOT_SANITIZE "Build with ASan and UBSan" OFF)
 # libFuzzer targets (tests/fuzz; the fuzz preset sets the clang flags).
 option(SPOT_FUZZ "Build the libFuzzer targets of tests/fuzz" OFF)
+# Embree for the occlusion scene of the camera yaw (include/spot/camera_yaw.hpp)
+# and for the simulator. OFF (e.g. aarch64, where Debian has no Embree): the
+# occlusion scene runs on the project's own grid ray walk, and only the
+# library and its kernel tests are built (tools/, bench/, python/ and
+# examples/ need the simulator); docs/integration.md, "SPOT_WITH_EMBREE".
+option(SPOT_WITH_EMBREE "Use Embree (occlusion scene, simulator, tools)" ON)
+option(SPOT_BUILD_TOOLS "Build tools/ (the spot CLI, simulator, soak; needs Embree)" ON)
+if(NOT SPOT_WITH_EMBREE OR NOT SPOT_BUILD_TOOLS)
+  # Normal variables, so that they shadow the options without changing the cache.
+  foreach(_spot_opt SPOT_BUILD_TOOLS SPOT_BUILD_BENCH SPOT_BUILD_EXAMPLES SPOT_BUILD_PYTHON)
+    set(${_spot_opt} OFF)
+  endforeach()
+  message(STATUS "spot: SPOT_WITH_EMBREE=${SPOT_WITH_EMBREE}: the library and its kernel "
+                 "tests only (no tools, bench, examples, python)")
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
@@ -39,24 +54,32 @@ include(GNUInstallDirs)  # CMAKE_INSTALL_LIBDIR etc., used by kernels/, tests/ a
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(hwy REQUIRED)
-find_package(embree 3 REQUIRED)
+if(SPOT_WITH_EMBREE)
+  find_package(embree 3 REQUIRED)
+endif()
 find_package(SUNDIALS REQUIRED)
-find_package(yaml-cpp REQUIRED)
-find_package(PNG REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-find_package(GIF REQUIRED)
 find_package(LBFGSpp REQUIRED)  # header-only; see cmake/FindLBFGSpp.cmake
-find_package(OpenCVImgproc QUIET)  # benchmark peer only
-if(OpenCVImgproc_FOUND)
-  message(STATUS "spot: OpenCV imgproc found, BM_Diffuse/opencv is built")
-else()
-  message(STATUS "spot: OpenCV imgproc not found, BM_Diffuse/opencv is skipped "
-                 "(install libopencv-imgproc-dev to compare against it)")
+if(SPOT_BUILD_TOOLS)
+  find_package(yaml-cpp REQUIRED)
+  find_package(PNG REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+  find_package(GIF REQUIRED)
+endif()
+if(SPOT_BUILD_BENCH)
+  find_package(OpenCVImgproc QUIET)  # benchmark peer only
+  if(OpenCVImgproc_FOUND)
+    message(STATUS "spot: OpenCV imgproc found, BM_Diffuse/opencv is built")
+  else()
+    message(STATUS "spot: OpenCV imgproc not found, BM_Diffuse/opencv is skipped "
+                   "(install libopencv-imgproc-dev to compare against it)")
+  endif()
 endif()
 
 add_subdirectory(kernels)
-add_subdirectory(tools)
+if(SPOT_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
 
 if(SPOT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
@@ -67,7 +90,7 @@ if(SPOT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
-elseif(SPOT_FUZZ)
+elseif(SPOT_FUZZ AND SPOT_BUILD_TOOLS)
   enable_testing()
   add_subdirectory(tests/fuzz)
 endif()

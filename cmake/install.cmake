@@ -5,7 +5,7 @@
 #   lib/cmake/spot/               spotConfig.cmake, spotConfigVersion.cmake,
 #                                 the two target files, FindLBFGSpp.cmake
 #   lib/pkgconfig/spot.pc         pkg-config (--static adds the private deps)
-#   bin/spot                      the CLI
+#   bin/spot                      the CLI (not with SPOT_WITH_EMBREE=OFF)
 #   share/doc/spot/               README.md and docs/
 # Install components, for packagers and static-only trees: devel (headers,
 # config, pkg-config), shared, static, cli, doc. A tree may hold either
@@ -25,7 +25,9 @@ install(TARGETS spot_shared EXPORT spotTargets-shared
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT shared)
 install(EXPORT spotTargets-static NAMESPACE spot:: DESTINATION ${SPOT_CMAKE_DIR} COMPONENT static)
 install(EXPORT spotTargets-shared NAMESPACE spot:: DESTINATION ${SPOT_CMAKE_DIR} COMPONENT shared)
-install(TARGETS spot_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
+if(SPOT_BUILD_TOOLS)
+  install(TARGETS spot_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
+endif()
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/spotConfig.cmake.in
   ${PROJECT_BINARY_DIR}/spotConfig.cmake INSTALL_DESTINATION ${SPOT_CMAKE_DIR})
@@ -57,7 +59,11 @@ function(spot_pc_link_flags target out)
   set(${out} "${flags}" PARENT_SCOPE)
 endfunction()
 set(SPOT_PC_LIBS_PRIVATE "")
-foreach(dep hwy::hwy_contrib hwy::hwy embree SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial)
+set(SPOT_PC_DEPS hwy::hwy_contrib hwy::hwy SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial)
+if(SPOT_WITH_EMBREE)
+  list(INSERT SPOT_PC_DEPS 2 embree)
+endif()
+foreach(dep IN LISTS SPOT_PC_DEPS)
   spot_pc_link_flags(${dep} flags)
   string(APPEND SPOT_PC_LIBS_PRIVATE "${flags} ")
 endforeach()

@@ -13,11 +13,19 @@
 # The installed spot::spot (cmake/spotConfig.cmake.in) is the shared one
 # unless the user asks for COMPONENTS static.
 file(GLOB_RECURSE SPOT_KERNEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+# SPOT_WITH_EMBREE=OFF: the occlusion scene is the grid walk of
+# visibility/occlusion_scene_gridwalk.cc, and the Embree one is left out.
+if(NOT SPOT_WITH_EMBREE)
+  list(REMOVE_ITEM SPOT_KERNEL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/visibility/occlusion_scene.cc)
+endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/spot/version.hpp @ONLY)
 
-set(SPOT_PRIVATE_DEPS hwy::hwy hwy::hwy_contrib embree SUNDIALS::cvodes SUNDIALS::arkode
+set(SPOT_PRIVATE_DEPS hwy::hwy hwy::hwy_contrib SUNDIALS::cvodes SUNDIALS::arkode
                       SUNDIALS::nvecserial LBFGSpp::LBFGSpp)
+if(SPOT_WITH_EMBREE)
+  list(APPEND SPOT_PRIVATE_DEPS embree)
+endif()
 set(SPOT_PUBLIC_INCLUDES
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
@@ -27,6 +35,7 @@ add_library(spot_objects OBJECT ${SPOT_KERNEL_SOURCES})
 target_include_directories(spot_objects PUBLIC ${SPOT_PUBLIC_INCLUDES}
                                         PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(spot_objects PRIVATE ${SPOT_WARNINGS})
+target_compile_definitions(spot_objects PRIVATE SPOT_WITH_EMBREE=$<BOOL:${SPOT_WITH_EMBREE}>)
 # Hidden by default; the public headers mark the spot:: API (spot/export.hpp).
 set_target_properties(spot_objects PROPERTIES CXX_VISIBILITY_PRESET hidden
                                               VISIBILITY_INLINES_HIDDEN ON)

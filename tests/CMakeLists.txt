@@ -10,19 +10,35 @@ file(GLOB_RECURSE SPOT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 # against TSan's own), listed in docs/testing.md.
 set(SPOT_TSAN_TESTS belief/recognized_raster_test planner/blind_corner_test urgency/potential_urgency_team_test
                     planner/optimizer_test planner/safety_check_test planner/trajectory_test)
-set(SPOT_TSAN_TEST_TARGETS spot_cli)
+# The kernel tests: those of the library's domains that do not reach tools/
+# (the simulator, the CLI's helpers). Without the tools (SPOT_WITH_EMBREE=OFF,
+# the aarch64 preset) only these are built, and they are all of ctest there.
+set(SPOT_KERNEL_TEST_DOMAINS belief common mapping planner urgency visibility)
+if(SPOT_BUILD_TOOLS)
+  set(SPOT_TSAN_TEST_TARGETS spot_cli)
+else()
+  set(SPOT_TSAN_TEST_TARGETS "")
+endif()
 foreach(src IN LISTS SPOT_TEST_SOURCES)
   get_filename_component(stem ${src} NAME_WE)
   get_filename_component(dir ${src} DIRECTORY)
   get_filename_component(domain ${dir} NAME)
   set(name test_${domain}_${stem})
+  file(STRINGS ${src} tools_includes REGEX "#include \"tools/")
+  if(NOT SPOT_BUILD_TOOLS AND (tools_includes OR NOT domain IN_LIST SPOT_KERNEL_TEST_DOMAINS))
+    continue()
+  endif()
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/common/lsan_suppressions.cc)
   target_compile_options(${name} PRIVATE ${SPOT_WARNINGS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
   # Where the tests find files of the source tree (golden results, scenarios).
-  target_compile_definitions(${name} PRIVATE SPOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(${name} PRIVATE spot::spot spot_tools GTest::gtest GTest::gtest_main
-                        SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial embree)
+  target_compile_definitions(${name} PRIVATE SPOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             SPOT_WITH_EMBREE=$<BOOL:${SPOT_WITH_EMBREE}>)
+  target_link_libraries(${name} PRIVATE spot::spot GTest::gtest GTest::gtest_main
+                        SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial)
+  if(SPOT_BUILD_TOOLS)
+    target_link_libraries(${name} PRIVATE spot_tools embree)
+  endif()
   set(labels "")
   if("${domain}/${stem}" IN_LIST SPOT_TSAN_TESTS)
     set(labels tsan)
@@ -34,6 +50,10 @@ endforeach()
 # What the tsan preset builds (its build preset's only target): the tests
 # labelled tsan and the CLI for sim.eval_tsan.
 add_custom_target(spot_tsan_tests DEPENDS ${SPOT_TSAN_TEST_TARGETS})
+# What follows needs the tools (the CLI, the simulator, spot_soak).
+if(NOT SPOT_BUILD_TOOLS)
+  return()
+endif()
 
 # Under ThreadSanitizer only (the tsan preset): a short closed-loop evaluation,
 # every shipped scenario and method, one trial each, on two worker threads

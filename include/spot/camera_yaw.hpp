@@ -20,10 +20,11 @@
 //             the run (a single hot cell makes W windows tie; their middle
 //             points at it); if every window ties, m_0 = 0 and L = 1      (Y5)
 //
-// The fast path casts the K rays with Embree (16-ray packets) against boxes
-// built from the static occupancy grid (OcclusionScene) and bins the cells of
-// the disk row by row. Two references: sector_yaw_reference tests every cell's
-// own line of sight by grid ray marching (the SPEC definition of R_θ), and
+// The fast path casts the K rays with Embree (16-ray packets; the grid
+// walk when built without Embree) against boxes built from the static
+// occupancy grid (OcclusionScene) and bins the cells of the disk row by row.
+// Two references: sector_yaw_reference tests every cell's own line of sight
+// by grid ray marching (the SPEC definition of R_θ), and
 // sector_yaw_fan_reference uses the same one-ray-per-bin visibility as the
 // fast path, in double precision, by brute force over all cells.
 #pragma once
@@ -109,9 +110,22 @@ struct OccupancyBox {
 // (~65 µs at 400² with a few walls). Move-only (a moved-from scene may only
 // be destroyed or assigned). cast_rays() is const and may be called
 // concurrently, but not during update().
+//
+// Built with SPOT_WITH_EMBREE=OFF (docs/integration.md), the same class runs
+// on the project's grid ray walk (kernels/common/grid_ray_walk.hpp) over the
+// occupied cells: the same API, boxes() and rebuild rule (a "rebuild" is then
+// the box merge only), and cast_rays() gives t_in of the first occupied cell
+// the walk enters, exactly sector_yaw_fan_reference's march. Against the
+// Embree build: hit/miss agree and distances differ by < 1e-4 m (Embree's
+// rays are float), except for rays passing within float rounding of an
+// occupied cell's corner, which one backend may hit and the other pass (at an
+// exact corner the walk steps diagonally); sector_yaw's θ* then agrees within
+// one bin (tests/visibility/occlusion_gridwalk_test.cpp). Cost O(cells
+// crossed) per ray instead of Embree's BVH traversal.
 class OcclusionScene {
  public:
-  // Throws std::runtime_error if Embree cannot create a device.
+  // Throws std::runtime_error if Embree cannot create a device (never
+  // without Embree).
   OcclusionScene();
   ~OcclusionScene();
   OcclusionScene(OcclusionScene&&) noexcept;
@@ -133,7 +147,8 @@ class OcclusionScene {
   // distance[k] = min(max_distance, distance along (dir_x[k], dir_y[k]) from
   // (x, y) to the first box face), for unit directions; 0 for every ray when
   // (x, y) lies in an occupied cell. Spans must have equal sizes. 16-ray
-  // packets (rtcIntersect16). Before the first update the scene is empty.
+  // packets (rtcIntersect16; without Embree, one grid walk per ray). Before
+  // the first update the scene is empty.
   void cast_rays(double x, double y, std::span<const double> dir_x, std::span<const double> dir_y,
                  double max_distance, std::span<double> distance) const;
 
@@ -147,17 +162,19 @@ class OcclusionScene {
   std::unique_ptr<Impl> impl_;
 };
 
-// The fast kernel: ρ_k and h_o by Embree (K + #obstacles rays in 16-ray
-// packets), then B_k over the cells of the disk of radius r_s around the
-// camera (rows clipped to the chord; each cell's exact bin and visibility in
-// SIMD, OpenMP over rows; U·res² added in cell order on one thread), then
-// the O(K) circular sliding window. camera.yaw is not used. Cost at r_s = 6 m,
-// res 0.1 m, 1° bins: ~45 µs on one thread, ~6 µs of it the rays.
-// Bit-identical B_k to sector_yaw_from_radii_reference given the same ρ_k
-// (and the obstacles it marks visible), to sector_yaw_reference when nothing
-// occludes, and for every thread count. Does not allocate once `result` has
-// served the same K and grid. Throws spot::InvalidArgument for bad params,
-// grids, camera or obstacles, or when the sector sums are not finite.
+// The fast kernel: ρ_k and h_o by the OcclusionScene (K + #obstacles
+// rays: Embree's 16-ray packets, or the grid walk without Embree, whose ρ_k
+// and h_o are sector_yaw_fan_reference's bit for bit), then B_k over the
+// cells of the disk of radius r_s around the camera (rows clipped to the
+// chord; each cell's exact bin and visibility in SIMD, OpenMP over rows;
+// U·res² added in cell order on one thread), then the O(K) circular sliding
+// window. camera.yaw is not used. Cost at r_s = 6 m, res 0.1 m, 1° bins:
+// ~45 µs on one thread, ~6 µs of it the rays (Embree). Bit-identical B_k to
+// sector_yaw_from_radii_reference given the same ρ_k (and the obstacles it
+// marks visible), to sector_yaw_reference when nothing occludes, and for
+// every thread count. Does not allocate once `result` has served the same K
+// and grid. Throws spot::InvalidArgument for bad params, grids, camera or
+// obstacles, or when the sector sums are not finite.
 void sector_yaw(const OcclusionScene& scene, ConstGridView urgency,
                 std::span<const ObstacleUrgency> obstacles, const CameraPose2D& camera,
                 const SectorYawParams& params, SectorYawResult& result);
