@@ -4,7 +4,10 @@
 // best one the CPU supports is picked at run time. The environment variable
 // SPOT_TARGET (read once, at the first kernel call) or set_target() pins one:
 //   scalar  — Highway's portable emulation (no intrinsics), still vector code
-//   sse4 | avx2 | avx512 | avx512_dl — that ISA, if the CPU has it
+//   sse4 | avx2 | avx512 | avx512_dl — that ISA, if the CPU has it (x86)
+//   neon | sve | sve2 | sve_256 | sve2_128 — the same on aarch64 (sve_256:
+//           SVE code for 256-bit vectors; sve2_128: SVE2 for 128-bit ones;
+//           the aarch64 preset builds NEON only, docs/testing.md "aarch64")
 //   best    — the default: the best target the CPU supports
 // The scalar *reference* kernels (`*_reference` functions) are separate code
 // and do not depend on this setting.

@@ -31,6 +31,16 @@ const char* target_name(int64_t bit) {
       return "avx512";
     case HWY_AVX3_DL:
       return "avx512_dl";
+    case HWY_NEON:
+      return "neon";
+    case HWY_SVE:
+      return "sve";
+    case HWY_SVE2:
+      return "sve2";
+    case HWY_SVE_256:
+      return "sve_256";
+    case HWY_SVE2_128:
+      return "sve2_128";
     default:
       return hwy::TargetName(bit);
   }

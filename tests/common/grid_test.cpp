@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <iostream>
+#include <string>
 
 #include "spot/dispatch.hpp"
 #include "spot/error.hpp"
@@ -109,6 +111,9 @@ TEST(Grid, EmptyGridIsFine) {
 TEST(Dispatch, TargetsCanBePinnedAndNamed) {
   const auto targets = available_targets();
   ASSERT_FALSE(targets.empty());
+  std::string names;
+  for (const auto& t : targets) names += " " + t;
+  std::cout << "SIMD targets of this build and CPU:" << names << "\n";  // tools/test-aarch64.sh
   for (const auto& t : targets) {
     set_target(t);
     EXPECT_EQ(current_target(), t);

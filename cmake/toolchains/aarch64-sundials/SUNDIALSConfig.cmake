@@ -1,0 +1,28 @@
+# SUNDIALS for the aarch64 cross-build (cmake/toolchains/aarch64-linux-gnu.cmake):
+# the targets the library links, on Debian's arm64 runtime libraries
+# (libsundials-cvodes6, libsundials-arkode5, libsundials-nvecserial6 :arm64)
+# and the headers of the amd64 libsundials-dev in /usr/include.
+set(SUNDIALS_VERSION 6.4.1)
+set(_spot_sundials_lib /usr/lib/aarch64-linux-gnu)
+foreach(_spot_pair cvodes:6 arkode:5 nvecserial:6)
+  string(REPLACE ":" ";" _spot_pair "${_spot_pair}")
+  list(GET _spot_pair 0 _spot_name)
+  list(GET _spot_pair 1 _spot_soversion)
+  set(_spot_file ${_spot_sundials_lib}/libsundials_${_spot_name}.so.${_spot_soversion})
+  if(NOT EXISTS ${_spot_file})
+    set(SUNDIALS_FOUND FALSE)
+    set(SUNDIALS_NOT_FOUND_MESSAGE "${_spot_file} missing: run tools/install-deps.sh --aarch64")
+    return()
+  endif()
+  if(NOT TARGET SUNDIALS::${_spot_name})
+    add_library(SUNDIALS::${_spot_name} SHARED IMPORTED)
+    # Headers: /usr/include, which the cross compiler searches anyway.
+    set_target_properties(SUNDIALS::${_spot_name} PROPERTIES IMPORTED_LOCATION ${_spot_file})
+  endif()
+endforeach()
+if(NOT EXISTS /usr/include/cvodes/cvodes.h)
+  set(SUNDIALS_FOUND FALSE)
+  set(SUNDIALS_NOT_FOUND_MESSAGE "/usr/include/cvodes/cvodes.h missing: install libsundials-dev")
+  return()
+endif()
+set(SUNDIALS_FOUND TRUE)
