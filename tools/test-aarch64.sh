@@ -22,9 +22,11 @@ cmake --preset aarch64 >/dev/null
 cmake --build --preset aarch64 -j "${jobs}"
 built=$SECONDS
 echo "=== aarch64: SIMD targets under qemu"
-qemu-aarch64-static -L /usr/aarch64-linux-gnu build/aarch64/tests/test_common_grid_test \
+qemu-aarch64-static -L /usr/aarch64-linux-gnu -E LD_LIBRARY_PATH=/lib build/aarch64/tests/test_common_grid_test \
   --gtest_filter=Dispatch.TargetsCanBePinnedAndNamed |
   grep "SIMD targets" || true
 echo "=== aarch64: tests"
-ctest --preset aarch64 -j "${jobs}" "$@"
+status=0
+ctest --preset aarch64 -j "${jobs}" "$@" || status=$?
 echo "=== aarch64: build $((built - start)) s, tests $((SECONDS - built)) s (under qemu: not a timing of Arm)"
+exit "${status}"

@@ -22,6 +22,13 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 # libraries are installed, the headers are the amd64 package's (the same
 # configuration: double, 64-bit indices), and this config names them.
 set(SUNDIALS_DIR ${CMAKE_CURRENT_LIST_DIR}/aarch64-sundials CACHE PATH "" FORCE)
-# Run the tests (and gtest's test discovery) under user-mode emulation.
+# Run the tests (and gtest's test discovery) under user-mode emulation, with
+# the cross toolchain's glibc: -L makes /lib/ld-linux-aarch64.so.1 the cross
+# sysroot's loader, and LD_LIBRARY_PATH=/lib (inside that prefix) makes it
+# load the sysroot's libc too; without it the loader finds libc6:arm64's newer
+# libc in /lib/aarch64-linux-gnu first, and the mismatched pair hangs in the
+# first pthread_create (every OpenMP region). The other arm64 libraries
+# (Highway, SUNDIALS) are found in /usr/lib/aarch64-linux-gnu as usual.
 find_program(SPOT_QEMU_AARCH64 NAMES qemu-aarch64-static qemu-aarch64 REQUIRED)
-set(CMAKE_CROSSCOMPILING_EMULATOR ${SPOT_QEMU_AARCH64} -L /usr/aarch64-linux-gnu)
+set(CMAKE_CROSSCOMPILING_EMULATOR ${SPOT_QEMU_AARCH64} -L /usr/aarch64-linux-gnu
+                                  -E LD_LIBRARY_PATH=/lib)
