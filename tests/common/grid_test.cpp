@@ -6,6 +6,8 @@
 #include <limits>
 
 #include <cstdint>
+#include <iostream>
+#include <string>
 
 #include "spot/dispatch.hpp"
 #include "spot/error.hpp"
@@ -125,6 +127,9 @@ TEST(Grid, EmptyGridIsFine) {
 TEST(Dispatch, TargetsCanBePinnedAndNamed) {
   const auto targets = available_targets();
   ASSERT_FALSE(targets.empty());
+  std::string names;
+  for (const auto& t : targets) names += " " + t;
+  std::cout << "SIMD targets of this build and CPU:" << names << "\n";  // tools/test-aarch64.sh
   for (const auto& t : targets) {
     set_target(t);
     EXPECT_EQ(current_target(), t);
