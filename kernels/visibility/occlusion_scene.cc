@@ -5,6 +5,15 @@
 // each box becomes four vertical quads (z ∈ [−1, 1]) in coordinates relative
 // to the grid origin, and the BVH is rebuilt. Rays are cast in the plane z = 0
 // in 16-ray packets. The scan's Highway body is occlusion_scene_simd.cc.
+//
+// Allocation: one quad geometry stays attached to the scene for the life of
+// the object. Its vertex and index buffers are Embree shared buffers over our
+// own vectors, reserved once per grid shape to the largest mesh that shape can
+// give (every row alternating occupied/free: ny·⌈nx/2⌉ boxes); a rebuild
+// rewrites them in place, resets the item counts (rtcSetGeometryBuffer on the
+// same RTCBuffer objects) and commits geometry and scene. Only a new grid
+// shape allocates on our side; what Embree's BVH build itself still
+// allocates is counted by spot_soak (docs/performance.md "Soak").
 #include <embree3/rtcore.h>
 
 #include <algorithm>
@@ -62,7 +71,11 @@ void for_each_run(const std::uint64_t* w, int words, int nx, F&& f) {
 struct OcclusionScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  unsigned geometry_id = RTC_INVALID_GEOMETRY_ID;
+  RTCGeometry mesh = nullptr;         // the one quad geometry, attached once
+  RTCBuffer vertex_buffer = nullptr;  // shares vertices' storage
+  RTCBuffer index_buffer = nullptr;   // shares indices' storage
+  std::size_t box_capacity = 0;       // boxes the reserved buffers hold
+  bool mesh_enabled = false;
 
   GridGeometry geometry{};
   float threshold = 0.0f;
@@ -87,10 +100,28 @@ struct OcclusionScene::Impl {
       rtcReleaseDevice(device);
       throw std::runtime_error("OcclusionScene: rtcNewScene failed");
     }
-    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
+    // A dynamic scene keeps its acceleration structure objects from one
+    // commit to the next (a static scene re-creates them on every commit:
+    // ~30 heap allocations per rebuild in Embree 3.13); with the medium
+    // (SAH) build quality the rebuild of the one mesh then makes 2–6
+    // (docs/performance.md "Soak"). Ray distances do not depend on the BVH:
+    // each quad's hit distance is computed the same way whichever tree finds it.
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_DYNAMIC);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+    mesh = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
+    if (mesh == nullptr) {
+      rtcReleaseScene(scene);
+      rtcReleaseDevice(device);
+      throw std::runtime_error("OcclusionScene: rtcNewGeometry failed");
+    }
+    rtcAttachGeometry(scene, mesh);
+    rtcDisableGeometry(mesh);  // no buffers yet
     rtcCommitScene(scene);
   }
   ~Impl() {
+    rtcReleaseGeometry(mesh);
+    if (vertex_buffer != nullptr) rtcReleaseBuffer(vertex_buffer);
+    if (index_buffer != nullptr) rtcReleaseBuffer(index_buffer);
     rtcReleaseScene(scene);
     rtcReleaseDevice(device);
   }
@@ -100,6 +131,30 @@ struct OcclusionScene::Impl {
   bool is_occupied(int i, int j) const {
     if (!built || !geometry.contains(i, j)) return false;
     return (bits[static_cast<std::size_t>(j) * words + (i >> 6)] >> (i & 63)) & 1u;
+  }
+
+  // Reserves boxes, the open lists and the mesh buffers for the largest mesh
+  // of an nx × ny grid (a row has at most ⌈nx/2⌉ runs and each run starts or
+  // continues one box: at most ny·⌈nx/2⌉ boxes), and points new shared Embree
+  // buffers at the mesh vectors. Called when the grid shape changes.
+  void reserve_for_shape(int nx, int ny) {
+    const std::size_t runs_per_row = static_cast<std::size_t>(nx + 1) / 2;
+    const std::size_t capacity = runs_per_row * static_cast<std::size_t>(ny);
+    if (capacity <= box_capacity) return;
+    boxes.reserve(capacity);
+    open.reserve(runs_per_row);
+    next_open.reserve(runs_per_row);
+    vertices.reserve(capacity * kFloatsPerBox + 1);
+    indices.reserve(capacity * kIndicesPerBox);
+    RTCBuffer v = rtcNewSharedBuffer(device, vertices.data(), vertices.capacity() * sizeof(float));
+    RTCBuffer q =
+        rtcNewSharedBuffer(device, indices.data(), indices.capacity() * sizeof(std::uint32_t));
+    if (v == nullptr || q == nullptr) embree_failure(device, "rtcNewSharedBuffer");
+    if (vertex_buffer != nullptr) rtcReleaseBuffer(vertex_buffer);
+    if (index_buffer != nullptr) rtcReleaseBuffer(index_buffer);
+    vertex_buffer = v;
+    index_buffer = q;
+    box_capacity = capacity;
   }
 
   // Runs → boxes: a run continues the box above-left of it when both cover
@@ -131,8 +186,8 @@ struct OcclusionScene::Impl {
   // Four vertical quads per box, in metres relative to the grid origin.
   void make_mesh() {
     const double res = geometry.resolution;
-    vertices.resize(boxes.size() * 24 + 1);
-    indices.resize(boxes.size() * 16);
+    vertices.resize(boxes.size() * kFloatsPerBox + 1);  // within the reserve: no reallocation
+    indices.resize(boxes.size() * kIndicesPerBox);
     for (std::size_t b = 0; b < boxes.size(); ++b) {
       const OccupancyBox& box = boxes[b];
       const float x[2] = {static_cast<float>(box.i0 * res), static_cast<float>(box.i1 * res)};
@@ -140,7 +195,7 @@ struct OcclusionScene::Impl {
       // Corners counter-clockwise: (x0,y0), (x1,y0), (x1,y1), (x0,y1); z = −1 then +1.
       const int cx[4] = {0, 1, 1, 0};
       const int cy[4] = {0, 0, 1, 1};
-      float* v = vertices.data() + b * 24;
+      float* v = vertices.data() + b * kFloatsPerBox;
       for (int level = 0; level < 2; ++level) {
         for (int c = 0; c < 4; ++c) {
           float* p = v + (level * 4 + c) * 3;
@@ -150,7 +205,7 @@ struct OcclusionScene::Impl {
         }
       }
       const auto base = static_cast<std::uint32_t>(b * 8);
-      std::uint32_t* q = indices.data() + b * 16;
+      std::uint32_t* q = indices.data() + b * kIndicesPerBox;
       for (std::uint32_t side = 0; side < 4; ++side) {
         const std::uint32_t next = (side + 1) % 4;
         q[side * 4 + 0] = base + side;
@@ -163,27 +218,30 @@ struct OcclusionScene::Impl {
   }
 
   void rebuild() {
-    if (geometry_id != RTC_INVALID_GEOMETRY_ID) {
-      rtcDetachGeometry(scene, geometry_id);
-      geometry_id = RTC_INVALID_GEOMETRY_ID;
-    }
+    reserve_for_shape(geometry.nx, geometry.ny);
     merge_boxes();
     make_mesh();
-    if (!boxes.empty()) {
-      RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
-      if (geom == nullptr) embree_failure(device, "rtcNewGeometry");
-      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                 vertices.data(), 0, 3 * sizeof(float), boxes.size() * 8);
-      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, indices.data(),
-                                 0, 4 * sizeof(std::uint32_t), boxes.size() * 4);
-      rtcCommitGeometry(geom);
-      geometry_id = rtcAttachGeometry(scene, geom);
-      rtcReleaseGeometry(geom);
+    if (boxes.empty()) {
+      if (mesh_enabled) rtcDisableGeometry(mesh);
+      mesh_enabled = false;
+    } else {
+      rtcSetGeometryBuffer(mesh, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertex_buffer, 0,
+                           3 * sizeof(float), boxes.size() * 8);
+      rtcSetGeometryBuffer(mesh, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, index_buffer, 0,
+                           4 * sizeof(std::uint32_t), boxes.size() * 4);
+      rtcUpdateGeometryBuffer(mesh, RTC_BUFFER_TYPE_VERTEX, 0);
+      rtcUpdateGeometryBuffer(mesh, RTC_BUFFER_TYPE_INDEX, 0);
+      if (!mesh_enabled) rtcEnableGeometry(mesh);
+      mesh_enabled = true;
+      rtcCommitGeometry(mesh);
     }
     rtcCommitScene(scene);
     if (rtcGetDeviceError(device) != RTC_ERROR_NONE) embree_failure(device, "rtcCommitScene");
     ++rebuilds;
   }
+
+  static constexpr std::size_t kFloatsPerBox = 24;   // 8 corners × (x, y, z)
+  static constexpr std::size_t kIndicesPerBox = 16;  // 4 quads × 4 corners
 };
 
 OcclusionScene::OcclusionScene() : impl_(std::make_unique<Impl>()) {}
