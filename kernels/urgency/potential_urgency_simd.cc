@@ -244,8 +244,10 @@ int PotentialUrgencyKernel(const float* mp_data, std::ptrdiff_t mp_stride, float
   // num_threads clause of an earlier region of this thread that did not fork;
   // tests/urgency/potential_urgency_team_test.cpp).
   // No region at one thread (libgomp allocates a team for each one entered):
-  // the body runs as is, its worksharing loops orphaned (serial).
-  const auto team = [&]() {
+  // the body runs as is, its static worksharing loops orphaned (serial). An
+  // orphaned dynamic loop would still allocate (libgomp's work share, one per
+  // loop): out of a team the row loop is a plain loop, in the same order.
+  const auto team = [&](bool in_team) {
 #pragma omp for schedule(static) nowait
     for (int j = 0; j < ny; ++j) {
       ScanRow(d, mp_data + static_cast<std::ptrdiff_t>(j) * mp_stride, nx, chunks, w.threshold,
@@ -264,19 +266,24 @@ int PotentialUrgencyKernel(const float* mp_data, std::ptrdiff_t mp_stride, float
       const int tid = omp_get_thread_num();
       float* acc = w.acc.data() + static_cast<std::ptrdiff_t>(tid) * w.sx;
       RowNodes& rn = w.row_nodes[static_cast<std::size_t>(tid)];
-#pragma omp for schedule(dynamic, 4)
-      for (int j = 0; j < ny; ++j) {
+      const auto row = [&](int j) {
         ComputeRow(d, w, j, nx, chunks, mp_data + static_cast<std::ptrdiff_t>(j) * mp_stride,
                    out_data + static_cast<std::ptrdiff_t>(j) * out_stride, acc, rn, w.row_evals[j],
                    w.row_cells[j]);
+      };
+      if (in_team) {
+#pragma omp for schedule(dynamic, 4)
+        for (int j = 0; j < ny; ++j) row(j);
+      } else {
+        for (int j = 0; j < ny; ++j) row(j);
       }
     }
   };
   if (spot::detail::team_region_needed(w.threads)) {
 #pragma omp parallel num_threads(w.threads)
-    team();
+    team(true);
   } else {
-    team();
+    team(false);
   }
   if (!any_bad.load()) return -1;
   for (int j = 0; j < ny; ++j) {
