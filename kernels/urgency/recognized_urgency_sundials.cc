@@ -112,6 +112,12 @@ int rhs(sunrealtype t, N_Vector /*y*/, N_Vector ydot, void* user_data) {
   return 0;
 }
 
+// y' = 0: the right-hand side of the constructor's warm-up step.
+int zero_rhs(sunrealtype /*t*/, N_Vector /*y*/, N_Vector ydot, void* /*user_data*/) {
+  NV_Ith_S(ydot, 0) = 0.0;
+  return 0;
+}
+
 void check(int flag, const char* what) {
   if (flag < 0)
     throw std::runtime_error(std::string("RecognizedUrgency: SUNDIALS ") + what + " failed (flag " +
@@ -148,8 +154,23 @@ struct RecognizedUrgency::Impl {
     check(ERKStepSetInterpolantDegree(arkode, 1), "ERKStepSetInterpolantDegree");
     check(ERKStepSetUserData(arkode, &problem), "ERKStepSetUserData");
     check(ERKStepSetErrFile(arkode, nullptr), "ERKStepSetErrFile");
+    warm_up();
     breakpoints_.reserve(kReservedBreakpoints);
     jerk_jump_.reserve(kReservedBreakpoints);
+  }
+
+  // ARKODE allocates its stage vectors, the fused-operation arrays and the
+  // interpolant's history at the first ERKStepEvolve, not at creation: one
+  // step of y' = 0 here makes them, so that evaluate() does not allocate
+  // (issue #17 item 4). ERKStepReInit keeps them and re-initialises the
+  // state, counters and step-size history that integrate() relies on.
+  void warm_up() {
+    NV_Ith_S(y, 0) = 0.0;
+    check(ERKStepReInit(arkode, zero_rhs, 0.0, y), "ERKStepReInit");
+    check(ERKStepSStolerances(arkode, kWarmUpTolerance, kWarmUpTolerance), "ERKStepSStolerances");
+    check(ERKStepSetStopTime(arkode, kWarmUpTime), "ERKStepSetStopTime");
+    double t = 0.0;
+    check(ERKStepEvolve(arkode, kWarmUpTime, y, &t, ARK_ONE_STEP), "ERKStepEvolve");
   }
 
   ~Impl() {
@@ -446,6 +467,8 @@ struct RecognizedUrgency::Impl {
   static constexpr double kMinSegment = 1e-7;          // relative to t_o + T
   static constexpr long kMaxSteps = 20000;
   static constexpr double kInitialStepFraction = 0.25;
+  static constexpr double kWarmUpTime = 1.0;        // s, warm_up()'s stop time
+  static constexpr double kWarmUpTolerance = 1e-6;  // warm_up()'s rtol and atol
 
   // Per trajectory (prepare).
   double speed_bound_ = 0;
