@@ -145,7 +145,7 @@ class TrajectoryOptimizer {
                            const OptimizationContext& context);
 
  private:
-  struct Impl;  // the L-BFGS solver and its parameters (LBFGSpp keeps a reference to them)
+  struct Impl;  // the L-BFGS solver, its parameters (LBFGSpp keeps a reference to them) and x
   std::unique_ptr<Impl> impl_;
   OptimizerParams params_;
   // Work buffers (sized at construction).
@@ -154,7 +154,6 @@ class TrajectoryOptimizer {
   mutable std::vector<double> disk_values_;
   mutable std::vector<double> flat_;  // evaluate(): coordinates, difference coefficients, gradient
   std::vector<double> best_;
-  Eigen::VectorXd x_;
 };
 
 }  // namespace SPOT_API

@@ -10,6 +10,12 @@
 
 namespace spot::planner {
 
+namespace {
+// Obstacles the per-obstacle buffers are reserved for: as many as the
+// planner's obstacle list (planner.cc).
+constexpr std::size_t kReservedObstacles = 64;
+}  // namespace
+
 double ahead_yaw(const YawInputs& in, const PlannerParams& params) {
   const PlannerInput& pin = *in.input;
   double yaw = pin.camera_yaw;
@@ -38,8 +44,14 @@ bool keep_previous_target(const SectorYawResult& sector, double previous_target,
 }
 
 CameraPolicyStage::CameraPolicyStage(const PlannerParams& params) : params_(params) {
-  obstacle_urgency_.reserve(64);
-  obstacle_points_.reserve(64);
+  // Per-obstacle buffers, here and in sector_yaw's result and scratch: no
+  // growth in flight up to kReservedObstacles obstacles.
+  obstacle_urgency_.reserve(kReservedObstacles);
+  obstacle_points_.reserve(kReservedObstacles);
+  sector_.obstacle_visible.reserve(kReservedObstacles);
+  sector_.scratch.obstacle_cos.reserve(kReservedObstacles);
+  sector_.scratch.obstacle_sin.reserve(kReservedObstacles);
+  sector_.scratch.obstacle_reach.reserve(kReservedObstacles);
 }
 
 void CameraPolicyStage::update_scene(ConstGridView occupied) {

@@ -250,61 +250,77 @@ class LbfgsSolver {
     param_.check_param();
   }
 
+  // Sizes the work vectors of every problem size n = step, 2·step, ..., max_n
+  // now. Eigen reallocates a vector whose size changes, so each size keeps a
+  // set of its own: minimize() then allocates nothing for those sizes, in
+  // whatever order they come (issue #17 item 4).
+  void reserve(int step, int max_n) {
+    work_.resize(static_cast<std::size_t>(max_n) + 1);
+    for (int n = step; n <= max_n; n += step) reset(work_[static_cast<std::size_t>(n)], n);
+  }
+
   // Minimises f from x (in: the initial guess, out: the last point); fx: out,
   // f(x). Returns the iterations used. Throws what the line search throws.
   template <typename Foo>
   int minimize(Foo& f, Vector& x, double& fx) {
     const int n = static_cast<int>(x.size());
-    reset(n);
+    if (static_cast<std::size_t>(n) >= work_.size()) work_.resize(static_cast<std::size_t>(n) + 1);
+    Work& w = work_[static_cast<std::size_t>(n)];
+    reset(w, n);
     const int fpast = param_.past;
-    fx = f(x, grad_);
-    double gnorm = grad_.norm();
-    if (fpast > 0) fx_[0] = fx;
+    fx = f(x, w.grad);
+    double gnorm = w.grad.norm();
+    if (fpast > 0) w.fx[0] = fx;
     if (gnorm <= param_.epsilon || gnorm <= param_.epsilon_rel * x.norm()) return 1;
-    drt_.noalias() = -grad_;
-    double step = 1.0 / drt_.norm();
+    w.drt.noalias() = -w.grad;
+    double step = 1.0 / w.drt.norm();
     int k = 1;
     for (;;) {
-      xp_.noalias() = x;
-      gradp_.noalias() = grad_;
-      LBFGSpp::LineSearchNocedalWright<double>::LineSearch(f, fx, x, grad_, step, drt_, xp_,
+      w.xp.noalias() = x;
+      w.gradp.noalias() = w.grad;
+      LBFGSpp::LineSearchNocedalWright<double>::LineSearch(f, fx, x, w.grad, step, w.drt, w.xp,
                                                            param_);
-      gnorm = grad_.norm();
+      gnorm = w.grad.norm();
       if (gnorm <= param_.epsilon || gnorm <= param_.epsilon_rel * x.norm()) return k;
       if (fpast > 0) {
-        const double fxd = fx_[k % fpast];
+        const double fxd = w.fx[k % fpast];
         if (k >= fpast && std::abs(fxd - fx) <=
                               param_.delta * std::max(std::max(std::abs(fx), std::abs(fxd)), 1.0)) {
           return k;
         }
-        fx_[k % fpast] = fx;
+        w.fx[k % fpast] = fx;
       }
       if (param_.max_iterations != 0 && k >= param_.max_iterations) return k;
-      s_.noalias() = x - xp_;
-      y_.noalias() = grad_ - gradp_;
-      bfgs_.add_correction(s_, y_);
-      bfgs_.apply_Hv(grad_, -1.0, drt_);
+      w.s.noalias() = x - w.xp;
+      w.y.noalias() = w.grad - w.gradp;
+      w.bfgs.add_correction(w.s, w.y);
+      w.bfgs.apply_Hv(w.grad, -1.0, w.drt);
       step = 1.0;
       k++;
     }
   }
 
  private:
+  // The solver's state and vectors for one problem size.
+  struct Work {
+    LBFGSpp::BFGSMat<double> bfgs;
+    Vector fx, xp, grad, gradp, drt, s, y;
+  };
+
   // Sizes that do not change are kept (Eigen's resize is then a no-op).
-  void reset(int n) {
-    bfgs_.reset(n, param_.m);
-    xp_.resize(n);
-    grad_.resize(n);
-    gradp_.resize(n);
-    drt_.resize(n);
-    s_.resize(n);
-    y_.resize(n);
-    if (param_.past > 0) fx_.resize(param_.past);
+  void reset(Work& w, int n) const {
+    w.bfgs.reset(n, param_.m);
+    w.xp.resize(n);
+    w.grad.resize(n);
+    w.gradp.resize(n);
+    w.drt.resize(n);
+    w.s.resize(n);
+    w.y.resize(n);
+    if (param_.past > 0) w.fx.resize(param_.past);
   }
 
   const LBFGSpp::LBFGSParam<double>& param_;
-  LBFGSpp::BFGSMat<double> bfgs_;
-  Vector fx_, xp_, grad_, gradp_, drt_, s_, y_;
+  std::vector<Work> work_;  // indexed by the problem size n
 };
 
 }  // namespace
@@ -312,12 +328,21 @@ class LbfgsSolver {
 struct TrajectoryOptimizer::Impl {
   LBFGSpp::LBFGSParam<double> lbfgs_params;
   LbfgsSolver solver{lbfgs_params};
+  // The free coordinates x of each problem size (3 per free point), indexed
+  // by the number of free points: made once, so that a change of N does not
+  // reallocate.
+  std::vector<Eigen::VectorXd> x_by_free_points;
 };
 
 TrajectoryOptimizer::TrajectoryOptimizer(const OptimizerParams& params, int max_control_points)
     : impl_(std::make_unique<Impl>()) {
   set_params(params);
   const std::size_t n = static_cast<std::size_t>(std::max(max_control_points, 8));
+  const int max_free = static_cast<int>(n) - 2 * kFixed;
+  impl_->solver.reserve(3, 3 * max_free);
+  impl_->x_by_free_points.resize(static_cast<std::size_t>(max_free) + 1);
+  for (int k = 1; k <= max_free; ++k)
+    impl_->x_by_free_points[static_cast<std::size_t>(k)].resize(3 * k);
   gradient_.resize(n);
   trial_.resize(n);
   centres_.resize(n);
@@ -550,10 +575,12 @@ OptimizerReport TrajectoryOptimizer::optimize(std::span<Eigen::Vector3d> q,
   }
   const int free_points = n - 2 * kFixed;
   const int dim = 3 * free_points;
-  // LBFGSpp works on Eigen vectors of the problem's size: they (and the
-  // solver's own) are reallocated only when the number of control points
-  // changes, so a planner with a fixed N allocates nothing here.
-  Eigen::VectorXd& x = x_;
+  // LBFGSpp works on Eigen vectors of the problem's size: one set per size,
+  // made at construction (up to max_control_points), so that no N allocates.
+  std::vector<Eigen::VectorXd>& xs = impl_->x_by_free_points;
+  if (static_cast<std::size_t>(free_points) >= xs.size())
+    xs.resize(static_cast<std::size_t>(free_points) + 1);
+  Eigen::VectorXd& x = xs[static_cast<std::size_t>(free_points)];
   if (x.size() != dim) x.resize(dim);
   for (int k = 0; k < free_points; ++k) x.segment<3>(3 * k) = q[kFixed + k];
   double best_f = std::numeric_limits<double>::infinity();

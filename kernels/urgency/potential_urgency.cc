@@ -192,7 +192,14 @@ void urgency_nodes(const UniformBSpline& trajectory, const UrgencyParams& params
   }
 }
 
-PotentialUrgency::PotentialUrgency() : impl_(std::make_unique<Impl>()) {}
+// The nodes and their samples are reserved for the most nodes urgency_nodes
+// can place, so that no trajectory makes them grow later (issue #17 item 4).
+PotentialUrgency::PotentialUrgency() : impl_(std::make_unique<Impl>()) {
+  impl_->nodes.t.reserve(kMaxUrgencyNodes);
+  impl_->nodes.weight.reserve(kMaxUrgencyNodes);
+  TrajectorySamples& s = impl_->samples;
+  for (std::vector<double>* v : {&s.t, &s.x, &s.y, &s.vx, &s.vy}) v->reserve(kMaxUrgencyNodes);
+}
 PotentialUrgency::~PotentialUrgency() = default;
 PotentialUrgency::PotentialUrgency(PotentialUrgency&&) noexcept = default;
 PotentialUrgency& PotentialUrgency::operator=(PotentialUrgency&&) noexcept = default;
