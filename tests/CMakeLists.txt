@@ -68,17 +68,17 @@ add_test(NAME tools.soak COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/soak_tes
 if(SPOT_SANITIZE)
   set_tests_properties(tools.soak PROPERTIES ENVIRONMENT "SPOT_SOAK_SKIP_RSS=sanitizer build")
 endif()
-# The same with 0 steady-state heap allocations per cycle required. Disabled:
-# in closed loop the planner allocates in steady state (~8 per cycle at 1
-# thread, 1500 cycles; SPOT_SOAK_SITES=FILE spot_soak ... lists every call
-# stack, see docs/performance.md "Soak"; not re-listed at ~8, the sites left
-# from the earlier list: growing buffers in trajectory.cc and optimizer.cc,
-# Embree's geometry and BVH on each occlusion-scene rebuild, ARKODE's vectors
-# in recognized_urgency). Enable once those are fixed:
-# ctest -R tools.soak_strict.
+# The same with the steady-state allocation bound required: 0 heap
+# allocations per cycle outside Embree's rtcCommitScene, and inside it at most
+# the 2 per commit Embree 3.13's BVH builder makes plus its occasional node
+# block (tests/tools/soak_test.sh, kEmbreePerCommit; docs/performance.md
+# "Soak"). SPOT_SOAK_SITES=FILE spot_soak ... lists the call stack of every
+# one left. Release only: under ASan only operator new is counted (~7 s).
 add_test(NAME tools.soak_strict
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/soak_test.sh $<TARGET_FILE:spot_soak> --strict)
-set_tests_properties(tools.soak_strict PROPERTIES DISABLED TRUE)
+if(SPOT_SANITIZE)
+  set_tests_properties(tools.soak_strict PROPERTIES DISABLED TRUE)
+endif()
 
 # The benchmark report's logic (regression rule, exponent fit, history) on
 # canned JSON: no benchmark runs.

@@ -3,8 +3,8 @@
 # short soak's JSON report, and its properties — bounded RSS growth after
 # warm-up, a working allocation counter — never its timings. Usage:
 # soak_test.sh SPOT_SOAK [--strict] (--strict: also require 0 steady-state
-# allocations per cycle; see tests/CMakeLists.txt for why that one is
-# registered disabled).
+# allocations outside Embree's rtcCommitScene and at most
+# kEmbreePerCommit per commit inside it; see tests/CMakeLists.txt).
 set -u
 soak="$1"
 strict="${2:-}"
@@ -61,8 +61,24 @@ for key in ("step_time", "replan_time"):
         fails.append(f"{key}: percentiles out of order or empty")
     if sum(b["count"] for b in t["histogram"]) != t["count"]: fails.append(f"{key}: histogram does not sum")
 if j["step_time"]["count"] != 2000: fails.append("step_time count != cycles")
-if strict and a["steady_total"] != 0:
-    fails.append(f"{a['steady_total']} steady-state allocations in {a['steady_steps']} steps")
+# The Embree share is a part of the total (0 commits without Embree).
+if not 0 <= a["steady_in_embree_commit"] <= a["steady_total"]:
+    fails.append("steady_in_embree_commit not within [0, steady_total]")
+# Strict: nothing allocates in steady state but Embree's BVH build. Embree
+# 3.13's two-level builder (the dynamic scene of OcclusionScene) makes 2 heap
+# allocations per commit that no option avoids (the builder's name, a
+# std::string, and one more in its set-up), plus a new node block when a BVH
+# outgrows the blocks it kept (about 1 commit in 20): at most 2.25 per commit
+# over this run (measured: 2.05, docs/performance.md "Soak").
+kEmbreePerCommit = 2.25
+if strict:
+    outside = a["steady_outside_embree_commit"]
+    if outside != 0:
+        fails.append(f"{outside} steady-state allocations outside Embree's commits in {a['steady_steps']} steps")
+    commits = a["steady_embree_commits"]
+    if a["steady_in_embree_commit"] > kEmbreePerCommit * commits:
+        fails.append(f"{a['steady_in_embree_commit']} allocations in {commits} Embree commits "
+                     f"(> {kEmbreePerCommit} per commit)")
 for f in fails: print("FAIL soak.json:", f)
 if not fails: print("ok   soak.json properties")
 sys.exit(1 if fails else 0)

@@ -27,6 +27,13 @@
 // operator new/delete are replaced, so C-level allocations are not counted
 // there; the JSON says which ("counter").
 //
+// Embree's BVH build is counted apart: this executable defines
+// rtcCommitScene (found before libembree3's for the whole process; it
+// forwards to the library's through dlsym(RTLD_NEXT)), and the steady-state
+// allocations made, on any thread, while a commit runs are reported as
+// `steady_in_embree_commit` beside the number of commits — what the planner
+// cannot remove without giving up Embree (docs/performance.md "Soak").
+//
 // SPOT_SOAK_SITES=FILE also records the call stack of every steady-state
 // allocation and writes them to FILE, resolved to file:line by addr2line
 // (build with -g for lines, docs/performance.md "Soak"),
@@ -71,6 +78,9 @@ std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 std::atomic<long> g_bytes{0};
 std::atomic<bool> g_steady{false};
+std::atomic<bool> g_in_commit{false};       // an Embree rtcCommitScene is running
+std::atomic<long> g_commit_allocations{0};  // steady-state ones made during a commit
+std::atomic<long> g_commits{0};             // steady-state commits
 }  // namespace
 // Called for each allocation counted in steady state: a place for a
 // debugger's breakpoint (gdb -ex 'break spot_soak_steady_allocation') to
@@ -82,7 +92,7 @@ namespace {
 // (no allocation inside the hook); at the end the sites are resolved with
 // addr2line (file:line, inlined frames too; a -g build gives lines) and
 // written to FILE, most frequent first, with counts per steady-state cycle.
-constexpr int kSiteDepth = 14, kSiteSlots = 4096;
+constexpr int kSiteDepth = 24, kSiteSlots = 4096;  // deep enough to leave Embree/TBB
 struct Site {
   std::atomic<std::uint64_t> key{0};
   void* frames[kSiteDepth] = {};
@@ -130,12 +140,32 @@ inline void count(std::size_t n) {
     g_allocations.fetch_add(1, std::memory_order_relaxed);
     g_bytes.fetch_add(static_cast<long>(n), std::memory_order_relaxed);
     if (g_steady.load(std::memory_order_relaxed)) {
+      if (g_in_commit.load(std::memory_order_relaxed))
+        g_commit_allocations.fetch_add(1, std::memory_order_relaxed);
       spot_soak_steady_allocation();
       if (g_record_sites.load(std::memory_order_relaxed)) record_site();
     }
   }
 }
 }  // namespace
+
+// ------------------------------------------------- Embree's commit, apart
+struct RTCSceneTy;  // embree3/rtcore_scene.h: typedef struct RTCSceneTy* RTCScene
+namespace {
+using CommitFn = void (*)(RTCSceneTy*);
+CommitFn g_real_commit = nullptr;  // libembree3's, resolved in run() before counting
+}  // namespace
+extern "C" void rtcCommitScene(RTCSceneTy* scene) {
+  if (g_real_commit == nullptr) {  // a commit before run() (none in this tool)
+    g_real_commit = reinterpret_cast<CommitFn>(dlsym(RTLD_NEXT, "rtcCommitScene"));
+    if (g_real_commit == nullptr) std::abort();
+  }
+  const bool counting = g_counting.load() && g_steady.load();
+  if (counting) g_commits.fetch_add(1);
+  g_in_commit.store(true);
+  g_real_commit(scene);
+  g_in_commit.store(false);
+}
 
 #if defined(__SANITIZE_ADDRESS__)
 constexpr const char* kCounter = "operator new (AddressSanitizer build: malloc not hooked)";
@@ -411,6 +441,7 @@ int run(const Options& o) {
     backtrace(prime, 4);  // loads libgcc_s's unwinder (which allocates) before counting
     g_record_sites.store(true);
   }
+  g_real_commit = reinterpret_cast<CommitFn>(dlsym(RTLD_NEXT, "rtcCommitScene"));
   spot::sim::SimConfig config;
   config.planner_threads = o.threads;
   config.validate();
@@ -599,6 +630,9 @@ int run(const Options& o) {
       {"steady_bytes", steady_bytes},
       {"steady_per_cycle",
        steady_steps == 0 ? 0.0 : static_cast<double>(steady_allocs) / steady_steps},
+      {"steady_in_embree_commit", g_commit_allocations.load()},
+      {"steady_embree_commits", g_commits.load()},
+      {"steady_outside_embree_commit", steady_allocs - g_commit_allocations.load()},
       {"steady_steps_with_allocations", steps_with_alloc},
       {"steady_max_per_step", max_step_allocs}};
   j["rss"] = {{"baseline_bytes", baseline},
@@ -626,12 +660,14 @@ int run(const Options& o) {
     write_sites(sites_path, steady_steps);
   }
   std::printf(
-      "%ld cycles, %zu episodes: steady-state allocations %.3g per cycle (%ld in %ld steps; "
-      "warm-up %ld), RSS growth %+ld KiB (max %+ld KiB), replan p50 %.2f ms p99 %.2f ms max %.2f "
+      "%ld cycles, %zu episodes: steady-state allocations %.3g per cycle (%ld in %ld steps, %ld "
+      "of them in %ld Embree commits; warm-up %ld), RSS growth %+ld KiB (max %+ld KiB), replan p50 "
+      "%.2f ms p99 %.2f ms max %.2f "
       "ms; %s\n",
       cycle, episodes.size(),
       steady_steps == 0 ? 0.0 : static_cast<double>(steady_allocs) / steady_steps, steady_allocs,
-      steady_steps, warmup_allocs, (last - baseline) / 1024, (rss_max - baseline) / 1024,
+      steady_steps, g_commit_allocations.load(), g_commits.load(), warmup_allocs,
+      (last - baseline) / 1024, (rss_max - baseline) / 1024,
       replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["p50_s"].get<double>(),
       replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["p99_s"].get<double>(),
       replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["max_s"].get<double>(), o.out.c_str());
