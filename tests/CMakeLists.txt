@@ -69,9 +69,10 @@ if(SPOT_SANITIZE)
   set_tests_properties(tools.soak PROPERTIES ENVIRONMENT "SPOT_SOAK_SKIP_RSS=sanitizer build")
 endif()
 # The same with the steady-state allocation bound required: 0 heap
-# allocations per cycle outside Embree's rtcCommitScene, and inside it at most
-# the 2 per commit Embree 3.13's BVH builder makes plus its occasional node
-# block (tests/tools/soak_test.sh, kEmbreePerCommit; docs/performance.md
+# allocations per cycle outside Embree's rtcCommitScene and steps that threw
+# an exception, and inside it at most 3 per commit (the 2 Embree 3.13's BVH
+# builder always makes plus its occasional node blocks;
+# tests/tools/soak_test.sh, kEmbreePerCommit; docs/performance.md
 # "Soak"). SPOT_SOAK_SITES=FILE spot_soak ... lists the call stack of every
 # one left. Release only: under ASan only operator new is counted (~7 s).
 add_test(NAME tools.soak_strict

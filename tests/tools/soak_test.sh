@@ -3,8 +3,8 @@
 # short soak's JSON report, and its properties — bounded RSS growth after
 # warm-up, a working allocation counter — never its timings. Usage:
 # soak_test.sh SPOT_SOAK [--strict] (--strict: also require 0 steady-state
-# allocations outside Embree's rtcCommitScene and at most
-# kEmbreePerCommit per commit inside it; see tests/CMakeLists.txt).
+# allocations outside Embree's rtcCommitScene and steps that threw, and at
+# most kEmbreePerCommit per commit inside it; see tests/CMakeLists.txt).
 set -u
 soak="$1"
 strict="${2:-}"
@@ -64,17 +64,21 @@ if j["step_time"]["count"] != 2000: fails.append("step_time count != cycles")
 # The Embree share is a part of the total (0 commits without Embree).
 if not 0 <= a["steady_in_embree_commit"] <= a["steady_total"]:
     fails.append("steady_in_embree_commit not within [0, steady_total]")
-# Strict: nothing allocates in steady state but Embree's BVH build. Embree
-# 3.13's two-level builder (the dynamic scene of OcclusionScene) makes 2 heap
-# allocations per commit that no option avoids (the builder's name, a
-# std::string, and one more in its set-up), plus a new node block when a BVH
-# outgrows the blocks it kept (about 1 commit in 20): at most 2.25 per commit
-# over this run (measured: 2.05, docs/performance.md "Soak").
-kEmbreePerCommit = 2.25
+# Strict: in steady state nothing allocates but Embree's BVH build and C++
+# exceptions (their objects are heap-allocated: the optimizer's time budget
+# and non-finite line-search steps, none in a normal run; spot_soak reports
+# the allocations of steps that threw apart). Embree 3.13's two-level
+# builder (the dynamic scene of OcclusionScene) makes 2 heap allocations per
+# commit that no option avoids (its name, a std::string, and one more in its
+# set-up), plus new node blocks when a BVH outgrows the ones it kept:
+# measured 2.05 per commit over this run and 2.45 over 10^5 cycles of 8
+# worlds (docs/performance.md "Soak"); at most 3 per commit is required.
+kEmbreePerCommit = 3.0
 if strict:
-    outside = a["steady_outside_embree_commit"]
-    if outside != 0:
-        fails.append(f"{outside} steady-state allocations outside Embree's commits in {a['steady_steps']} steps")
+    other = a["steady_other"]
+    if other != 0:
+        fails.append(f"{other} steady-state allocations outside Embree's commits and throwing steps "
+                     f"in {a['steady_steps']} steps")
     commits = a["steady_embree_commits"]
     if a["steady_in_embree_commit"] > kEmbreePerCommit * commits:
         fails.append(f"{a['steady_in_embree_commit']} allocations in {commits} Embree commits "

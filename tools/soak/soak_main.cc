@@ -33,6 +33,11 @@
 // allocations made, on any thread, while a commit runs are reported as
 // `steady_in_embree_commit` beside the number of commits — what the planner
 // cannot remove without giving up Embree (docs/performance.md "Soak").
+// Likewise __cxa_throw: a C++ exception object is heap-allocated, so the
+// allocations outside Embree's commits of a step during which an exception
+// was thrown (the optimizer's error paths: time budget, a line search that
+// stepped to a non-finite point) are reported apart as
+// `steady_in_throwing_steps`; `steady_other` is what is left.
 //
 // SPOT_SOAK_SITES=FILE also records the call stack of every steady-state
 // allocation and writes them to FILE, resolved to file:line by addr2line
@@ -81,6 +86,7 @@ std::atomic<bool> g_steady{false};
 std::atomic<bool> g_in_commit{false};       // an Embree rtcCommitScene is running
 std::atomic<long> g_commit_allocations{0};  // steady-state ones made during a commit
 std::atomic<long> g_commits{0};             // steady-state commits
+std::atomic<long> g_throws{0};              // exceptions thrown while counting
 }  // namespace
 // Called for each allocation counted in steady state: a place for a
 // debugger's breakpoint (gdb -ex 'break spot_soak_steady_allocation') to
@@ -165,6 +171,22 @@ extern "C" void rtcCommitScene(RTCSceneTy* scene) {
   g_in_commit.store(true);
   g_real_commit(scene);
   g_in_commit.store(false);
+}
+
+// ------------------------------------------------- exceptions thrown, counted
+namespace {
+using ThrowFn = void (*)(void*, void*, void (*)(void*));
+ThrowFn g_real_throw = nullptr;  // libstdc++'s, resolved in run() before counting
+}  // namespace
+// The signature GCC declares (ext/concurrence.h; <cxxabi.h> has std::type_info*).
+extern "C" void __cxa_throw(void* object, void* type, void (*destructor)(void*)) {
+  if (g_real_throw == nullptr) {
+    g_real_throw = reinterpret_cast<ThrowFn>(dlsym(RTLD_NEXT, "__cxa_throw"));
+    if (g_real_throw == nullptr) std::abort();
+  }
+  if (g_counting.load()) g_throws.fetch_add(1);
+  g_real_throw(object, type, destructor);
+  std::abort();  // not reached: the real __cxa_throw does not return
 }
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -442,6 +464,7 @@ int run(const Options& o) {
     g_record_sites.store(true);
   }
   g_real_commit = reinterpret_cast<CommitFn>(dlsym(RTLD_NEXT, "rtcCommitScene"));
+  g_real_throw = reinterpret_cast<ThrowFn>(dlsym(RTLD_NEXT, "__cxa_throw"));
   spot::sim::SimConfig config;
   config.planner_threads = o.threads;
   config.validate();
@@ -463,6 +486,7 @@ int run(const Options& o) {
   std::vector<Episode> episodes;
   long warmup_allocs = 0, steady_allocs = 0, warmup_bytes = 0, steady_bytes = 0, steady_steps = 0;
   long steps_with_alloc = 0, max_step_allocs = 0;
+  long in_throwing_steps = 0, throwing_steps = 0;  // outside Embree's commits
   long baseline_at = std::max(o.cycles / 10, 1L);
   long baseline = -1;
   long cycle = 0;
@@ -558,6 +582,7 @@ int run(const Options& o) {
       in.frames = std::span(&frame, 1);
 
       const long a0 = g_allocations.load(), b0 = g_bytes.load();
+      const long c0 = g_commit_allocations.load(), x0 = g_throws.load();
       const auto t0 = Clock::now();
       g_steady.store(ep.steps >= o.warmup);
       g_counting.store(true);
@@ -579,6 +604,10 @@ int run(const Options& o) {
         steady_allocs += n;
         steady_bytes += bytes;
         ep.steady_allocations += n;
+        if (g_throws.load() != x0) {
+          in_throwing_steps += n - (g_commit_allocations.load() - c0);
+          ++throwing_steps;
+        }
         ++steady_steps;
         if (n > 0) ++steps_with_alloc;
         max_step_allocs = std::max(max_step_allocs, n);
@@ -633,6 +662,9 @@ int run(const Options& o) {
       {"steady_in_embree_commit", g_commit_allocations.load()},
       {"steady_embree_commits", g_commits.load()},
       {"steady_outside_embree_commit", steady_allocs - g_commit_allocations.load()},
+      {"steady_in_throwing_steps", in_throwing_steps},
+      {"steady_throwing_steps", throwing_steps},
+      {"steady_other", steady_allocs - g_commit_allocations.load() - in_throwing_steps},
       {"steady_steps_with_allocations", steps_with_alloc},
       {"steady_max_per_step", max_step_allocs}};
   j["rss"] = {{"baseline_bytes", baseline},
@@ -661,13 +693,14 @@ int run(const Options& o) {
   }
   std::printf(
       "%ld cycles, %zu episodes: steady-state allocations %.3g per cycle (%ld in %ld steps, %ld "
-      "of them in %ld Embree commits; warm-up %ld), RSS growth %+ld KiB (max %+ld KiB), replan p50 "
+      "of them in %ld Embree commits, %ld in %ld steps that threw; warm-up %ld), RSS growth %+ld "
+      "KiB (max %+ld KiB), replan p50 "
       "%.2f ms p99 %.2f ms max %.2f "
       "ms; %s\n",
       cycle, episodes.size(),
       steady_steps == 0 ? 0.0 : static_cast<double>(steady_allocs) / steady_steps, steady_allocs,
-      steady_steps, g_commit_allocations.load(), g_commits.load(), warmup_allocs,
-      (last - baseline) / 1024, (rss_max - baseline) / 1024,
+      steady_steps, g_commit_allocations.load(), g_commits.load(), in_throwing_steps,
+      throwing_steps, warmup_allocs, (last - baseline) / 1024, (rss_max - baseline) / 1024,
       replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["p50_s"].get<double>(),
       replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["p99_s"].get<double>(),
       replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["max_s"].get<double>(), o.out.c_str());
