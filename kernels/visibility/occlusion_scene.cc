@@ -102,10 +102,12 @@ struct OcclusionScene::Impl {
     }
     // A dynamic scene keeps its acceleration structure objects from one
     // commit to the next (a static scene re-creates them on every commit:
-    // ~30 heap allocations per rebuild in Embree 3.13); with the medium
-    // (SAH) build quality the rebuild of the one mesh then makes 2–6
-    // (docs/performance.md "Soak"). Ray distances do not depend on the BVH:
-    // each quad's hit distance is computed the same way whichever tree finds it.
+    // ~20–35 heap allocations per rebuild in Embree 3.13); with the medium
+    // (SAH) build quality a rebuild of the one mesh then makes 2, and a node
+    // block more when the BVH outgrows the ones it kept (2.45 per commit
+    // measured, docs/performance.md "Soak"; the low quality one makes ~20).
+    // Ray distances do not depend on the BVH: each quad's hit distance is
+    // computed the same way whichever tree finds it.
     rtcSetSceneFlags(scene, RTC_SCENE_FLAG_DYNAMIC);
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
     mesh = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
