@@ -66,7 +66,7 @@ if not 0 <= a["steady_in_embree_commit"] <= a["steady_total"]:
     fails.append("steady_in_embree_commit not within [0, steady_total]")
 # Strict: in steady state nothing allocates but Embree's BVH build and C++
 # exceptions (their objects are heap-allocated: the optimizer's time budget
-# and non-finite line-search steps, none in a normal run; spot_soak reports
+# and non-finite line-search steps, 10 steps in 10^5 cycles; spot_soak reports
 # the allocations of steps that threw apart). Embree 3.13's two-level
 # builder (the dynamic scene of OcclusionScene) makes 2 heap allocations per
 # commit that no option avoids (its name, a std::string, and one more in its
