@@ -378,7 +378,7 @@ class Planner:
         """The last sector search (bins B_k, radii ρ_k, curve S_m, θ*), as a dict."""
         ...
     def step(self: Planner, time: float, position: numpy.ndarray, velocity: numpy.ndarray, acceleration: numpy.ndarray, camera_yaw: float, goal: numpy.ndarray, frames: object = None) -> dict:
-        """Integrates the frames (list of SensorFrame) and replans when replan_period passed. Vectors are (3,) arrays or sequences. Returns the output as a dict: status, trajectory (UniformBSpline, a copy), trajectory_start, camera_yaw_target, camera_yaw_command, sector_value, ahead_yaw, guide_status, optimizer, feasibility_rounds, dodge_attempts, warm_started, candidate_* clearances, times (per stage, s), obstacles ((n, 9) array: x, y, vx, vy, cov_xx, cov_xy, cov_yy, age_s, radius), obstacle_urgency ((n,))."""
+        """Integrates the frames (list of SensorFrame) and replans when replan_period passed. Vectors are (3,) arrays or sequences. Returns the output as a dict: status, trajectory (UniformBSpline, a copy), trajectory_start, camera_yaw_target, camera_yaw_command, sector_value, ahead_yaw, guide_status, optimizer, feasibility_rounds, dodge_attempts, threads, warm_started, candidate_* clearances, times (per stage, s), obstacles ((n, 9) array: x, y, vx, vy, cov_xx, cov_xy, cov_yy, age_s, radius), obstacle_urgency ((n,))."""
         ...
 
 class PlannerParams:
@@ -386,6 +386,7 @@ class PlannerParams:
     def __init__(self: PlannerParams, **kwargs) -> None:
         """Keyword constructor: PlannerParams(field=value, ...); unset fields keep the C++ defaults."""
         ...
+    adapt_threads_to_load: typing.Any
     belief: typing.Any
     brake_control_points: typing.Any
     camera_height: typing.Any
@@ -405,6 +406,8 @@ class PlannerParams:
     guide_clearance: typing.Any
     hold_control_points: typing.Any
     horizon_m: typing.Any
+    load_trigger: typing.Any
+    load_window: typing.Any
     max_abs_position: typing.Any
     max_reallocation_rounds: typing.Any
     max_speed_ratio: typing.Any
