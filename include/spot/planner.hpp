@@ -185,7 +185,7 @@ struct PlannerParams {
   int window_recentre_cells = 10;
   // m: the camera's look-ahead direction needs a point at least this far.
   double yaw_ahead_min_distance = 0.1;
-  // Threads on a shared computer (docs/performance.md "Under load"): before
+  // Threads on a shared computer (docs/planner.md "Threads under load"): before
   // each step the planner samples how many other tasks are runnable
   // (/proc/loadavg less its own threads; Linux) and, when in at least
   // load_trigger of the last load_window samples they left fewer CPUs free

@@ -1,5 +1,5 @@
 // How many threads a planner step should use on a shared computer (issue
-// #18 item 1; docs/performance.md "Under load"). Internal.
+// #18 item 1; docs/planner.md "Threads under load"). Internal.
 //
 // A parallel region of OpenMP ends in a barrier: the caller waits until
 // every thread of the team has done its share. When another process keeps
