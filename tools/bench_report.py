@@ -35,7 +35,9 @@ section of an existing page (the rest is left as it was).
 
 Soak: the "## Soak" section (spot_soak's numbers, tools/soak/soak_main.cc)
 is not produced here; a regenerated page carries it over from the page it
-replaces, as it was.
+replaces, as it was. So are "## Under load" (spot_bench --spot_load runs)
+and "## Two cores" (the BM_Machine placement probes), which name their
+own commands.
 
 Growth curves: time against cells (size²) for the kernels in GROWTH_SERIES,
 with the exponent of a least-squares fit of log t against log cells, drawn as
@@ -524,6 +526,8 @@ def replace_section(page, heading, section):
 
 
 SOAK_HEADING = "## Soak"
+# Sections written from other tools' runs, carried over like the soak's.
+CARRIED_HEADINGS = (SOAK_HEADING, "## Under load", "## Two cores")
 
 
 def section_of(page, heading):
@@ -640,7 +644,9 @@ def main(argv=None):
         page = replace_section(page, BINDINGS_HEADING, section)
     try:
         with open(args.out) as f:
-            page = carry_over(page, f.read(), SOAK_HEADING)
+            old_page = f.read()
+        for heading in CARRIED_HEADINGS:
+            page = carry_over(page, old_page, heading)
     except OSError:
         pass  # no earlier page: nothing to carry over
     with open(args.out, "w") as f:
