@@ -33,8 +33,8 @@ struct OccupancyParams {
   double z_max = 2.5;
   // m, (M3) UAV radius the occupied cells are inflated by; in [0, 100].
   double inflation_radius = 0.25;
-  // m, (M2) horizontal range: farther returns carve free space up to it and
-  // mark no hit; in (0, 1e6].
+  // m, (M2) horizontal range: farther (finite) returns carve free space up
+  // to it and mark no hit; in (0, 1e6].
   double max_range = 6.0;
   void validate() const;
 };
@@ -72,14 +72,16 @@ class OccupancyMap {
   // optical axis, row-major, row_stride floats per row, camera and pixel
   // conventions of spot/visibility.hpp (pixel (u, v) is the ray through
   // (u + ½, v + ½); x right, y down, z forward). A finite depth > 0 is a
-  // return; +inf is "nothing within range"; 0, negative and NaN are invalid.
+  // return; 0, negative, NaN and ±inf are "no return" (SensorFrame's rule)
+  // and change nothing: no hit, no carving — a missing return proves no cell
+  // free (docs/model.md (M2)). A sensor that knows a ray saw nothing up to its
+  // range passes that range (a finite depth), which carves up to max_range.
   // exclude_mask (nullable): intrinsics.width bytes per row, non-zero for
   // pixels on dynamic obstacles; those pixels are ignored entirely (no hit,
   // no carving). Every pixel is used (no subsampling).
   // Per pixel, with x_n = (u + ½ − c_x)/f_x, t = (v + ½ − c_y)/f_y,
   // k = sqrt(1 + x_n²): the point is kept when its height pose.z − t·z lies
-  // in [z_min, z_max] (for +inf: the height at horizontal range max_range,
-  // z = max_range / k); its horizontal range is r = z·k along the direction
+  // in [z_min, z_max]; its horizontal range is r = z·k along the direction
   // (f + x_n·s)/k, f = (cos yaw, sin yaw), s = (sin yaw, −cos yaw). The ray
   // from the camera's (x, y) to range L = min(r, max_range) is traversed
   // cell by cell (Amanatides–Woo grid traversal; a corner crossing steps
@@ -153,7 +155,7 @@ class OccupancyMap {
   std::vector<double> ray_exit_;
   std::vector<RaySample> column_;
   std::vector<double> row_slope_;                   // t of each image row
-  std::vector<double> column_k_;                    // k and max_range / k of each image column
+  std::vector<double> column_k_;                    // k of each image column
   std::vector<std::array<double, 3>> column_rays_;  // k, direction x, y of each column
   std::vector<double> pixel_ray_;  // per pixel: +L (hit), −L (no hit) or 0 (ignored)
   // Inflation scratch: one row of vertical distances per thread, with R

@@ -34,14 +34,9 @@ struct Band {
 inline bool pixel_ray(float depth, double t, double k, double pose_z, const Band& band,
                       double* length, bool* hit) {
   const double z = depth;
-  if (!(z > 0.0)) return false;  // 0, negative, NaN: no information
-  if (z == kInf) {
-    const double height = pose_z - t * (band.max_range / k);
-    if (!(height >= band.z_min && height <= band.z_max)) return false;
-    *length = band.max_range;
-    *hit = false;
-    return true;
-  }
+  // 0, negative, NaN, +inf: no return, no information (nothing is carved:
+  // a missing return proves no cell free).
+  if (!(z > 0.0 && z < kInf)) return false;
   const double height = pose_z - t * z;
   if (!(height >= band.z_min && height <= band.z_max)) return false;
   const double r = z * k;

@@ -148,15 +148,14 @@ void InflateImpl(const float* log_odds, std::ptrdiff_t ls, float l_occupied, flo
 
 // (M2) per pixel of a depth image, rows × width, row v at depth + v·stride:
 // out[v·width + u] = +r (a hit at horizontal range r = z·k[u] <= max_range),
-// −max_range (counts, no hit: r > max_range or z = +inf), or 0 (does not
-// count: z <= 0 or NaN, or the height pose_z − t[v]·z — for z = +inf,
-// pose_z − t[v]·zr[u] with zr = max_range / k — outside [z_min, z_max]).
+// −max_range (counts, no hit: finite r > max_range), or 0 (does not count:
+// no return — z <= 0, NaN or +inf — or the height pose_z − t[v]·z outside
+// [z_min, z_max]).
 // The same double arithmetic as pixel_ray() (no contraction), so the fast
 // integration equals the reference exactly.
 void ClassifyPixels(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int width, int rows,
-                    const double* HWY_RESTRICT t, const double* HWY_RESTRICT k,
-                    const double* HWY_RESTRICT zr, double pose_z, double z_min, double z_max,
-                    double max_range, double* HWY_RESTRICT out) {
+                    const double* HWY_RESTRICT t, const double* HWY_RESTRICT k, double pose_z,
+                    double z_min, double z_max, double max_range, double* HWY_RESTRICT out) {
   const hn::ScalableTag<double> dd;
   const hn::Rebind<float, decltype(dd)> df;
   const int N = static_cast<int>(hn::Lanes(dd));
@@ -171,18 +170,18 @@ void ClassifyPixels(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int 
     int u = 0;
     for (; u + N <= width; u += N) {
       const auto z = hn::PromoteTo(dd, hn::LoadU(df, row + u));
-      const auto z_eval = hn::IfThenElse(hn::Eq(z, inf), hn::LoadU(dd, zr + u), z);
-      const auto height = hn::Sub(vz, hn::Mul(vt, z_eval));
-      const auto counts = hn::And(hn::Gt(z, zero), hn::And(hn::Ge(height, lo), hn::Le(height, hi)));
+      const auto height = hn::Sub(vz, hn::Mul(vt, z));
+      const auto is_return = hn::And(hn::Gt(z, zero), hn::Lt(z, inf));
+      const auto counts = hn::And(is_return, hn::And(hn::Ge(height, lo), hn::Le(height, hi)));
       const auto r = hn::Mul(z, hn::LoadU(dd, k + u));
       const auto value = hn::IfThenElse(hn::Le(r, range), r, no_hit);
       hn::StoreU(hn::IfThenElseZero(counts, value), dd, o + u);
     }
     for (; u < width; ++u) {
       const double z = row[u];
-      const double height =
-          pose_z - t[v] * (z == std::numeric_limits<double>::infinity() ? zr[u] : z);
-      const bool counts = z > 0.0 && height >= z_min && height <= z_max;
+      const double height = pose_z - t[v] * z;
+      const bool is_return = z > 0.0 && z < std::numeric_limits<double>::infinity();
+      const bool counts = is_return && height >= z_min && height <= z_max;
       const double r = z * k[u];
       o[u] = counts ? (r <= max_range ? r : -max_range) : 0.0;
     }
@@ -238,20 +237,18 @@ void OccupancyMap::integrate_depth(const float* depth, int row_stride,
   // Buffers grow on the first frame of a size only.
   if (column_.size() < static_cast<std::size_t>(height)) column_.resize(height);
   if (pixel_ray_.size() < pixels) pixel_ray_.resize(pixels);
-  if (column_k_.size() < 2 * static_cast<std::size_t>(width)) column_k_.resize(2 * width);
+  if (column_k_.size() < static_cast<std::size_t>(width)) column_k_.resize(width);
   if (column_rays_.size() < static_cast<std::size_t>(width)) column_rays_.resize(width);
   row_slopes(intrinsics, row_slope_);
   double* k = column_k_.data();
-  double* zr = k + width;
   const double cos_yaw = std::cos(pose.yaw), sin_yaw = std::sin(pose.yaw);
   for (int u = 0; u < width; ++u) {
     const ColumnRay c = column_ray(intrinsics, cos_yaw, sin_yaw, u);
     column_rays_[u] = {c.k, c.dir_x, c.dir_y};
     k[u] = c.k;
-    zr[u] = params_.max_range / k[u];
   }
   HWY_DYNAMIC_DISPATCH(ClassifyPixels)
-  (depth, row_stride, width, height, row_slope_.data(), k, zr, pose.z, params_.z_min, params_.z_max,
+  (depth, row_stride, width, height, row_slope_.data(), k, pose.z, params_.z_min, params_.z_max,
    params_.max_range, pixel_ray_.data());
   RaySample* HWY_RESTRICT samples_out = column_.data();
   begin_frame();

@@ -253,16 +253,60 @@ TEST(OccupancyMap, ReturnsBeyondMaxRangeCarveWithoutHit) {
   const DepthIntrinsics in = intrinsics();
   OccupancyParams p;
   p.max_range = 2.0;
-  for (const float d : {3.0f, kInf}) {
-    OccupancyMap map(test::geometry().with_cells(80, 80), p);
-    const std::vector<float> depth = wall_image(in, d);
-    for (int k = 0; k < 3; ++k) map.integrate_depth(depth.data(), in.width, in, camera());
-    // Straight ahead: free up to 2 m (x = 3.05, i = 30), unknown beyond.
-    for (int i = 11; i <= 30; ++i) EXPECT_LT(map.occupancy_probability(i, 40), 0.5) << i;
-    for (int i = 31; i < 80; ++i) EXPECT_TRUE(map.is_unknown(i, 40)) << i;
-    for (int j = 0; j < 80; ++j)
-      for (int i = 0; i < 80; ++i) ASSERT_FALSE(map.is_occupied(i, j));
-  }
+  OccupancyMap map(test::geometry().with_cells(80, 80), p);
+  const std::vector<float> depth = wall_image(in, 3.0f);
+  for (int k = 0; k < 3; ++k) map.integrate_depth(depth.data(), in.width, in, camera());
+  // Straight ahead: free up to 2 m (x = 3.05, i = 30), unknown beyond.
+  for (int i = 11; i <= 30; ++i) EXPECT_LT(map.occupancy_probability(i, 40), 0.5) << i;
+  for (int i = 31; i < 80; ++i) EXPECT_TRUE(map.is_unknown(i, 40)) << i;
+  for (int j = 0; j < 80; ++j)
+    for (int i = 0; i < 80; ++i) ASSERT_FALSE(map.is_occupied(i, j));
+}
+
+// (M2) A pixel with no return — 0, negative, NaN, +inf or −inf (the rule of
+// SensorFrame::depth) — changes no cell: a whole frame of them leaves an
+// unknown map unknown and a seen wall as it was (a +inf that carved to
+// max_range turned the wall free, which erased walls under a camera emitting
+// invalid pixels: issue #17's depth_invalid fault). Mixed into a wall image,
+// they leave the wall occupied. Every target, fast and reference alike.
+TEST(OccupancyMap, NoReturnPixelsChangeNothing) {
+  const DepthIntrinsics in = intrinsics();
+  const float no_returns[] = {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(), kInf, -kInf};
+  for_each_target([&](const std::string&) {
+    for (const float bad : no_returns) {
+      SCOPED_TRACE("depth " + std::to_string(bad));
+      const std::vector<float> invalid = wall_image(in, bad);
+      for (const bool reference : {false, true}) {
+        const auto integrate = [&](OccupancyMap& map, const std::vector<float>& depth) {
+          if (reference) {
+            map.integrate_depth_reference(depth.data(), in.width, in, camera());
+          } else {
+            map.integrate_depth(depth.data(), in.width, in, camera());
+          }
+        };
+        OccupancyMap map(test::geometry().with_cells(80, 80));
+        integrate(map, invalid);
+        for (int j = 0; j < 80; ++j)
+          for (int i = 0; i < 80; ++i) ASSERT_TRUE(map.is_unknown(i, j)) << i << "," << j;
+        // The wall 3 m ahead (column 40), then frames of no return only.
+        const std::vector<float> wall = wall_image(in, 3.0f);
+        for (int k = 0; k < 3; ++k) integrate(map, wall);
+        const OccupancyMap seen = map;
+        for (int k = 0; k < 5; ++k) integrate(map, invalid);
+        for (int j = 0; j < 80; ++j)
+          for (int i = 0; i < 80; ++i)
+            ASSERT_EQ(map.log_odds()(i, j), seen.log_odds()(i, j)) << i << "," << j;
+        for (int j = 15; j <= 65; ++j) EXPECT_TRUE(map.is_occupied(40, j)) << j;
+        // Every third pixel without a return, 10 frames: the wall stays, the
+        // space behind it stays unknown.
+        std::vector<float> holed = wall;
+        for (std::size_t px = 0; px < holed.size(); px += 3) holed[px] = bad;
+        for (int k = 0; k < 10; ++k) integrate(map, holed);
+        for (int j = 15; j <= 65; ++j) EXPECT_TRUE(map.is_occupied(40, j)) << j;
+        for (int i = 41; i < 80; ++i) EXPECT_TRUE(map.is_unknown(i, 40)) << i;
+      }
+    }
+  });
 }
 
 TEST(OccupancyMap, WindowShiftKeepsWorldAnchoredContent) {
@@ -299,8 +343,8 @@ TEST(OccupancyMap, WindowShiftKeepsWorldAnchoredContent) {
 
 // A map with random content: occupied, free and unknown cells. Each pose
 // looks at columns of returns (share `occupied_share`) at 0.3–3 m, invalid
-// columns (no information) and +inf columns (free up to max_range), three
-// frames per pose so that the returns become occupied.
+// columns (no information) and columns of returns beyond max_range (free up
+// to it), three frames per pose so that the returns become occupied.
 OccupancyMap random_map(int nx, int ny, double occupied_share, std::uint32_t seed,
                         const OccupancyParams& params = {}) {
   OccupancyMap map(test::geometry().with_cells(nx, ny), params);
@@ -318,7 +362,7 @@ OccupancyMap random_map(int nx, int ny, double occupied_share, std::uint32_t see
       const double a = u(rng);
       const float z = a < occupied_share         ? static_cast<float>(0.3 + 2.7 * u(rng))
                       : a < occupied_share + 0.4 ? std::numeric_limits<float>::quiet_NaN()
-                                                 : kInf;
+                                                 : static_cast<float>(2.0 * params.max_range);
       for (int v = 0; v < in.height; ++v) depth[static_cast<std::size_t>(v) * in.width + uu] = z;
     }
     for (int k = 0; k < 3; ++k) map.integrate_depth(depth.data(), in.width, in, pose);

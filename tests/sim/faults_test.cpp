@@ -439,5 +439,30 @@ TEST(FaultsSmoke, ModeratePresetFliesEveryMethodClean) {
   }
 }
 
+// Regression (issue #17): invalid depth pixels with pose noise, each fine
+// alone, gave 0 of 3 successes for SPOT and EGO in corner — every +inf pixel
+// carved its ray to max_range through the walls seen before, and with the
+// pose noise moving the walls' hits from frame to frame the walls were
+// erased. A pixel with no return now carves nothing (docs/model.md (M2)):
+// 3 of 3 for both (SPOT lead 1.16 s, EGO 1.13 s when this was written).
+TEST(FaultsSmoke, InvalidDepthWithPoseNoiseKeepsTheWalls) {
+  constexpr int kTrials = 3;
+  constexpr int kMinSuccesses = 2;  // per method, of kTrials (nominal corner: 3 of 3)
+  EvalOptions o;
+  o.scenarios = {builtin_scenario("corner")};
+  o.methods = {Method::spot, Method::ego};
+  o.trials = kTrials;
+  o.keep_logs = false;
+  o.sim.faults = parse_faults("depth_invalid:moderate,pose_noise:moderate");
+  const EvalRun run = evaluate(o);
+  ASSERT_EQ(run.records.size(), o.methods.size() * kTrials);
+  for (const Method m : o.methods) {
+    int successes = 0;
+    for (const TrialRecord& r : run.records)
+      if (r.method == to_string(m)) successes += r.metrics.success ? 1 : 0;
+    EXPECT_GE(successes, kMinSuccesses) << to_string(m);
+  }
+}
+
 }  // namespace
 }  // namespace spot::sim

@@ -598,7 +598,7 @@ TEST(DepthToReturns, WallAtKnownDistance) {
 }
 
 // Points above the band (ceiling), below it (floor), outside the FoV wedge and
-// invalid depths (0, negative, NaN, +inf) do not count.
+// invalid depths (0, negative, NaN, ±inf: no return) do not count.
 TEST(DepthToReturns, IgnoresPointsOutsideBandWedgeAndInvalid) {
   const DepthIntrinsics k = intrinsics_160x90();
   FovParams f;
@@ -617,10 +617,10 @@ TEST(DepthToReturns, IgnoresPointsOutsideBandWedgeAndInvalid) {
     for (int u = 140; u < 160; ++u) img[v * k.width + u] = 0.5f;  // azimuth < −30°
   }
   // Columns 75..84 (centre bins): invalid everywhere except one valid row.
-  const float invalid[] = {0.0f, -1.0f, nan, kInf};
+  const float invalid[] = {0.0f, -1.0f, nan, kInf, -kInf};
   for (int v = 0; v < 90; ++v)
     for (int u = 75; u < 85; ++u)
-      img[v * k.width + u] = v == 50 ? wall[v * k.width + u] : invalid[v % 4];
+      img[v * k.width + u] = v == 50 ? wall[v * k.width + u] : invalid[v % 5];
   std::vector<float> clean(bins), clean_ref(bins), dirty(bins), ref(bins);
   depth_to_azimuth_returns(wall.data(), k.width, k, pose, 0.2, 1.3, f, clean);
   depth_to_azimuth_returns_reference(wall.data(), k.width, k, pose, 0.2, 1.3, f, clean_ref);
@@ -638,7 +638,7 @@ TEST(DepthToReturns, IgnoresPointsOutsideBandWedgeAndInvalid) {
   EXPECT_GT(clean[40], 3.0f);
   // A bin that only sees invalid depths stays +inf.
   for (int v = 0; v < 90; ++v)
-    for (int u = 75; u < 85; ++u) img[v * k.width + u] = invalid[v % 4];
+    for (int u = 75; u < 85; ++u) img[v * k.width + u] = invalid[v % 5];
   depth_to_azimuth_returns(img.data(), k.width, k, pose, 0.2, 1.3, f, dirty);
   EXPECT_EQ(dirty[30], kInf);
   EXPECT_EQ(dirty[29], kInf);
@@ -665,6 +665,8 @@ TEST(DepthToReturns, FastMatchesReference) {
         const double p = u(rng);
         z = p < 0.05   ? 0.0f
             : p < 0.08 ? std::numeric_limits<float>::quiet_NaN()
+            : p < 0.09 ? kInf
+            : p < 0.10 ? -kInf
                        : static_cast<float>(0.1 + 8.0 * u(rng));
       }
       FovParams f;
