@@ -54,6 +54,10 @@ PlanStatus decide(const Alternatives& a, const AcceptanceParams& p) {
   return PlanStatus::braking;
 }
 
+bool previous_point_usable(double previous_distance, double uav_distance) {
+  return previous_distance > 0.0 || !(uav_distance > 0.0);
+}
+
 bool take_warm(const SolveOutcome& cold, const SolveOutcome& warm) {
   return (warm.safe && !cold.safe) || (warm.safe == cold.safe && warm.cost < cold.cost);
 }

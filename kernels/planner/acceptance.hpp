@@ -53,6 +53,15 @@ PlanStatus decide(const Alternatives& alternatives, const AcceptanceParams& para
 // braking_dynamic_clearance.
 bool needs_braking(const Alternatives& alternatives, const AcceptanceParams& params);
 
+// Whether the previous trajectory's point at `now` may be started from
+// (start_snap_distance) or the trajectory kept: not when that point is inside
+// the inflated map (signed distance previous_distance <= 0, m) while the UAV
+// is outside it (uav_distance > 0, m). The map grows over a trajectory as
+// walls are seen, and the check's margin min(safety_margin, d(start) − 0.02)
+// (docs/model.md O5) goes negative there, so the check alone would pass it;
+// the measured state is used instead. NaN distances count as inside.
+bool previous_point_usable(double previous_distance, double uav_distance);
+
 // One solve's outcome, for the choices between solves.
 struct SolveOutcome {
   bool safe = false;

@@ -379,11 +379,23 @@ struct Planner::Impl {
     out.times.distance = seconds_since(t0);
   }
 
+  // Whether the previous trajectory at `now` may be started from or kept
+  // (planner::previous_point_usable: not inside the inflated map when the
+  // UAV is outside it). Needs the distance field of this step.
+  bool previous_usable(const PlannerInput& in) const {
+    if (!has_trajectory) return false;
+    const double tl = std::clamp(in.time - trajectory_start, 0.0, trajectory.duration());
+    const Eigen::Vector3d p = trajectory.position(tl);
+    const DistanceField& d = map.distance();
+    return planner::previous_point_usable(d.distance(p.x(), p.y()),
+                                          d.distance(in.position.x(), in.position.y()));
+  }
+
   // The previous trajectory's state at `now` when the UAV follows it
-  // (within start_snap_distance), else the measured state.
-  StartState start_state(const PlannerInput& in) const {
+  // (within start_snap_distance) and it is usable, else the measured state.
+  StartState start_state(const PlannerInput& in, bool usable) const {
     StartState s{in.position, in.velocity, in.acceleration};
-    if (!has_trajectory) return s;
+    if (!usable) return s;
     const double tl = in.time - trajectory_start;
     if (tl <= trajectory.duration() &&
         (trajectory.position(tl) - in.position).norm() < params.start_snap_distance) {
@@ -490,16 +502,16 @@ struct Planner::Impl {
     return c;
   }
 
-  // The previous trajectory, the braking one when needed, decide() and the
-  // trajectory it names.
-  void accept(const PlannerInput& in, const planner::CandidateSummary& c) {
+  // The previous trajectory (when usable), the braking one when needed,
+  // decide() and the trajectory it names.
+  void accept(const PlannerInput& in, const planner::CandidateSummary& c, bool usable) {
     const double now = in.time;
     planner::Alternatives alt;
     alt.candidate = c;
     alt.obstacles = !obstacles.empty();
     const double previous_t = now - trajectory_start;
     alt.previous.safe =
-        has_trajectory && previous_t < trajectory.duration() && check(trajectory, previous_t).ok();
+        usable && previous_t < trajectory.duration() && check(trajectory, previous_t).ok();
     if (alt.previous.safe) {
       const Eigen::Vector3d end = trajectory.position(trajectory.duration());
       alt.previous.remaining_progress = (end - in.position).head<2>().norm();
@@ -540,7 +552,8 @@ struct Planner::Impl {
 
   void replan(const PlannerInput& in) {
     refresh_maps(in);
-    const StartState s = start_state(in);
+    const bool usable = previous_usable(in);
+    const StartState s = start_state(in, usable);
     if ((in.goal.head<2>() - in.position.head<2>()).norm() < params.goal_tolerance) {
       camera.update_scene(map.occupied().view());
       hold(in.position, in.time);
@@ -551,7 +564,7 @@ struct Planner::Impl {
     guide_and_scene(s.p, in.goal);
     out.dodge_attempts = 0;
     out.warm_started = false;
-    accept(in, solve(s, in.time));
+    accept(in, solve(s, in.time), usable);
     finish_yaw(in);
   }
 };

@@ -125,6 +125,22 @@ TEST(Acceptance, WarmOrColdTable) {
   EXPECT_TRUE(take_warm(unsafe_dear, unsafe_cheap));
 }
 
+// (P2) The previous trajectory's point at now against the UAV's, as signed
+// distances to the inflated map (> 0 outside): unusable only when it is
+// inside (<= 0, NaN counts as inside) and the UAV is outside.
+TEST(Acceptance, PreviousPointUsableTable) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(previous_point_usable(0.5, 0.5));    // both outside
+  EXPECT_TRUE(previous_point_usable(0.5, -0.2));   // the UAV inside: following it out
+  EXPECT_TRUE(previous_point_usable(-0.1, -0.2));  // both inside: nothing better known
+  EXPECT_TRUE(previous_point_usable(-0.1, 0.0));   // the UAV on the boundary is not outside
+  EXPECT_FALSE(previous_point_usable(-0.1, 0.3));  // into the map the UAV is outside of
+  EXPECT_FALSE(previous_point_usable(0.0, 0.3));   // on the boundary is inside
+  EXPECT_FALSE(previous_point_usable(nan, 0.3));
+  EXPECT_TRUE(previous_point_usable(nan, nan));
+  EXPECT_TRUE(previous_point_usable(1e-12, 0.3));
+}
+
 TEST(Acceptance, DodgeSideTable) {
   const double first = -0.3;  // the first candidate's dynamic clearance
   using Sides = std::array<SolveOutcome, 2>;

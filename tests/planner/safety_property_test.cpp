@@ -9,11 +9,15 @@
 //       safe — "safe" as the planner's dense check defines it (docs/model.md
 //       O5, kernels/planner/planner.cc Impl::check, re-derived below as in
 //       tests/planner/safety_check_test.cpp) on the map and tracks of this
-//       step, from the current local time;
+//       step, from the current local time — unless the previous trajectory
+//       at the current time is inside the inflated map while the UAV is
+//       outside it: the check passes such a trajectory (its margin goes
+//       negative), the planner does not keep it (P2), and what it flies
+//       instead is only as safe as a fresh replan;
 //  (P2) when the current position is outside the inflated map, the output
-//       trajectory at the current time is outside it too (asserted by
-//       DISABLED_OutputStartsOutsideTheInflatedMap: the planner breaks it
-//       today, see there; the enabled test counts and prints violations);
+//       trajectory at the current time is outside it too
+//       (OutputStartsOutsideTheInflatedMap; the first test counts and prints
+//       violations);
 //  (P3) every output is finite (trajectory, yaw target and command, clearances
 //       not NaN);
 //  (P4) step() with out-of-contract input (NaN or infinite state, negative
@@ -172,7 +176,7 @@ struct Tally {
 };
 
 // Flies world w: P1 and P3 at every replan; P2 asserted when strict_p2, else
-// counted in the tally (see DISABLED_OutputStartsOutsideTheInflatedMap).
+// counted in the tally (see OutputStartsOutsideTheInflatedMap).
 void fly(int w, Tally& tally, bool strict_p2) {
   const std::uint64_t seed = world_seed(w);
   SCOPED_TRACE("world " + std::to_string(w) + ", seed " + std::to_string(seed) +
@@ -249,9 +253,17 @@ void fly(int w, Tally& tally, bool strict_p2) {
       }
     }
 
-    // (P1) the previous trajectory still safe → the output is safe.
+    // (P1) the previous trajectory still safe → the output is safe; not
+    // for a previous trajectory that is inside the inflated map now while
+    // the UAV is outside it (the planner does not keep it, see P2).
     const double previous_t = t - previous_start;
-    if (has_previous && previous_t < previous.duration() &&
+    const auto outside = [&](const Eigen::Vector3d& x) {
+      return distance.distance(x.x(), x.y()) > 0.0;
+    };
+    const bool previous_enters_map = has_previous && previous_t < previous.duration() &&
+                                     !outside(previous.position(std::max(0.0, previous_t))) &&
+                                     outside(p);
+    if (has_previous && previous_t < previous.duration() && !previous_enters_map &&
         check(f.params, distance, previous, previous_t, out->obstacles).ok()) {
       ++tally.previous_safe;
       const Check c = check(f.params, distance, traj, now, out->obstacles);
@@ -301,18 +313,16 @@ TEST(SafetyProperty, PreviousSafeImpliesOutputSafeAndFinite) {
         tally.p2_violations, tally.p2_first.c_str());
 }
 
-// (P2) asserted. Disabled: it fails (in 2 of the first 200 worlds, e.g.
-// SPOT_PROPERTY_SEED=7521646604888730188): the planner starts a new
-// trajectory from the previous one's state at `now` whenever that is within
-// 0.5 m of the UAV (kernels/planner/planner.cc, replan's start state), and
-// keeps the previous trajectory when its check passes — both without asking
-// whether that point is inside the inflated map the UAV is outside of (the
-// map grows as walls are seen; the check's margin min(safety_margin, d(p0) −
-// 0.02) goes negative there, so the check passes). Fix in the planner: start
-// from in.position (and do not keep the previous trajectory) when the
-// previous trajectory at `now` is inside the inflated map and in.position is
-// not; enable this test then.
-TEST(SafetyProperty, DISABLED_OutputStartsOutsideTheInflatedMap) {
+// (P2) asserted. Regression (issue #17): it failed in 2 of the first 200
+// worlds (e.g. SPOT_PROPERTY_SEED=7521646604888730188) when the planner
+// started from the previous trajectory's state at `now` whenever that was
+// within start_snap_distance of the UAV, and kept the previous trajectory
+// when its check passed, without asking whether that point was inside the
+// inflated map the UAV is outside of (the map grows as walls are seen; the
+// check's margin min(safety_margin, d(p0) − 0.02) goes negative there). The
+// planner now starts from the measured state and does not keep the previous
+// trajectory then (kernels/planner/acceptance.hpp, previous_point_usable).
+TEST(SafetyProperty, OutputStartsOutsideTheInflatedMap) {
   Tally tally;
   for (int w : worlds_to_run()) fly(w, tally, true);
   EXPECT_EQ(tally.p2_violations, 0) << tally.p2_first;
