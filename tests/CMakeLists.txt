@@ -3,13 +3,17 @@
 include(GoogleTest)
 file(GLOB_RECURSE SPOT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 # The tests that also carry the label `tsan` (the tsan preset builds and runs
-# only those; docs/testing.md, "ThreadSanitizer"). Meant: every test of the
-# kernels with OpenMP loops (belief, mapping, urgency, visibility) and of the
-# planner; the others do not build with clang 14 yet (lambdas capturing
-# structured bindings; tests/common/allocation_counter.hpp's operator new
-# against TSan's own), listed in docs/testing.md.
-set(SPOT_TSAN_TESTS belief/recognized_raster_test planner/blind_corner_test urgency/potential_urgency_team_test
-                    planner/optimizer_test planner/safety_check_test planner/trajectory_test)
+# only those; docs/testing.md, "ThreadSanitizer"): every test of the kernels
+# with OpenMP loops (belief, mapping, urgency, visibility) and of the planner.
+set(SPOT_TSAN_TESTS
+    belief/diffusion_test belief/recognized_raster_test
+    mapping/distance_field_test mapping/occupancy_test
+    planner/acceptance_test planner/blind_corner_test planner/guide_path_test planner/optimizer_test
+    planner/planner_test planner/safety_check_test planner/safety_property_test planner/safety_test
+    planner/tracker_test planner/trajectory_test
+    urgency/potential_urgency_test urgency/potential_urgency_team_test urgency/recognized_urgency_test
+    urgency/region_test
+    visibility/sector_yaw_test visibility/visibility_test)
 set(SPOT_TSAN_TEST_TARGETS spot_cli)
 foreach(src IN LISTS SPOT_TEST_SOURCES)
   get_filename_component(stem ${src} NAME_WE)
@@ -23,6 +27,15 @@ foreach(src IN LISTS SPOT_TEST_SOURCES)
   target_compile_definitions(${name} PRIVATE SPOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE spot::spot spot_tools GTest::gtest GTest::gtest_main
                         SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial embree)
+  # Under ThreadSanitizer the allocation counter wraps operator new at link
+  # time instead of replacing it (tests/common/allocation_counter.hpp).
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize=thread")
+    file(READ ${src} test_text)
+    string(FIND "${test_text}" "tests/common/allocation_counter.hpp" counts_allocations)
+    if(NOT counts_allocations EQUAL -1)
+      target_link_options(${name} PRIVATE "LINKER:--wrap=_Znwm,--wrap=_Znam")
+    endif()
+  endif()
   set(labels "")
   if("${domain}/${stem}" IN_LIST SPOT_TSAN_TESTS)
     set(labels tsan)

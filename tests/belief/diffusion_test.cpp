@@ -392,7 +392,10 @@ TEST(Diffuse, StructuredFieldsOnEveryShapeAndSplit) {
       for (int i = 0; i < nx; ++i) g(i, j) = value(i, j) ? 1.0f : 0.0f;
     return g;
   };
-  for (const auto& [nx, ny] : shapes) {
+  for (const auto& shape : shapes) {
+    // Plain copies, not structured bindings: clang 14 (the tsan preset)
+    // cannot capture a structured binding in a lambda.
+    const int nx = shape.first, ny = shape.second;
     const int bx = std::max(1, nx / 3), by = std::max(1, ny / 3);
     const std::pair<const char*, Grid> fields[] = {
         {"block at the bottom",
@@ -407,7 +410,9 @@ TEST(Diffuse, StructuredFieldsOnEveryShapeAndSplit) {
         {"single hot cell", make(nx, ny, [&](int i, int j) { return i == nx - 1 && j == ny / 2; })},
         {"single cold cell", make(nx, ny, [&](int i, int j) { return !(i == 0 && j == ny - 1); })},
     };
-    for (const auto& [name, in] : fields) {
+    for (const auto& field : fields) {
+      const char* const name = field.first;
+      const Grid& in = field.second;
       const Grid ref = reference(in, 4.47, 0.2f);
       test::for_each_target([&](const std::string&) {
         for (const int threads : {1, 2, 3}) {

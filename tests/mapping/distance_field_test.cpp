@@ -350,7 +350,11 @@ TEST(DistanceTransform, StructuredMapsOnEverySchedule) {
   const Size sizes[] = {{64, 64}, {160, 130}, {1300, 13}, {13, 1300}};
   DistanceTransformWorkspace ws;
   for (const Size s : sizes) {
-    for (const auto& [name, occ] : structured_maps(s.nx, s.ny)) {
+    for (const auto& map : structured_maps(s.nx, s.ny)) {
+      // Named members, not structured bindings: clang 14 (the tsan preset)
+      // cannot capture a structured binding in a lambda.
+      const std::string& name = map.first;
+      const Grid& occ = map.second;
       const Grid ref_unsigned = reference(occ, false), ref_signed = reference(occ, true);
       for_each_target([&](const std::string&) {
         for (const int threads : {1, 2}) {

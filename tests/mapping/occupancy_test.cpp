@@ -376,8 +376,11 @@ TEST(OccupancyInflate, EveryTargetMatchesReference) {
   for (const double radius : {0.0, 0.1, 0.25, 0.3, 0.55, 0.8, 100.0}) {
     OccupancyParams p;
     p.inflation_radius = radius;
-    for (const auto& [nx, ny] : {std::pair{1, 1}, std::pair{17, 5}, std::pair{15, 16},
-                                 std::pair{33, 40}, std::pair{150, 140}}) {
+    for (const auto& size : {std::pair{1, 1}, std::pair{17, 5}, std::pair{15, 16},
+                             std::pair{33, 40}, std::pair{150, 140}}) {
+      // Plain copies, not structured bindings: clang 14 (the tsan preset)
+      // cannot capture a structured binding in a lambda.
+      const int nx = size.first, ny = size.second;
       SCOPED_TRACE("radius " + std::to_string(radius) + " size " + std::to_string(nx) + "x" +
                    std::to_string(ny));
       if (radius > 50.0 && nx * ny > 2000) continue;  // the reference is O(cells·R²)

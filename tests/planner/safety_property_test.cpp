@@ -29,7 +29,7 @@
 // Every case prints its seed on failure; SPOT_PROPERTY_SEED=<world seed>
 // runs only that world (the case is the world seed and the step index, both
 // printed). SPOT_PROPERTY_WORLDS=<n> sets the number of worlds (default 200
-// in release, 12 under AddressSanitizer).
+// in release, 12 under AddressSanitizer or ThreadSanitizer).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -56,8 +56,14 @@ namespace spot {
 namespace {
 
 // Worlds per run: SPOT_PROPERTY_WORLDS=<n> overrides (e.g. 2000 for a long
-// run); scaled down under AddressSanitizer (~10× slower).
-#if defined(__SANITIZE_ADDRESS__)
+// run); scaled down under AddressSanitizer and ThreadSanitizer (~10× slower).
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
+#define SPOT_PROPERTY_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || \
+    defined(SPOT_PROPERTY_SANITIZED)
 constexpr int kDefaultWorlds = 12;
 #else
 constexpr int kDefaultWorlds = 200;

@@ -301,7 +301,10 @@ TEST(PotentialUrgency, MatchesReferenceOnEveryTarget) {
 TEST(PotentialUrgency, OddSizesMatchReference) {
   const std::vector<std::pair<int, int>> sizes = {{1, 1},  {3, 2},  {15, 5}, {16, 3},
                                                   {17, 4}, {33, 7}, {31, 9}, {7, 40}};
-  for (auto [nx, ny] : sizes) {
+  for (const auto& size : sizes) {
+    // Plain copies, not structured bindings: clang 14 (the tsan preset)
+    // cannot capture a structured binding in a lambda.
+    const int nx = size.first, ny = size.second;
     const GridGeometry g = kWindow.with_cells(nx, ny).with_resolution(0.2).with_origin(
         -0.5 * nx * 0.2, -0.5 * ny * 0.2);
     // M_p in caller memory with stride nx (no padding), random values.

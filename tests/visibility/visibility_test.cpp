@@ -257,7 +257,11 @@ TEST(Visibility, NarrowBinsAtAndBelowTheSimdGuessLimit) {
 TEST(Visibility, CellOnBinEdgeBelongsToCounterClockwiseBin) {
   const GridGeometry g = test::geometry().with_cells(41, 41).with_resolution(0.125).with_origin(
       -2.5625, -2.5625);  // cell (20, 20) at 0
-  for (const auto& [hfov, n] : {std::pair{90.0, 2}, std::pair{5.0, 2048}}) {
+  for (const auto& bins : {std::pair{90.0, 2}, std::pair{5.0, 2048}}) {
+    // Plain copies, not structured bindings: clang 14 (the tsan preset)
+    // cannot capture a structured binding in a lambda.
+    const double hfov = bins.first;
+    const int n = bins.second;
     SCOPED_TRACE(std::to_string(n) + " bins");
     FovParams f;
     f.hfov_deg = hfov;
