@@ -31,7 +31,7 @@ foreach(src IN LISTS SPOT_TEST_SOURCES)
   # time instead of replacing it (tests/common/allocation_counter.hpp).
   if(CMAKE_CXX_FLAGS MATCHES "sanitize=thread")
     file(READ ${src} test_text)
-    string(FIND "${test_text}" "tests/common/allocation_counter.hpp" counts_allocations)
+    string(FIND "${test_text}" "common/allocation_counter.hpp\"" counts_allocations)
     if(NOT counts_allocations EQUAL -1)
       target_link_options(${name} PRIVATE "LINKER:--wrap=_Znwm,--wrap=_Znam")
     endif()

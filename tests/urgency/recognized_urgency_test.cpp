@@ -19,8 +19,9 @@
 
 // Counting malloc/calloc/realloc (SUNDIALS is C and allocates with malloc,
 // which the operator new counter above does not see). glibc only; under
-// AddressSanitizer, which owns malloc, only operator new is counted.
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer or ThreadSanitizer, which own malloc, only operator new
+// is counted.
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(SPOT_TEST_THREAD_SANITIZER)
 #define SPOT_TEST_COUNT_MALLOC 1
 namespace {
 bool g_count_malloc = false;
