@@ -17,7 +17,6 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -29,6 +28,7 @@
 #include <vector>
 
 #include "kernels/common/dispatch_internal.hpp"
+#include "kernels/visibility/occlusion_gridwalk.hpp"
 #include "kernels/visibility/occlusion_scene_internal.hpp"
 #include "spot/camera_yaw.hpp"
 #include "spot/error.hpp"
@@ -36,29 +36,6 @@
 namespace spot {
 
 namespace {
-
-// Calls f(i0, i1) for every maximal run [i0, i1) of set bits of one row.
-template <typename F>
-void for_each_run(const std::uint64_t* w, int words, int nx, F&& f) {
-  bool inside = false;
-  int start = 0;
-  for (int q = 0; q < words; ++q) {
-    const std::uint64_t word = w[q];
-    std::uint64_t flips = inside ? ~word : word;  // bits where the state changes
-    while (flips != 0) {
-      const int b = std::countr_zero(flips);
-      if (inside) {
-        f(start, q * 64 + b);
-      } else {
-        start = q * 64 + b;
-      }
-      inside = !inside;
-      const std::uint64_t above = b == 63 ? 0 : ~std::uint64_t{0} << (b + 1);
-      flips = (inside ? ~word : word) & above;
-    }
-  }
-  if (inside) f(start, nx);
-}
 
 [[noreturn]] void embree_failure(RTCDevice device, const char* where) {
   throw std::runtime_error(std::string("OcclusionScene: Embree error ") +
@@ -159,30 +136,10 @@ struct OcclusionScene::Impl {
     box_capacity = capacity;
   }
 
-  // Runs → boxes: a run continues the box above-left of it when both cover
-  // exactly the same columns; boxes come out in a fixed order.
+  // Runs → boxes, in the fixed order both backends share.
   void merge_boxes() {
-    boxes.clear();
-    open.clear();
-    for (int j = 0; j < geometry.ny; ++j) {
-      next_open.clear();
-      std::size_t p = 0;
-      for_each_run(bits.data() + static_cast<std::size_t>(j) * words, words, geometry.nx,
-                   [&](int a, int b) {
-                     while (p < open.size() && open[p].i0 < a) boxes.push_back(open[p++]);
-                     if (p < open.size() && open[p].i0 == a && open[p].i1 == b) {
-                       OccupancyBox box = open[p++];
-                       box.j1 = j + 1;
-                       next_open.push_back(box);
-                       return;
-                     }
-                     if (p < open.size() && open[p].i0 == a) boxes.push_back(open[p++]);
-                     next_open.push_back({a, j, b, j + 1});
-                   });
-      while (p < open.size()) boxes.push_back(open[p++]);
-      std::swap(open, next_open);
-    }
-    boxes.insert(boxes.end(), open.begin(), open.end());
+    visibility_detail::merge_occupancy_boxes(bits.data(), words, geometry.nx, geometry.ny, boxes,
+                                             open, next_open);
   }
 
   // Four vertical quads per box, in metres relative to the grid origin.
