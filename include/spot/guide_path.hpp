@@ -124,6 +124,7 @@ class GuidePlanner {
   };
   Target resolve_endpoints(ConstGridView grid, PathPoint start, PathPoint goal);
   Status search(ConstGridView grid, int si, int sj, int gi, int gj);
+  void trace_back(std::int32_t reached, int nx, double resolution);  // raw_path_, info_.raw_cost
   void next_generation();
   void heap_push(HeapEntry entry);
   HeapEntry heap_pop();

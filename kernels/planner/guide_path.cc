@@ -404,19 +404,23 @@ GuidePlanner::Status GuidePlanner::search(ConstGridView grid, int si, int sj, in
     }
   }
   info_.expansions = expansions;
-  if (reached >= 0) {
-    for (std::int32_t c = reached; c >= 0; c = nodes[c].parent) raw_path_.push_back(c);
-    std::reverse(raw_path_.begin(), raw_path_.end());
-    // Octile length recounted in double from the steps (exact, not the float g).
-    int straight = 0, diag = 0;
-    for (std::size_t k = 1; k < raw_path_.size(); ++k) {
-      const int a = raw_path_[k - 1], b = raw_path_[k];
-      const bool is_diag = (a % nx != b % nx) && (a / nx != b / nx);
-      (is_diag ? diag : straight) += 1;
-    }
-    info_.raw_cost = (straight + kSqrt2 * diag) * grid.resolution();
-  }
+  if (reached >= 0) trace_back(reached, nx, grid.resolution());
   return status;
+}
+
+// The raw cell path from the start to `reached` (parent links), and its
+// octile length recounted in double from the steps (exact, not the float g).
+void GuidePlanner::trace_back(std::int32_t reached, int nx, double resolution) {
+  const Node* nodes = nodes_.data();
+  for (std::int32_t c = reached; c >= 0; c = nodes[c].parent) raw_path_.push_back(c);
+  std::reverse(raw_path_.begin(), raw_path_.end());
+  int straight = 0, diag = 0;
+  for (std::size_t k = 1; k < raw_path_.size(); ++k) {
+    const int a = raw_path_[k - 1], b = raw_path_[k];
+    const bool is_diag = (a % nx != b % nx) && (a / nx != b / nx);
+    (is_diag ? diag : straight) += 1;
+  }
+  info_.raw_cost = (straight + kSqrt2 * diag) * resolution;
 }
 
 // P3: greedy string pulling on the raw cell path: from each kept cell, the
