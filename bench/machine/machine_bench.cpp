@@ -254,6 +254,24 @@ std::string placement_label(const int cpus[2]) {
 
 constexpr std::int64_t kBounces = 20000;  // round trips per iteration
 
+// Runs body(t) on a team of two OpenMP threads, t = 0, 1, after recording
+// the CPU each runs on; false (nothing run) when the team has one thread.
+template <typename Body>
+bool on_two_threads(int cpus[2], Body&& body) {
+  bool two = true;
+#pragma omp parallel num_threads(2)
+  {
+    const int t = omp_get_thread_num();
+    if (omp_get_num_threads() < 2) {
+      two = false;
+    } else {
+      cpus[t] = sched_getcpu();
+      body(t);
+    }
+  }
+  return two;
+}
+
 void BM_CoreToCore(benchmark::State& state) {
   alignas(64) std::atomic<std::int64_t> line{0};
   int cpus[2] = {-1, -1};
@@ -262,24 +280,16 @@ void BM_CoreToCore(benchmark::State& state) {
   for (auto _ : state) {
     line.store(0, std::memory_order_relaxed);
     const auto start = std::chrono::steady_clock::now();
-    bool two = true;
-#pragma omp parallel num_threads(2)
-    {
-      const int t = omp_get_thread_num();
-      if (omp_get_num_threads() < 2) {
-        two = false;
-      } else {
-        cpus[t] = sched_getcpu();
-        // Thread 0 writes odd values, thread 1 even ones: each waits for the
-        // other's last write, so every step is one cache-line transfer.
-        for (std::int64_t k = 0; k < kBounces; ++k) {
-          const std::int64_t mine = 2 * k + t;
-          while (line.load(std::memory_order_acquire) != mine) {
-          }
-          line.store(mine + 1, std::memory_order_release);
+    const bool two = on_two_threads(cpus, [&](int t) {
+      // Thread 0 writes odd values, thread 1 even ones: each waits for the
+      // other's last write, so every step is one cache-line transfer.
+      for (std::int64_t k = 0; k < kBounces; ++k) {
+        const std::int64_t mine = 2 * k + t;
+        while (line.load(std::memory_order_acquire) != mine) {
         }
+        line.store(mine + 1, std::memory_order_release);
       }
-    }
+    });
     if (!two) {
       state.SkipWithError("needs two OpenMP threads");
       break;
@@ -298,28 +308,20 @@ void BM_Handoff(benchmark::State& state, std::size_t bytes) {
   int cpus[2] = {-1, -1};
   std::int64_t moved = 0;
   for (auto _ : state) {
-    bool two = true;
-#pragma omp parallel num_threads(2)
-    {
-      const int t = omp_get_thread_num();
-      if (omp_get_num_threads() < 2) {
-        two = false;
-      } else {
-        cpus[t] = sched_getcpu();
-        for (int turn = 0; turn < 2; ++turn) {
-          if (t == turn) {  // the writer of this turn
-            for (float& x : buffer) x += 1.0f;
-          }
-#pragma omp barrier
-          if (t != turn) {  // the reader: every byte crosses from the writer's core
-            double sum = 0.0;
-            for (float x : buffer) sum += x;
-            sums[static_cast<std::size_t>(t) * 8] += sum;
-          }
-#pragma omp barrier
+    const bool two = on_two_threads(cpus, [&](int t) {
+      for (int turn = 0; turn < 2; ++turn) {
+        if (t == turn) {  // the writer of this turn
+          for (float& x : buffer) x += 1.0f;
         }
+#pragma omp barrier
+        if (t != turn) {  // the reader: every byte crosses from the writer's core
+          double sum = 0.0;
+          for (float x : buffer) sum += x;
+          sums[static_cast<std::size_t>(t) * 8] += sum;
+        }
+#pragma omp barrier
       }
-    }
+    });
     if (!two) {
       state.SkipWithError("needs two OpenMP threads");
       break;

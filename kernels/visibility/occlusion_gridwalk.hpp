@@ -42,6 +42,12 @@ void merge_occupancy_boxes(const std::uint64_t* bits, int words, int nx, int ny,
                            std::vector<OccupancyBox>& boxes, std::vector<OccupancyBox>& open,
                            std::vector<OccupancyBox>& next_open);
 
+// OcclusionScene::cast_rays' argument checks, shared by both backends
+// (spot::InvalidArgument naming the argument).
+void validate_cast_rays(double x, double y, std::span<const double> dir_x,
+                        std::span<const double> dir_y, double max_distance,
+                        std::span<const double> distance);
+
 class GridWalkOcclusion {
  public:
   // See OcclusionScene::update (same validation and messages).

@@ -261,16 +261,7 @@ bool OcclusionScene::update(ConstGridView occupancy, float occupied_threshold,
 void OcclusionScene::cast_rays(double x, double y, std::span<const double> dir_x,
                                std::span<const double> dir_y, double max_distance,
                                std::span<double> distance) const {
-  if (dir_x.size() != distance.size() || dir_y.size() != distance.size()) {
-    throw InvalidArgument(
-        "OcclusionScene.cast_rays: dir_x, dir_y and distance must have equal "
-        "sizes (got " +
-        std::to_string(dir_x.size()) + ", " + std::to_string(dir_y.size()) + ", " +
-        std::to_string(distance.size()) + ")");
-  }
-  detail::require_finite("OcclusionScene.cast_rays", "x", x);
-  detail::require_finite("OcclusionScene.cast_rays", "y", y);
-  detail::require_non_negative("OcclusionScene.cast_rays", "max_distance", max_distance);
+  visibility_detail::validate_cast_rays(x, y, dir_x, dir_y, max_distance, distance);
   const Impl& s = *impl_;
   const std::size_t n = distance.size();
   const GridGeometry& g = s.geometry;

@@ -59,6 +59,21 @@ void for_each_run(const std::uint64_t* w, int words, int nx, F&& f) {
 
 }  // namespace
 
+void validate_cast_rays(double x, double y, std::span<const double> dir_x,
+                        std::span<const double> dir_y, double max_distance,
+                        std::span<const double> distance) {
+  if (dir_x.size() != distance.size() || dir_y.size() != distance.size()) {
+    throw InvalidArgument(
+        "OcclusionScene.cast_rays: dir_x, dir_y and distance must have equal "
+        "sizes (got " +
+        std::to_string(dir_x.size()) + ", " + std::to_string(dir_y.size()) + ", " +
+        std::to_string(distance.size()) + ")");
+  }
+  detail::require_finite("OcclusionScene.cast_rays", "x", x);
+  detail::require_finite("OcclusionScene.cast_rays", "y", y);
+  detail::require_non_negative("OcclusionScene.cast_rays", "max_distance", max_distance);
+}
+
 // Runs → boxes: a run continues the box above-left of it when both cover
 // exactly the same columns.
 void merge_occupancy_boxes(const std::uint64_t* bits, int words, int nx, int ny,
@@ -160,16 +175,7 @@ double GridWalkOcclusion::reach(double x, double y, double ux, double uy,
 void GridWalkOcclusion::cast_rays(double x, double y, std::span<const double> dir_x,
                                   std::span<const double> dir_y, double max_distance,
                                   std::span<double> distance) const {
-  if (dir_x.size() != distance.size() || dir_y.size() != distance.size()) {
-    throw InvalidArgument(
-        "OcclusionScene.cast_rays: dir_x, dir_y and distance must have equal "
-        "sizes (got " +
-        std::to_string(dir_x.size()) + ", " + std::to_string(dir_y.size()) + ", " +
-        std::to_string(distance.size()) + ")");
-  }
-  detail::require_finite("OcclusionScene.cast_rays", "x", x);
-  detail::require_finite("OcclusionScene.cast_rays", "y", y);
-  detail::require_non_negative("OcclusionScene.cast_rays", "max_distance", max_distance);
+  visibility_detail::validate_cast_rays(x, y, dir_x, dir_y, max_distance, distance);
   const std::size_t n = distance.size();
   if (!built_ || boxes_.empty()) {
     std::fill(distance.begin(), distance.end(), max_distance);
