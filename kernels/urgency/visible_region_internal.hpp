@@ -1,0 +1,58 @@
+// Internal helpers of the visible-region kernels (kernels/urgency/visible_region*.cc),
+// shared by the scalar reference and the fast VisibleRegion (R4): the ray
+// tables and the fixed-point start of a query, computed once so that both
+// walk exactly the same cells.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "spot/grid.hpp"
+#include "spot/visible_region.hpp"
+
+namespace spot::detail {
+
+// Fixed point of the sample positions: 1/65536 of a cell.
+inline constexpr int kVisibleFixedBits = 16;
+inline constexpr double kVisibleFixedOne = 65536.0;
+// Largest window side (cells) plus twice the range (cells) that the int32
+// positions hold without overflow.
+inline constexpr int kVisibleMaxCells = 32767;
+
+// The tables of (R4) for `params` on `geometry`: du holds 4K int32 (step x,
+// step y, half step x, half step y per ray, each array K long, in 1/65536
+// cell), weight holds M floats ρ_m·Δρ·Δθ (m²), *step_m the Δρ in metres.
+// Validates (throws InvalidArgument naming `where`): params, the sample
+// count, the window size.
+void visible_tables(const char* where, const GridGeometry& geometry,
+                    const VisibleRegionParams& params, std::vector<std::int32_t>& du,
+                    std::vector<float>& weight, double* step_m);
+
+// The fixed-point cell coordinates of (x, y): round((x − origin)/res · 2^16).
+// False when (x, y) is so far outside the window that no sample can fall
+// inside it (then V = 0); otherwise *u, *v fit int32 with room for the
+// walk's overflow margin.
+bool visible_start(const GridGeometry& geometry, double x, double y, double range,
+                   std::int32_t* u, std::int32_t* v);
+
+// What the SIMD kernel reads.
+struct VisibleKernelArgs {
+  const float* urgency = nullptr;
+  std::ptrdiff_t urgency_stride = 0;
+  const float* occupied = nullptr;
+  std::ptrdiff_t occupied_stride = 0;
+  GridGeometry geometry{};
+  double range = 0.0;
+  int rays = 0;     // K (a multiple of 16)
+  int samples = 0;  // M
+  const std::int32_t* du = nullptr;  // 4K: step x, step y, half x, half y
+  const float* weight = nullptr;     // M
+};
+
+// (R4) at n points on the best SIMD target (visible_region_simd.cc).
+void visible_evaluate_fast(const VisibleKernelArgs& a, const std::array<double, 2>* points,
+                           std::int64_t n, double* values);
+
+}  // namespace spot::detail
