@@ -13,6 +13,10 @@
 //   BM_Optimize/spot_exact/20 — the same with (R1)/(R2) at every evaluation
 //     (OptimizerParams::urgency_lattice = 0).
 //   BM_Optimize/spot_star/20 — the same solve with λ_v = 0 (SPOT*, EGO-style).
+//   BM_Optimize/spot_visible/20 — J_v on the visible region (R4) of the same
+//     U_p through the scene's occupancy, on its VisibleLattice (R5) at the
+//     default spacing, reset before every solve, λ_v = 1 (the visible
+//     region's weight, docs/model.md "Observation region").
 //   .../threads:2            — the same with 2 OpenMP threads (without the
 //     suffix: 1 thread, set with omp_set_num_threads). DiskIntegrator::evaluate
 //     runs serially for fewer than 64 centres, so the two should be equal.
@@ -37,6 +41,7 @@
 #include "spot/region.hpp"
 #include "spot/trajectory.hpp"
 #include "spot/urgency.hpp"
+#include "spot/visible_region.hpp"
 
 namespace {
 
@@ -55,6 +60,7 @@ struct Scene {
   spot::Grid occupancy, belief, urgency;
   spot::DistanceField distance{400, 400};
   spot::DiskIntegrator disks;
+  spot::VisibleRegion visible;
   std::vector<spot::RecognizedObstacle> obstacles;
   std::array<Eigen::Vector3d, kPoints> initial;
   spot::OptimizationContext ctx;
@@ -87,6 +93,7 @@ struct Scene {
     spot::potential_urgency(belief.view(), trajectory, spot::UrgencyParams{}, urgency.view(),
                             workspace);
     disks.set_field(urgency.view(), spot::DiskParams{});
+    visible.set_field(urgency.view(), occupancy.view(), spot::VisibleRegionParams{});
 
     spot::RecognizedObstacle a;  // walking across the corridor ahead
     a.x = 19.5;
@@ -110,25 +117,36 @@ struct Scene {
 // lattice: the (R3) spacing, 0 = exact disk sums at every evaluation. The
 // lattice is reset inside the timed loop, so every solve pays for the nodes
 // it computes (as the first solve of a replan does in the planner).
-void BM_Optimize(benchmark::State& state, double lambda_v, double lattice, int threads) {
+void BM_Optimize(benchmark::State& state, double lambda_v, double lattice, bool visible,
+                 int threads) {
   omp_set_num_threads(threads);
   const Scene scene;
   spot::OptimizerParams params;
   params.lambda_v = lambda_v;
+  if (visible) params.observation_region = spot::ObservationRegion::visible;
   params.time_budget_s = 1.0;  // never binding: the same work on a loaded machine
   spot::TrajectoryOptimizer optimizer(params, kPoints);
   spot::DiskLattice disk_lattice;
+  spot::VisibleLattice visible_lattice;
   spot::OptimizationContext ctx = scene.ctx;
   if (lattice > 0.0) ctx.urgency_lattice = &disk_lattice;
+  if (visible) ctx.visible = &visible_lattice;
   std::array<Eigen::Vector3d, kPoints> q = scene.initial;
-  if (lattice > 0.0) disk_lattice.reset(scene.disks, lattice);
+  const auto reset = [&] {
+    if (visible) {
+      visible_lattice.reset(scene.visible, params.visible_lattice);
+    } else if (lattice > 0.0) {
+      disk_lattice.reset(scene.disks, lattice);
+    }
+  };
+  reset();
   spot::OptimizerReport report = optimizer.optimize(q, ctx);  // warm-up
   long iterations = 0, evaluations = 0, nodes = 0;
   for (auto _ : state) {
     std::copy(scene.initial.begin(), scene.initial.end(), q.begin());
-    if (lattice > 0.0) disk_lattice.reset(scene.disks, lattice);
+    reset();
     report = optimizer.optimize(q, ctx);
-    nodes += disk_lattice.nodes_computed();
+    nodes += visible ? visible_lattice.nodes_computed() : disk_lattice.nodes_computed();
     benchmark::DoNotOptimize(q.data());
     benchmark::ClobberMemory();
     iterations += report.iterations;
@@ -147,13 +165,14 @@ void BM_Optimize(benchmark::State& state, double lambda_v, double lattice, int t
 
 int register_all() {
   for (const int threads : {1, 2}) {
-    for (const char* variant : {"spot", "spot_exact", "spot_star"}) {
+    for (const char* variant : {"spot", "spot_exact", "spot_star", "spot_visible"}) {
       const std::string v = variant;
-      const double lambda_v = v == "spot_star" ? 0.0 : 0.25;
+      const bool visible = v == "spot_visible";
+      const double lambda_v = v == "spot_star" ? 0.0 : visible ? 1.0 : 0.25;
       const double lattice = v == "spot" ? spot::OptimizerParams{}.urgency_lattice : 0.0;
       benchmark::RegisterBenchmark(
           spot::bench::name("Optimize", variant, kPoints, threads == 1 ? 0 : threads).c_str(),
-          BM_Optimize, lambda_v, lattice, threads)
+          BM_Optimize, lambda_v, lattice, visible, threads)
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
     }

@@ -26,6 +26,14 @@ namespace spot SPOT_API {
 class DistanceField;
 class DiskIntegrator;
 class DiskLattice;
+class VisibleLattice;
+
+// The region of J_v (O1) around each control point.
+enum class ObservationRegion {
+  disk,     // the paper's R_circ (R1–R3): all U within r_s, walls or not
+  visible,  // the U within r_s in line of sight through the known occupancy (R4, R5)
+};
+const char* to_string(ObservationRegion region);
 
 // validate() throws spot::InvalidArgument naming the field.
 struct OptimizerParams {
@@ -48,6 +56,12 @@ struct OptimizerParams {
   // 0 or in [resolution/4, r_s]); 0 = exact disk sums (R1, R2) at every
   // evaluation, ~10× slower per solve.
   double urgency_lattice = 0.2;
+  // J_v's region (docs/model.md O1, "Observation region"). visible needs a
+  // VisibleLattice in the context (the Planner builds it on the known
+  // occupancy); disk is the paper's reading.
+  ObservationRegion observation_region = ObservationRegion::disk;
+  // (R5) node spacing of the VisibleLattice (m; finite in [resolution, r_s]).
+  double visible_lattice = 0.5;
   void validate() const;
   // Knot span the planner uses: 1.2·ctrl_pt_dist / v_max.
   double knot_span() const { return 1.2 * ctrl_pt_dist / v_max; }
@@ -55,7 +69,7 @@ struct OptimizerParams {
 
 // The value of each cost term at one point (unweighted).
 struct CostTerms {
-  double urgency = 0.0;      // J_v = −Σ_i U^disk(Q_i)
+  double urgency = 0.0;      // J_v = −Σ_i U^disk(Q_i) (or −Σ_i V^lat(Q_i), R5)
   double collision = 0.0;    // J_c, static + dynamic
   double smoothness = 0.0;   // J_s = Σ‖Δ²Q‖² + Σ‖Δ³Q‖²
   double feasibility = 0.0;  // J_d
@@ -69,6 +83,9 @@ struct OptimizationContext {
   const DiskIntegrator* urgency = nullptr;        // U_p disk sums; null or λ_v = 0: no J_v
   DiskLattice* urgency_lattice = nullptr;         // if bound: J_v on this lattice of `urgency`'s
                                                   // sums (R3) instead of (R1)/(R2) directly
+  // observation_region = visible: J_v = −Σ_i V^lat(Q_i) on this lattice
+  // (R5); null or unbound: no J_v. Ignored for the disk region.
+  const VisibleLattice* visible = nullptr;
   std::span<const RecognizedObstacle> obstacles;  // predicted as p + v·t (t from now)
   double time_offset = 0.0;  // s: time of the spline's t = 0 relative to the obstacles' "now"
   // s: caps OptimizerParams::time_budget_s for this solve (a caller's

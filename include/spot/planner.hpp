@@ -31,6 +31,7 @@
 #include "spot/trajectory.hpp"
 #include "spot/urgency.hpp"
 #include "spot/visibility.hpp"
+#include "spot/visible_region.hpp"
 
 namespace spot SPOT_API {
 
@@ -205,6 +206,9 @@ struct PlannerParams {
   RecognizedUrgencyParams recognized_urgency;
   SectorYawParams sector;
   DiskParams disk;
+  // (R4) the visible region of J_v when optimizer.observation_region =
+  // visible (range: a copy of sensor.range_max).
+  VisibleRegionParams visible;
   OptimizerParams optimizer;
   GuidePathParams guide;
   TrackerParams tracker;

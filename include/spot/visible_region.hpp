@@ -11,20 +11,29 @@
 // can be seen: away from the inner wall before a blind corner, into a
 // doorway's line of sight.
 //
-// (R4) V(p) = Σ_k Δθ · Σ_{m < M_k(p)} U(cell(s_km)) · ρ_m · Δρ, the polar sum
-// of the field U (a density, e.g. U_p) over K rays from p:
+// (R4) V(p) = Σ_k Δθ · Σ_{m < M_k(p)} Ū(cell(s_km)) · ρ_m · Δρ, the polar
+// sum over K rays from p of the field U (a density >= 0, e.g. U_p) on the
+// region's own grid of blocks of c × c cells (c = the `cell` parameter over
+// the resolution):
+//   Ū(block) = the mean of max(U, 0) over the block's cells (the cells that
+//   exist, at the window's edge); a block holding an occupied cell
+//   (occupied >= 0.5) is a wall;
 //   θ_k = 2π(k + ½)/K, Δθ = 2π/K, ρ_m = (m + ½)·Δρ, m < ⌊r_s/Δρ⌋,
 //   s_km = p + ρ_m·(cos θ_k, sin θ_k), the m-th sample of ray k;
-//   M_k(p) the index of the first sample that is outside the window or in an
-//   occupied cell (occupied >= 0.5): ray k stops there (a wall hides what is
-//   behind it; nothing beyond the window is modelled: U = 0 there).
-// Sample positions are kept in fixed point, 1/65536 of a cell, from the
-// rounded start p and the rounded step of each ray, so that the scalar
-// reference and the SIMD kernel select exactly the same cells; only the
-// summation differs (double against float). With nothing occupied, V is a
-// midpoint rule for the disk sum (R1) of radius r_s.
+//   M_k(p) the index of the first sample that is outside the window or in a
+//   wall block: ray k stops there (a wall hides what is behind it; nothing
+//   beyond the window is modelled).
+// Blocks make the walk cheap (one gather per sample and lane, Δρ = the block
+// side by default) and conservative: a wall thickened to whole blocks hides
+// a little more, and a ray stepping one block at a time cannot step over a
+// wall except where it clips a block's corner. Sample positions are in
+// fixed point, 1/65536 of a block, from the rounded start p and the rounded
+// step of each ray, so that the scalar reference and the SIMD kernel visit
+// exactly the same blocks; only the summation differs (double against
+// float). With nothing occupied, V is a midpoint rule for the disk sum (R1)
+// of radius r_s.
 //
-// V is piecewise constant in p (samples jump from cell to cell), so the
+// V is piecewise constant in p (samples jump from block to block), so the
 // optimizer never sees it directly: (R5) is a C² surrogate with an exact
 // gradient.
 #pragma once
@@ -47,44 +56,48 @@ inline constexpr int kMaxVisibleSamples = 65536;
 // Parameters of (R4). validate() throws spot::InvalidArgument naming the field.
 struct VisibleRegionParams {
   double range = 6.0;  // m: r_s, the sensing range (PlannerParams::sensor.range_max); finite > 0
-  int rays = 64;       // K, a multiple of 16 in [16, kMaxVisibleRays]
-  double step = 0.0;   // m: Δρ; 0 = the grid's resolution; else finite in (0, range]
+  int rays = 32;       // K, a multiple of 16 in [16, kMaxVisibleRays]
+  double cell = 0.2;   // m: block side, rounded to c >= 1 cells of the grid; 0 = one cell
+  double step = 0.0;   // m: Δρ; 0 = the block side; else finite in (0, range]
   void validate() const;
 };
 
-// (R4) in scalar double (the definition the fast path is tested against).
-// `urgency` and `occupied` must have the same geometry. Throws
-// InvalidArgument for empty or mismatched grids, a non-finite point, bad
-// params or more than kMaxVisibleSamples samples per ray.
+// c of (R4): max(1, round(cell/resolution)).
+int visible_block_cells(const VisibleRegionParams& params, double resolution);
+
+// (R4) in scalar double (the definition the fast path is tested against;
+// builds the blocks on every call). `urgency` and `occupied` must have the
+// same geometry. Throws InvalidArgument for empty or mismatched grids, a
+// non-finite point or cell, bad params or more than kMaxVisibleSamples
+// samples per ray.
 double visible_value_reference(ConstGridView urgency, ConstGridView occupied, double x, double y,
                                const VisibleRegionParams& params);
 
-// The fast (R4): rays in SIMD lanes (Highway, runtime dispatch), one gather
-// of U and one of the occupancy per sample and lane, a ray group finishing
-// when all its rays have stopped. Sums in float per lane, then in double
-// over rays: against visible_value_reference it differs by float rounding
-// (tested <= 1e-5 relative to Σ_samples |U|·ρ·Δρ·Δθ).
-//
-// set_field keeps views, not copies: both grids must stay alive and
-// unchanged while queries run. Queries are const and thread-safe.
+// The fast (R4): set_field builds the blocks once (Ū, walls as −1, one
+// float per block); a query runs the rays in SIMD lanes (Highway, runtime
+// dispatch), one gather per sample and lane, a ray group finishing when all
+// its rays have stopped. Sums in float per lane, then in double over rays:
+// against visible_value_reference it differs by float rounding (tested
+// <= 1e-5 of π r_s²·max U). Queries are const and thread-safe.
 class VisibleRegion {
  public:
   VisibleRegion() = default;
 
-  // Binds `urgency` and `occupied` (same geometry, cells finite) and builds
-  // the ray tables. Allocates only when K is larger than any before. Throws
-  // InvalidArgument for bad params, empty or mismatched grids, more than
-  // kMaxVisibleSamples samples per ray or a window wider than 32767 cells
-  // (the fixed-point positions). Does not scan the cells: O(K).
+  // Builds the blocks of `urgency` and `occupied` (same geometry) and the
+  // ray tables: O(cells), OpenMP over block rows for large grids. Allocates
+  // only when the blocks or K are more than any before. Throws
+  // InvalidArgument for bad params, empty or mismatched grids, a non-finite
+  // urgency cell (naming it), more than kMaxVisibleSamples samples per ray
+  // or a window wider than 32767 blocks (the fixed-point positions).
   void set_field(ConstGridView urgency, ConstGridView occupied, const VisibleRegionParams& params);
   bool has_field() const { return has_field_; }
   const GridGeometry& geometry() const { return geometry_; }
   const VisibleRegionParams& params() const { return params_; }
-  // Δρ in metres (params().step, or the resolution when that is 0).
+  // Δρ in metres (params().step, or the block side when that is 0).
   double step() const { return step_; }
 
   // (R4) at (x, y), in m²·[U]. Throws InvalidArgument for a non-finite point
-  // or without a field. ~K/lanes · M gathers (K = 64, M = 60: ~0.5–1 µs).
+  // or without a field. At most K/lanes · M gathers (K = 32, M = 30).
   double value(double x, double y) const;
   // values[k] = (R4) at points[k] (same sizes). Allocates nothing.
   void evaluate(std::span<const std::array<double, 2>> points, std::span<double> values) const;
@@ -93,14 +106,12 @@ class VisibleRegion {
   void require_field(const char* where) const;
 
   bool has_field_ = false;
-  GridGeometry geometry_{};
+  GridGeometry geometry_{};         // the grid's
+  GridGeometry blocks_geometry_{};  // the blocks': resolution c·res
   VisibleRegionParams params_{};
   double step_ = 0.0;
-  const float* urgency_ = nullptr;
-  std::ptrdiff_t urgency_stride_ = 0;
-  const float* occupied_ = nullptr;
-  std::ptrdiff_t occupied_stride_ = 0;
-  int samples_ = 0;              // M = ⌊r_s/Δρ⌋
+  std::vector<float> blocks_;  // Ū per block, −1 for a wall; row-major, blocks_geometry_.nx per row
+  int samples_ = 0;            // M = ⌊r_s/Δρ⌋
   std::vector<std::int32_t> du_;  // per ray: step in 1/65536 cell, x then y (2K)
   std::vector<float> weight_;     // per sample: ρ_m·Δρ·Δθ (M)
 };
@@ -141,17 +152,18 @@ class VisibleLattice {
   long nodes_computed() const { return computed_; }
 
  private:
-  struct Node {
-    double v = 0.0;
-    std::uint32_t generation = 0;  // valid iff == generation_
-  };
-  double node(int k, int l) const;  // k, l in [−1, L]
+  // Makes the 4 × 4 nodes of lattice cell (i, j) valid; returns the index
+  // of node (i − 1, j − 1) in values_ (rows of lx_ + 2).
+  std::size_t cell_nodes(int i, int j) const;
 
   const VisibleRegion* region_ = nullptr;
-  double h_ = 0.0, ox_ = 0.0, oy_ = 0.0;
-  int lx_ = 0, ly_ = 0;  // L per axis: node indices −1 … L
+  double h_ = 0.0, inv_h_ = 0.0, ox_ = 0.0, oy_ = 0.0;
+  double u_max_ = 0.0, v_max_ = 0.0;  // the window's extent in lattice units
+  int lx_ = 0, ly_ = 0;               // L per axis: node indices −1 … L
   std::uint32_t generation_ = 0;
-  mutable std::vector<Node> nodes_;
+  mutable std::vector<double> values_;           // V per node, (L + 2)² (row-major)
+  mutable std::vector<std::uint32_t> node_gen_;  // valid iff == generation_
+  mutable std::vector<std::uint32_t> cell_gen_;  // all 16 nodes of cell valid iff == generation_
   mutable long computed_ = 0;
 };
 

@@ -18,6 +18,7 @@
 #include "spot/distance_field.hpp"
 #include "spot/error.hpp"
 #include "spot/region.hpp"
+#include "spot/visible_region.hpp"
 
 namespace spot {
 
@@ -82,6 +83,21 @@ void OptimizerParams::validate() const {
   detail::require_positive(o, "time_budget_s", time_budget_s);
   detail::require_positive(o, "gradient_tolerance", gradient_tolerance);
   detail::require_non_negative(o, "urgency_lattice", urgency_lattice);
+  if (observation_region != ObservationRegion::disk &&
+      observation_region != ObservationRegion::visible) {
+    throw InvalidArgument("OptimizerParams.observation_region: must be disk or visible");
+  }
+  detail::require_positive(o, "visible_lattice", visible_lattice);
+}
+
+const char* to_string(ObservationRegion region) {
+  switch (region) {
+    case ObservationRegion::disk:
+      return "disk";
+    case ObservationRegion::visible:
+      return "visible";
+  }
+  return "unknown";
 }
 
 void start_control_points(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
@@ -480,12 +496,25 @@ struct DiskBuffers {
 };
 
 // (O1) urgency: J_v = −Σ_i U^disk(Q_i), gradient −∮U n ds (R2); or the same
-// on the lattice surrogate (R3) when the context has one. Adds λ_v·∂J_v/∂Q_i
+// on the lattice surrogate (R3) when the context has one; or, for the
+// visible region, −Σ_i V^lat(Q_i) on the context's VisibleLattice (R5). Adds λ_v·∂J_v/∂Q_i
 // to g when want_grad.
 inline void urgency_term(std::span<const Eigen::Vector3d> q, int first, int last,
                          const OptimizationContext& ctx, const OptimizerParams& p, bool want_grad,
                          const DiskBuffers& buf, Eigen::Vector3d* g, CostTerms& t) {
-  if (ctx.urgency_lattice != nullptr && ctx.urgency_lattice->bound() && p.lambda_v > 0.0) {
+  if (p.observation_region == ObservationRegion::visible) {
+    // (R5) the visible region's B-spline surrogate: exact gradient.
+    if (ctx.visible == nullptr || !ctx.visible->bound() || p.lambda_v <= 0.0) return;
+    for (int i = first; i < last; ++i) {
+      double gx = 0.0, gy = 0.0;
+      t.urgency -= ctx.visible->query(q[i].x(), q[i].y(), want_grad ? &gx : nullptr,
+                                      want_grad ? &gy : nullptr);
+      if (want_grad) {
+        g[i].x() -= p.lambda_v * gx;
+        g[i].y() -= p.lambda_v * gy;
+      }
+    }
+  } else if (ctx.urgency_lattice != nullptr && ctx.urgency_lattice->bound() && p.lambda_v > 0.0) {
     // (R3) the lattice surrogate: exact gradient of the interpolant.
     for (int i = first; i < last; ++i) {
       double gx = 0.0, gy = 0.0;

@@ -165,6 +165,7 @@ void validate_copies(const PlannerParams& p) {
   const FovParams fov{};
   const SectorYawParams sector{};
   const DiskParams disk{};
+  const VisibleRegionParams visible{};
   const OccupancyParams occupancy{};
   const OptimizerParams optimizer{};
   require_copy("sensor.hfov_deg", s.hfov_deg, "fov.hfov_deg", p.fov.hfov_deg, fov.hfov_deg);
@@ -178,6 +179,7 @@ void validate_copies(const PlannerParams& p) {
                sector.fov.range_max);
   require_copy("sensor.range_max", s.range_max, "sector.range", p.sector.range, sector.range);
   require_copy("sensor.range_max", s.range_max, "disk.radius", p.disk.radius, disk.radius);
+  require_copy("sensor.range_max", s.range_max, "visible.range", p.visible.range, visible.range);
   require_copy("sensor.range_max", s.range_max, "occupancy.max_range", p.occupancy.max_range,
                occupancy.max_range);
   require_copy("sensor.z_min", s.z_min, "occupancy.z_min", p.occupancy.z_min, occupancy.z_min);
@@ -196,7 +198,15 @@ void validate_nested(const PlannerParams& p) {
   p.recognized_urgency.validate();
   p.sector.validate();
   p.disk.validate();
+  p.visible.validate();
   p.optimizer.validate();
+  const double spacing = p.optimizer.visible_lattice;
+  if (!(spacing >= p.resolution && spacing <= p.sensor.range_max)) {
+    throw InvalidArgument(
+        "PlannerParams.optimizer.visible_lattice: must be in [resolution, sensor.range_max] = [" +
+        std::to_string(p.resolution) + ", " + std::to_string(p.sensor.range_max) + "] m (got " +
+        std::to_string(spacing) + ")");
+  }
   const double lattice = p.optimizer.urgency_lattice, res = p.resolution;
   if (lattice > 0.0 && !(lattice >= 0.25 * res && lattice <= p.sensor.range_max)) {
     throw InvalidArgument(
@@ -236,6 +246,7 @@ PlannerParams PlannerParams::derived() const {
   p.fov.range_max = p.sector.fov.range_max = sensor.range_max;
   if (p.sector.range != 0.0) p.sector.range = sensor.range_max;
   p.disk.radius = sensor.range_max;
+  p.visible.range = sensor.range_max;
   p.occupancy.max_range = sensor.range_max;
   p.occupancy.z_min = sensor.z_min;
   p.occupancy.z_max = sensor.z_max;
@@ -306,6 +317,7 @@ struct Planner::Impl {
   std::vector<PathPoint> path, local_path, warm_path;
   PotentialUrgency urgency_workspace;
   DiskIntegrator disks;
+  VisibleRegion visible;  // (R4) on urgency and map.occupied(), bound every replan
   UniformBSpline trajectory, candidate, alternative;
   double trajectory_start = 0.0;
   bool has_trajectory = false;
@@ -508,13 +520,26 @@ struct Planner::Impl {
     if (need && now - last_urgency >= params.urgency_update_period) {
       ::spot::potential_urgency(perception.potential().view(), candidate, params.urgency,
                                 urgency.view(), urgency_workspace);
-      disks.set_field(urgency.view(), params.disk);
-      if (params.optimizer.urgency_lattice > 0.0) {
-        pool.reset_lattices(disks, params.optimizer.urgency_lattice);
+      if (params.optimizer.observation_region == ObservationRegion::disk) {
+        disks.set_field(urgency.view(), params.disk);
+        if (params.optimizer.urgency_lattice > 0.0) {
+          pool.reset_lattices(disks, params.optimizer.urgency_lattice);
+        }
       }
       last_urgency = now;
     }
     out.times.urgency = seconds_since(t0);
+  }
+
+  // (R4, R5) The visible region on this replan's U_p and known occupancy,
+  // and the slots' lattices on it, when J_v uses it.
+  void bind_visible() {
+    if (params.optimizer.observation_region != ObservationRegion::visible ||
+        params.optimizer.lambda_v <= 0.0) {
+      return;
+    }
+    visible.set_field(urgency.view(), map.occupied().view(), params.visible);
+    pool.reset_visible(visible, params.optimizer.visible_lattice);
   }
 
   // (O9) Warm start. With dynamic obstacles tracked, a second solve starts
@@ -567,6 +592,7 @@ struct Planner::Impl {
     fit_control_points(local_path, s.p, s.v, s.a, ts0, qs);
     candidate.set_control_points(qs, ts0);
     refresh_urgency(now);
+    bind_visible();
 
     const auto t0 = Clock::now();
     planner::SolveProblem problem{n, {}, s.p, s.v, s.a, ts0, &map.distance(), budget};

@@ -20,12 +20,17 @@ void SolvePool::reset_lattices(const DiskIntegrator& disks, double spacing) {
   for (SolveSlot& slot : slots_) slot.lattice.reset(disks, spacing);
 }
 
+void SolvePool::reset_visible(const VisibleRegion& region, double spacing) {
+  for (SolveSlot& slot : slots_) slot.visible.reset(region, spacing);
+}
+
 // One solve from the slot's control points q[0, n) with time reallocation
 // while the limits are exceeded by more than feasibility_tolerance, then its
 // safety check. Thread-safe for different slots: it writes only the slot.
 void SolvePool::run_one(SolveSlot& slot, const SolveProblem& problem) const {
   OptimizationContext ctx = problem.context;
   ctx.urgency_lattice = ctx.urgency != nullptr && slot.lattice.bound() ? &slot.lattice : nullptr;
+  ctx.visible = slot.visible.bound() ? &slot.visible : nullptr;
   ctx.knot_span = problem.knot_span;
   std::span<Eigen::Vector3d> qs(slot.q.data(), problem.n);
   ctx.time_budget_s = problem.budget.left();

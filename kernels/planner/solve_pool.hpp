@@ -25,6 +25,7 @@ namespace spot::planner {
 struct SolveSlot {
   TrajectoryOptimizer optimizer;
   DiskLattice lattice;
+  VisibleLattice visible;  // (R5) when J_v's region is the visible one
   std::vector<Eigen::Vector3d> q;  // the seed in, the solution out (first n)
   UniformBSpline spline;           // the solution
   double knot_span = 0.0;          // s, after time reallocation
@@ -54,6 +55,8 @@ class SolvePool {
 
   // (R3) Re-binds both slots' lattices to `disks` at `spacing` m.
   void reset_lattices(const DiskIntegrator& disks, double spacing);
+  // (R5) Re-binds both slots' visible lattices to `region` at `spacing` m.
+  void reset_visible(const VisibleRegion& region, double spacing);
 
   // Solves slots [0, count) (count 1 or 2) from their q[0, n), the two at
   // once when the planner has two threads. An exception in a slot is

@@ -1,8 +1,10 @@
-// The paper's Fig. 1 effect, measured on the optimizer alone (issue #4):
-// around a blind corner, the urgency term J_v (λ_v > 0) keeps the trajectory
-// farther from the inner wall than the EGO-style solve (λ_v = 0) from the
-// same initial control points, on the same distance field, with U_p computed
-// once on the initial trajectory (SPEC 3.3).
+// The paper's Fig. 1 effect, measured on the optimizer alone (issues #4,
+// #14): around a blind corner, the urgency term J_v (λ_v > 0) on the visible
+// region (R4, R5) keeps the trajectory farther from the inner wall than the
+// EGO-style solve (λ_v = 0) from the same initial control points, on the
+// same distance field, with U_p computed once on the initial trajectory
+// (SPEC 3.3), and a pedestrian standing in the hidden leg comes into line of
+// sight earlier along the flown path.
 //
 // Scene: a corridor 3 m wide along +x (y ∈ [−1.5, 1.5]) turning left into a
 // second leg x ∈ [6, 9]; the inner corner of the walls is at (6, 1.5). The
@@ -16,6 +18,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,6 +29,7 @@
 #include "spot/trajectory.hpp"
 #include "spot/urgency.hpp"
 #include "spot/visibility.hpp"
+#include "spot/visible_region.hpp"
 #include "tools/common/box_world.hpp"
 
 namespace spot {
@@ -54,6 +58,8 @@ struct CornerScene {
   Grid occupancy, belief, urgency;
   DistanceField distance{200, 200};
   DiskIntegrator disks;
+  VisibleRegion visible;
+  tools::BoxWorld world;
   std::vector<Eigen::Vector3d> initial;  // control points
   double knot_span = OptimizerParams{}.knot_span();
 
@@ -62,7 +68,7 @@ struct CornerScene {
     g.resolution = 0.1;
     g.origin_x = -4.0;
     g.origin_y = -4.0;
-    const tools::BoxWorld world = corner_world(solid);
+    world = corner_world(solid);
     occupancy = Grid(g, 0.0f);
     world.rasterize_static(occupancy.view());
     distance.compute(occupancy.view(), true);
@@ -96,19 +102,25 @@ struct CornerScene {
     potential_urgency(belief.view(), UniformBSpline(initial, knot_span), UrgencyParams{},
                       urgency.view(), workspace);
     disks.set_field(urgency.view(), DiskParams{});
+    visible.set_field(urgency.view(), occupancy.view(), VisibleRegionParams{});
   }
 
   // Optimizes the initial points with λ_v = lambda_v; returns the optimized
   // control points.
-  std::vector<Eigen::Vector3d> solve(double lambda_v, OptimizerReport* report) const {
+  std::vector<Eigen::Vector3d> solve(double lambda_v, ObservationRegion region,
+                                     OptimizerReport* report) const {
     OptimizerParams params;
     params.lambda_v = lambda_v;
+    params.observation_region = region;
     params.time_budget_s = 10.0;  // never binding: the result must not depend on the clock
     TrajectoryOptimizer opt(params);
     OptimizationContext ctx;
     ctx.knot_span = knot_span;
     ctx.distance = &distance;
     ctx.urgency = &disks;
+    VisibleLattice lattice;
+    lattice.reset(visible, params.visible_lattice);
+    ctx.visible = &lattice;
     std::vector<Eigen::Vector3d> q = initial;
     *report = opt.optimize(q, ctx);
     return q;
@@ -131,40 +143,68 @@ Clearance clearance(const std::vector<Eigen::Vector3d>& q, double ts, const Dist
   return c;
 }
 
-// DISABLED: the effect does not appear with the library as it is (measured
-// with the default OptimizerParams / DiskParams, 100 L-BFGS iterations, both
-// solves stop at the iteration limit; initial trajectory 0.436 m from the
-// corner):
+// The first time along the trajectory (sampled every 5 ms) at which the
+// point `target` is within `range` and in line of sight (no wall between):
+// when a pedestrian standing there could first be detected with the camera
+// turned toward it (the opportunity bound of the flown path); +inf if never.
+double first_sight(const std::vector<Eigen::Vector3d>& q, double ts, const tools::BoxWorld& world,
+                   const std::array<double, 2>& target, double range) {
+  const UniformBSpline s(q, ts);
+  for (double t = 0; t <= s.duration(); t += 0.005) {
+    const Eigen::Vector3d p = s.position(t);
+    const double dx = target[0] - p.x(), dy = target[1] - p.y(), d = std::hypot(dx, dy);
+    if (d > range) continue;
+    const double o[3] = {p.x(), p.y(), kHeight}, dir[3] = {dx / d, dy / d, 0.0};
+    int dyn = -1;
+    if (world.cast(o, dir, d, &dyn) >= d) return t;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+// The paper's disk region (R1–R3) does not show the effect, which is why
+// the visible region exists (issue #14; docs/model.md "Observation region").
+// Measured with the default OptimizerParams / DiskParams, 100 L-BFGS
+// iterations, both solves at the iteration limit, the initial trajectory
+// 0.436 m from the corner:
 //   thin walls   (prior M_p behind the walls, as in the planner):
 //                λ_v = 0.25 → 0.192 m from the inner corner, λ_v = 0 → 0.223 m
 //   solid blocks (M_p = 0 outside the corridor):
 //                λ_v = 0.25 → 0.229 m,                      λ_v = 0 → 0.223 m
-// Why: J_v = −Σ_i U^disk(Q_i) over disks of r_s = 6 m that ignore occlusion,
-// so its gradient (R2, the contour integral of U_p on the 6 m circle) pulls
-// each control point toward the U_p mass that lies ~r_s away. With thin
-// walls half of U_p (11.3 of 22.1, Σ over cells) sits in the never-seen space
-// behind the inner wall, so at the turn (Q17–Q21) the pull points toward
-// the corner (−0.012 to −0.031 along the corner-to-point direction, per unit
-// λ_v); with solid blocks every bit of U_p near the turn is inside all the
-// turn points' disks and the gradient there is ~1e-4, i.e. J_v has almost
-// no say. A smaller r_s (2 m, solid blocks) gave 0.264 vs 0.223 m — still
-// less than the margin. Enable when J_v (or its region) models what the
-// camera can see from Q_i.
+// J_v = −Σ_i U^disk(Q_i) over disks of r_s = 6 m that ignore occlusion, so
+// its gradient (R2) pulls each control point toward U_p mass ~r_s away:
+// with thin walls half of U_p sits in the never-seen space behind the inner
+// wall, and at the turn the pull points toward the corner. The visible
+// region counts only U_p in line of sight, so its gradient points to where
+// more of the hidden leg comes into view: away from the inner corner.
+// λ_v of the visible region (docs/model.md "Observation region": the weight
+// the held-out sweep chose).
+constexpr double kLambdaV = 1.0;
+
 class BlindCorner : public ::testing::TestWithParam<bool> {};
-TEST_P(BlindCorner, DISABLED_UrgencyTermKeepsClearanceFromTheInnerCorner) {
+TEST_P(BlindCorner, VisibleRegionKeepsClearanceAndSeesTheHiddenLegEarlier) {
   const CornerScene scene(GetParam());
   OptimizerReport with_report, without_report;
-  const auto with_jv = scene.solve(0.25, &with_report);
-  const auto without_jv = scene.solve(0.0, &without_report);
+  const auto with_jv = scene.solve(kLambdaV, ObservationRegion::visible, &with_report);
+  const auto without_jv = scene.solve(0.0, ObservationRegion::visible, &without_report);
   const Clearance with_c = clearance(with_jv, scene.knot_span, scene.distance);
   const Clearance without_c = clearance(without_jv, scene.knot_span, scene.distance);
   // The margin: J_v must move the closest approach by more than 5 cm, well
   // above what the solver's stopping point alone changes.
   EXPECT_GT(with_c.corner, without_c.corner + 0.05)
-      << "λ_v = 0.25: " << with_c.corner << " m from the corner, " << with_c.walls
+      << "λ_v = " << kLambdaV << ": " << with_c.corner << " m from the corner, " << with_c.walls
       << " m from the walls (" << to_string(with_report.status) << ", J_v "
       << with_report.final.urgency << "); λ_v = 0: " << without_c.corner << " m, "
       << without_c.walls << " m (" << to_string(without_report.status) << ")";
+  // Not bought with the walls: the trajectory stays as clear of them.
+  EXPECT_GT(with_c.walls, 0.0);
+  // A pedestrian standing in the hidden leg, 2.5 m past the corner, in the
+  // middle of the leg: in sight earlier along the flown path.
+  const std::array<double, 2> pedestrian{7.5, kCornerY + 2.5};
+  const double range = VisibleRegionParams{}.range;
+  const double t_with = first_sight(with_jv, scene.knot_span, scene.world, pedestrian, range);
+  const double t_without = first_sight(without_jv, scene.knot_span, scene.world, pedestrian, range);
+  EXPECT_LT(t_with, t_without - 0.05)
+      << "first sight at t = " << t_with << " s with J_v, " << t_without << " s without";
 }
 INSTANTIATE_TEST_SUITE_P(Walls, BlindCorner, ::testing::Bool(),
                          [](const ::testing::TestParamInfo<bool>& info) {

@@ -41,8 +41,8 @@ struct Scene {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     for (int j = 0; j < g.ny; ++j) {
       for (int i = 0; i < g.nx; ++i) {
-        urgency(i, j) = static_cast<float>(0.5 + 0.4 * std::sin(0.07 * i + 0.05 * j) +
-                                           0.1 * unit(rng));
+        urgency(i, j) =
+            static_cast<float>(0.5 + 0.4 * std::sin(0.07 * i + 0.05 * j) + 0.1 * unit(rng));
       }
     }
     const double w = g.nx * g.resolution, h = g.ny * g.resolution;
@@ -63,11 +63,12 @@ TEST(VisibleRegion, MatchesReferenceOnEveryTarget) {
   points.push_back({-10.0, -10.0});  // the window's corner
   points.push_back({-30.0, 0.0});    // far outside: 0
   for (const VisibleRegionParams params :
-       {VisibleRegionParams{}, VisibleRegionParams{3.0, 32, 0.25}, VisibleRegionParams{6.0, 16, 0.05}}) {
+       {VisibleRegionParams{}, VisibleRegionParams{3.0, 64, 0.1, 0.25},
+        VisibleRegionParams{6.0, 16, 0.3, 0.05}, VisibleRegionParams{5.0, 48, 0.0, 0.0}}) {
     std::vector<double> ref;
     for (const auto& p : points) {
-      ref.push_back(visible_value_reference(scene.urgency.view(), scene.occupied.view(), p[0], p[1],
-                                            params));
+      ref.push_back(
+          visible_value_reference(scene.urgency.view(), scene.occupied.view(), p[0], p[1], params));
     }
     // The bound of the float summation: the open disk's sum of max U.
     const double bound = std::numbers::pi * params.range * params.range * 1.0;
@@ -77,8 +78,8 @@ TEST(VisibleRegion, MatchesReferenceOnEveryTarget) {
       std::vector<double> fast(points.size());
       region.evaluate(points, fast);
       for (std::size_t k = 0; k < points.size(); ++k) {
-        EXPECT_NEAR(fast[k], ref[k], 1e-5 * bound) << "point " << k << " (" << points[k][0] << ", "
-                                                    << points[k][1] << ")";
+        EXPECT_NEAR(fast[k], ref[k], 1e-5 * bound)
+            << "point " << k << " (" << points[k][0] << ", " << points[k][1] << ")";
       }
       EXPECT_EQ(fast.back(), 0.0);
     });
@@ -121,7 +122,7 @@ TEST(VisibleRegion, AWallHidesWhatIsBehindIt) {
   const GridGeometry g = kWindow.with_cells(200, 200);
   Grid urgency(g, 0.0f), wall(g, 0.0f), open(g, 0.0f);
   fill_box(urgency, 2.0, -3.0, 5.0, 3.0, 1.0f);  // 3 m × 6 m of urgency
-  fill_box(wall, 1.0, -5.0, 1.2, 5.0, 1.0f);      // a wall in front of it
+  fill_box(wall, 1.0, -5.0, 1.2, 5.0, 1.0f);     // a wall in front of it
   VisibleRegion region;
   region.set_field(urgency.view(), open.view(), {});
   const double seen = region.value(-1.0, 0.0);
@@ -129,6 +130,7 @@ TEST(VisibleRegion, AWallHidesWhatIsBehindIt) {
   region.set_field(urgency.view(), wall.view(), {});
   EXPECT_EQ(region.value(-1.0, 0.0), 0.0);
   fill_box(wall, 1.0, -0.5, 1.2, 0.5, 0.0f);  // a 1 m gap
+  region.set_field(urgency.view(), wall.view(), {});
   const double through_gap = region.value(-1.0, 0.0);
   EXPECT_GT(through_gap, 0.05 * seen);
   EXPECT_LT(through_gap, 0.6 * seen);
@@ -150,12 +152,12 @@ TEST(VisibleLattice, GradientIsTheDerivativeOfTheValue) {
     const double x = coord(rng), y = coord(rng);
     double gx = 0.0, gy = 0.0;
     lattice.query(x, y, &gx, &gy);
-    const double fdx =
-        (lattice.query(x + kStep, y, nullptr, nullptr) - lattice.query(x - kStep, y, nullptr, nullptr)) /
-        (2 * kStep);
-    const double fdy =
-        (lattice.query(x, y + kStep, nullptr, nullptr) - lattice.query(x, y - kStep, nullptr, nullptr)) /
-        (2 * kStep);
+    const double fdx = (lattice.query(x + kStep, y, nullptr, nullptr) -
+                        lattice.query(x - kStep, y, nullptr, nullptr)) /
+                       (2 * kStep);
+    const double fdy = (lattice.query(x, y + kStep, nullptr, nullptr) -
+                        lattice.query(x, y - kStep, nullptr, nullptr)) /
+                       (2 * kStep);
     const double scale = std::max(1.0, std::hypot(gx, gy));
     EXPECT_NEAR(gx, fdx, 1e-5 * scale) << "at (" << x << ", " << y << ")";
     EXPECT_NEAR(gy, fdy, 1e-5 * scale) << "at (" << x << ", " << y << ")";
@@ -183,7 +185,7 @@ TEST(VisibleLattice, NodesAreTheRegionsValuesComputedOnce) {
   }
   EXPECT_NEAR(lattice.query(x, y, nullptr, nullptr), expected, 1e-9 * std::abs(expected) + 1e-12);
   const long after_first = lattice.nodes_computed();
-  EXPECT_EQ(after_first, 16);  // the 4 × 4 nodes of one lattice cell
+  EXPECT_EQ(after_first, 16);                         // the 4 × 4 nodes of one lattice cell
   lattice.query(x + 0.1, y + 0.1, nullptr, nullptr);  // same cell
   EXPECT_EQ(lattice.nodes_computed(), after_first);
   lattice.reset(region, h);
@@ -208,21 +210,39 @@ TEST(VisibleRegion, BadInputIsRejectedNamingTheField) {
   const GridGeometry g = kWindow.with_cells(50, 50);
   const Grid u(g, 0.0f), occ(g, 0.0f), other(kWindow.with_cells(50, 40), 0.0f);
   VisibleRegion region;
-  test::expect_throws_naming([&] { region.set_field(u.view(), occ.view(), {6.0, 24, 0.0}); },
-                             "VisibleRegionParams.rays");
-  test::expect_throws_naming([&] { region.set_field(u.view(), occ.view(), {-1.0, 64, 0.0}); },
-                             "VisibleRegionParams.range");
-  test::expect_throws_naming([&] { region.set_field(u.view(), occ.view(), {6.0, 64, 7.0}); },
-                             "VisibleRegionParams.step");
+  test::expect_throws_naming(
+      [&] {
+        region.set_field(u.view(), occ.view(), {6.0, 24, 0.2, 0.0});
+      },
+      "VisibleRegionParams.rays");
+  test::expect_throws_naming(
+      [&] {
+        region.set_field(u.view(), occ.view(), {-1.0, 64, 0.2, 0.0});
+      },
+      "VisibleRegionParams.range");
+  test::expect_throws_naming(
+      [&] {
+        region.set_field(u.view(), occ.view(), {6.0, 64, 0.2, 7.0});
+      },
+      "VisibleRegionParams.step");
+  test::expect_throws_naming(
+      [&] {
+        region.set_field(u.view(), occ.view(), {6.0, 64, -0.2, 0.0});
+      },
+      "VisibleRegionParams.cell");
   test::expect_throws_naming([&] { region.set_field(u.view(), other.view(), {}); }, "geometry");
   test::expect_throws_naming([&] { region.value(0.0, 0.0); }, "set_field");
   region.set_field(u.view(), occ.view(), {});
   test::expect_throws_naming([&] { region.value(NAN, 0.0); }, "points[0]");
   Grid bad(g, 0.0f);
   bad(25, 25) = NAN;
-  region.set_field(bad.view(), occ.view(), {});
-  test::expect_throws_naming([&] { region.value(-7.0, -7.0); }, "non-finite");
+  test::expect_throws_naming([&] { region.set_field(bad.view(), occ.view(), {}); },
+                             "cell (25, 25)");
+  // A failed set_field leaves no field behind.
+  test::expect_throws_naming([&] { region.value(0.0, 0.0); }, "set_field");
   VisibleLattice lattice;
+  test::expect_throws_naming([&] { lattice.reset(region, 0.4); }, "no field");
+  region.set_field(u.view(), occ.view(), {});
   test::expect_throws_naming([&] { lattice.query(0.0, 0.0, nullptr, nullptr); }, "reset");
   test::expect_throws_naming([&] { lattice.reset(region, 0.01); }, "spacing");
 }

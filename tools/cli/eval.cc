@@ -157,6 +157,8 @@ struct EvalArgs {
   double recognized_weight = std::numeric_limits<double>::quiet_NaN();
   std::string camera_keep = "off";  // --camera-keep: off | approach (docs/model.md Y9)
   CameraKeepParams keep;            // --keep-weight, --keep-distance, --keep-horizon
+  std::string jv_region = "disk";   // --jv-region: disk | visible (docs/model.md O1)
+  double jv_weight = std::numeric_limits<double>::quiet_NaN();  // --jv-weight: SPOT's λ_v
   std::string faults;               // --faults; empty: none
   bool pictures = true;
   bool bound = true;
@@ -241,6 +243,12 @@ int run_eval(const EvalArgs& a) {
     throw InvalidArgument("--camera-keep: must be off, approach or near (got " + a.camera_keep +
                           ")");
   }
+  if (a.jv_region == "visible") {
+    o.sim.jv_region = ObservationRegion::visible;
+  } else if (a.jv_region != "disk") {
+    throw InvalidArgument("--jv-region: must be disk or visible (got " + a.jv_region + ")");
+  }
+  o.sim.jv_weight = a.jv_weight;
   if (!a.faults.empty()) o.sim.faults = sim::parse_faults(a.faults, "--faults");
   if (!a.shard.empty()) parse_shard(a.shard, o.shard_index, o.shard_count);
   o.keep_logs = a.pictures;
@@ -559,6 +567,13 @@ void register_eval(CLI::App& app, Action& action) {
                 "in the sector score instead of --recognized-weight; near: the same, closing or "
                 "not (docs/model.md Y9)")
       ->capture_default_str();
+  e->add_option("--jv-region", a->jv_region,
+                "SPOT: the region of the urgency term J_v: disk (the paper's: all U_p within the "
+                "range) or visible (the U_p in line of sight through the known occupancy; "
+                "docs/model.md O1, R4, R5)")
+      ->capture_default_str();
+  e->add_option("--jv-weight", a->jv_weight,
+                "SPOT: the weight lambda_v of J_v (default: the planner's 0.25)");
   e->add_option("--keep-weight", a->keep.weight,
                 "--camera-keep approach|near: weight w_k of a kept track's U_r")
       ->capture_default_str();

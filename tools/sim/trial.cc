@@ -123,6 +123,10 @@ void SimConfig::validate() const {
       !(std::isfinite(recognized_weight) && recognized_weight >= 0.0))
     throw InvalidArgument(
         "--recognized-weight (SimConfig.recognized_weight): must be finite and >= 0");
+  if (!std::isnan(jv_weight) && !(std::isfinite(jv_weight) && jv_weight >= 0.0 && jv_weight <= 1e6))
+    throw InvalidArgument("--jv-weight (SimConfig.jv_weight): must be finite in [0, 1e6]");
+  if (jv_region != ObservationRegion::disk && jv_region != ObservationRegion::visible)
+    throw InvalidArgument("--jv-region (SimConfig.jv_region): must be disk or visible");
   try {
     camera_keep.validate();
   } catch (const InvalidArgument& e) {
@@ -152,6 +156,8 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   p.keep = config.camera_keep;
   switch (method) {
     case Method::spot:
+      p.optimizer.observation_region = config.jv_region;
+      if (!std::isnan(config.jv_weight)) p.optimizer.lambda_v = config.jv_weight;
       break;
     case Method::spot_star:
       p.optimizer.lambda_v = 0.0;

@@ -69,6 +69,11 @@ struct SimConfig {
   // --camera-keep, --keep-weight, --keep-distance, --keep-horizon); the
   // default is the planner's (off).
   CameraKeepParams camera_keep;
+  // SPOT: the region of J_v (OptimizerParams::observation_region; spot eval
+  // --jv-region) and its weight λ_v (--jv-weight; NaN keeps the planner's
+  // 0.25). SPOT* and the baselines have no J_v, so neither applies to them.
+  ObservationRegion jv_region = ObservationRegion::disk;
+  double jv_weight = std::numeric_limits<double>::quiet_NaN();
   // What the planner's inputs suffer (spot eval --faults; none by default).
   FaultConfig faults;
   void validate() const;  // InvalidArgument naming the field
