@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "spot/distance_field.hpp"
@@ -126,10 +127,13 @@ struct FixedView {
 
 // Heap allocations counted through operator new (Embree's BVH rebuilds, via
 // TBB, happen only when the static map changes; none here after warm-up).
-TEST(Planner, NoHeapAllocationInSteadyState) {
+class PlannerRegion : public ::testing::TestWithParam<ObservationRegion> {};
+TEST_P(PlannerRegion, NoHeapAllocationInSteadyState) {
   // A straight corridor, per-azimuth returns and depth frames from a fixed
-  // pose: after warm-up, steps (replans included) must not allocate.
+  // pose: after warm-up, steps (replans included) must not allocate, with
+  // J_v on either region.
   PlannerParams params = test_params();
+  params.optimizer.observation_region = GetParam();
   const Eigen::Vector3d start(0, 0, 1.2), goal(5, 0, 1.2);
   Planner planner(params, start);
   FixedView view(params, start);
@@ -154,6 +158,11 @@ TEST(Planner, NoHeapAllocationInSteadyState) {
   EXPECT_GT(replans, 5);
   EXPECT_EQ(test::allocation_count() - before, 0) << "heap allocations in 30 steady-state steps";
 }
+INSTANTIATE_TEST_SUITE_P(Planner, PlannerRegion,
+                         ::testing::Values(ObservationRegion::disk, ObservationRegion::visible),
+                         [](const ::testing::TestParamInfo<ObservationRegion>& info) {
+                           return std::string(to_string(info.param));
+                         });
 
 // replan_budget: with none left the solves stop after their first
 // evaluation (best point so far) and the planner still returns a finite
@@ -360,6 +369,53 @@ TEST(Planner, DerivedCopiesTheSensorModelIntoEveryNestedStruct) {
   EXPECT_EQ(planner.params().disk.radius, 8.0);
   EXPECT_EQ(planner.params().sector.fov.hfov_deg, 90.0);
   EXPECT_EQ(planner.params().occupancy.inflation_radius, 0.3);
+}
+
+}  // namespace
+}  // namespace spot
+
+namespace spot {
+namespace {
+
+// J_v on the visible region (OptimizerParams::observation_region, docs/model.md
+// "Observation region"): the planner binds it on U_p and the known occupancy,
+// flies the blind corner without collision, the same with 1 and 2 threads,
+// and not the disk region's flight (the option is used).
+TEST(Planner, VisibleRegionFliesTheBlindCornerTheSameOnAnyThreadCount) {
+  tools::FlightConfig cfg;
+  cfg.start = {0, 0, 1.2};
+  cfg.goal = {7.2, 5.0, 1.2};
+  cfg.duration = 14;
+  PlannerParams visible = test_params();
+  visible.optimizer.observation_region = ObservationRegion::visible;
+  visible.optimizer.lambda_v = 1.0;
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const tools::FlightResult one = tools::fly(corner_world(), visible, cfg);
+  const tools::FlightResult disk = tools::fly(corner_world(), test_params(), cfg);
+  omp_set_num_threads(2);
+  const tools::FlightResult two = tools::fly(corner_world(), visible, cfg);
+  omp_set_num_threads(saved);
+  EXPECT_FALSE(one.collided) << "min clearance " << one.min_clearance;
+  EXPECT_TRUE(one.reached_goal) << "stopped at " << one.samples.back().position.transpose();
+  ASSERT_EQ(one.samples.size(), two.samples.size());
+  bool differs_from_disk = one.samples.size() != disk.samples.size();
+  for (std::size_t k = 0; k < one.samples.size(); ++k) {
+    ASSERT_EQ(one.samples[k].position, two.samples[k].position) << "sample " << k;
+    if (k < disk.samples.size() && one.samples[k].position != disk.samples[k].position) {
+      differs_from_disk = true;
+    }
+  }
+  EXPECT_TRUE(differs_from_disk);
+}
+
+TEST(Planner, VisibleLatticeSpacingIsValidated) {
+  PlannerParams p = test_params();
+  p.optimizer.visible_lattice = 0.5 * p.resolution;
+  test::expect_throws_naming([&] { p.validate(); }, "optimizer.visible_lattice");
+  p = test_params();
+  p.visible.rays = 20;
+  test::expect_throws_naming([&] { p.validate(); }, "VisibleRegionParams.rays");
 }
 
 }  // namespace
