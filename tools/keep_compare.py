@@ -10,9 +10,12 @@ coverage, possible coverage and coverage efficiency (Σ time detected / Σ time
 detectable within d_f, pooled over encounters). Then, for every run after the
 first, the paired difference against the first over the trials with the same
 group and trial index (the same world and seed): coverage and lead time (trials
-with an encounter in both) with percentile-bootstrap 95 % intervals (2000
-resamples, fixed seed) and success (difference of proportions; the discordant
-pairs). Used by docs/results/keep.md.
+with an encounter in both), the possible lead along the flown path (the
+opportunity bound's lead_possible_s: what the trajectory let any camera see,
+the vantage the urgency term J_v is for) with percentile-bootstrap 95 %
+intervals (2000 resamples, fixed seed) and success (difference of
+proportions; the discordant pairs). Used by docs/results/keep.md and
+docs/results/vantage.md.
 """
 import json
 import random
@@ -90,7 +93,8 @@ def main(argv):
     base_name, _, base = runs[0]
     for name, _, trials in runs[1:]:
         print(f"\npaired: {name} − {base_name}")
-        print("group | pairs | Δ coverage (95 % CI) | Δ lead s (95 % CI) | Δ success (+/− pairs)")
+        print("group | pairs | Δ coverage (95 % CI) | Δ lead s (95 % CI) | Δ possible lead s (95 % CI) "
+              "| Δ success (+/− pairs)")
         for g in groups:
             keys = sorted(k for k in trials if k[0] == g and k in base)
             if not keys:
@@ -98,11 +102,14 @@ def main(argv):
             both = [k for k in keys if trials[k]["encounters"] > 0 and base[k]["encounters"] > 0]
             dc = bootstrap([trials[k]["coverage_ratio"] - base[k]["coverage_ratio"] for k in both])
             dl = bootstrap([trials[k]["lead_time_s"] - base[k]["lead_time_s"] for k in both])
+            bound = [k for k in both
+                     if trials[k]["lead_possible_s"] is not None and base[k]["lead_possible_s"] is not None]
+            dp = bootstrap([trials[k]["lead_possible_s"] - base[k]["lead_possible_s"] for k in bound])
             plus = sum(1 for k in keys if trials[k]["success"] and not base[k]["success"])
             minus = sum(1 for k in keys if base[k]["success"] and not trials[k]["success"])
             print(f"{g} | {len(both)} | {100 * dc[0]:+.1f} [{100 * dc[1]:+.1f}, {100 * dc[2]:+.1f}] | "
-                  f"{dl[0]:+.2f} [{dl[1]:+.2f}, {dl[2]:+.2f}] | {100 * (plus - minus) / len(keys):+.1f} "
-                  f"(+{plus}/−{minus})")
+                  f"{dl[0]:+.2f} [{dl[1]:+.2f}, {dl[2]:+.2f}] | {dp[0]:+.2f} [{dp[1]:+.2f}, {dp[2]:+.2f}] | "
+                  f"{100 * (plus - minus) / len(keys):+.1f} (+{plus}/−{minus})")
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@
 #include "spot/grid.hpp"
 #include "spot/recognized_urgency.hpp"
 #include "spot/region.hpp"
+#include "spot/visible_region.hpp"
 #include "spot/trajectory.hpp"
 #include "spot/urgency.hpp"
 #include "spot/visibility.hpp"
@@ -267,6 +268,16 @@ void bind_kernels(py::module_& m) {
       .rw("radius", &DiskParams::radius, "m")
       .rw("contour_points", &DiskParams::contour_points, "0 = automatic")
       .def("validate", &DiskParams::validate, "Raises spot.InvalidArgument naming a bad field.")
+      .done();
+  Params<VisibleRegionParams>(m, "VisibleRegionParams",
+                              "The visible region of J_v (spot/visible_region.hpp, R4): range r_s, "
+                              "rays K, block side, radial step.")
+      .rw("range", &VisibleRegionParams::range, "m")
+      .rw("rays", &VisibleRegionParams::rays, "a multiple of 16")
+      .rw("cell", &VisibleRegionParams::cell, "m, block side; 0 = one cell")
+      .rw("step", &VisibleRegionParams::step, "m; 0 = the block side")
+      .def("validate", &VisibleRegionParams::validate,
+           "Raises spot.InvalidArgument naming a bad field.")
       .done();
   Params<SectorYawParams>(m, "SectorYawParams",
                           "Parameters of the sector search (spot/camera_yaw.hpp).")

@@ -126,6 +126,11 @@ void bind_planner(py::module_& m) {
       .value("trajectory_ahead", CameraPolicy::trajectory_ahead)
       .value("external", CameraPolicy::external);
 
+  py::enum_<ObservationRegion>(m, "ObservationRegion",
+                               "The region of the urgency term J_v (spot/optimizer.hpp).")
+      .value("disk", ObservationRegion::disk)
+      .value("visible", ObservationRegion::visible);
+
   Params<SensorModel>(m, "SensorModel",
                       "The depth camera's FoV, sensing range and height band, once "
                       "(spot/planner.hpp); PlannerParams.derived() copies them into the nested "
@@ -171,6 +176,8 @@ void bind_planner(py::module_& m) {
       .rw("time_budget_s", &OptimizerParams::time_budget_s, "s per solve")
       .rw("gradient_tolerance", &OptimizerParams::gradient_tolerance, "")
       .rw("urgency_lattice", &OptimizerParams::urgency_lattice, "m; 0 = exact disk sums")
+      .rw("observation_region", &OptimizerParams::observation_region, "ObservationRegion")
+      .rw("visible_lattice", &OptimizerParams::visible_lattice, "m, node spacing of R5")
       .def("validate", &OptimizerParams::validate,
            "Raises spot.InvalidArgument naming a bad field.")
       .def("knot_span", &OptimizerParams::knot_span, "1.2·ctrl_pt_dist / v_max")
@@ -262,6 +269,7 @@ void bind_planner(py::module_& m) {
       .rw("recognized_urgency", &PlannerParams::recognized_urgency, "RecognizedUrgencyParams")
       .rw("sector", &PlannerParams::sector, "SectorYawParams")
       .rw("disk", &PlannerParams::disk, "DiskParams")
+      .rw("visible", &PlannerParams::visible, "VisibleRegionParams")
       .rw("optimizer", &PlannerParams::optimizer, "OptimizerParams")
       .rw("guide", &PlannerParams::guide, "GuidePathParams")
       .rw("tracker", &PlannerParams::tracker, "TrackerParams")

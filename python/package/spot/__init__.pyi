@@ -272,6 +272,20 @@ class GuidePathParams:
 
 MAX_AZIMUTH_BINS: int
 MAX_GRID_SIDE: int
+class ObservationRegion:
+    """The region of the urgency term J_v (spot/optimizer.hpp).
+
+Members:
+
+  disk
+
+  visible"""
+    def __init__(self: ObservationRegion, value: int) -> None: ...
+    disk: ObservationRegion
+    name: typing.Any
+    value: typing.Any
+    visible: ObservationRegion
+
 class ObstacleUrgency:
     """A recognized obstacle's urgency U_r^o at (x, y). Array row: x, y, value."""
     def __init__(self: ObstacleUrgency, **kwargs) -> None:
@@ -338,6 +352,7 @@ class OptimizerParams:
     lambda_v: typing.Any
     max_iterations: typing.Any
     memory: typing.Any
+    observation_region: typing.Any
     safe_distance: typing.Any
     time_budget_s: typing.Any
     def to_dict(self: object) -> dict:
@@ -349,6 +364,7 @@ class OptimizerParams:
     def validate(self: OptimizerParams) -> None:
         """Raises spot.InvalidArgument naming a bad field."""
         ...
+    visible_lattice: typing.Any
     weight_a: typing.Any
     weight_j: typing.Any
     weight_v: typing.Any
@@ -439,6 +455,7 @@ class PlannerParams:
     def validate(self: PlannerParams) -> None:
         """Raises spot.InvalidArgument naming a bad field (nested too; a nested copy of sensor or uav_radius that disagrees, naming both)."""
         ...
+    visible: typing.Any
     warm_min_length: typing.Any
     warm_min_remaining: typing.Any
     warm_sample_dt: typing.Any
@@ -644,6 +661,22 @@ class UrgencyParams:
         """The fields as a dict (nested parameter structs as dicts)."""
         ...
     def validate(self: UrgencyParams) -> None:
+        """Raises spot.InvalidArgument naming a bad field."""
+        ...
+
+class VisibleRegionParams:
+    """The visible region of J_v (spot/visible_region.hpp, R4): range r_s, rays K, block side, radial step."""
+    def __init__(self: VisibleRegionParams, **kwargs) -> None:
+        """Keyword constructor: VisibleRegionParams(field=value, ...); unset fields keep the C++ defaults."""
+        ...
+    cell: typing.Any
+    range: typing.Any
+    rays: typing.Any
+    step: typing.Any
+    def to_dict(self: object) -> dict:
+        """The fields as a dict (nested parameter structs as dicts)."""
+        ...
+    def validate(self: VisibleRegionParams) -> None:
         """Raises spot.InvalidArgument naming a bad field."""
         ...
 
