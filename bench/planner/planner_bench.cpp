@@ -25,7 +25,10 @@
 // the mean optimizer iterations per cycle (opt_iterations) and the mean
 // OpenMP threads a cycle ran with (threads: below the asked count when the
 // planner's LoadGovernor saw the machine busy, PlannerParams::
-// adapt_threads_to_load).
+// adapt_threads_to_load); the tail (p999_us, max_us: with kCycles cycles the
+// p99.9 is close to the max; spot_soak's --cycles 10000 is the tail's
+// measurement, docs/performance.md "Tail latency") and the mean solves and
+// A* expansions per cycle (solves, guide_expansions: PlannerOutput::counters).
 //   BM_PlannerCycle/spot_fixed/400/threads:2 — the same with
 //     adapt_threads_to_load = false (two threads whatever the load).
 // The loop allocates nothing besides what the library does (buffers are
@@ -188,6 +191,7 @@ void BM_PlannerCycle(benchmark::State& state, int cells, int threads, bool adapt
   std::vector<double> wall(static_cast<std::size_t>(state.max_iterations), 0.0);
   spot::StageTimes sum;
   long replanned = 0, opt_iterations = 0, step_threads = 0;
+  long solves = 0, guide_expansions = 0;  // StepCounters (docs/performance.md "Tail latency")
   std::size_t k = 0;
   for (auto _ : state) {
     const double w = flight.cycle();
@@ -211,6 +215,8 @@ void BM_PlannerCycle(benchmark::State& state, int cells, int threads, bool adapt
     replanned += out.status == spot::PlanStatus::replanned;
     opt_iterations += out.optimizer.iterations;
     step_threads += out.threads;
+    solves += out.counters.solves;
+    guide_expansions += out.counters.guide_expansions;
   }
   const double n = static_cast<double>(state.iterations());
   const auto mean_us = [&](double s) { return 1e6 * s / n; };
@@ -231,10 +237,15 @@ void BM_PlannerCycle(benchmark::State& state, int cells, int threads, bool adapt
     state.counters["p99_us"] = 1e6 * spot::bench::quantile(wall, k, 0.99);
     // The median (the SPEC 6.2 target is on it; the reported time is the mean).
     state.counters["median_us"] = 1e6 * spot::bench::quantile(wall, k, 0.5);
+    // The tail (issue #18 item 4): p99.9 and max of the cycles run.
+    state.counters["p999_us"] = 1e6 * spot::bench::quantile(wall, k, 0.999);
+    state.counters["max_us"] = 1e6 * *std::max_element(wall.begin(), wall.begin() + k);
   }
   state.counters["replanned"] = static_cast<double>(replanned) / n;
   state.counters["opt_iterations"] = static_cast<double>(opt_iterations) / n;
   state.counters["threads"] = static_cast<double>(step_threads) / n;
+  state.counters["solves"] = static_cast<double>(solves) / n;
+  state.counters["guide_expansions"] = static_cast<double>(guide_expansions) / n;
 }
 
 int register_all() {

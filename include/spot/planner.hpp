@@ -258,6 +258,30 @@ struct StageTimes {
          distance = 0, guide = 0, urgency = 0, optimize = 0, recognized = 0, yaw = 0, total = 0;
 };
 
+// Work counters of the last step (docs/performance.md "Tail latency"): what
+// a step's cost is made of, 0 when the stage did not run. Unlike StageTimes
+// they are a function of the inputs alone, except that a solve stopped by
+// the wall-time budget (time_limited) did less work than it would have on a
+// faster machine; every other field is deterministic.
+struct StepCounters {
+  long window_shift_cells = 0;     // cells of one layer that came into the window (shift)
+  int guide_searches = 0;          // A* searches run (0: the previous path was reused)
+  long guide_expansions = 0;       // A* nodes expanded, over those searches
+  bool urgency_refreshed = false;  // the U_p map and its disk sums were recomputed
+  int urgency_nodes = 0;           // its quadrature nodes (PotentialUrgencyStats::nodes)
+  long urgency_cells = 0;          // cells evaluated (M_p above the skip threshold, in reach)
+  long urgency_evaluations = 0;    // integrand evaluations (cell_node_evaluations)
+  int solves = 0;                  // optimizer solves (guide seed, warm seed, dodge sides)
+  int optimizations = 0;           // L-BFGS runs: a solve's first and one per time reallocation
+  // Over the last L-BFGS run of each solve (the slot's report; earlier
+  // reallocation rounds are not kept): iterations and cost evaluations.
+  long iterations = 0;
+  long evaluations = 0;
+  int iteration_limited = 0;  // solves whose last run stopped at max_iterations
+  int time_limited = 0;       // solves whose last run stopped at the wall-time budget
+  long lattice_nodes = 0;     // (R3) DiskLattice nodes computed by the solves, both slots
+};
+
 enum class PlanStatus {
   replanned,          // a new trajectory passed the safety check
   replanned_partial,  // a new trajectory safe for min_safe_horizon, taken instead of holding (O10)
@@ -293,7 +317,8 @@ struct PlannerOutput {
   double candidate_dynamic_clearance = 0.0;
   double candidate_failure_time = -1.0;
   StageTimes times;
-  int threads = 1;  // OpenMP threads this step ran with (adapt_threads_to_load)
+  StepCounters counters;  // the work this step did (docs/performance.md "Tail latency")
+  int threads = 1;        // OpenMP threads this step ran with (adapt_threads_to_load)
   std::span<const RecognizedObstacle> obstacles;  // tracks at the step time
   std::span<const double> obstacle_urgency;       // U_r per track, same order
 };

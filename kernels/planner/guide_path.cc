@@ -190,6 +190,11 @@ void GuidePlanner::reserve(int nx, int ny) {
     nodes_.resize(cells, Node{0.0f, -1, 0u});
   }
   heap_.reserve(std::max<std::size_t>(1024, cells / 2));
+  // Touch the reservation's pages now (resize writes them), not in the
+  // first large search (docs/performance.md "Tail latency").
+  const std::size_t kept = heap_.size();
+  heap_.resize(heap_.capacity());
+  heap_.resize(kept);
   raw_path_.reserve(2 * static_cast<std::size_t>(nx + ny) + 16);
   simplified_.reserve(2 * static_cast<std::size_t>(nx + ny) + 16);
   scratch_.reserve(2 * static_cast<std::size_t>(nx + ny) + 16);

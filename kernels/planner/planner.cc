@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 #include <string>
@@ -352,6 +353,27 @@ struct Planner::Impl {
     alternative.set_control_points(q, ts);
     trajectory.set_control_points(std::span(q.data(), p.hold_control_points), ts);
     budget.seconds = p.replan_budget;
+    warm_up();
+  }
+
+  // The first call of a stage's kernel sizes and first touches its buffers
+  // (the disk sums' prefix tables, the lattices' nodes, U_p's workspace,
+  // the occlusion scene's BVH): a Planner's first replan took ~10× a later
+  // one (docs/performance.md "Tail latency"). Run each once here, on the
+  // empty maps of construction, and leave the layers as they were (U_p 0).
+  // Each kernel's result depends only on its inputs, never on an earlier
+  // call, so every step gives what it gave without this.
+  void warm_up() {
+    camera.update_scene(map.occupied().view());
+    if (params.optimizer.lambda_v > 0.0 || params.camera_policy == CameraPolicy::sector_urgency) {
+      ::spot::potential_urgency(perception.potential().view(), candidate, params.urgency,
+                                urgency.view(), urgency_workspace);
+      urgency.fill(0.0f);
+    }
+    disks.set_field(urgency.view(), params.disk);
+    if (params.optimizer.urgency_lattice > 0.0) {
+      pool.reset_lattices(disks, params.optimizer.urgency_lattice);
+    }
   }
 
   planner::Safety check(const UniformBSpline& traj, double t_from) const {
@@ -362,6 +384,9 @@ struct Planner::Impl {
     const WindowShift s = window_shift_to_centre(perception.potential().geometry(), position.x(),
                                                  position.y(), params.window_recentre_cells);
     if (s.none()) return;
+    const long n = params.window_cells(), di = std::min<long>(std::abs(s.di), n),
+               dj = std::min<long>(std::abs(s.dj), n);
+    out.counters.window_shift_cells = (di + dj) * n - di * dj;
     perception.shift(s);
     recognized.shift(s, 0.0f);
     urgency.shift(s, 0.0f);
@@ -389,9 +414,37 @@ struct Planner::Impl {
   void plan_guide(const Eigen::Vector3d& p, const Eigen::Vector3d& goal) {
     const ConstGridView grid = map.guide_grid(params.guide_clearance);
     out.guide_status = guide.plan_reusing(grid, {p.x(), p.y()}, {goal.x(), goal.y()}, path);
+    count_search();
     if (!has_path(out.guide_status) || out.guide_status == GuidePathStatus::start_blocked) {
       out.guide_status =
           guide.plan_reusing(map.inflated().view(), {p.x(), p.y()}, {goal.x(), goal.y()}, path);
+      count_search();
+    }
+  }
+
+  // The last guide search into out.counters (a reused path is no search).
+  void count_search() {
+    const GuidePathInfo& info = guide.last_info();
+    if (info.reused) return;
+    ++out.counters.guide_searches;
+    out.counters.guide_expansions += info.expansions;
+  }
+
+  // Solves [0, count) of the pool, their work into out.counters.
+  void run_solves(int count, const planner::SolveProblem& problem) {
+    std::array<long, 2> nodes{};
+    for (int k = 0; k < 2; ++k) nodes[k] = pool.slot(k).lattice.nodes_computed();
+    pool.run(count, problem);
+    StepCounters& c = out.counters;
+    for (int k = 0; k < 2; ++k) c.lattice_nodes += pool.slot(k).lattice.nodes_computed() - nodes[k];
+    for (int k = 0; k < count; ++k) {
+      const planner::SolveSlot& slot = pool.slot(k);
+      ++c.solves;
+      c.optimizations += 1 + slot.rounds;
+      c.iterations += slot.report.iterations;
+      c.evaluations += slot.report.evaluations;
+      c.iteration_limited += slot.report.status == OptimizerStatus::iteration_limit ? 1 : 0;
+      c.time_limited += slot.report.status == OptimizerStatus::time_budget ? 1 : 0;
     }
   }
 
@@ -513,6 +566,11 @@ struct Planner::Impl {
         pool.reset_lattices(disks, params.optimizer.urgency_lattice);
       }
       last_urgency = now;
+      out.counters.urgency_refreshed = true;
+      const PotentialUrgencyStats& u = urgency_workspace.stats();
+      out.counters.urgency_nodes = u.nodes;
+      out.counters.urgency_cells = u.cells_evaluated;
+      out.counters.urgency_evaluations = u.cell_node_evaluations;
     }
     out.times.urgency = seconds_since(t0);
   }
@@ -544,7 +602,7 @@ struct Planner::Impl {
     if (planner::dodge_seeds(std::span(q_init.data(), n), problem.knot_span, obstacles, params,
                              std::span(pool.slot(0).q.data(), n),
                              std::span(pool.slot(1).q.data(), n))) {
-      pool.run(2, problem);
+      run_solves(2, problem);
       const std::array<planner::SolveOutcome, 2> sides{outcome(pool.slot(0)),
                                                        outcome(pool.slot(1))};
       const int best = planner::choose_dodge(sides, first_clearance);
@@ -577,7 +635,7 @@ struct Planner::Impl {
     std::copy(qs.begin(), qs.end(), q_init.begin());
     std::copy(qs.begin(), qs.end(), pool.slot(0).q.begin());
     const bool warm = warm_seed(s, now, length, n);
-    pool.run(warm ? 2 : 1, problem);
+    run_solves(warm ? 2 : 1, problem);
     int chosen = 0;
     if (warm) {
       out.warm_started = planner::take_warm(outcome(pool.slot(0)), outcome(pool.slot(1)));
@@ -735,6 +793,7 @@ const PlannerOutput& Planner::step(const PlannerInput& in) {
   const ThreadScope thread_scope(user_threads, threads);
   m.out.threads = threads;
   m.out.times = StageTimes{};
+  m.out.counters = StepCounters{};
   m.out.status = PlanStatus::no_replan;
   const auto t0 = Clock::now();
   m.shift_window(in.position);

@@ -9,6 +9,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "spot/distance_field.hpp"
@@ -153,6 +154,42 @@ TEST(Planner, NoHeapAllocationInSteadyState) {
   }
   EXPECT_GT(replans, 5);
   EXPECT_EQ(test::allocation_count() - before, 0) << "heap allocations in 30 steady-state steps";
+}
+
+// The first replan of a new Planner allocates only what the first call of
+// sector_yaw does (its SectorYawResult, sized on first use inside the camera
+// stage): the other kernels' first calls (disk sums' prefix tables, lattice
+// nodes, U_p's workspace, the guide heap's pages) run at construction
+// (docs/performance.md "Tail latency"; they made the first replan ~10x a
+// later one). Nothing is seen, so no BVH rebuild.
+TEST(Planner, FirstReplanAllocatesOnlySectorYawResult) {
+  const PlannerParams params = test_params();
+  const Eigen::Vector3d start(0, 0, 1.2);
+  Planner planner(params, start);
+  std::vector<float> returns(static_cast<std::size_t>(std::ceil(params.sensor.hfov_deg)),
+                             std::numeric_limits<float>::infinity());
+  SensorFrame frame;
+  frame.camera = {start.x(), start.y(), start.z(), 0.0};
+  frame.returns = returns;
+  PlannerInput input;
+  input.position = start;
+  input.goal = Eigen::Vector3d(5, 0, 1.2);
+  input.frames = std::span(&frame, 1);
+  // What a fresh SectorYawResult's first sector_yaw allocates, on the same grid.
+  const OcclusionScene scene;
+  const Grid urgency(planner.potential_urgency().geometry(), 0.0f);
+  SectorYawResult sector;
+  long before = test::allocation_count();
+  sector_yaw(scene, urgency.view(), {}, {start.x(), start.y(), 0.0}, planner.params().sector,
+             sector);
+  const long sector_first = test::allocation_count() - before;
+  before = test::allocation_count();
+  const PlannerOutput& out = planner.step(input);
+  const long allocations = test::allocation_count() - before;
+  ASSERT_EQ(out.status, PlanStatus::replanned);
+  EXPECT_TRUE(out.counters.urgency_refreshed);
+  EXPECT_GE(out.counters.solves, 1);
+  EXPECT_EQ(allocations, sector_first) << "heap allocations in the first replan";
 }
 
 // replan_budget: with none left the solves stop after their first

@@ -21,12 +21,13 @@ check threads_zero 2 "--threads" -- "$soak" --threads 0 --out "$work/x.json"
 check episode_nan 2 "--episode-time" -- "$soak" --episode-time nan --out "$work/x.json"
 check no_out 2 "--out" -- "$soak" --cycles 10
 check unknown_option 2 "bogus" -- "$soak" --bogus 1 --out "$work/x.json"
+check slowest_negative 2 "--slowest" -- "$soak" --slowest -1 --out "$work/x.json"
 check out_dir_missing 2 "no/such/dir/x.json: cannot write" -- "$soak" --cycles 5 --out "$work/no/such/dir/x.json"
 
 # 2000 cycles over two worlds flown in turn (episodes of 10 s: each world
 # twice or more), so RSS after warm-up covers new Planner instances on worlds
 # already seen.
-check short_soak 0 "2000 cycles" -- "$soak" --cycles 2000 --worlds 2 --episode-time 10 --out "$work/soak.json"
+check short_soak 0 "2000 cycles" -- "$soak" --cycles 2000 --worlds 2 --episode-time 10 --out "$work/soak.json" --records "$work/records.csv"
 # A failing run (bad option found after the report path is known) leaves
 # the earlier report byte-identical and no temporary file.
 cp "$work/soak.json" "$work/before.json"
@@ -61,6 +62,24 @@ for key in ("step_time", "replan_time"):
         fails.append(f"{key}: percentiles out of order or empty")
     if sum(b["count"] for b in t["histogram"]) != t["count"]: fails.append(f"{key}: histogram does not sum")
 if j["step_time"]["count"] != 2000: fails.append("step_time count != cycles")
+# The tail attribution (docs/performance.md "Tail latency"): one record per
+# replan, a histogram that sums to them, the slowest listed slowest first,
+# and the work counters of a replan present (every replan runs a solve).
+t = j["tail"]
+if t["replans"] != j["replan_time"]["count"]: fails.append("tail.replans != replan_time.count")
+if sum(b["count"] for b in t["histogram_log2"]) != t["replans"]: fails.append("tail histogram does not sum")
+if len(t["histogram_text"]) != len(t["histogram_log2"]): fails.append("tail histogram_text lines")
+slow = [c["time_s"] for c in t["slowest"]]
+if len(slow) != min(20, t["replans"]) or slow != sorted(slow, reverse=True):
+    fails.append("tail.slowest: not the 20 slowest, slowest first")
+if slow and slow[0] != j["replan_time"]["max_s"]: fails.append("tail.slowest[0] is not the max replan")
+for name in ("solves", "evaluations", "guide_expansions", "lattice_nodes", "minor_faults", "embree_commits"):
+    if name not in t["counters"]: fails.append(f"tail.counters.{name} missing")
+if t["counters"]["solves"]["mean"] < 1: fails.append("tail: a replan without a solve on average")
+if not all(-1 <= c["correlation"] <= 1 for c in t["counters"].values()): fails.append("correlation out of [-1, 1]")
+import csv, os
+rows = list(csv.DictReader(open(os.path.join(os.path.dirname(sys.argv[1]), "records.csv"))))
+if len(rows) != t["replans"]: fails.append(f"records.csv: {len(rows)} rows, {t['replans']} replans")
 # The Embree share is a part of the total (0 commits without Embree).
 if not 0 <= a["steady_in_embree_commit"] <= a["steady_total"]:
     fails.append("steady_in_embree_commit not within [0, steady_total]")

@@ -20,6 +20,13 @@
 //    on log-spaced bins (10 per decade from 1 µs). Timings only inform; the
 //    test of this tool asserts the allocation and RSS properties, never a
 //    time.
+//  - tail-latency attribution (JSON `tail`, tools/soak/tail_report.hpp;
+//    docs/performance.md "Tail latency"): per cycle the stage times and work
+//    counters of PlannerOutput, the minor page faults (getrusage) and Embree
+//    commits of the step; the --slowest K slowest replans with their
+//    breakdown, a log2 histogram, each counter's correlation with the cycle
+//    time. --records FILE writes one CSV line per replan (for the plot of
+//    tools/soak/tail_plot.py).
 //
 // It is a separate executable, not a `spot` subcommand, because it replaces
 // the process's allocator entry points (below) to count; the `spot` CLI keeps
@@ -64,6 +71,7 @@
 #include <omp.h>
 #include <dlfcn.h>
 #include <execinfo.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "spot/angle.hpp"
@@ -76,6 +84,7 @@
 #include "tools/sim/rng.hpp"
 #include "tools/sim/trial.hpp"
 #include "tools/sim/world.hpp"
+#include "tools/soak/tail_report.hpp"
 
 // ------------------------------------------------------------ allocation hook
 namespace {
@@ -86,6 +95,7 @@ std::atomic<bool> g_steady{false};
 std::atomic<bool> g_in_commit{false};       // an Embree rtcCommitScene is running
 std::atomic<long> g_commit_allocations{0};  // steady-state ones made during a commit
 std::atomic<long> g_commits{0};             // steady-state commits
+std::atomic<long> g_commits_all{0};         // every commit (warm-up too)
 std::atomic<long> g_throws{0};              // exceptions thrown while counting
 }  // namespace
 // Called for each allocation counted in steady state: a place for a
@@ -168,6 +178,7 @@ extern "C" void rtcCommitScene(RTCSceneTy* scene) {
   }
   const bool counting = g_counting.load() && g_steady.load();
   if (counting) g_commits.fetch_add(1);
+  g_commits_all.fetch_add(1);
   g_in_commit.store(true);
   g_real_commit(scene);
   g_in_commit.store(false);
@@ -321,7 +332,9 @@ struct Options {
   int rss_every = 100;
   int threads = 1;
   double episode_time = 20.0;  // s of simulated time per episode at most
+  int slowest = 20;            // replans listed with their breakdown in `tail`
   std::string out;
+  std::string records;  // CSV of the replans (empty: none)
 };
 
 struct Episode {
@@ -456,6 +469,8 @@ int run(const Options& o) {
   if (!(std::isfinite(o.episode_time) && o.episode_time > 0.0))
     throw InvalidArgument("--episode-time: must be finite and > 0");
   if (o.out.empty()) throw InvalidArgument("--out: required (the JSON report)");
+  if (o.slowest < 0 || o.slowest > 100000)
+    throw InvalidArgument("--slowest: must be in [0, 100000]");
 
   const char* sites_path = std::getenv("SPOT_SOAK_SITES");
   if (sites_path != nullptr && *sites_path != '\0') {
@@ -484,6 +499,10 @@ int run(const Options& o) {
   std::vector<long> rss;
   rss.reserve(static_cast<std::size_t>(o.cycles / o.rss_every + 2));
   std::vector<Episode> episodes;
+  // Written in place (resize: the pages are touched here, before the RSS
+  // baseline and outside the timed steps).
+  std::vector<spot::soak::CycleRecord> records(static_cast<std::size_t>(o.cycles));
+  std::vector<std::string> episode_world;
   long warmup_allocs = 0, steady_allocs = 0, warmup_bytes = 0, steady_bytes = 0, steady_steps = 0;
   long steps_with_alloc = 0, max_step_allocs = 0;
   long in_throwing_steps = 0, throwing_steps = 0;  // outside Embree's commits
@@ -504,6 +523,7 @@ int run(const Options& o) {
     detections.reserve(motions.size());
     Episode ep;
     ep.world = scenario.name;
+    episode_world.push_back(scenario.name);
     ep.end = "cycles";
     spot::Planner planner(params, scenario.start);
     Eigen::Vector3d p = scenario.start, v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
@@ -583,12 +603,33 @@ int run(const Options& o) {
 
       const long a0 = g_allocations.load(), b0 = g_bytes.load();
       const long c0 = g_commit_allocations.load(), x0 = g_throws.load();
+      const long commits0 = g_commits_all.load();
+      rusage u0{};
+      getrusage(RUSAGE_SELF, &u0);
       const auto t0 = Clock::now();
       g_steady.store(ep.steps >= o.warmup);
       g_counting.store(true);
       const spot::PlannerOutput& out = planner.step(in);
       g_counting.store(false);
       const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+      rusage u1{};
+      getrusage(RUSAGE_SELF, &u1);
+      spot::soak::CycleRecord& rec = records[static_cast<std::size_t>(cycle)];
+      rec.seconds = dt;
+      rec.replan = out.status != spot::PlanStatus::no_replan;
+      rec.episode = e;
+      rec.step = static_cast<int>(ep.steps);
+      rec.threads = out.threads;
+      rec.status = out.status;
+      rec.guide_status = out.guide_status;
+      rec.optimizer_status = out.optimizer.status;
+      rec.dodge_attempts = out.dodge_attempts;
+      rec.feasibility_rounds = out.feasibility_rounds;
+      rec.times = out.times;
+      rec.counters = out.counters;
+      rec.minor_faults = u1.ru_minflt - u0.ru_minflt;
+      rec.major_faults = u1.ru_majflt - u0.ru_majflt;
+      rec.embree_commits = g_commits_all.load() - commits0;
       const long n = g_allocations.load() - a0, bytes = g_bytes.load() - b0;
 
       all.add(dt);
@@ -641,7 +682,8 @@ int run(const Options& o) {
   j["options"] = {{"cycles", o.cycles},         {"worlds", o.worlds},
                   {"world_seed", o.world_seed}, {"seed", o.seed},
                   {"warmup", o.warmup},         {"rss_every", o.rss_every},
-                  {"threads", o.threads},       {"episode_time", o.episode_time}};
+                  {"threads", o.threads},       {"episode_time", o.episode_time},
+                  {"slowest", o.slowest}};
   j["cycles"] = cycle;
   j["episodes"] = episodes.size();
   j["definitions"] = {
@@ -686,6 +728,10 @@ int run(const Options& o) {
                    {"warmup_allocations", ep.warmup_allocations},
                    {"steady_allocations", ep.steady_allocations}});
   j["episode_list"] = eps;
+  records.resize(static_cast<std::size_t>(cycle));
+  j["tail"] = spot::soak::tail_report(records, episode_world, o.slowest);
+  if (!o.records.empty())
+    spot::tools::write_file_atomic(o.records, spot::soak::records_csv(records, episode_world));
   spot::tools::write_file_atomic(o.out, j.dump(1) + "\n");
   if (g_record_sites.load()) {
     g_record_sites.store(false);
@@ -726,6 +772,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.threads, "OpenMP threads of the planner (default 1)");
   app.add_option("--episode-time", o.episode_time,
                  "simulated seconds per episode at most (default 20)");
+  app.add_option("--slowest", o.slowest,
+                 "replans listed with their stage times and counters in the report's `tail` "
+                 "(default 20)");
+  app.add_option("--records", o.records, "CSV file: one line per replan (stages, counters)");
   app.add_option("--out", o.out, "the JSON report (required)");
   try {
     app.parse(argc, argv);
