@@ -365,7 +365,11 @@ struct Planner::Impl {
   // call, so every step gives what it gave without this.
   void warm_up() {
     camera.update_scene(map.occupied().view());
-    if (params.optimizer.lambda_v > 0.0 || params.camera_policy == CameraPolicy::sector_urgency) {
+    // U_p needs T = min(horizon_s, duration) > t_min (else the first replan
+    // throws as it did before; the hover spline is the longest one).
+    const bool urgency_defined =
+        std::min(params.urgency.horizon_s, candidate.duration()) > params.urgency.t_min;
+    if (needs_urgency() && urgency_defined) {
       ::spot::potential_urgency(perception.potential().view(), candidate, params.urgency,
                                 urgency.view(), urgency_workspace);
       urgency.fill(0.0f);
@@ -374,6 +378,11 @@ struct Planner::Impl {
     if (params.optimizer.urgency_lattice > 0.0) {
       pool.reset_lattices(disks, params.optimizer.urgency_lattice);
     }
+  }
+
+  // Whether U_p is computed: J_v or the camera policy reads it.
+  bool needs_urgency() const {
+    return params.optimizer.lambda_v > 0.0 || params.camera_policy == CameraPolicy::sector_urgency;
   }
 
   planner::Safety check(const UniformBSpline& traj, double t_from) const {
@@ -556,9 +565,7 @@ struct Planner::Impl {
   // urgency_update_period, when J_v or the camera policy reads it.
   void refresh_urgency(double now) {
     const auto t0 = Clock::now();
-    const bool need =
-        params.optimizer.lambda_v > 0.0 || params.camera_policy == CameraPolicy::sector_urgency;
-    if (need && now - last_urgency >= params.urgency_update_period) {
+    if (needs_urgency() && now - last_urgency >= params.urgency_update_period) {
       ::spot::potential_urgency(perception.potential().view(), candidate, params.urgency,
                                 urgency.view(), urgency_workspace);
       disks.set_field(urgency.view(), params.disk);
