@@ -107,5 +107,25 @@ if not fails: print("ok   soak.json properties")
 sys.exit(1 if fails else 0)
 PY
 [ $? -eq 0 ] && pass=$((pass + 1)) || fails=$((fails + 1))
+
+# The deterministic work counters (StepCounters, Embree commits) are a
+# function of the inputs: the same soak on two threads gives the same ones
+# for every replan (docs/performance.md "Tail latency").
+if [ -z "$strict" ]; then
+  check short_soak_two_threads 0 "2000 cycles" -- "$soak" --cycles 2000 --worlds 2 --episode-time 10 \
+      --threads 2 --out "$work/soak2.json" --records "$work/records2.csv"
+  /usr/bin/python3 - "$work/soak.json" "$work/records.csv" "$work/records2.csv" <<'PY'
+import csv, json, sys
+counters = json.load(open(sys.argv[1]))["tail"]["counters"]
+det = [k for k, v in counters.items() if v["deterministic"]]
+one, two = (list(csv.DictReader(open(f))) for f in sys.argv[2:4])
+bad = [(i, k) for i, (a, b) in enumerate(zip(one, two)) for k in det if a[k] != b[k]]
+if len(one) != len(two) or bad:
+    print(f"FAIL counters_thread_invariant: {len(one)} vs {len(two)} replans, differing {bad[:5]}")
+    sys.exit(1)
+print(f"ok   counters_thread_invariant ({len(one)} replans, {len(det)} counters)")
+PY
+  [ $? -eq 0 ] && pass=$((pass + 1)) || fails=$((fails + 1))
+fi
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]
