@@ -730,6 +730,14 @@ int run(const Options& o) {
   j["episode_list"] = eps;
   records.resize(static_cast<std::size_t>(cycle));
   j["tail"] = spot::soak::tail_report(records, episode_world, o.slowest);
+  double p999_ratio = 0.0, max_ratio = 0.0;  // of the replans, over their p50 (issue #18 targets)
+  if (!replans.samples.empty()) {
+    const nlohmann::json& r = j["replan_time"];
+    p999_ratio = r["p999_s"].get<double>() / r["p50_s"].get<double>();
+    max_ratio = r["max_s"].get<double>() / r["p50_s"].get<double>();
+    j["tail"]["p999_over_p50"] = p999_ratio;
+    j["tail"]["max_over_p50"] = max_ratio;
+  }
   if (!o.records.empty())
     spot::tools::write_file_atomic(o.records, spot::soak::records_csv(records, episode_world));
   spot::tools::write_file_atomic(o.out, j.dump(1) + "\n");
@@ -741,15 +749,17 @@ int run(const Options& o) {
       "%ld cycles, %zu episodes: steady-state allocations %.3g per cycle (%ld in %ld steps, %ld "
       "of them in %ld Embree commits, %ld in %ld steps that threw; warm-up %ld), RSS growth %+ld "
       "KiB (max %+ld KiB), replan p50 "
-      "%.2f ms p99 %.2f ms max %.2f "
-      "ms; %s\n",
+      "%.2f ms p99 %.2f ms p99.9 %.2f ms max %.2f "
+      "ms (p99.9/p50 %.2f, max/p50 %.2f); %s\n",
       cycle, episodes.size(),
       steady_steps == 0 ? 0.0 : static_cast<double>(steady_allocs) / steady_steps, steady_allocs,
       steady_steps, g_commit_allocations.load(), g_commits.load(), in_throwing_steps,
       throwing_steps, warmup_allocs, (last - baseline) / 1024, (rss_max - baseline) / 1024,
       replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["p50_s"].get<double>(),
       replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["p99_s"].get<double>(),
-      replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["max_s"].get<double>(), o.out.c_str());
+      replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["p999_s"].get<double>(),
+      replans.samples.empty() ? 0.0 : 1e3 * j["replan_time"]["max_s"].get<double>(), p999_ratio,
+      max_ratio, o.out.c_str());
   return 0;
 }
 
