@@ -358,8 +358,9 @@ struct Planner::Impl {
 
   // The first call of a stage's kernel sizes and first touches its buffers
   // (the disk sums' prefix tables, the lattices' nodes, U_p's workspace,
-  // the occlusion scene's BVH): a Planner's first replan took ~10× a later
-  // one (docs/performance.md "Tail latency"). Run each once here, on the
+  // the occlusion scene's BVH): a Planner's first replan was the slowest of
+  // its episode, with ~1000 minor page faults (docs/performance.md "Tail
+  // latency"). Run each once here, on the
   // empty maps of construction, and leave the layers as they were (U_p 0).
   // Each kernel's result depends only on its inputs, never on an earlier
   // call, so every step gives what it gave without this.

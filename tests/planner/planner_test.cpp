@@ -160,8 +160,8 @@ TEST(Planner, NoHeapAllocationInSteadyState) {
 // sector_yaw does (its SectorYawResult, sized on first use inside the camera
 // stage): the other kernels' first calls (disk sums' prefix tables, lattice
 // nodes, U_p's workspace, the guide heap's pages) run at construction
-// (docs/performance.md "Tail latency"; they made the first replan ~10x a
-// later one). Nothing is seen, so no BVH rebuild.
+// (docs/performance.md "Tail latency"; they made the first replan the
+// slowest of its episode). Nothing is seen, so no BVH rebuild.
 TEST(Planner, FirstReplanAllocatesOnlySectorYawResult) {
   const PlannerParams params = test_params();
   const Eigen::Vector3d start(0, 0, 1.2);
