@@ -62,6 +62,11 @@ struct OptimizerParams {
   ObservationRegion observation_region = ObservationRegion::disk;
   // (R5) node spacing of the VisibleLattice (m; finite in [resolution, r_s]).
   double visible_lattice = 0.5;
+  // (O1, lateral) J_v sees only each free point's sideways displacement from
+  // its anchor (the solve's initial point): U(a_i + n_i n_iᵀ(Q_i − a_i)),
+  // n_i the xy normal of the anchors' polygon at a_i. So J_v chooses where
+  // the UAV looks from, not how fast it flies there (docs/model.md O1).
+  bool urgency_lateral = false;
   void validate() const;
   // Knot span the planner uses: 1.2·ctrl_pt_dist / v_max.
   double knot_span() const { return 1.2 * ctrl_pt_dist / v_max; }
@@ -86,6 +91,10 @@ struct OptimizationContext {
   // observation_region = visible: J_v = −Σ_i V^lat(Q_i) on this lattice
   // (R5); null or unbound: no J_v. Ignored for the disk region.
   const VisibleLattice* visible = nullptr;
+  // urgency_lateral: the anchors a_i (one per control point). Empty:
+  // optimize() anchors at its initial points; evaluate() at the points it is
+  // given (then ∂J_v/∂Q_i is the lateral part of the plain gradient).
+  std::span<const Eigen::Vector3d> urgency_anchor;
   std::span<const RecognizedObstacle> obstacles;  // predicted as p + v·t (t from now)
   double time_offset = 0.0;  // s: time of the spline's t = 0 relative to the obstacles' "now"
   // s: caps OptimizerParams::time_budget_s for this solve (a caller's
@@ -170,6 +179,7 @@ class TrajectoryOptimizer {
   mutable std::vector<std::array<double, 2>> centres_, disk_gradients_;
   mutable std::vector<double> disk_values_;
   mutable std::vector<double> flat_;  // evaluate(): coordinates, difference coefficients, gradient
+  std::vector<Eigen::Vector3d> anchor_;  // optimize(): the initial points (urgency_lateral)
   std::vector<double> best_;
 };
 

@@ -366,6 +366,7 @@ TrajectoryOptimizer::TrajectoryOptimizer(const OptimizerParams& params, int max_
   disk_values_.resize(n);
   best_.resize(3 * n);
   flat_.resize(5 * (3 * n + 9));
+  anchor_.resize(n);
 }
 
 TrajectoryOptimizer::~TrajectoryOptimizer() = default;
@@ -488,6 +489,10 @@ inline void collision_term(std::span<const Eigen::Vector3d> q, int first, int la
   }
 }
 
+// Anchors' polygon tangents shorter than this (m) give no lateral direction:
+// J_v then reads the anchor itself (constant).
+constexpr double kLateralMinTangent = 1e-9;
+
 // Work buffers of the exact urgency term: disk centres, values, gradients.
 struct DiskBuffers {
   std::array<double, 2>* centres;
@@ -499,9 +504,73 @@ struct DiskBuffers {
 // on the lattice surrogate (R3) when the context has one; or, for the
 // visible region, −Σ_i V^lat(Q_i) on the context's VisibleLattice (R5). Adds λ_v·∂J_v/∂Q_i
 // to g when want_grad.
+// The point J_v reads for control point i: Q_i itself, or with
+// urgency_lateral its anchor plus the sideways part of Q_i − a_i; *nx, *ny
+// the unit normal (0, 0 when J_v reads Q_i itself).
+inline std::array<double, 2> urgency_point(std::span<const Eigen::Vector3d> q,
+                                           std::span<const Eigen::Vector3d> anchor, int i,
+                                           double* nx, double* ny) {
+  *nx = *ny = 0.0;
+  if (anchor.empty()) return {q[i].x(), q[i].y()};
+  const int n = static_cast<int>(anchor.size());
+  const Eigen::Vector3d& a = anchor[i];
+  const double tx = anchor[std::min(i + 1, n - 1)].x() - anchor[std::max(i - 1, 0)].x();
+  const double ty = anchor[std::min(i + 1, n - 1)].y() - anchor[std::max(i - 1, 0)].y();
+  const double len = std::hypot(tx, ty);
+  if (!(len > kLateralMinTangent)) return {a.x(), a.y()};  // no direction: the anchor
+  *nx = -ty / len;
+  *ny = tx / len;
+  const double s = *nx * (q[i].x() - a.x()) + *ny * (q[i].y() - a.y());
+  return {a.x() + s * *nx, a.y() + s * *ny};
+}
+
+// (O1, lateral) J_v = −Σ_i R(x̃_i), x̃_i = urgency_point(i), R the region's
+// surrogate (R5 or R3; the exact disk sums when no lattice is bound);
+// ∂J_v/∂Q_i = −n_i n_iᵀ ∇R(x̃_i) (the anchors are constants of the solve).
+inline void lateral_urgency_term(std::span<const Eigen::Vector3d> q, int first, int last,
+                                 const OptimizationContext& ctx, const OptimizerParams& p,
+                                 bool want_grad, Eigen::Vector3d* g, CostTerms& t) {
+  const bool visible = p.observation_region == ObservationRegion::visible;
+  if (visible ? (ctx.visible == nullptr || !ctx.visible->bound())
+              : (ctx.urgency == nullptr || !ctx.urgency->has_field())) {
+    return;
+  }
+  const std::span<const Eigen::Vector3d> anchor =
+      ctx.urgency_anchor.size() == q.size() ? ctx.urgency_anchor : q;
+  for (int i = first; i < last; ++i) {
+    double nx = 0.0, ny = 0.0, gx = 0.0, gy = 0.0;
+    const std::array<double, 2> x = urgency_point(q, anchor, i, &nx, &ny);
+    double* gxp = want_grad ? &gx : nullptr;
+    double* gyp = want_grad ? &gy : nullptr;
+    if (visible) {
+      t.urgency -= ctx.visible->query(x[0], x[1], gxp, gyp);
+    } else if (ctx.urgency_lattice != nullptr && ctx.urgency_lattice->bound()) {
+      t.urgency -= ctx.urgency_lattice->query(x[0], x[1], gxp, gyp);
+    } else {
+      double v = 0.0;
+      std::array<double, 2> grad{0.0, 0.0};
+      ctx.urgency->evaluate({&x, 1}, {&v, 1},
+                            want_grad ? std::span<std::array<double, 2>>(&grad, 1)
+                                      : std::span<std::array<double, 2>>());
+      t.urgency -= v;
+      gx = grad[0];
+      gy = grad[1];
+    }
+    if (want_grad) {
+      const double along = nx * gx + ny * gy;  // n nᵀ ∇R
+      g[i].x() -= p.lambda_v * along * nx;
+      g[i].y() -= p.lambda_v * along * ny;
+    }
+  }
+}
+
 inline void urgency_term(std::span<const Eigen::Vector3d> q, int first, int last,
                          const OptimizationContext& ctx, const OptimizerParams& p, bool want_grad,
                          const DiskBuffers& buf, Eigen::Vector3d* g, CostTerms& t) {
+  if (p.urgency_lateral && p.lambda_v > 0.0) {
+    lateral_urgency_term(q, first, last, ctx, p, want_grad, g, t);
+    return;
+  }
   if (p.observation_region == ObservationRegion::visible) {
     // (R5) the visible region's B-spline surrogate: exact gradient.
     if (ctx.visible == nullptr || !ctx.visible->bound() || p.lambda_v <= 0.0) return;
@@ -595,8 +664,14 @@ OptimizerReport TrajectoryOptimizer::optimize(std::span<Eigen::Vector3d> q,
   }
   std::span<Eigen::Vector3d> trial(trial_.data(), n);
   std::copy(q.begin(), q.end(), trial.begin());
+  // (O1, lateral) anchored at the initial points unless the caller gave anchors.
+  OptimizationContext anchored = ctx;
+  if (params_.urgency_lateral && ctx.urgency_anchor.size() != q.size()) {
+    std::copy(q.begin(), q.end(), anchor_.begin());
+    anchored.urgency_anchor = std::span<const Eigen::Vector3d>(anchor_.data(), n);
+  }
   report.final = report.initial = CostTerms{};
-  evaluate(q, ctx, {}, &report.initial);
+  evaluate(q, anchored, {}, &report.initial);
   if (n < 2 * kFixed + 1) {
     report.status = OptimizerStatus::too_few_points;
     report.final = report.initial;
@@ -624,7 +699,7 @@ OptimizerReport TrajectoryOptimizer::optimize(std::span<Eigen::Vector3d> q,
     }
     ++evaluations;
     for (int k = 0; k < free_points; ++k) trial[kFixed + k] = xv.segment<3>(3 * k);
-    const double f = evaluate(trial, ctx, std::span(gradient_.data(), n), nullptr);
+    const double f = evaluate(trial, anchored, std::span(gradient_.data(), n), nullptr);
     // evaluate() wrote the gradient into gradient_[0..n) via its output span.
     for (int k = 0; k < free_points; ++k) grad.segment<3>(3 * k) = gradient_[kFixed + k];
     if (std::isfinite(f) && f < best_f) {
@@ -656,7 +731,7 @@ OptimizerReport TrajectoryOptimizer::optimize(std::span<Eigen::Vector3d> q,
     }
   }
   report.evaluations = evaluations;
-  evaluate(q, ctx, {}, &report.final);
+  evaluate(q, anchored, {}, &report.final);
   report.solve_time_s = std::chrono::duration<double>(clock::now() - start).count();
   return report;
 }

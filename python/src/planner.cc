@@ -178,6 +178,8 @@ void bind_planner(py::module_& m) {
       .rw("urgency_lattice", &OptimizerParams::urgency_lattice, "m; 0 = exact disk sums")
       .rw("observation_region", &OptimizerParams::observation_region, "ObservationRegion")
       .rw("visible_lattice", &OptimizerParams::visible_lattice, "m, node spacing of R5")
+      .rw("urgency_lateral", &OptimizerParams::urgency_lateral,
+          "J_v sees only sideways displacements from the solve's initial points")
       .def("validate", &OptimizerParams::validate,
            "Raises spot.InvalidArgument naming a bad field.")
       .def("knot_span", &OptimizerParams::knot_span, "1.2·ctrl_pt_dist / v_max")

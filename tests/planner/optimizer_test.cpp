@@ -3,6 +3,7 @@
 // differences (random and near-degenerate points), convergence on canned
 // scenes to collision-free feasible trajectories, the initial fit, bad input.
 #include "spot/optimizer.hpp"
+#include "spot/visible_region.hpp"
 
 #include <gtest/gtest.h>
 
@@ -190,6 +191,51 @@ TEST(Optimizer, LatticeUrgencyGradientIsExactAndSolvesAlike) {
   for (std::size_t i = 0; i < q_exact.size(); ++i)
     worst = std::max(worst, (q_lattice[i] - q_exact[i]).norm());
   EXPECT_LT(worst, 0.005);  // m (measured 3e-5)
+}
+
+// J_v on the visible region (R5): the whole J matches central differences
+// (the B-spline lattice's gradient is exact), the term is on (J_v < 0), and
+// with urgency_lateral and fixed anchors J_v's gradient has no component
+// along the anchors' polygon, and still matches central differences.
+TEST(Optimizer, VisibleRegionGradientIsExactPlainAndLateral) {
+  Scene scene;
+  VisibleRegion region;
+  region.set_field(scene.urgency.view(), scene.occupancy.view(), VisibleRegionParams{3.0, 32, 0.2, 0.0});
+  VisibleLattice lattice;
+  lattice.reset(region, 0.5);
+  OptimizationContext ctx = scene.ctx;
+  ctx.visible = &lattice;
+  OptimizerParams params;
+  params.lambda_v = 1.0;
+  params.observation_region = ObservationRegion::visible;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    auto q = line_points(14, {-2, -3, 1.2}, {5, 0, 1.2}, seed, 0.2);
+    const TrajectoryOptimizer plain(params);
+    CostTerms terms;
+    plain.evaluate(q, ctx, {}, &terms);
+    EXPECT_LT(terms.urgency, 0.0);
+    expect_gradient_matches(plain, q, ctx, 1e-4, 1e-5);
+
+    OptimizerParams lateral_params = params;
+    lateral_params.urgency_lateral = true;
+    lateral_params.lambda_c = lateral_params.lambda_s = lateral_params.lambda_d = 0.0;
+    const TrajectoryOptimizer lateral(lateral_params);
+    const auto anchors = line_points(14, {-2, -3, 1.2}, {5, 0, 1.2}, seed + 10, 0.2);
+    OptimizationContext anchored = ctx;
+    anchored.urgency_anchor = anchors;
+    expect_gradient_matches(lateral, q, anchored, 1e-4, 1e-5);
+    std::vector<Eigen::Vector3d> grad(q.size());
+    lateral.evaluate(q, anchored, grad);
+    double norm = 0.0;
+    for (int i = 3; i + 3 < static_cast<int>(q.size()); ++i) {
+      const Eigen::Vector3d t = anchors[i + 1] - anchors[i - 1];
+      const double along = (grad[i].x() * t.x() + grad[i].y() * t.y()) / std::hypot(t.x(), t.y());
+      EXPECT_NEAR(along, 0.0, 1e-12) << "point " << i;
+      EXPECT_EQ(grad[i].z(), 0.0);
+      norm += grad[i].norm();
+    }
+    EXPECT_GT(norm, 0.0);  // the sideways pull is there
+  }
 }
 
 TEST(Optimizer, StartControlPointsReproduceTheStartState) {

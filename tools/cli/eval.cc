@@ -159,6 +159,7 @@ struct EvalArgs {
   CameraKeepParams keep;            // --keep-weight, --keep-distance, --keep-horizon
   std::string jv_region = "disk";   // --jv-region: disk | visible (docs/model.md O1)
   double jv_weight = std::numeric_limits<double>::quiet_NaN();  // --jv-weight: SPOT's λ_v
+  bool jv_lateral = false;                                       // --jv-lateral
   std::string faults;               // --faults; empty: none
   bool pictures = true;
   bool bound = true;
@@ -249,6 +250,7 @@ int run_eval(const EvalArgs& a) {
     throw InvalidArgument("--jv-region: must be disk or visible (got " + a.jv_region + ")");
   }
   o.sim.jv_weight = a.jv_weight;
+  o.sim.jv_lateral = a.jv_lateral;
   if (!a.faults.empty()) o.sim.faults = sim::parse_faults(a.faults, "--faults");
   if (!a.shard.empty()) parse_shard(a.shard, o.shard_index, o.shard_count);
   o.keep_logs = a.pictures;
@@ -574,6 +576,9 @@ void register_eval(CLI::App& app, Action& action) {
       ->capture_default_str();
   e->add_option("--jv-weight", a->jv_weight,
                 "SPOT: the weight lambda_v of J_v (default: the planner's 0.25)");
+  e->add_flag("--jv-lateral", a->jv_lateral,
+              "SPOT: J_v sees only each control point's sideways displacement from the solve's "
+              "initial path (where the UAV looks from, not how fast it flies; docs/model.md O1)");
   e->add_option("--keep-weight", a->keep.weight,
                 "--camera-keep approach|near: weight w_k of a kept track's U_r")
       ->capture_default_str();

@@ -158,6 +158,7 @@ PlannerParams method_params(Method method, const SimConfig& config) {
     case Method::spot:
       p.optimizer.observation_region = config.jv_region;
       if (!std::isnan(config.jv_weight)) p.optimizer.lambda_v = config.jv_weight;
+      p.optimizer.urgency_lateral = config.jv_lateral;
       break;
     case Method::spot_star:
       p.optimizer.lambda_v = 0.0;

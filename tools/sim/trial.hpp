@@ -74,6 +74,7 @@ struct SimConfig {
   // 0.25). SPOT* and the baselines have no J_v, so neither applies to them.
   ObservationRegion jv_region = ObservationRegion::disk;
   double jv_weight = std::numeric_limits<double>::quiet_NaN();
+  bool jv_lateral = false;  // --jv-lateral: OptimizerParams::urgency_lateral
   // What the planner's inputs suffer (spot eval --faults; none by default).
   FaultConfig faults;
   void validate() const;  // InvalidArgument naming the field
