@@ -15,8 +15,8 @@
 //   BM_Optimize/spot_star/20 — the same solve with λ_v = 0 (SPOT*, EGO-style).
 //   BM_Optimize/spot_visible/20 — J_v on the visible region (R4) of the same
 //     U_p through the scene's occupancy, on its VisibleLattice (R5) at the
-//     default spacing, reset before every solve, λ_v = 1 (the visible
-//     region's weight, docs/model.md "Observation region").
+//     default spacing, reset before every solve, λ_v = 2 and urgency_lateral
+//     (the setting of docs/results/vantage.md).
 //   .../threads:2            — the same with 2 OpenMP threads (without the
 //     suffix: 1 thread, set with omp_set_num_threads). DiskIntegrator::evaluate
 //     runs serially for fewer than 64 centres, so the two should be equal.
@@ -123,7 +123,10 @@ void BM_Optimize(benchmark::State& state, double lambda_v, double lattice, bool 
   const Scene scene;
   spot::OptimizerParams params;
   params.lambda_v = lambda_v;
-  if (visible) params.observation_region = spot::ObservationRegion::visible;
+  if (visible) {
+    params.observation_region = spot::ObservationRegion::visible;
+    params.urgency_lateral = true;
+  }
   params.time_budget_s = 1.0;  // never binding: the same work on a loaded machine
   spot::TrajectoryOptimizer optimizer(params, kPoints);
   spot::DiskLattice disk_lattice;
@@ -168,7 +171,7 @@ int register_all() {
     for (const char* variant : {"spot", "spot_exact", "spot_star", "spot_visible"}) {
       const std::string v = variant;
       const bool visible = v == "spot_visible";
-      const double lambda_v = v == "spot_star" ? 0.0 : visible ? 1.0 : 0.25;
+      const double lambda_v = v == "spot_star" ? 0.0 : visible ? 2.0 : 0.25;
       const double lattice = v == "spot" ? spot::OptimizerParams{}.urgency_lattice : 0.0;
       benchmark::RegisterBenchmark(
           spot::bench::name("Optimize", variant, kPoints, threads == 1 ? 0 : threads).c_str(),

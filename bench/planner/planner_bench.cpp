@@ -31,6 +31,8 @@
 // A* expansions per cycle (solves, guide_expansions: PlannerOutput::counters).
 //   BM_PlannerCycle/spot_fixed/400/threads:2 — the same with
 //     adapt_threads_to_load = false (two threads whatever the load).
+//   BM_PlannerCycle/spot_visible/400 — J_v on the visible region (R4, R5)
+//     with the weight and lateral setting of docs/results/vantage.md.
 // The loop allocates nothing besides what the library does (buffers are
 // sized during warm-up; BoxWorld::render reuses its vectors).
 #include <benchmark/benchmark.h>
@@ -48,6 +50,10 @@
 #include "tools/common/box_world.hpp"
 
 namespace {
+
+// The visible region's λ_v and lateral setting (docs/results/vantage.md).
+constexpr double kVisibleLambdaV = 2.0;
+constexpr bool kVisibleLateral = true;
 
 constexpr int kCycles = 200;         // timed replans per run (16 s of flight)
 constexpr double kWarmup = 3.0;      // s of simulated flight before timing
@@ -181,11 +187,16 @@ class Flight {
   const spot::PlannerOutput* output_ = nullptr;
 };
 
-void BM_PlannerCycle(benchmark::State& state, int cells, int threads, bool adapt) {
+void BM_PlannerCycle(benchmark::State& state, int cells, int threads, bool adapt, bool visible) {
   omp_set_num_threads(threads);
   spot::PlannerParams params;
   params.window_size = cells * params.resolution;
   params.adapt_threads_to_load = adapt;
+  if (visible) {  // J_v on the visible region, as `spot eval --jv-region visible` flies it
+    params.optimizer.observation_region = spot::ObservationRegion::visible;
+    params.optimizer.lambda_v = kVisibleLambdaV;
+    params.optimizer.urgency_lateral = kVisibleLateral;
+  }
   Flight flight(params);
   while (flight.time() < kWarmup) flight.cycle();
   std::vector<double> wall(static_cast<std::size_t>(state.max_iterations), 0.0);
@@ -253,7 +264,7 @@ int register_all() {
     for (const int threads : {1, 2}) {
       benchmark::RegisterBenchmark(
           spot::bench::name("PlannerCycle", "spot", cells, threads).c_str(), BM_PlannerCycle, cells,
-          threads, true)
+          threads, true, false)
           ->Unit(benchmark::kMicrosecond)
           ->Iterations(kCycles)
           ->UseManualTime();
@@ -263,10 +274,19 @@ int register_all() {
   // (adapt_threads_to_load = false: every region waits for its second
   // thread, as before issue #18).
   benchmark::RegisterBenchmark(spot::bench::name("PlannerCycle", "spot_fixed", 400, 2).c_str(),
-                               BM_PlannerCycle, 400, 2, false)
+                               BM_PlannerCycle, 400, 2, false, false)
       ->Unit(benchmark::kMicrosecond)
       ->Iterations(kCycles)
       ->UseManualTime();
+  // J_v on the visible region (docs/model.md R4, R5) at 400².
+  for (const int threads : {1, 2}) {
+    benchmark::RegisterBenchmark(
+        spot::bench::name("PlannerCycle", "spot_visible", 400, threads).c_str(), BM_PlannerCycle,
+        400, threads, true, true)
+        ->Unit(benchmark::kMicrosecond)
+        ->Iterations(kCycles)
+        ->UseManualTime();
+  }
   return 0;
 }
 const int registered = register_all();

@@ -53,6 +53,11 @@ tools::BoxWorld corner_world(bool solid) {
   return w;
 }
 
+// λ_v and the lateral setting of the visible region (the ones the held-out
+// sweep chose, docs/results/vantage.md).
+constexpr double kLambdaV = 2.0;
+constexpr bool kLateral = true;
+
 struct CornerScene {
   GridGeometry g;
   Grid occupancy, belief, urgency;
@@ -112,6 +117,7 @@ struct CornerScene {
     OptimizerParams params;
     params.lambda_v = lambda_v;
     params.observation_region = region;
+    params.urgency_lateral = kLateral;
     params.time_budget_s = 10.0;  // never binding: the result must not depend on the clock
     TrajectoryOptimizer opt(params);
     OptimizationContext ctx;
@@ -176,9 +182,6 @@ double first_sight(const std::vector<Eigen::Vector3d>& q, double ts, const tools
 // wall, and at the turn the pull points toward the corner. The visible
 // region counts only U_p in line of sight, so its gradient points to where
 // more of the hidden leg comes into view: away from the inner corner.
-// λ_v of the visible region (docs/model.md "Observation region": the weight
-// the held-out sweep chose).
-constexpr double kLambdaV = 1.0;
 
 class BlindCorner : public ::testing::TestWithParam<bool> {};
 TEST_P(BlindCorner, VisibleRegionKeepsClearanceAndSeesTheHiddenLegEarlier) {

@@ -200,7 +200,8 @@ TEST(Optimizer, LatticeUrgencyGradientIsExactAndSolvesAlike) {
 TEST(Optimizer, VisibleRegionGradientIsExactPlainAndLateral) {
   Scene scene;
   VisibleRegion region;
-  region.set_field(scene.urgency.view(), scene.occupancy.view(), VisibleRegionParams{3.0, 32, 0.2, 0.0});
+  region.set_field(scene.urgency.view(), scene.occupancy.view(),
+                   VisibleRegionParams{3.0, 32, 0.2, 0.0});
   VisibleLattice lattice;
   lattice.reset(region, 0.5);
   OptimizationContext ctx = scene.ctx;

@@ -159,8 +159,8 @@ struct EvalArgs {
   CameraKeepParams keep;            // --keep-weight, --keep-distance, --keep-horizon
   std::string jv_region = "disk";   // --jv-region: disk | visible (docs/model.md O1)
   double jv_weight = std::numeric_limits<double>::quiet_NaN();  // --jv-weight: SPOT's λ_v
-  bool jv_lateral = false;                                       // --jv-lateral
-  std::string faults;               // --faults; empty: none
+  bool jv_lateral = false;                                      // --jv-lateral
+  std::string faults;                                           // --faults; empty: none
   bool pictures = true;
   bool bound = true;
   bool quiet = false;

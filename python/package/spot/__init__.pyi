@@ -359,6 +359,7 @@ class OptimizerParams:
         """The fields as a dict (nested parameter structs as dicts)."""
         ...
     uav_radius: typing.Any
+    urgency_lateral: typing.Any
     urgency_lattice: typing.Any
     v_max: typing.Any
     def validate(self: OptimizerParams) -> None:
