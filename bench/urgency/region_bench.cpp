@@ -3,6 +3,9 @@
 // 400×400 U field at 0.1 m.
 //   BM_DiskContour/ref/20                  disk_value_reference + contour_gradient_reference
 //   BM_DiskContour/simd/20/threads:{1,2}   DiskIntegrator::evaluate, values + gradients
+//   BM_DiskContour/simd_v1/20/threads:{1,2} the same on the previous schedule (hardware
+//                                          gathers, detail::disk_evaluate_gathers; the
+//                                          same values): the ratio to simd is the gain
 //   BM_DiskValue/simd/20/threads:{1,2}     the same, values only
 //   BM_DiskGradient/simd/20/threads:{1,2}  the same, gradients only
 //   BM_DiskSetField/simd/{200,400,1000}/threads:{1,2} DiskIntegrator::set_field
@@ -77,7 +80,8 @@ void BM_DiskContourRef(benchmark::State& state, int count) {
 // What one evaluate() computes.
 enum class Outputs { kBoth, kValues, kGradients };
 
-void BM_DiskSimd(benchmark::State& state, int count, int threads, Outputs outputs) {
+// gathers: detail::disk_evaluate_gathers instead of evaluate().
+void BM_DiskSimd(benchmark::State& state, int count, int threads, Outputs outputs, bool gathers) {
   omp_set_num_threads(threads);
   const spot::Grid field = make_field(400);
   const std::vector<Centre> centres = make_centres(count);
@@ -87,9 +91,16 @@ void BM_DiskSimd(benchmark::State& state, int count, int threads, Outputs output
   integrator.set_field(field.cview(), spot::DiskParams{});
   const std::span<double> v = outputs == Outputs::kGradients ? std::span<double>{} : values;
   const std::span<Centre> g = outputs == Outputs::kValues ? std::span<Centre>{} : gradients;
-  integrator.evaluate(centres, v, g);  // warm-up: threads, caches
+  const auto run = [&] {
+    if (gathers) {
+      spot::detail::disk_evaluate_gathers(integrator, centres, v, g);
+    } else {
+      integrator.evaluate(centres, v, g);
+    }
+  };
+  run();  // warm-up: threads, caches
   for (auto _ : state) {
-    integrator.evaluate(centres, v, g);
+    run();
     benchmark::DoNotOptimize(values.data());
     benchmark::DoNotOptimize(gradients.data());
     benchmark::ClobberMemory();
@@ -125,10 +136,16 @@ int register_all() {
   for (const auto& kind : kinds) {
     for (int threads : {1, 2}) {
       benchmark::RegisterBenchmark(spot::bench::name(kind.kernel, "simd", 20, threads).c_str(),
-                                   BM_DiskSimd, 20, threads, kind.outputs)
+                                   BM_DiskSimd, 20, threads, kind.outputs, false)
           ->Unit(benchmark::kMicrosecond)
           ->UseRealTime();
     }
+  }
+  for (int threads : {1, 2}) {
+    benchmark::RegisterBenchmark(spot::bench::name("DiskContour", "simd_v1", 20, threads).c_str(),
+                                 BM_DiskSimd, 20, threads, Outputs::kBoth, true)
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
   }
   for (int n : {200, 400, 1000}) {
     for (int threads : {1, 2}) {

@@ -60,6 +60,19 @@ double disk_value_reference(ConstGridView urgency, double cx, double cy, double 
 std::array<double, 2> contour_gradient_reference(ConstGridView urgency, double cx, double cy,
                                                  const DiskParams& params);
 
+class DiskIntegrator;
+
+namespace detail {
+// DiskIntegrator::evaluate on the kernels' previous schedule: the tables read
+// by hardware gathers on every SIMD target (evaluate() reads them by 128-bit
+// loads on AVX2/AVX-512). The same values bit for bit; kept for the
+// comparison in bench/urgency/region_bench.cpp (BM_DiskContour/simd_v1) and
+// tests/urgency/region_test.cpp. Not part of the API.
+void disk_evaluate_gathers(const DiskIntegrator& integrator,
+                           std::span<const std::array<double, 2>> centres, std::span<double> values,
+                           std::span<std::array<double, 2>> gradients);
+}  // namespace detail
+
 // The fast disk sums and contour gradients.
 //
 // (R1) value: the window's rows are cut into bands of height δ = res/m
@@ -114,6 +127,11 @@ class DiskIntegrator {
                 std::span<std::array<double, 2>> gradients) const;
 
  private:
+  friend void detail::disk_evaluate_gathers(const DiskIntegrator&,
+                                            std::span<const std::array<double, 2>>,
+                                            std::span<double>, std::span<std::array<double, 2>>);
+  void evaluate_on(bool gathers, std::span<const std::array<double, 2>> centres,
+                   std::span<double> values, std::span<std::array<double, 2>> gradients) const;
   void require_field(const char* where) const;
   void build_tables();
 
@@ -122,8 +140,9 @@ class DiskIntegrator {
   DiskParams params_{};
   std::ptrdiff_t prefix_stride_ = 0;   // doubles per prefix row (>= nx + 2)
   std::vector<double> prefix_;         // S_j[i] = Σ_{i'<i} U(i', j), i <= nx; S_j[nx+1] = S_j[nx]
-  std::ptrdiff_t field_stride_ = 0;    // floats per row of field_ (nx + 2)
-  std::vector<float> field_;           // copy of U with a one-cell border of edge values
+  std::ptrdiff_t field_stride_ = 0;    // cells per row of the bordered copy of U (nx + 2)
+  std::vector<float> quads_;           // that copy (one-cell border of edge values) as row
+                                       // pairs: 2×2 corners of a cell in 4 adjacent floats
   int bands_per_row_ = 1;              // m of (R1)
   int contour_n_ = 0;                  // N of (R2)
   std::vector<float> contour_table_;   // 4 padded arrays: r/res·cos, r/res·sin, cos, sin

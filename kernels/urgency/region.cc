@@ -24,35 +24,41 @@ namespace {
 // Prefix sums of kRows consecutive rows starting at j, interleaved so that
 // the additions of different rows overlap (one row alone is a dependency
 // chain): S_j[0] = 0, S_j[i + 1] = S_j[i] + U(i, j), S_j[nx + 1] = S_j[nx].
-// Also copies the rows into the bordered field copy (row j at stored row
-// j + 1, cell i at stored column i + 1, edge cells replicated left and right).
+// Also copies the rows into the quad table (detail::DiskKernelArgs::quads):
+// row j is stored row jj = j + 1 of the bordered copy (cell i at stored
+// column i + 1, edge cells replicated left and right), that is the upper
+// rows of row pair j and the lower rows of row pair j + 1 (field_stride
+// cells per stored row, 2·field_stride floats per row pair).
 template <int kRows>
-void PrefixRows(ConstGridView u, int j, double* prefix, std::ptrdiff_t prefix_stride, float* field,
+void PrefixRows(ConstGridView u, int j, double* prefix, std::ptrdiff_t prefix_stride, float* quads,
                 std::ptrdiff_t field_stride) {
   const int nx = u.nx();
   const float* src[kRows];
   double* dst[kRows];
-  float* copy[kRows];
+  float* lower[kRows];  // stored column ii of the row at lower[r][2·ii]
+  float* upper[kRows];
   double sum[kRows];
   for (int r = 0; r < kRows; ++r) {
     src[r] = u.row(j + r);
     dst[r] = prefix + static_cast<std::ptrdiff_t>(j + r) * prefix_stride;
-    copy[r] = field + static_cast<std::ptrdiff_t>(j + r + 1) * field_stride + 1;
+    lower[r] = quads + 2 * static_cast<std::ptrdiff_t>(j + r + 1) * field_stride;
+    upper[r] = quads + 2 * static_cast<std::ptrdiff_t>(j + r) * field_stride + 1;
     sum[r] = 0.0;
     dst[r][0] = 0.0;
   }
   for (int i = 0; i < nx; ++i) {
     for (int r = 0; r < kRows; ++r) {
       const float v = src[r][i];
-      copy[r][i] = v;
+      lower[r][2 * (i + 1)] = v;
+      upper[r][2 * (i + 1)] = v;
       sum[r] += static_cast<double>(v);
       dst[r][i + 1] = sum[r];
     }
   }
   for (int r = 0; r < kRows; ++r) {
     dst[r][nx + 1] = sum[r];
-    copy[r][-1] = src[r][0];
-    copy[r][nx] = src[r][nx - 1];
+    lower[r][0] = upper[r][0] = src[r][0];
+    lower[r][2 * (nx + 1)] = upper[r][2 * (nx + 1)] = src[r][nx - 1];
   }
 }
 
@@ -77,19 +83,19 @@ void DiskIntegrator::set_field(ConstGridView urgency, const DiskParams& params) 
   prefix_stride_ = (g.nx + 2 + 7) / 8 * 8;
   field_stride_ = g.nx + 2;
   prefix_.resize(static_cast<std::size_t>(prefix_stride_) * g.ny);
-  field_.resize(static_cast<std::size_t>(field_stride_) * (g.ny + 2));
+  quads_.resize(static_cast<std::size_t>(2 * field_stride_) * (g.ny + 1));
 
   constexpr int kInterleave = 4;
   const int groups = (g.ny + kInterleave - 1) / kInterleave;
   double* prefix = prefix_.data();
-  float* field = field_.data();
+  float* quads = quads_.data();
   const std::ptrdiff_t ps = prefix_stride_, fs = field_stride_;
   const auto rows = [&](int group) {
     const int j = group * kInterleave;
     if (j + kInterleave <= g.ny) {
-      PrefixRows<kInterleave>(urgency, j, prefix, ps, field, fs);
+      PrefixRows<kInterleave>(urgency, j, prefix, ps, quads, fs);
     } else {
-      for (int jj = j; jj < g.ny; ++jj) PrefixRows<1>(urgency, jj, prefix, ps, field, fs);
+      for (int jj = j; jj < g.ny; ++jj) PrefixRows<1>(urgency, jj, prefix, ps, quads, fs);
     }
   };
   // Groups are independent. No region at one thread (libgomp allocates a
@@ -100,9 +106,13 @@ void DiskIntegrator::set_field(ConstGridView urgency, const DiskParams& params) 
   } else {
     for (int group = 0; group < groups; ++group) rows(group);
   }
-  // Border rows replicate the first and last rows (corners included).
-  std::copy_n(field + fs, fs, field);
-  std::copy_n(field + g.ny * fs, fs, field + (g.ny + 1) * fs);
+  // Border rows replicate the first and last rows (corners included): the
+  // lower rows of row pair 0 and the upper rows of row pair ny.
+  float* last = quads + 2 * g.ny * fs;
+  for (std::ptrdiff_t ii = 0; ii < fs; ++ii) {
+    quads[2 * ii] = quads[2 * ii + 1];
+    last[2 * ii + 1] = last[2 * ii];
+  }
   // A non-finite cell makes its row's total non-finite (sums of floats in
   // double cannot overflow).
   for (int j = 0; j < g.ny; ++j) {
@@ -174,6 +184,19 @@ std::array<double, 2> DiskIntegrator::contour_gradient(double cx, double cy) con
 void DiskIntegrator::evaluate(std::span<const std::array<double, 2>> centres,
                               std::span<double> values,
                               std::span<std::array<double, 2>> gradients) const {
+  evaluate_on(false, centres, values, gradients);
+}
+
+void detail::disk_evaluate_gathers(const DiskIntegrator& integrator,
+                                   std::span<const std::array<double, 2>> centres,
+                                   std::span<double> values,
+                                   std::span<std::array<double, 2>> gradients) {
+  integrator.evaluate_on(true, centres, values, gradients);
+}
+
+void DiskIntegrator::evaluate_on(bool gathers, std::span<const std::array<double, 2>> centres,
+                                 std::span<double> values,
+                                 std::span<std::array<double, 2>> gradients) const {
   require_field("DiskIntegrator::evaluate");
   const std::size_t n = centres.size();
   if (!values.empty() && values.size() != n) {
@@ -196,7 +219,7 @@ void DiskIntegrator::evaluate(std::span<const std::array<double, 2>> centres,
   detail::DiskKernelArgs a;
   a.prefix = prefix_.data();
   a.prefix_stride = prefix_stride_;
-  a.field = field_.data();
+  a.quads = quads_.data();
   a.field_stride = field_stride_;
   a.nx = geometry_.nx;
   a.ny = geometry_.ny;
@@ -212,6 +235,7 @@ void DiskIntegrator::evaluate(std::span<const std::array<double, 2>> centres,
   a.bands_per_row = bands_per_row_;
   a.series_exact = params_.radius * bands_per_row_ >= 32.0 * geometry_.resolution;
   a.contour_scale = 2.0 * std::numbers::pi * params_.radius / contour_n_;
+  a.gathers = gathers;
 
   detail::apply_target_from_env();
   detail::disk_evaluate_fast(a, centres.data(), static_cast<std::int64_t>(n),

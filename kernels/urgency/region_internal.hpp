@@ -35,7 +35,12 @@ double bilinear_reference(ConstGridView urgency, double x, double y);
 struct DiskKernelArgs {
   const double* prefix = nullptr;  // row prefix sums, prefix_stride doubles per row
   std::ptrdiff_t prefix_stride = 0;
-  const float* field = nullptr;  // U, field_stride floats per row
+  // The quad table: the bordered copy F of U (F(jj, ii) = U(clamp(ii − 1),
+  // clamp(jj − 1)), field_stride = nx + 2 cells per row, ny + 2 rows) as row
+  // pairs: row pair jj (0..ny) holds F(jj, ii), F(jj + 1, ii) at floats
+  // 2·(jj·field_stride + ii) and + 1, so the 4 floats from 2·s, s = jj·stride + ii,
+  // are the 2×2 corners (F(jj, ii), F(jj + 1, ii), F(jj, ii + 1), F(jj + 1, ii + 1)).
+  const float* quads = nullptr;
   std::ptrdiff_t field_stride = 0;
   int nx = 0, ny = 0;
   double origin_x = 0.0, origin_y = 0.0, resolution = 0.0, radius = 0.0;
@@ -47,6 +52,8 @@ struct DiskKernelArgs {
   double contour_scale = 0.0;         // ds = 2π r / N
   int bands_per_row = 1;              // m of (R1)
   bool series_exact = true;           // r >= 32·res/m: every band's Δφ <= 0.2507
+  bool gathers = false;               // read the tables by gathers on every target (the
+                                      // previous schedule; the same values)
 };
 
 // Contour arrays are padded with zeros to a multiple of this many floats (the

@@ -11,9 +11,13 @@
 //   (R2) ∇V(c) ≈ (2π r/N) · Σ_k U_bl(c + r e_k) · e_k.
 // The schedule: per centre, bands in double-precision SIMD (edge t, h through
 // a small stack buffer; Δφ of each band from a short series instead of two
-// asin; prefix sums by gather), contour points in float SIMD (bilinear from
-// two 64-bit gathers per point on a bordered copy of U), OpenMP over
-// centres. Each centre is computed by one thread with the same instruction
+// asin; prefix-sum pairs by 128-bit loads on AVX2/AVX-512, by gathers
+// elsewhere), contour points in float SIMD (bilinear from a quad table of the
+// 2×2 corners of every lattice cell built from a bordered copy of U: one
+// 128-bit load per point and a transpose on AVX2/AVX-512, two 64-bit
+// gathers elsewhere), OpenMP over centres. DiskKernelArgs::gathers selects the
+// gathers on every target (the previous schedule, kept for comparison: the
+// same values). Each centre is computed by one thread with the same instruction
 // sequence whatever the thread count: results are bit-identical across
 // thread counts.
 #undef HWY_TARGET_INCLUDE
@@ -100,6 +104,15 @@ HWY_INLINE V EdgeAngle(D d, V t, V h, V r) {
 
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
 #include "kernels/urgency/region_avx512-inl.h"
+#endif
+// x86 targets with 256- or 512-bit vectors read the tables by 128-bit loads
+// and transposes (region_x86-inl.h); the others by hardware gathers.
+#undef SPOT_REGION_X86_LOADS  // once per target
+#if HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+#define SPOT_REGION_X86_LOADS 1
+#include "kernels/urgency/region_x86-inl.h"
+#else
+#define SPOT_REGION_X86_LOADS 0
 #endif
 
 // sqrt(x) for x >= 0, exactly 0 at x = 0. On AVX-512 from the rsqrt14 seed
@@ -219,20 +232,35 @@ HWY_INLINE void BandChords(D d, const BandContext<D>& c, V t0, V t1, V h0, V h1,
   hn::Store(SmallIntToInt64(d, hn::Add(base, k_hi)), di, out.i_hi + k);
 }
 
+// (prefix[i[k]], prefix[i[k] + 1]) for the lanes k of one vector of indices
+// in memory: by 128-bit loads where SPOT_REGION_X86_LOADS (unless kGathers),
+// else by two gathers. The same values either way.
+template <bool kGathers, class D, class V = hn::Vec<D>>
+HWY_INLINE void LoadPrefixPairs(D d, const double* HWY_RESTRICT prefix,
+                                const int64_t* HWY_RESTRICT i, V& s0, V& s1) {
+#if SPOT_REGION_X86_LOADS
+  if constexpr (!kGathers) {
+    LoadPairsX86(prefix, i, s0, s1);
+    return;
+  }
+#endif
+  const hn::RebindToSigned<D> di;
+  const auto idx = hn::Load(di, i);
+  s0 = hn::GatherIndex(d, prefix, idx);
+  s1 = hn::GatherIndex(d, prefix + 1, idx);
+}
+
 // Pass 2: acc += η·[P_j(q + h̄) − P_j(q − h̄)] for `count` bands of the buffers
 // (count a multiple of the lane count; padding bands have η = 0 and valid
 // indices, and add 0).
-template <class D, class V = hn::Vec<D>>
+template <bool kGathers, class D, class V = hn::Vec<D>>
 HWY_INLINE V GatherChords(D d, const double* HWY_RESTRICT prefix, const ChordBuffers& in, int count,
                           V acc) {
-  const hn::RebindToSigned<D> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
   for (int k = 0; k < count; k += lanes) {
-    const auto i_lo = hn::Load(di, in.i_lo + k), i_hi = hn::Load(di, in.i_hi + k);
-    const V s0_lo = hn::GatherIndex(d, prefix, i_lo);
-    const V s1_lo = hn::GatherIndex(d, prefix + 1, i_lo);
-    const V s0_hi = hn::GatherIndex(d, prefix, i_hi);
-    const V s1_hi = hn::GatherIndex(d, prefix + 1, i_hi);
+    V s0_lo, s1_lo, s0_hi, s1_hi;
+    LoadPrefixPairs<kGathers>(d, prefix, in.i_lo + k, s0_lo, s1_lo);
+    LoadPrefixPairs<kGathers>(d, prefix, in.i_hi + k, s0_hi, s1_hi);
     const V p_lo = hn::MulAdd(hn::Load(d, in.f_lo + k), hn::Sub(s1_lo, s0_lo), s0_lo);
     const V p_hi = hn::MulAdd(hn::Load(d, in.f_hi + k), hn::Sub(s1_hi, s0_hi), s0_hi);
     acc = hn::MulAdd(hn::Load(d, in.eta + k), hn::Sub(p_hi, p_lo), acc);
@@ -243,7 +271,7 @@ HWY_INLINE V GatherChords(D d, const double* HWY_RESTRICT prefix, const ChordBuf
 // The interior bands [b_begin, b_end) of one centre, in chunks: t and h at
 // their edges on the stack (edges past the chunk's last repeat it, so the
 // padding bands have valid zero-width chords), then pass 1 and pass 2.
-template <bool kOneBandPerRow, bool kClampX, class D, class V = hn::Vec<D>>
+template <bool kGathers, bool kOneBandPerRow, bool kClampX, class D, class V = hn::Vec<D>>
 HWY_INLINE V InteriorBands(D d, const BandContext<D>& c, const ChordBuffers& buf, double t_base,
                            std::int64_t b_begin, std::int64_t b_end, V acc) {
   const int lanes = static_cast<int>(hn::Lanes(d));
@@ -275,7 +303,7 @@ HWY_INLINE V InteriorBands(D d, const BandContext<D>& c, const ChordBuffers& buf
                                                  hn::LoadU(d, eh + k + 1), band, buf, k);
     }
     for (int k = bands; k < bands_vec; ++k) buf.eta[k] = 0.0;  // padding adds exactly 0
-    acc = GatherChords(d, c.prefix, buf, bands_vec, acc);
+    acc = GatherChords<kGathers>(d, c.prefix, buf, bands_vec, acc);
   }
   return acc;
 }
@@ -285,6 +313,7 @@ HWY_INLINE V InteriorBands(D d, const BandContext<D>& c, const ChordBuffers& buf
 // in row ⌊b/m⌋. The first and last bands (which hold the disk's bottom and
 // top unless the window cuts them) take the general path; the bands between
 // them the branch-free interior path.
+template <bool kGathers>
 HWY_INLINE double DiskValueOne(const detail::DiskKernelArgs& a, double cx, double cy) {
   using D = hn::ScalableTag<double>;
   const D d;
@@ -330,49 +359,63 @@ HWY_INLINE double DiskValueOne(const detail::DiskKernelArgs& a, double cx, doubl
     BandChords<true, false, true>(d, c, t0, t1, h0, h1, hn::Load(d, end_band), buf, filled);
     filled += lanes;
   }
-  acc = GatherChords(d, a.prefix, buf, filled, acc);
+  acc = GatherChords<kGathers>(d, a.prefix, buf, filled, acc);
 
   // Interior bands b_lo + 1 .. b_hi − 1.
   const bool one_band_per_row = m == 1;
   const bool clamp_x = cx - r < a.origin_x + res || cx + r > a.origin_x + (a.nx - 1) * res;
   if (one_band_per_row && !clamp_x) {
-    acc = InteriorBands<true, false>(d, c, buf, t_base, b_lo + 1, b_hi, acc);
+    acc = InteriorBands<kGathers, true, false>(d, c, buf, t_base, b_lo + 1, b_hi, acc);
   } else if (one_band_per_row) {
-    acc = InteriorBands<true, true>(d, c, buf, t_base, b_lo + 1, b_hi, acc);
+    acc = InteriorBands<kGathers, true, true>(d, c, buf, t_base, b_lo + 1, b_hi, acc);
   } else {
-    acc = InteriorBands<false, true>(d, c, buf, t_base, b_lo + 1, b_hi, acc);
+    acc = InteriorBands<kGathers, false, true>(d, c, buf, t_base, b_lo + 1, b_hi, acc);
   }
   return hn::GetLane(hn::SumOfLanes(d, acc)) * res;
 }
 
-// The four lattice values around each point: u00 = F[idx], u10 = F[idx + 1],
-// u01 = F[idx + W], u11 = F[idx + W + 1]. Where 64-bit lanes exist, each
-// horizontal pair is one 64-bit gather element (half the gathered elements),
-// split into even and odd floats afterwards.
-template <class DF, class VF = hn::Vec<DF>, class VI = hn::Vec<hn::RebindToSigned<DF>>>
-HWY_INLINE void GatherCorners(DF df, const float* HWY_RESTRICT field, std::ptrdiff_t stride, VI idx,
-                              VF& u00, VF& u10, VF& u01, VF& u11) {
+// The four lattice values around each point from the quad table (DiskKernelArgs::quads):
+// for a point whose lower-left lattice value is stored cell s, the floats at
+// 2s .. 2s + 3 are u00, u01, u10, u11 (cell, the one above, the one to the
+// right, above that). Where SPOT_REGION_X86_LOADS (unless kGathers) one
+// 128-bit load per point and a transpose; elsewhere, where 64-bit lanes
+// exist, two 64-bit gathers per point (u00 u01 and u10 u11), split into even
+// and odd floats. The same values either way.
+template <bool kGathers, class DF, class VF = hn::Vec<DF>,
+          class VI = hn::Vec<hn::RebindToSigned<DF>>>
+HWY_INLINE void GatherCorners(DF df, const float* HWY_RESTRICT quads, VI cell, VF& u00, VF& u10,
+                              VF& u01, VF& u11) {
+  const auto offset = hn::ShiftLeft<1>(cell);  // in floats
 #if HWY_TARGET == HWY_SCALAR
-  u00 = hn::GatherIndex(df, field, idx);
-  u10 = hn::GatherIndex(df, field + 1, idx);
-  u01 = hn::GatherIndex(df, field + stride, idx);
-  u11 = hn::GatherIndex(df, field + stride + 1, idx);
+  u00 = hn::GatherIndex(df, quads, offset);
+  u01 = hn::GatherIndex(df, quads + 1, offset);
+  u10 = hn::GatherIndex(df, quads + 2, offset);
+  u11 = hn::GatherIndex(df, quads + 3, offset);
 #else
+#if SPOT_REGION_X86_LOADS
+  if constexpr (!kGathers) {
+    const hn::RebindToSigned<DF> di;
+    HWY_ALIGN int32_t o[hn::MaxLanes(di)];
+    hn::Store(offset, di, o);
+    LoadQuadsX86(quads, o, u00, u01, u10, u11);
+    return;
+  }
+#endif
   const hn::RebindToSigned<DF> di;
   const hn::Half<decltype(di)> dh;
   const hn::Repartition<int64_t, DF> d64;
-  const auto bytes = hn::ShiftLeft<2>(idx);
+  const auto bytes = hn::ShiftLeft<2>(offset);
   const auto off_lo = hn::PromoteTo(d64, hn::LowerHalf(dh, bytes));
   const auto off_hi = hn::PromoteTo(d64, hn::UpperHalf(dh, bytes));
-  const int64_t* row_a = reinterpret_cast<const int64_t*>(field);
-  const int64_t* row_b = reinterpret_cast<const int64_t*>(field + stride);
-  const VF a_lo = hn::BitCast(df, hn::GatherOffset(d64, row_a, off_lo));
-  const VF a_hi = hn::BitCast(df, hn::GatherOffset(d64, row_a, off_hi));
-  const VF b_lo = hn::BitCast(df, hn::GatherOffset(d64, row_b, off_lo));
-  const VF b_hi = hn::BitCast(df, hn::GatherOffset(d64, row_b, off_hi));
+  const int64_t* left = reinterpret_cast<const int64_t*>(quads);
+  const int64_t* right = reinterpret_cast<const int64_t*>(quads + 2);
+  const VF a_lo = hn::BitCast(df, hn::GatherOffset(d64, left, off_lo));
+  const VF a_hi = hn::BitCast(df, hn::GatherOffset(d64, left, off_hi));
+  const VF b_lo = hn::BitCast(df, hn::GatherOffset(d64, right, off_lo));
+  const VF b_hi = hn::BitCast(df, hn::GatherOffset(d64, right, off_hi));
   u00 = hn::ConcatEven(df, a_hi, a_lo);
-  u10 = hn::ConcatOdd(df, a_hi, a_lo);
-  u01 = hn::ConcatEven(df, b_hi, b_lo);
+  u01 = hn::ConcatOdd(df, a_hi, a_lo);
+  u10 = hn::ConcatEven(df, b_hi, b_lo);
   u11 = hn::ConcatOdd(df, b_hi, b_lo);
 #endif
 }
@@ -382,7 +425,7 @@ HWY_INLINE void GatherCorners(DF df, const float* HWY_RESTRICT field, std::ptrdi
 // clamps: points are clamped to the window instead and masked to 0 outside.
 // kClip: some contour points may be outside the window (clamp and mask);
 // otherwise all are inside it with a cell to spare.
-template <bool kClip>
+template <bool kGathers, bool kClip>
 HWY_INLINE std::array<double, 2> ContourOne(const detail::DiskKernelArgs& a, double cx, double cy) {
   const hn::ScalableTag<float> df;
   using VF = hn::Vec<decltype(df)>;
@@ -410,7 +453,7 @@ HWY_INLINE std::array<double, 2> ContourOne(const detail::DiskKernelArgs& a, dou
   // Flat index of stored cell (lattice n + 1, m + 1) = m_local·W + n_local + base.
   const auto v_base = hn::Set(di, static_cast<int32_t>((jc + 1) * a.field_stride + ic + 1));
   const auto v_stride = hn::Set(di, static_cast<int32_t>(a.field_stride));
-  const float* HWY_RESTRICT field = a.field;
+  const float* HWY_RESTRICT quads = a.quads;
 
   auto acc_x = hn::Zero(df), acc_y = hn::Zero(df);
   for (std::ptrdiff_t k = 0; k < a.contour_padded; k += lanes) {
@@ -426,7 +469,7 @@ HWY_INLINE std::array<double, 2> ContourOne(const detail::DiskKernelArgs& a, dou
     const auto ny_l = hn::Sub(hn::BitCast(di, ry), magic_bits);
     const auto idx = hn::Add(hn::Add(hn::Mul(ny_l, v_stride), nx_l), v_base);
     VF u00, u10, u01, u11;
-    GatherCorners(df, field, a.field_stride, idx, u00, u10, u01, u11);
+    GatherCorners<kGathers>(df, quads, idx, u00, u10, u01, u11);
     const auto lo = hn::MulAdd(wx, hn::Sub(u10, u00), u00);
     const auto hi = hn::MulAdd(wx, hn::Sub(u11, u01), u01);
     auto u = hn::MulAdd(wy, hn::Sub(hi, lo), lo);
@@ -438,20 +481,21 @@ HWY_INLINE std::array<double, 2> ContourOne(const detail::DiskKernelArgs& a, dou
           static_cast<double>(hn::GetLane(hn::SumOfLanes(df, acc_y))) * a.contour_scale};
 }
 
-void DiskEvaluateImpl(const detail::DiskKernelArgs& a, const std::array<double, 2>* centres,
-                      std::int64_t n, double* values, std::array<double, 2>* gradients) {
+template <bool kGathers>
+void DiskEvaluateCentres(const detail::DiskKernelArgs& a, const std::array<double, 2>* centres,
+                         std::int64_t n, double* values, std::array<double, 2>* gradients) {
   const auto one = [&](std::int64_t k) {
     const double cx = centres[k][0], cy = centres[k][1];
     const GridGeometry g{a.origin_x, a.origin_y, a.resolution, a.nx, a.ny};
     const bool miss = detail::disk_misses_window(g, cx, cy, a.radius);
-    if (values != nullptr) values[k] = miss ? 0.0 : DiskValueOne(a, cx, cy);
+    if (values != nullptr) values[k] = miss ? 0.0 : DiskValueOne<kGathers>(a, cx, cy);
     if (gradients != nullptr) {
       const double r = a.radius, res = a.resolution;
       const bool clip = cx - r < a.origin_x + res || cx + r > a.origin_x + (a.nx - 1) * res ||
                         cy - r < a.origin_y + res || cy + r > a.origin_y + (a.ny - 1) * res;
       gradients[k] = miss   ? std::array<double, 2>{0.0, 0.0}
-                     : clip ? ContourOne<true>(a, cx, cy)
-                            : ContourOne<false>(a, cx, cy);
+                     : clip ? ContourOne<kGathers, true>(a, cx, cy)
+                            : ContourOne<kGathers, false>(a, cx, cy);
     }
   };
   // Centres are independent: the same values serial or in a team. A region
@@ -462,6 +506,15 @@ void DiskEvaluateImpl(const detail::DiskKernelArgs& a, const std::array<double, 
     for (std::int64_t k = 0; k < n; ++k) one(k);
   } else {
     for (std::int64_t k = 0; k < n; ++k) one(k);
+  }
+}
+
+void DiskEvaluateImpl(const detail::DiskKernelArgs& a, const std::array<double, 2>* centres,
+                      std::int64_t n, double* values, std::array<double, 2>* gradients) {
+  if (a.gathers) {
+    DiskEvaluateCentres<true>(a, centres, n, values, gradients);
+  } else {
+    DiskEvaluateCentres<false>(a, centres, n, values, gradients);
   }
 }
 

@@ -510,6 +510,46 @@ TEST(DiskRegion, MatchesReferencesOnEveryTarget) {
   }
 }
 
+// evaluate() reads the tables by 128-bit loads on AVX2/AVX-512 and by gathers
+// elsewhere; detail::disk_evaluate_gathers by gathers everywhere. The values
+// read are the same, so the results must be equal bit for bit on every
+// target: disks inside the window, across its edges (clipped contour, clamped
+// chords) and beyond it, with one and with several bands per row.
+TEST(DiskRegion, LoadsMatchGathersBitForBit) {
+  const std::vector<Case> cases{{1, 1, 0.1, 0.0, 0.0, 0.3},
+                                {17, 15, 0.1, 0.0, 0.0, 0.8},
+                                {33, 31, 0.2, -3.3, -3.1, 6.0},
+                                {401, 399, 0.1, -20.05, -19.95, 6.0},
+                                {400, 400, 0.1, -20.0, -20.0, 2.5}};
+  for (const Case& cs : cases) {
+    const GridGeometry g =
+        kWindow.with_cells(cs.nx, cs.ny).with_resolution(cs.res).with_origin(cs.ox, cs.oy);
+    SCOPED_TRACE(std::to_string(cs.nx) + "x" + std::to_string(cs.ny) + " r " +
+                 std::to_string(cs.radius));
+    const Grid field = noise_grid(g, 5 + cs.nx);
+    DiskParams p;
+    p.radius = cs.radius;
+    DiskIntegrator integ;
+    integ.set_field(field.cview(), p);
+    std::mt19937 rng(cs.nx * 7 + cs.ny);
+    std::uniform_real_distribution<double> px(cs.ox - cs.radius, cs.ox + g.width() + cs.radius);
+    std::uniform_real_distribution<double> py(cs.oy - cs.radius, cs.oy + g.height() + cs.radius);
+    std::vector<Centre> centres;
+    for (int k = 0; k < 41; ++k) centres.push_back({px(rng), py(rng)});
+    spot::test::for_each_target([&](const std::string&) {
+      std::vector<double> v_loads(centres.size()), v_gathers(centres.size());
+      std::vector<Centre> g_loads(centres.size()), g_gathers(centres.size());
+      integ.evaluate(centres, v_loads, g_loads);
+      detail::disk_evaluate_gathers(integ, centres, v_gathers, g_gathers);
+      for (std::size_t k = 0; k < centres.size(); ++k) {
+        SCOPED_TRACE("centre " + std::to_string(k));
+        EXPECT_EQ(v_loads[k], v_gathers[k]);
+        EXPECT_EQ(g_loads[k], g_gathers[k]);
+      }
+    });
+  }
+}
+
 // Disks that leave the window: U = 0 outside, so a disk beyond the window has
 // value and gradient exactly 0, a disk holding the whole window has the
 // window's total as value and 0 gradient (all contour points are outside),
