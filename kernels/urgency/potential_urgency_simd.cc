@@ -37,17 +37,34 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 using Impl = PotentialUrgency::Impl;
 
-// ≈ 2/sqrt(x) to float precision: the hardware estimate r plus one Newton
-// step, r·(3 − x·r²) (the factor 1/2 is folded into the node coefficient);
-// the emulated targets take the exact quotient. NaN for x = 0 (masked by the
-// caller).
+// ≈ 2/sqrt(x) to float precision: the hardware estimate r refined by Newton
+// steps y ← y·(3 − x·y²)/2 (the last one's factor 1/2 is folded into the node
+// coefficient); the emulated targets take the exact quotient. A step maps a
+// relative error e of the estimate to −(3/2)e² − (1/2)e³, always low. x86's
+// estimates (rsqrtps: |e| <= 1.5·2⁻¹², AVX-512's rsqrt14: 2⁻¹⁴) need one step
+// (|e| <= 2.1e-7, float rounding). Arm's frsqrte (NEON and SVE) is good to
+// 8 bits: |e| <= 3.3e-3 (2^-8.25, every float of [1, 4) under qemu), so one
+// step leaves up to 1.6e-5 low, a bias beyond the kernel's 1e-5 tolerance
+// against the reference (tests/urgency/potential_urgency_test.cpp,
+// MatchesReferenceOnEveryTarget: it measured 1.14e-5 of the peak on NEON);
+// there a second step takes it to float rounding (1.3e-7 in float). NaN for
+// x = 0 (masked by the caller).
+#if HWY_ARCH_ARM || HWY_ARCH_PPC || HWY_ARCH_RVV
+constexpr int kRsqrtNewtonSteps = 2;  // estimates of ~8 bits (or unknown)
+#else
+constexpr int kRsqrtNewtonSteps = 1;  // x86: 12 or 14 bits
+#endif
 template <class D, class V>
 HWY_INLINE V TwiceReciprocalSqrt(D d, V x) {
 #if HWY_TARGET == HWY_EMU128 || HWY_TARGET == HWY_SCALAR
   return hn::Div(hn::Set(d, 2.0f), hn::Sqrt(x));
 #else
-  const V r = hn::ApproximateReciprocalSqrt(x);
-  return hn::Mul(r, hn::NegMulAdd(x, hn::Mul(r, r), hn::Set(d, 3.0f)));
+  const V three = hn::Set(d, 3.0f);
+  V r = hn::ApproximateReciprocalSqrt(x);
+  if constexpr (kRsqrtNewtonSteps == 2) {  // a full step: y·(3 − x·y²)/2
+    r = hn::Mul(hn::Mul(hn::Set(d, 0.5f), r), hn::NegMulAdd(x, hn::Mul(r, r), three));
+  }
+  return hn::Mul(r, hn::NegMulAdd(x, hn::Mul(r, r), three));
 #endif
 }
 
