@@ -157,31 +157,33 @@ void PrepareRow(D d, const Impl& w, int j, int nx, RowNodes& rn) {
   }
 }
 
-// Broadcast per-(row, node) terms of the inner loop.
-template <class D>
+// Per-(row, node) terms of the inner loop, broadcast by AccumulateSpan
+// (scalars: SVE vectors are sizeless and cannot be struct members).
 struct SpanTerms {
-  hn::Vec<D> tx, r2, dy2, gvx, gay, ginv_t;
+  float tx, r2, dy2, gvx, gay, ginv_t;
 };
 
 // acc[i] += g·gx_n[i]·|J_vel|·t over the lane chunks [ca, cb) (skipping
 // inactive ones if kCheck), U2 applied per lane. Returns the lanes evaluated.
 template <bool kCheck, class D>
-HWY_INLINE std::int64_t AccumulateSpan(D d, const SpanTerms<D>& s, const float* HWY_RESTRICT xs,
+HWY_INLINE std::int64_t AccumulateSpan(D d, const SpanTerms& s, const float* HWY_RESTRICT xs,
                                        const float* HWY_RESTRICT gx, const std::uint8_t* active,
                                        int ca, int cb, float* HWY_RESTRICT acc) {
   const std::ptrdiff_t L = static_cast<std::ptrdiff_t>(hn::Lanes(d));
   // ‖τ − p‖² below which the first J_vel term is 0 (and 1/d is not formed).
   const auto tiny = hn::Set(d, 1e-12f);
+  const auto tx = hn::Set(d, s.tx), r2 = hn::Set(d, s.r2), dy2 = hn::Set(d, s.dy2);
+  const auto gvx = hn::Set(d, s.gvx), gay = hn::Set(d, s.gay), ginv_t = hn::Set(d, s.ginv_t);
   std::int64_t lanes = 0;
   for (std::ptrdiff_t c = ca; c < cb; ++c) {
     if (kCheck && !active[c]) continue;
     const std::ptrdiff_t i = c * L;
-    const auto dx = hn::Sub(hn::LoadU(d, xs + i), s.tx);  // (p − τ)_x
-    const auto d2 = hn::MulAdd(dx, dx, s.dy2);
+    const auto dx = hn::Sub(hn::LoadU(d, xs + i), tx);  // (p − τ)_x
+    const auto d2 = hn::MulAdd(dx, dx, dy2);
     // g·|J_vel|·t = g·|(p − τ)·τ̇ + d²/t| / d
-    const auto q = hn::MulAdd(d2, s.ginv_t, hn::MulAdd(dx, s.gvx, s.gay));
+    const auto q = hn::MulAdd(d2, ginv_t, hn::MulAdd(dx, gvx, gay));
     const auto e = hn::Abs(hn::Mul(q, TwiceReciprocalSqrt(d, d2)));
-    const auto keep = hn::And(hn::Ge(d2, tiny), hn::Le(d2, s.r2));
+    const auto keep = hn::And(hn::Ge(d2, tiny), hn::Le(d2, r2));
     const auto sum =
         hn::MulAdd(hn::IfThenElseZero(keep, e), hn::LoadU(d, gx + i), hn::LoadU(d, acc + i));
     hn::StoreU(sum, d, acc + i);
@@ -214,9 +216,7 @@ void ComputeRow(D d, const Impl& w, int j, int nx, int chunks, const float* mp, 
       if (ca >= cb) continue;
       touch_lo = std::min(touch_lo, ca);
       touch_hi = std::max(touch_hi, cb);
-      const SpanTerms<D> terms{hn::Set(d, w.tx[n]),   hn::Set(d, w.r2[n]),
-                               hn::Set(d, rn.dy2[n]), hn::Set(d, rn.gvx[n]),
-                               hn::Set(d, rn.gay[n]), hn::Set(d, rn.ginv_t[n])};
+      const SpanTerms terms{w.tx[n], w.r2[n], rn.dy2[n], rn.gvx[n], rn.gay[n], rn.ginv_t[n]};
       const float* gx = w.gx.data() + static_cast<std::ptrdiff_t>(n) * w.sx;
       row_evals += full ? AccumulateSpan<false>(d, terms, xs, gx, active, ca, cb, acc)
                         : AccumulateSpan<true>(d, terms, xs, gx, active, ca, cb, acc);

@@ -142,30 +142,58 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<D>> SmallIntToInt64(D d, V v) {
   return hn::Sub(hn::BitCast(di, hn::Add(v, two52)), hn::BitCast(di, two52));
 }
 
-// Geometry shared by the band computations of one centre.
+// A broadcast value kept in a struct. SVE vectors are sizeless and cannot be
+// struct members, so on the scalable targets the struct keeps the scalar and
+// Use() broadcasts it where it is read; elsewhere it keeps the vector. The
+// same values either way.
+#if HWY_HAVE_SCALABLE
+template <class D>
+using Held = hn::TFromD<D>;
+template <class D>
+HWY_INLINE Held<D> Hold(D, hn::TFromD<D> x) {
+  return x;
+}
+template <class D>
+HWY_INLINE hn::Vec<D> Use(D d, Held<D> x) {
+  return hn::Set(d, x);
+}
+#else
+template <class D>
+using Held = hn::Vec<D>;
+template <class D>
+HWY_INLINE Held<D> Hold(D d, hn::TFromD<D> x) {
+  return hn::Set(d, x);
+}
+template <class D>
+HWY_INLINE hn::Vec<D> Use(D, Held<D> v) {
+  return v;
+}
+#endif
+
+// Geometry shared by the band computations of one centre (read by Use()).
 template <class D>
 struct BandContext {
-  using V = hn::Vec<D>;
-  V zero, r, r2, inv_r2, series_max, short_max, delta, inv_m, half, two_res, tiny,
+  using H = Held<D>;
+  H zero, r, r2, inv_r2, series_max, short_max, delta, inv_m, half, two_res, tiny,
       inv_two_res_delta, q, nx, stride;
   const double* prefix;
   bool series_exact;
   BandContext(D d, const detail::DiskKernelArgs& a, double cx, double delta_)
-      : zero(hn::Zero(d)),
-        r(hn::Set(d, a.radius)),
-        r2(hn::Set(d, a.radius * a.radius)),
-        inv_r2(hn::Set(d, 1.0 / (a.radius * a.radius))),
-        series_max(hn::Set(d, kAsinSeriesMax)),
-        short_max(hn::Set(d, kAsinShortMax)),
-        delta(hn::Set(d, delta_)),
-        inv_m(hn::Set(d, 1.0 / a.bands_per_row)),
-        half(hn::Set(d, 0.5)),
-        two_res(hn::Set(d, 2.0 * a.resolution)),
-        tiny(hn::Set(d, 1e-300)),
-        inv_two_res_delta(hn::Set(d, 1.0 / (2.0 * a.resolution * delta_))),
-        q(hn::Set(d, (cx - a.origin_x) / a.resolution)),
-        nx(hn::Set(d, static_cast<double>(a.nx))),
-        stride(hn::Set(d, static_cast<double>(a.prefix_stride))),
+      : zero(Hold(d, 0.0)),
+        r(Hold(d, a.radius)),
+        r2(Hold(d, a.radius * a.radius)),
+        inv_r2(Hold(d, 1.0 / (a.radius * a.radius))),
+        series_max(Hold(d, kAsinSeriesMax)),
+        short_max(Hold(d, kAsinShortMax)),
+        delta(Hold(d, delta_)),
+        inv_m(Hold(d, 1.0 / a.bands_per_row)),
+        half(Hold(d, 0.5)),
+        two_res(Hold(d, 2.0 * a.resolution)),
+        tiny(Hold(d, 1e-300)),
+        inv_two_res_delta(Hold(d, 1.0 / (2.0 * a.resolution * delta_))),
+        q(Hold(d, (cx - a.origin_x) / a.resolution)),
+        nx(Hold(d, static_cast<double>(a.nx))),
+        stride(Hold(d, static_cast<double>(a.prefix_stride))),
         prefix(a.prefix),
         series_exact(a.series_exact) {}
 };
@@ -192,37 +220,38 @@ HWY_INLINE void BandChords(D d, const BandContext<D>& c, V t0, V t1, V h0, V h1,
   const hn::RebindToSigned<D> di;
   // Area of disk ∩ band A = 2(H(t1) − H(t0)) = (t1 h1 − t0 h0) + r² Δφ,
   // Δφ = φ1 − φ0 with sin Δφ = (t1 h0 − t0 h1)/r², cos Δφ ∝ h0 h1 + t0 t1.
-  const V w = hn::Mul(hn::MulSub(t1, h0, hn::Mul(t0, h1)), c.inv_r2);
-  const V w_pos = hn::Max(w, c.zero);
-  V dphi =
-      hn::AllTrue(d, hn::Le(w, c.short_max)) ? AsinSeries<6>(d, w_pos) : AsinSeries<12>(d, w_pos);
+  const V w = hn::Mul(hn::MulSub(t1, h0, hn::Mul(t0, h1)), Use(d, c.inv_r2));
+  const V w_pos = hn::Max(w, Use(d, c.zero));
+  V dphi = hn::AllTrue(d, hn::Le(w, Use(d, c.short_max))) ? AsinSeries<6>(d, w_pos)
+                                                          : AsinSeries<12>(d, w_pos);
   if (HWY_UNLIKELY(!c.series_exact)) {  // r < 32 δ: some bands need asin
-    const auto series_ok =
-        hn::And(hn::Le(w, c.series_max), hn::Gt(hn::MulAdd(h0, h1, hn::Mul(t0, t1)), c.zero));
+    const auto series_ok = hn::And(hn::Le(w, Use(d, c.series_max)),
+                                   hn::Gt(hn::MulAdd(h0, h1, hn::Mul(t0, t1)), Use(d, c.zero)));
     if (!hn::AllTrue(d, series_ok)) {
-      const V full = hn::Sub(EdgeAngle(d, t1, h1, c.r), EdgeAngle(d, t0, h0, c.r));
+      const V full = hn::Sub(EdgeAngle(d, t1, h1, Use(d, c.r)), EdgeAngle(d, t0, h0, Use(d, c.r)));
       dphi = hn::IfThenElse(series_ok, dphi, full);
     }
   }
-  const V area = hn::MulAdd(c.r2, dphi, hn::MulSub(t1, h1, hn::Mul(t0, h0)));
+  const V area = hn::MulAdd(Use(d, c.r2), dphi, hn::MulSub(t1, h1, hn::Mul(t0, h0)));
   // η: the band's height inside [cy − r, cy + r]; h̄ = A/(2η), in cells.
   V eta, hbar;
   if (kEnd) {
     eta = hn::Sub(t1, t0);
-    hbar = hn::Div(area, hn::Mul(c.two_res, hn::Max(eta, c.tiny)));
+    hbar = hn::Div(area, hn::Mul(Use(d, c.two_res), hn::Max(eta, Use(d, c.tiny))));
   } else {
-    eta = c.delta;
-    hbar = hn::Mul(area, c.inv_two_res_delta);
+    eta = Use(d, c.delta);
+    hbar = hn::Mul(area, Use(d, c.inv_two_res_delta));
   }
-  const V row = kOneBandPerRow ? band : hn::Floor(hn::Mul(hn::Add(band, c.half), c.inv_m));
-  const V base = hn::Mul(row, c.stride);
+  const V row =
+      kOneBandPerRow ? band : hn::Floor(hn::Mul(hn::Add(band, Use(d, c.half)), Use(d, c.inv_m)));
+  const V base = hn::Mul(row, Use(d, c.stride));
   // Chord ends in cells, clamped to the window (unless the disk is inside it
   // with a cell to spare); S_j[nx + 1] = S_j[nx], so k = nx needs no special
   // case.
-  V u_lo = hn::Sub(c.q, hbar), u_hi = hn::Add(c.q, hbar);
+  V u_lo = hn::Sub(Use(d, c.q), hbar), u_hi = hn::Add(Use(d, c.q), hbar);
   if (kClampX) {
-    u_lo = hn::Min(hn::Max(u_lo, c.zero), c.nx);
-    u_hi = hn::Min(hn::Max(u_hi, c.zero), c.nx);
+    u_lo = hn::Min(hn::Max(u_lo, Use(d, c.zero)), Use(d, c.nx));
+    u_hi = hn::Min(hn::Max(u_hi, Use(d, c.zero)), Use(d, c.nx));
   }
   const V k_lo = hn::Floor(u_lo), k_hi = hn::Floor(u_hi);
   hn::Store(eta, d, out.eta + k);
@@ -287,13 +316,14 @@ HWY_INLINE V InteriorBands(D d, const BandContext<D>& c, const ChordBuffers& buf
     const auto v_b0 = hn::Set(d, static_cast<double>(b0));
     for (int e = 0; e <= bands_vec; e += lanes) {
       const auto edge = hn::Min(hn::Iota(d, static_cast<double>(e)), v_bands);
-      auto t = hn::MulAdd(hn::Add(v_b0, edge), c.delta, v_t_base);
-      t = hn::Min(hn::Max(t, hn::Neg(c.r)), c.r);
+      auto t = hn::MulAdd(hn::Add(v_b0, edge), Use(d, c.delta), v_t_base);
+      t = hn::Min(hn::Max(t, hn::Neg(Use(d, c.r))), Use(d, c.r));
       hn::Store(t, d, et + e);
       // r² − t² as (r − t)(r + t): exactly 0 at the clamp (an FMA of r² − t·t
       // would leave sqrt(rounding error of r²) there), accurate near it.
-      hn::Store(SqrtNonNeg(d, hn::Max(hn::Mul(hn::Sub(c.r, t), hn::Add(c.r, t)), c.zero)), d,
-                eh + e);
+      hn::Store(SqrtNonNeg(d, hn::Max(hn::Mul(hn::Sub(Use(d, c.r), t), hn::Add(Use(d, c.r), t)),
+                                      Use(d, c.zero))),
+                d, eh + e);
     }
     const auto v_b_last = hn::Set(d, static_cast<double>(b_end - 1));
     for (int k = 0; k < bands; k += lanes) {
@@ -339,7 +369,7 @@ HWY_INLINE double DiskValueOne(const detail::DiskKernelArgs& a, double cx, doubl
   HWY_ALIGN double eta[kBuf], f_lo[kBuf], f_hi[kBuf];
   HWY_ALIGN int64_t i_lo[kBuf], i_hi[kBuf];
   const ChordBuffers buf{eta, f_lo, f_hi, i_lo, i_hi};
-  auto acc = c.zero;
+  auto acc = Use(d, c.zero);
 
   // End bands b_lo and b_hi (once if equal); unused lanes have t0 = t1 and add 0.
   HWY_ALIGN double end_t0[kMaxLanes], end_t1[kMaxLanes], end_band[kMaxLanes];
@@ -354,8 +384,10 @@ HWY_INLINE double DiskValueOne(const detail::DiskKernelArgs& a, double cx, doubl
       end_t1[l] = e < ends ? edge_t(end_bands[e] + 1) : r;
     }
     const auto t0 = hn::Load(d, end_t0), t1 = hn::Load(d, end_t1);
-    const auto h0 = SqrtNonNeg(d, hn::Max(hn::Mul(hn::Sub(c.r, t0), hn::Add(c.r, t0)), c.zero));
-    const auto h1 = SqrtNonNeg(d, hn::Max(hn::Mul(hn::Sub(c.r, t1), hn::Add(c.r, t1)), c.zero));
+    const auto h0 = SqrtNonNeg(
+        d, hn::Max(hn::Mul(hn::Sub(Use(d, c.r), t0), hn::Add(Use(d, c.r), t0)), Use(d, c.zero)));
+    const auto h1 = SqrtNonNeg(
+        d, hn::Max(hn::Mul(hn::Sub(Use(d, c.r), t1), hn::Add(Use(d, c.r), t1)), Use(d, c.zero)));
     BandChords<true, false, true>(d, c, t0, t1, h0, h1, hn::Load(d, end_band), buf, filled);
     filled += lanes;
   }
@@ -456,6 +488,44 @@ HWY_INLINE std::array<double, 2> ContourOne(const detail::DiskKernelArgs& a, dou
   const float* HWY_RESTRICT quads = a.quads;
 
   auto acc_x = hn::Zero(df), acc_y = hn::Zero(df);
+#if SPOT_REGION_X86_LOADS
+  if constexpr (!kGathers && !kClip) {
+    // Two passes per chunk of points: (1) offsets and weights to the stack,
+    // (2) the quads by plain loads of the stored offsets (the compiler makes
+    // lane extracts of offsets still in a register), bilinear, accumulate.
+    // The same operations per point and per lane as the loop below.
+    constexpr std::ptrdiff_t kChunk = 512;  // points, a multiple of any lane count
+    HWY_ALIGN int32_t o_buf[kChunk];
+    HWY_ALIGN float wx_buf[kChunk], wy_buf[kChunk];
+    for (std::ptrdiff_t k0 = 0; k0 < a.contour_padded; k0 += kChunk) {
+      const std::ptrdiff_t count = std::min(kChunk, a.contour_padded - k0);
+      for (std::ptrdiff_t k = 0; k < count; k += lanes) {
+        const auto px = hn::Add(v_fx, hn::LoadU(df, a.offset_x + k0 + k));
+        const auto py = hn::Add(v_fy, hn::LoadU(df, a.offset_y + k0 + k));
+        const auto rx = hn::Add(hn::Sub(px, half), magic);
+        const auto ry = hn::Add(hn::Sub(py, half), magic);
+        hn::Store(hn::Sub(px, hn::Sub(rx, magic)), df, wx_buf + k);
+        hn::Store(hn::Sub(py, hn::Sub(ry, magic)), df, wy_buf + k);
+        const auto nx_l = hn::Sub(hn::BitCast(di, rx), magic_bits);
+        const auto ny_l = hn::Sub(hn::BitCast(di, ry), magic_bits);
+        const auto idx = hn::Add(hn::Add(hn::Mul(ny_l, v_stride), nx_l), v_base);
+        hn::Store(hn::ShiftLeft<1>(idx), di, o_buf + k);
+      }
+      for (std::ptrdiff_t k = 0; k < count; k += lanes) {
+        VF u00, u10, u01, u11;
+        LoadQuadsX86(quads, o_buf + k, u00, u01, u10, u11);
+        const auto wx = hn::Load(df, wx_buf + k), wy = hn::Load(df, wy_buf + k);
+        const auto lo = hn::MulAdd(wx, hn::Sub(u10, u00), u00);
+        const auto hi = hn::MulAdd(wx, hn::Sub(u11, u01), u01);
+        const auto u = hn::MulAdd(wy, hn::Sub(hi, lo), lo);
+        acc_x = hn::MulAdd(u, hn::LoadU(df, a.weight_x + k0 + k), acc_x);
+        acc_y = hn::MulAdd(u, hn::LoadU(df, a.weight_y + k0 + k), acc_y);
+      }
+    }
+    return {static_cast<double>(hn::GetLane(hn::SumOfLanes(df, acc_x))) * a.contour_scale,
+            static_cast<double>(hn::GetLane(hn::SumOfLanes(df, acc_y))) * a.contour_scale};
+  }
+#endif
   for (std::ptrdiff_t k = 0; k < a.contour_padded; k += lanes) {
     const auto px = hn::Add(v_fx, hn::LoadU(df, a.offset_x + k));
     const auto py = hn::Add(v_fy, hn::LoadU(df, a.offset_y + k));
