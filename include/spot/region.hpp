@@ -96,8 +96,10 @@ class DiskIntegrator {
  public:
   DiskIntegrator() = default;
 
-  // Copies `urgency` (with a one-cell border) and builds its row prefix sums
-  // in double, O(cells), OpenMP over rows for large grids; stores `params` and
+  // Copies `urgency` (with a one-cell border, as row pairs: 2 floats per
+  // cell and row, so that a cell's 2×2 bilinear corners are 16 contiguous
+  // bytes) and builds its row prefix sums in double, O(cells), OpenMP over
+  // rows for large grids; stores `params` and
   // builds the contour table for urgency's resolution. Allocates only when
   // the grid (or N) is larger than any before. Throws InvalidArgument for an
   // empty grid, non-finite cell values, bad params, or
@@ -113,16 +115,21 @@ class DiskIntegrator {
   int contour_points() const { return contour_n_; }
 
   // (R1) at centre (cx, cy), in m²·[U]. Throws for a non-finite centre or
-  // without a field. Cost O(2r/δ) (bands) with 4 gathers per 8 bands.
+  // without a field. Cost O(2r/δ) (bands): per band two prefix-sum pairs,
+  // read by 128-bit loads on AVX2/AVX-512 and by gathers elsewhere.
   double disk_value(double cx, double cy) const;
-  // (R2) [∮U dy, −∮U dx] at centre (cx, cy). Cost O(N).
+  // (R2) [∮U dy, −∮U dx] at centre (cx, cy). Cost O(N): per point one
+  // 2×2 corner quad, read by a 128-bit load on AVX2/AVX-512 and by two
+  // 64-bit gathers elsewhere.
   std::array<double, 2> contour_gradient(double cx, double cy) const;
 
   // values[k] = (R1) and gradients[k] = (R2) at centres[k]. Either output
   // may be empty (not computed); a non-empty one must have centres.size()
   // elements. OpenMP over centres when there are enough of them; results do
   // not depend on the thread count. Allocates nothing. 20 centres with
-  // r_s = 6 m at 0.1 m: ~15 µs on one thread, ~9 µs on two (this machine).
+  // r_s = 6 m at 0.1 m: BM_DiskContour/simd/20 (docs/performance.md); it
+  // took 0.51× the time of the gather schedule (BM_DiskContour/simd_v1, the
+  // same values) in one run on an AMD EPYC (Zen 5), one thread.
   void evaluate(std::span<const std::array<double, 2>> centres, std::span<double> values,
                 std::span<std::array<double, 2>> gradients) const;
 

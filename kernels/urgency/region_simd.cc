@@ -332,7 +332,13 @@ HWY_INLINE V InteriorBands(D d, const BandContext<D>& c, const ChordBuffers& buf
                                                  hn::LoadU(d, et + k + 1), hn::Load(d, eh + k),
                                                  hn::LoadU(d, eh + k + 1), band, buf, k);
     }
-    for (int k = bands; k < bands_vec; ++k) buf.eta[k] = 0.0;  // padding adds exactly 0
+    if (bands < bands_vec) {  // padding adds exactly 0: η = +0 in the lanes past `bands`
+      // (a vector blend: a scalar loop here becomes a call of memset, which
+      // spills every vector register around it)
+      const int last = bands_vec - lanes;
+      const auto keep = hn::FirstN(d, static_cast<std::size_t>(bands - last));
+      hn::Store(hn::IfThenElseZero(keep, hn::Load(d, buf.eta + last)), d, buf.eta + last);
+    }
     acc = GatherChords<kGathers>(d, c.prefix, buf, bands_vec, acc);
   }
   return acc;
