@@ -5,13 +5,15 @@
 // 8-element gather costs several times 8 plain loads on the machines we
 // target, more so with the gather data-sampling mitigation). They read the
 // same values as the gathers, so the results are bit-identical to them.
+// The lambdas carry HWY_ATTR: clang does not give a lambda the target
+// attribute of the function around it.
 
 // Pairs (p[i[k]], p[i[k] + 1]) of 2·lanes doubles for k = 0..lanes − 1, as two
 // vectors in lane order: s0[k] = p[i[k]], s1[k] = p[i[k] + 1].
 template <class V>
 HWY_INLINE void LoadPairsX86(const double* HWY_RESTRICT p, const int64_t* HWY_RESTRICT i, V& s0,
                              V& s1) {
-  const auto pair = [&](int k) { return _mm_loadu_pd(p + i[k]); };
+  const auto pair = [&](int k) HWY_ATTR { return _mm_loadu_pd(p + i[k]); };
 #if HWY_TARGET == HWY_AVX2
   // a holds the pairs of lanes 0, 2 in its two blocks, b those of 1, 3: the
   // unpacks interleave them back into lane order.
@@ -40,17 +42,17 @@ HWY_INLINE void LoadPairsX86(const double* HWY_RESTRICT p, const int64_t* HWY_RE
 template <class V>
 HWY_INLINE void LoadQuadsX86(const float* HWY_RESTRICT q, const int32_t* HWY_RESTRICT o, V& c0,
                              V& c1, V& c2, V& c3) {
-  const auto quad = [&](int k) { return _mm_loadu_ps(q + o[k]); };
+  const auto quad = [&](int k) HWY_ATTR { return _mm_loadu_ps(q + o[k]); };
 #if HWY_TARGET == HWY_AVX2
   // Register r holds the quads of points r and r + 4 in its two blocks.
   __m256 reg[4];
   for (int r = 0; r < 4; ++r) {
     reg[r] = _mm256_insertf128_ps(_mm256_castps128_ps256(quad(r)), quad(r + 4), 1);
   }
-  const auto unpack_lo_pd = [](__m256 x, __m256 y) {
+  const auto unpack_lo_pd = [](__m256 x, __m256 y) HWY_ATTR {
     return _mm256_castpd_ps(_mm256_unpacklo_pd(_mm256_castps_pd(x), _mm256_castps_pd(y)));
   };
-  const auto unpack_hi_pd = [](__m256 x, __m256 y) {
+  const auto unpack_hi_pd = [](__m256 x, __m256 y) HWY_ATTR {
     return _mm256_castpd_ps(_mm256_unpackhi_pd(_mm256_castps_pd(x), _mm256_castps_pd(y)));
   };
   const __m256 t0 = _mm256_unpacklo_ps(reg[0], reg[1]), t1 = _mm256_unpackhi_ps(reg[0], reg[1]);
@@ -64,10 +66,10 @@ HWY_INLINE void LoadQuadsX86(const float* HWY_RESTRICT q, const int32_t* HWY_RES
     x = _mm512_insertf32x4(x, quad(r + 8), 2);
     reg[r] = _mm512_insertf32x4(x, quad(r + 12), 3);
   }
-  const auto unpack_lo_pd = [](__m512 x, __m512 y) {
+  const auto unpack_lo_pd = [](__m512 x, __m512 y) HWY_ATTR {
     return _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(x), _mm512_castps_pd(y)));
   };
-  const auto unpack_hi_pd = [](__m512 x, __m512 y) {
+  const auto unpack_hi_pd = [](__m512 x, __m512 y) HWY_ATTR {
     return _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(x), _mm512_castps_pd(y)));
   };
   const __m512 t0 = _mm512_unpacklo_ps(reg[0], reg[1]), t1 = _mm512_unpackhi_ps(reg[0], reg[1]);
