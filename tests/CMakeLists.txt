@@ -9,8 +9,9 @@ set(SPOT_TSAN_TESTS
     belief/diffusion_test belief/recognized_raster_test
     mapping/distance_field_test mapping/occupancy_test
     planner/acceptance_test planner/blind_corner_test planner/guide_path_test planner/optimizer_test
-    planner/planner_test planner/safety_check_test planner/safety_property_test planner/safety_test
-    planner/tracker_test planner/trajectory_test
+    planner/planner_test planner/pose_jump_test planner/safety_check_test
+    planner/safety_property_test planner/safety_test planner/tracker_test
+    planner/trajectory_test
     urgency/potential_urgency_test urgency/potential_urgency_team_test urgency/recognized_urgency_test
     urgency/region_test
     visibility/sector_yaw_test visibility/visibility_test)

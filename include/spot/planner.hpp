@@ -91,6 +91,34 @@ struct CameraKeepParams {
   void validate() const;
 };
 
+// (F1) Pose-jump detection (issue #17; docs/planner.md "Faults"): a step
+// of the position estimate that the measured velocity does not explain
+// (a relocalization, a VIO glitch) would leave the map in the old frame and
+// put every new wall, detection and trajectory in the new one. Per step k
+// (times t_k, horizontal position p_k and velocity v_k of PlannerInput):
+//   D_k = D_{k−1} + ½(v_{k−1} + v_k)(t_k − t_{k−1}),  o_k = p_k − D_k  (dead-reckoning offset)
+//   pre = mean of o over the `window` steps before the last `window`, post = mean over the last
+//   jump ⇔ ‖post − pre‖ > threshold and every o of each window within threshold/4 of its
+//   mean (a ramp, i.e. a velocity that does not match the positions, never passes).
+// A jump d = post − pre is taken as an error of the estimate: the planner
+// adds d to its correction c (PlannerOutput::frame_offset), subtracts c from
+// every position, camera pose and detection it is given, keeps its map and
+// its goal (a world point) where they are, restarts the trajectory from the
+// measured state and returns trajectories and tracks in the caller's frame
+// (+ c), so that a controller on the same estimate tracks them. A gap of
+// more than max_step_dt between steps restarts the detector. Without a jump
+// nothing changes (c = 0). validate() throws spot::InvalidArgument naming
+// PlannerParams.pose_jump.<field>.
+struct PoseJumpParams {
+  // m, in [0, 1e3]; 0 switches the detection off. Above the integration
+  // error of the dead reckoning (mm per step) and the pose noise of the
+  // windows' means (σ·√(2/window)); a smaller step is not told from noise.
+  double threshold = 0.2;
+  int window = 3;            // steps per window, in [1, 16]
+  double max_step_dt = 0.5;  // s, in (0, 1e3]
+  void validate() const;
+};
+
 struct PlannerParams {
   double window_size = 40.0;    // m, side of the square local window
   double resolution = 0.1;      // m, cell side
@@ -175,6 +203,8 @@ struct PlannerParams {
   // ratio, the largest |velocity| as a multiple of optimizer.v_max.
   double max_abs_position = 1e6;
   double max_speed_ratio = 10.0;
+  // (F1) A step of the position estimate: detected, corrected (PoseJumpParams).
+  PoseJumpParams pose_jump;
   // (O8) m: the dodge seeds' bump spans at least this (along the path).
   double dodge_min_width = 1.0;
   // Control points of the braking trajectory and of the hover (at_goal) one.
@@ -296,6 +326,11 @@ struct PlannerOutput {
   int threads = 1;  // OpenMP threads this step ran with (adapt_threads_to_load)
   std::span<const RecognizedObstacle> obstacles;  // tracks at the step time
   std::span<const double> obstacle_urgency;       // U_r per track, same order
+  // (F1) m: the correction c of the pose estimate (the sum of the detected
+  // jumps; 0 without one): the caller's frame is the planner's + c. The
+  // trajectory and obstacles above are in the caller's frame; the layers
+  // (potential_belief(), occupancy(), guide_path(), ...) in the planner's.
+  Eigen::Vector2d frame_offset = Eigen::Vector2d::Zero();
 };
 
 class Planner {

@@ -21,6 +21,7 @@
 #include "kernels/planner/camera_policy.hpp"
 #include "kernels/planner/local_map.hpp"
 #include "kernels/planner/perception.hpp"
+#include "kernels/planner/pose_jump.hpp"
 #include "kernels/planner/safety.hpp"
 #include "kernels/planner/seeds.hpp"
 #include "kernels/planner/solve_pool.hpp"
@@ -208,6 +209,7 @@ void validate_nested(const PlannerParams& p) {
   p.guide.validate();
   p.tracker.validate();
   p.keep.validate();
+  p.pose_jump.validate();
 }
 
 }  // namespace
@@ -320,6 +322,15 @@ struct Planner::Impl {
   PlannerOutput out;
   planner::Budget budget;  // replan_budget from step()'s entry
   detail::LoadGovernor governor;
+  // (F1) The pose-jump correction c = out.frame_offset, the input with c
+  // taken off and the outputs with it put back (used only while c != 0).
+  planner::PoseJumpDetector pose_jump;
+  PlannerInput corrected_input;
+  std::vector<SensorFrame> corrected_frames;
+  std::vector<Detection> corrected_detections;
+  UniformBSpline output_trajectory;
+  std::vector<Eigen::Vector3d> output_points;
+  std::vector<RecognizedObstacle> output_obstacles;
 
   static std::vector<Eigen::Vector3d> hover(const Eigen::Vector3d& start) {
     return std::vector<Eigen::Vector3d>(planner::kMaxControlPoints, start);
@@ -337,7 +348,8 @@ struct Planner::Impl {
         q_init(hover(start)),
         safety(planner::safety_params(p)),
         pool(p, q),
-        governor(p.load_window, p.load_trigger) {
+        governor(p.load_window, p.load_trigger),
+        pose_jump(p.pose_jump) {
     const int n = p.window_cells();
     guide.reserve(n, n);
     path.reserve(4 * n);
@@ -351,7 +363,69 @@ struct Planner::Impl {
     candidate.set_control_points(q, ts);
     alternative.set_control_points(q, ts);
     trajectory.set_control_points(std::span(q.data(), p.hold_control_points), ts);
+    output_trajectory.set_control_points(q, ts);
+    output_points.reserve(planner::kMaxControlPoints);
+    output_obstacles.reserve(64);
+    corrected_frames.reserve(8);
+    corrected_detections.reserve(64);
     budget.seconds = p.replan_budget;
+  }
+
+  // (F1) A jump of the estimate detected at this step: c += d, and the
+  // trajectory (planned from the jumped positions) restarts from the
+  // measured state at once.
+  void detect_pose_jump(const PlannerInput& in) {
+    const Eigen::Vector2d d =
+        pose_jump.update(in.time, in.position.head<2>(), in.velocity.head<2>());
+    if (d.isZero()) return;
+    out.frame_offset += d;
+    has_trajectory = false;
+    force_replan = true;
+  }
+
+  // (F1) The input in the planner's frame: positions, camera poses and
+  // detections less c; the goal is a world point and stays.
+  const PlannerInput& corrected(const PlannerInput& in) {
+    const Eigen::Vector2d c = out.frame_offset;
+    corrected_input = in;
+    corrected_input.position.head<2>() -= c;
+    corrected_frames.assign(in.frames.begin(), in.frames.end());
+    std::size_t detections = 0;
+    for (const SensorFrame& f : in.frames) detections += f.detections.size();
+    corrected_detections.resize(detections);
+    std::size_t k = 0;
+    for (SensorFrame& f : corrected_frames) {
+      f.camera.x -= c.x();
+      f.camera.y -= c.y();
+      const std::size_t first = k;
+      for (const Detection& d : f.detections) {
+        corrected_detections[k] = d;
+        corrected_detections[k].x -= c.x();
+        corrected_detections[k].y -= c.y();
+        ++k;
+      }
+      f.detections = std::span(corrected_detections.data() + first, f.detections.size());
+    }
+    corrected_input.frames = corrected_frames;
+    return corrected_input;
+  }
+
+  // (F1) The trajectory and the tracks in the caller's frame (+ c).
+  void publish() {
+    out.trajectory = &trajectory;
+    out.obstacles = obstacles;
+    if (out.frame_offset.isZero()) return;
+    const Eigen::Vector3d c(out.frame_offset.x(), out.frame_offset.y(), 0.0);
+    output_points.assign(trajectory.control_points().begin(), trajectory.control_points().end());
+    for (Eigen::Vector3d& p : output_points) p += c;
+    output_trajectory.set_control_points(output_points, trajectory.knot_span());
+    output_obstacles.assign(obstacles.begin(), obstacles.end());
+    for (RecognizedObstacle& o : output_obstacles) {
+      o.x += c.x();
+      o.y += c.y();
+    }
+    out.trajectory = &output_trajectory;
+    out.obstacles = output_obstacles;
   }
 
   planner::Safety check(const UniformBSpline& traj, double t_from) const {
@@ -716,19 +790,19 @@ Planner::~Planner() = default;
 
 void Planner::request_replan() { impl_->force_replan = true; }
 
-const PlannerOutput& Planner::step(const PlannerInput& in) {
+const PlannerOutput& Planner::step(const PlannerInput& raw) {
   Impl& m = *impl_;
   const auto start = Clock::now();
   m.budget.start = start;
-  if (!std::isfinite(in.time) || !in.position.allFinite() || !in.velocity.allFinite() ||
-      !in.acceleration.allFinite() || !in.goal.allFinite() || !std::isfinite(in.camera_yaw)) {
+  if (!std::isfinite(raw.time) || !raw.position.allFinite() || !raw.velocity.allFinite() ||
+      !raw.acceleration.allFinite() || !raw.goal.allFinite() || !std::isfinite(raw.camera_yaw)) {
     throw InvalidArgument(
         "PlannerInput: time, position, velocity, acceleration, goal and camera_yaw must be finite");
   }
-  if (in.time < m.last_time) throw InvalidArgument("PlannerInput.time: went backwards");
-  validate_state_bounds(in, m.params);
-  validate_frame_times(in, m.perception.tracker().time());
-  m.last_time = in.time;
+  if (raw.time < m.last_time) throw InvalidArgument("PlannerInput.time: went backwards");
+  validate_state_bounds(raw, m.params);
+  validate_frame_times(raw, m.perception.tracker().time());
+  m.last_time = raw.time;
   const int user_threads = omp_get_max_threads();
   const int threads =
       m.params.adapt_threads_to_load ? m.governor.threads(user_threads) : user_threads;
@@ -736,6 +810,8 @@ const PlannerOutput& Planner::step(const PlannerInput& in) {
   m.out.threads = threads;
   m.out.times = StageTimes{};
   m.out.status = PlanStatus::no_replan;
+  m.detect_pose_jump(raw);
+  const PlannerInput& in = m.out.frame_offset.isZero() ? raw : m.corrected(raw);
   const auto t0 = Clock::now();
   m.shift_window(in.position);
   m.out.times.shift = seconds_since(t0);
@@ -745,9 +821,8 @@ const PlannerOutput& Planner::step(const PlannerInput& in) {
     m.last_replan = in.time;
     m.force_replan = false;
   }
-  m.out.trajectory = &m.trajectory;
+  m.publish();
   m.out.trajectory_start = m.trajectory_start;
-  m.out.obstacles = m.obstacles;
   m.out.obstacle_urgency = m.camera.obstacle_urgency();
   m.out.times.total = seconds_since(start);
   return m.out;

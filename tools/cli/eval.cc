@@ -357,6 +357,7 @@ struct RunArgs {
   std::string trace;
   double d_f = 3.0;
   double range = 6.0;
+  std::string faults;  // as spot eval --faults (empty: none)
 };
 
 int run_one(const RunArgs& a) {
@@ -365,6 +366,7 @@ int run_one(const RunArgs& a) {
   sim::SimConfig cfg;
   cfg.d_f = a.d_f;
   cfg.camera_range = a.range;
+  if (!a.faults.empty()) cfg.faults = sim::parse_faults(a.faults, "--faults");
   std::unique_ptr<sim::Animation> animation;
   if (!a.animate.empty()) {
     const std::filesystem::path parent = std::filesystem::path(a.animate).parent_path();
@@ -598,6 +600,8 @@ void register_eval(CLI::App& app, Action& action) {
   run->add_option("--d-f", r->d_f, "distance d_f of the metrics, m")->capture_default_str();
   run->add_option("--range", r->range, "camera range, m (see spot eval --range)")
       ->capture_default_str();
+  run->add_option("--faults", r->faults,
+                  "faults in the planner's inputs, as spot eval --faults (one trial: its seed)");
   run->callback([&action, r]() { action = [r]() { return run_one(*r); }; });
 
   auto inputs = std::make_shared<std::vector<std::string>>();

@@ -327,7 +327,9 @@ TrialLog run_trial(const Scenario& scenario, Method method, std::uint64_t seed,
       d.x = c.x() + config.detection_noise * rng.normal();
       d.y = c.y() + config.detection_noise * rng.normal();
       if (faulty) {
-        const Eigen::Vector2d e = faults.detection_offset();
+        // The detector maps the centroid with the estimated pose: its
+        // error (noise, jump) moves the detection too.
+        const Eigen::Vector2d e = faults.detection_offset() + faults.position_error().head<2>();
         d.x += e.x();
         d.y += e.y();
       }
