@@ -10,7 +10,7 @@ set(SPOT_TSAN_TESTS
     mapping/distance_field_test mapping/occupancy_test
     planner/acceptance_test planner/blind_corner_test planner/guide_path_test planner/optimizer_test
     planner/planner_test planner/pose_jump_test planner/safety_check_test
-    planner/safety_property_test planner/safety_test planner/tracker_test
+    planner/safety_property_test planner/safety_test planner/servo_watch_test planner/tracker_test
     planner/trajectory_test
     urgency/potential_urgency_test urgency/potential_urgency_team_test urgency/recognized_urgency_test
     urgency/region_test

@@ -119,6 +119,38 @@ struct PoseJumpParams {
   void validate() const;
 };
 
+// (F2) Servo watch (issue #17; docs/planner.md "Faults"): a camera servo
+// that lags, runs slow or sticks looks elsewhere than the planner commanded,
+// and the UAV flies into space the camera never saw (unknown cells count as
+// free). Per step k with the measured yaw y_k (PlannerInput::camera_yaw) and
+// the target T of the last replan before it:
+//   ŷ_k = y_{k−1} + clamp(wrap(T − y_{k−1}), ±servo_rate·(t_k − t_{k−1})),
+//   degraded at t ⇔ |wrap(y_k − ŷ_k)| > tolerance at some step k with t_k ≥ t − hold.
+// While degraded, a new trajectory (and the previous one, to be kept) must
+// keep to space seen recently over its first observed_horizon s, sampled
+// every safety_dt: cells whose potential belief M_p is below
+// observed_level·belief.prior (a cell the camera cleared and the diffusion
+// (B1) has not refilled; no return clears as far as the range, unlike the
+// occupancy map's carving), beyond sensor.range_min of its start. The first
+// sample outside is its failure time (O10), so the planner shortens, keeps
+// or brakes instead;
+// and the camera looks along the trajectory (the trajectory_ahead target),
+// so that the space the UAV is to fly into gets seen.
+// A servo that follows its targets (the model's rate) is never degraded;
+// CameraPolicy::external (the caller moves the camera) has no target and is
+// not watched. validate() throws spot::InvalidArgument naming
+// PlannerParams.servo_watch.<field>.
+struct ServoWatchParams {
+  // rad per step, in [0, π]; 0 switches the watch off. Above the yaw noise
+  // of the measurement (√2·σ) and below servo_rate·Δt (a servo that does not
+  // move at all against a target farther than that).
+  double tolerance = 0.05;
+  double hold = 1.0;              // s, in [0, 1e3]
+  double observed_horizon = 1.0;  // s, in [0, 60]
+  double observed_level = 0.5;    // share of belief.prior, in (0, 1]
+  void validate() const;
+};
+
 struct PlannerParams {
   double window_size = 40.0;    // m, side of the square local window
   double resolution = 0.1;      // m, cell side
@@ -137,6 +169,7 @@ struct PlannerParams {
   double distance_window = 24.0;
   double urgency_update_period = 0.0;    // s; 0: U_p map every replan
   double servo_rate = 3.14159265358979;  // rad/s, ω_max of the camera yaw servo
+  ServoWatchParams servo_watch;          // (F2) a servo that does not follow: fly in seen space
   double camera_height = 0.0;            // m above the UAV position (depth camera mount)
   double yaw_lookahead = 1.0;            // s, for CameraPolicy::trajectory_ahead (and Y7)
   SensorModel sensor;                    // range, FoV, height band: once (derived() copies them)
@@ -331,6 +364,8 @@ struct PlannerOutput {
   // trajectory and obstacles above are in the caller's frame; the layers
   // (potential_belief(), occupancy(), guide_path(), ...) in the planner's.
   Eigen::Vector2d frame_offset = Eigen::Vector2d::Zero();
+  // (F2) The servo watch declares the camera servo degraded (ServoWatchParams).
+  bool servo_degraded = false;
 };
 
 class Planner {

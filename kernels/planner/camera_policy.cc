@@ -126,7 +126,9 @@ void CameraPolicyStage::run(const YawInputs& in, std::span<const RecognizedObsta
   out.sector_value = 0.0;
   const double ahead = ahead_yaw(in, params_);
   out.ahead_yaw = ahead;
-  switch (params_.camera_policy) {
+  switch (in.look_ahead && params_.camera_policy != CameraPolicy::external
+              ? CameraPolicy::trajectory_ahead
+              : params_.camera_policy) {
     case CameraPolicy::sector_urgency:
       target = sector_target(in, ahead, out);
       break;

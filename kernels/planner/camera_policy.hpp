@@ -22,6 +22,10 @@ struct YawInputs {
   PlanStatus status = PlanStatus::no_replan;
   std::span<const PathPoint> guide_path;
   ConstGridView urgency;  // U_p
+  // (F2) The servo does not follow its targets: look along the trajectory
+  // (the policy's trajectory_ahead target), so that the space the UAV flies
+  // into is seen (ServoWatchParams).
+  bool look_ahead = false;
 };
 
 // The direction the UAV is going: toward the trajectory yaw_lookahead ahead

@@ -23,6 +23,7 @@
 #include "kernels/planner/perception.hpp"
 #include "kernels/planner/pose_jump.hpp"
 #include "kernels/planner/safety.hpp"
+#include "kernels/planner/servo_watch.hpp"
 #include "kernels/planner/seeds.hpp"
 #include "kernels/planner/solve_pool.hpp"
 #include "kernels/planner/stage_clock.hpp"
@@ -210,6 +211,7 @@ void validate_nested(const PlannerParams& p) {
   p.tracker.validate();
   p.keep.validate();
   p.pose_jump.validate();
+  p.servo_watch.validate();
 }
 
 }  // namespace
@@ -325,6 +327,7 @@ struct Planner::Impl {
   // (F1) The pose-jump correction c = out.frame_offset, the input with c
   // taken off and the outputs with it put back (used only while c != 0).
   planner::PoseJumpDetector pose_jump;
+  planner::ServoWatch servo_watch;  // (F2)
   PlannerInput corrected_input;
   std::vector<SensorFrame> corrected_frames;
   std::vector<Detection> corrected_detections;
@@ -349,7 +352,8 @@ struct Planner::Impl {
         safety(planner::safety_params(p)),
         pool(p, q),
         governor(p.load_window, p.load_trigger),
-        pose_jump(p.pose_jump) {
+        pose_jump(p.pose_jump),
+        servo_watch(p.servo_watch, p.servo_rate) {
     const int n = p.window_cells();
     guide.reserve(n, n);
     path.reserve(4 * n);
@@ -671,6 +675,28 @@ struct Planner::Impl {
     return c;
   }
 
+  // (F2) The servo does not follow: the candidate fails at its first
+  // sample in unobserved cells, the previous trajectory is not kept if it
+  // has one (ServoWatchParams).
+  void keep_to_observed(planner::Alternatives& alt, double previous_t) const {
+    const ServoWatchParams& w = params.servo_watch;
+    const ConstGridView belief = perception.potential().view();
+    const float level = static_cast<float>(w.observed_level) * params.belief.prior;
+    const auto unobserved = [&](const UniformBSpline& traj, double t_from) {
+      return planner::first_unobserved_time(traj, t_from, w.observed_horizon, params.safety_dt,
+                                            belief, level, params.sensor.range_min);
+    };
+    planner::CandidateSummary& c = alt.candidate;
+    if (c.have) {
+      const double t = unobserved(candidate, 0.0);
+      if (t >= 0.0 && (c.passed || t < c.failure_time)) {
+        c.passed = false;
+        c.failure_time = t;
+      }
+    }
+    if (alt.previous.safe && unobserved(trajectory, previous_t) >= 0.0) alt.previous.safe = false;
+  }
+
   // The previous trajectory (when usable), the braking one when needed,
   // decide() and the trajectory it names.
   void accept(const PlannerInput& in, const planner::CandidateSummary& c, bool usable) {
@@ -685,6 +711,7 @@ struct Planner::Impl {
       const Eigen::Vector3d end = trajectory.position(trajectory.duration());
       alt.previous.remaining_progress = (end - in.position).head<2>().norm();
     }
+    if (out.servo_degraded) keep_to_observed(alt, previous_t);
     const planner::AcceptanceParams ap = planner::acceptance_params(params);
     if (planner::needs_braking(alt, ap)) {
       brake_into(alternative, in.position, in.velocity);
@@ -716,6 +743,7 @@ struct Planner::Impl {
     y.status = out.status;
     y.guide_path = path;
     y.urgency = urgency.view();
+    y.look_ahead = out.servo_degraded;
     camera.run(y, obstacles, out);
   }
 
@@ -812,12 +840,15 @@ const PlannerOutput& Planner::step(const PlannerInput& raw) {
   m.out.status = PlanStatus::no_replan;
   m.detect_pose_jump(raw);
   const PlannerInput& in = m.out.frame_offset.isZero() ? raw : m.corrected(raw);
+  m.out.servo_degraded = m.params.camera_policy != CameraPolicy::external &&
+                         m.servo_watch.update(in.time, in.camera_yaw);
   const auto t0 = Clock::now();
   m.shift_window(in.position);
   m.out.times.shift = seconds_since(t0);
   for (const SensorFrame& f : in.frames) m.perception.integrate(f, m.out.times);
   if (m.force_replan || in.time - m.last_replan >= m.params.replan_period - kTimeEpsilon) {
     m.replan(in);
+    m.servo_watch.commanded(m.out.camera_yaw_target);
     m.last_replan = in.time;
     m.force_replan = false;
   }
