@@ -676,9 +676,11 @@ struct Planner::Impl {
   }
 
   // (F2) The servo does not follow: the candidate fails at its first
-  // sample in unobserved cells, the previous trajectory is not kept if it
-  // has one (ServoWatchParams).
-  void keep_to_observed(planner::Alternatives& alt, double previous_t) const {
+  // sample in space not seen recently; the previous trajectory, if it has
+  // one, is not kept when what would be flown instead passes the check (a
+  // candidate safe for min_safe_horizon, or braking): braking never
+  // replaces a safe previous trajectory by an unsafe one (ServoWatchParams).
+  void keep_to_observed(planner::Alternatives& alt, const PlannerInput& in, double previous_t) {
     const ServoWatchParams& w = params.servo_watch;
     const ConstGridView belief = perception.potential().view();
     const float level = static_cast<float>(w.observed_level) * params.belief.prior;
@@ -694,7 +696,22 @@ struct Planner::Impl {
         c.failure_time = t;
       }
     }
-    if (alt.previous.safe && unobserved(trajectory, previous_t) >= 0.0) alt.previous.safe = false;
+    if (!alt.previous.safe || unobserved(trajectory, previous_t) < 0.0) return;
+    planner::Alternatives without = alt;
+    without.previous.safe = false;
+    const planner::AcceptanceParams ap = planner::acceptance_params(params);
+    bool braking_safe = false;
+    if (planner::needs_braking(without, ap)) {
+      brake_into(alternative, in.position, in.velocity);
+      const planner::Safety b = check(alternative, 0.0);
+      without.braking_dynamic_clearance = b.dynamic_clearance;
+      braking_safe = b.ok();
+    }
+    const PlanStatus instead = planner::decide(without, ap);
+    if (instead == PlanStatus::replanned || instead == PlanStatus::replanned_partial ||
+        (instead == PlanStatus::braking && braking_safe)) {
+      alt.previous.safe = false;
+    }
   }
 
   // The previous trajectory (when usable), the braking one when needed,
@@ -711,7 +728,7 @@ struct Planner::Impl {
       const Eigen::Vector3d end = trajectory.position(trajectory.duration());
       alt.previous.remaining_progress = (end - in.position).head<2>().norm();
     }
-    if (out.servo_degraded) keep_to_observed(alt, previous_t);
+    if (out.servo_degraded) keep_to_observed(alt, in, previous_t);
     const planner::AcceptanceParams ap = planner::acceptance_params(params);
     if (planner::needs_braking(alt, ap)) {
       brake_into(alternative, in.position, in.velocity);

@@ -138,7 +138,13 @@ struct Flight {
                                               config.image_height)),
         motions(sim::make_motions(scenario, seed)),
         positions(motions.size()),
-        rng(seed) {}
+        rng(seed) {
+    // The state's jumps below are true moves (the frames are rendered from
+    // the new pose), which the pose-jump correction (F1) would take for an
+    // error of the estimate and undo; the properties are about the planner's
+    // own frame, so it is off here (tests/planner/pose_jump_test.cpp has it).
+    params.pose_jump.threshold = 0.0;
+  }
 
   // The step input at time t from state (p, v, yaw): the world moved to t,
   // one rendered frame with the detections of the pedestrians in view.
