@@ -346,7 +346,8 @@ struct StepCounters {
   long evaluations = 0;
   int iteration_limited = 0;  // solves whose last run stopped at max_iterations
   int time_limited = 0;       // solves whose last run stopped at the wall-time budget
-  long lattice_nodes = 0;     // (R3) DiskLattice / (R5) VisibleLattice nodes computed by the solves, both slots
+  long lattice_nodes =
+      0;  // (R3) DiskLattice / (R5) VisibleLattice nodes computed by the solves, both slots
 };
 
 enum class PlanStatus {

@@ -25,7 +25,7 @@ namespace spot::planner {
 struct SolveSlot {
   TrajectoryOptimizer optimizer;
   DiskLattice lattice;
-  VisibleLattice visible;  // (R5) when J_v's region is the visible one
+  VisibleLattice visible;          // (R5) when J_v's region is the visible one
   std::vector<Eigen::Vector3d> q;  // the seed in, the solution out (first n)
   UniformBSpline spline;           // the solution
   double knot_span = 0.0;          // s, after time reallocation
