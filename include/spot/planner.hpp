@@ -31,6 +31,7 @@
 #include "spot/trajectory.hpp"
 #include "spot/urgency.hpp"
 #include "spot/visibility.hpp"
+#include "spot/visible_region.hpp"
 
 namespace spot SPOT_API {
 
@@ -268,6 +269,9 @@ struct PlannerParams {
   RecognizedUrgencyParams recognized_urgency;
   SectorYawParams sector;
   DiskParams disk;
+  // (R4) the visible region of J_v when optimizer.observation_region =
+  // visible (range: a copy of sensor.range_max).
+  VisibleRegionParams visible;
   OptimizerParams optimizer;
   GuidePathParams guide;
   TrackerParams tracker;
@@ -342,7 +346,8 @@ struct StepCounters {
   long evaluations = 0;
   int iteration_limited = 0;  // solves whose last run stopped at max_iterations
   int time_limited = 0;       // solves whose last run stopped at the wall-time budget
-  long lattice_nodes = 0;     // (R3) DiskLattice nodes computed by the solves, both slots
+  long lattice_nodes =
+      0;  // (R3) DiskLattice / (R5) VisibleLattice nodes computed by the solves, both slots
 };
 
 enum class PlanStatus {

@@ -168,6 +168,7 @@ void validate_copies(const PlannerParams& p) {
   const FovParams fov{};
   const SectorYawParams sector{};
   const DiskParams disk{};
+  const VisibleRegionParams visible{};
   const OccupancyParams occupancy{};
   const OptimizerParams optimizer{};
   require_copy("sensor.hfov_deg", s.hfov_deg, "fov.hfov_deg", p.fov.hfov_deg, fov.hfov_deg);
@@ -181,6 +182,7 @@ void validate_copies(const PlannerParams& p) {
                sector.fov.range_max);
   require_copy("sensor.range_max", s.range_max, "sector.range", p.sector.range, sector.range);
   require_copy("sensor.range_max", s.range_max, "disk.radius", p.disk.radius, disk.radius);
+  require_copy("sensor.range_max", s.range_max, "visible.range", p.visible.range, visible.range);
   require_copy("sensor.range_max", s.range_max, "occupancy.max_range", p.occupancy.max_range,
                occupancy.max_range);
   require_copy("sensor.z_min", s.z_min, "occupancy.z_min", p.occupancy.z_min, occupancy.z_min);
@@ -199,7 +201,15 @@ void validate_nested(const PlannerParams& p) {
   p.recognized_urgency.validate();
   p.sector.validate();
   p.disk.validate();
+  p.visible.validate();
   p.optimizer.validate();
+  const double spacing = p.optimizer.visible_lattice;
+  if (!(spacing >= p.resolution && spacing <= p.sensor.range_max)) {
+    throw InvalidArgument(
+        "PlannerParams.optimizer.visible_lattice: must be in [resolution, sensor.range_max] = [" +
+        std::to_string(p.resolution) + ", " + std::to_string(p.sensor.range_max) + "] m (got " +
+        std::to_string(spacing) + ")");
+  }
   const double lattice = p.optimizer.urgency_lattice, res = p.resolution;
   if (lattice > 0.0 && !(lattice >= 0.25 * res && lattice <= p.sensor.range_max)) {
     throw InvalidArgument(
@@ -241,6 +251,7 @@ PlannerParams PlannerParams::derived() const {
   p.fov.range_max = p.sector.fov.range_max = sensor.range_max;
   if (p.sector.range != 0.0) p.sector.range = sensor.range_max;
   p.disk.radius = sensor.range_max;
+  p.visible.range = sensor.range_max;
   p.occupancy.max_range = sensor.range_max;
   p.occupancy.z_min = sensor.z_min;
   p.occupancy.z_max = sensor.z_max;
@@ -311,6 +322,7 @@ struct Planner::Impl {
   std::vector<PathPoint> path, local_path, warm_path;
   PotentialUrgency urgency_workspace;
   DiskIntegrator disks;
+  VisibleRegion visible;  // (R4) on urgency and map.occupied(), bound every replan
   UniformBSpline trajectory, candidate, alternative;
   double trajectory_start = 0.0;
   bool has_trajectory = false;
@@ -400,6 +412,7 @@ struct Planner::Impl {
     if (params.optimizer.urgency_lattice > 0.0) {
       pool.reset_lattices(disks, params.optimizer.urgency_lattice);
     }
+    bind_visible();  // the blocks and both lattices' node arrays
   }
 
   // Whether U_p is computed: J_v or the camera policy reads it.
@@ -521,10 +534,13 @@ struct Planner::Impl {
   // Solves [0, count) of the pool, their work into out.counters.
   void run_solves(int count, const planner::SolveProblem& problem) {
     std::array<long, 2> nodes{};
-    for (int k = 0; k < 2; ++k) nodes[k] = pool.slot(k).lattice.nodes_computed();
+    const auto computed = [&](int k) {
+      return pool.slot(k).lattice.nodes_computed() + pool.slot(k).visible.nodes_computed();
+    };
+    for (int k = 0; k < 2; ++k) nodes[k] = computed(k);
     pool.run(count, problem);
     StepCounters& c = out.counters;
-    for (int k = 0; k < 2; ++k) c.lattice_nodes += pool.slot(k).lattice.nodes_computed() - nodes[k];
+    for (int k = 0; k < 2; ++k) c.lattice_nodes += computed(k) - nodes[k];
     for (int k = 0; k < count; ++k) {
       const planner::SolveSlot& slot = pool.slot(k);
       ++c.solves;
@@ -647,9 +663,11 @@ struct Planner::Impl {
     if (needs_urgency() && now - last_urgency >= params.urgency_update_period) {
       ::spot::potential_urgency(perception.potential().view(), candidate, params.urgency,
                                 urgency.view(), urgency_workspace);
-      disks.set_field(urgency.view(), params.disk);
-      if (params.optimizer.urgency_lattice > 0.0) {
-        pool.reset_lattices(disks, params.optimizer.urgency_lattice);
+      if (params.optimizer.observation_region == ObservationRegion::disk) {
+        disks.set_field(urgency.view(), params.disk);
+        if (params.optimizer.urgency_lattice > 0.0) {
+          pool.reset_lattices(disks, params.optimizer.urgency_lattice);
+        }
       }
       last_urgency = now;
       out.counters.urgency_refreshed = true;
@@ -659,6 +677,17 @@ struct Planner::Impl {
       out.counters.urgency_evaluations = u.cell_node_evaluations;
     }
     out.times.urgency = seconds_since(t0);
+  }
+
+  // (R4, R5) The visible region on this replan's U_p and known occupancy,
+  // and the slots' lattices on it, when J_v uses it.
+  void bind_visible() {
+    if (params.optimizer.observation_region != ObservationRegion::visible ||
+        params.optimizer.lambda_v <= 0.0) {
+      return;
+    }
+    visible.set_field(urgency.view(), map.occupied().view(), params.visible);
+    pool.reset_visible(visible, params.optimizer.visible_lattice);
   }
 
   // (O9) Warm start. With dynamic obstacles tracked, a second solve starts
@@ -711,6 +740,7 @@ struct Planner::Impl {
     fit_control_points(local_path, s.p, s.v, s.a, ts0, qs);
     candidate.set_control_points(qs, ts0);
     refresh_urgency(now);
+    bind_visible();
 
     const auto t0 = Clock::now();
     planner::SolveProblem problem{n, {}, s.p, s.v, s.a, ts0, &map.distance(), budget};
