@@ -36,8 +36,8 @@ section of an existing page (the rest is left as it was).
 Soak: the "## Soak" section (spot_soak's numbers, tools/soak/soak_main.cc)
 is not produced here; a regenerated page carries it over from the page it
 replaces, as it was. So are "## Under load" (spot_bench --spot_load runs)
-and "## Two cores" (the BM_Machine placement probes), which name their
-own commands.
+"## Two cores" (the BM_Machine placement probes) and "## Tail latency"
+(spot_soak's tail report), which name their own commands.
 
 Growth curves: time against cells (size²) for the kernels in GROWTH_SERIES,
 with the exponent of a least-squares fit of log t against log cells, drawn as
@@ -527,7 +527,7 @@ def replace_section(page, heading, section):
 
 SOAK_HEADING = "## Soak"
 # Sections written from other tools' runs, carried over like the soak's.
-CARRIED_HEADINGS = (SOAK_HEADING, "## Under load", "## Two cores")
+CARRIED_HEADINGS = (SOAK_HEADING, "## Under load", "## Two cores", "## Tail latency")
 
 
 def section_of(page, heading):
