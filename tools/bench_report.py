@@ -445,6 +445,12 @@ def render_page(rows, meta, command, regressions, improvements, previous, curves
     else:
         lines += [f"Previous entry: commit `{previous.get('commit', '?')[:12]}`, {previous.get('date', '?')}."
                   f" {len(regressions)} regression(s), {len(improvements)} improvement(s) by the same rule.", ""]
+        before = (previous.get("machine") or {}).get("cpu")
+        now = (meta.get("machine") or {}).get("cpu")
+        if before and now and before != now:
+            lines += [f"**The previous entry ran on another CPU** ({before}; this one: {now}): the "
+                      "changes below compare machines as much as commits. Compare ratios within one "
+                      "page instead.", ""]
         for title, items in (("Regressions", regressions), ("Improvements", improvements)):
             if items:
                 lines += [f"{title}:", ""] + [f"- `{n}`: {fmt_time(o)} → {fmt_time(c)} ({c / o:.2f}×)"
