@@ -14,7 +14,7 @@ set(SPOT_TSAN_TESTS
     planner/trajectory_test
     urgency/potential_urgency_test urgency/potential_urgency_team_test urgency/recognized_urgency_test
     urgency/region_test urgency/visible_region_test
-    visibility/sector_yaw_test visibility/visibility_test)
+    visibility/depth_filter_test visibility/sector_yaw_test visibility/visibility_test)
 # The kernel tests: those of the library's domains that do not reach tools/
 # (the simulator, the CLI's helpers). Without the tools (SPOT_WITH_EMBREE=OFF,
 # the aarch64 preset) only these are built, and they are all of ctest there.

@@ -21,6 +21,7 @@
 
 #include "spot/belief.hpp"
 #include "spot/camera_yaw.hpp"
+#include "spot/depth_filter.hpp"
 #include "spot/export.hpp"
 #include "spot/guide_path.hpp"
 #include "spot/occupancy.hpp"
@@ -264,6 +265,10 @@ struct PlannerParams {
   CameraPolicy camera_policy = CameraPolicy::sector_urgency;
   BeliefParams belief;
   FovParams fov;
+  // (M0) a median over each depth frame the noise test calls noisy, before
+  // the frame reaches the occupancy map and the visibility returns
+  // (spot/depth_filter.hpp). A frame without noise goes through untouched.
+  DepthFilterParams depth_filter;
   OccupancyParams occupancy;
   UrgencyParams urgency;
   RecognizedUrgencyParams recognized_urgency;
@@ -321,8 +326,9 @@ struct PlannerInput {
 // time, one thread each, so with two threads their sum exceeds the wall time
 // they take.
 struct StageTimes {
-  double shift = 0, predict = 0, visibility = 0, occupancy = 0, tracks = 0, raster = 0,
-         distance = 0, guide = 0, urgency = 0, optimize = 0, recognized = 0, yaw = 0, total = 0;
+  double shift = 0, predict = 0, depth_filter = 0, visibility = 0, occupancy = 0, tracks = 0,
+         raster = 0, distance = 0, guide = 0, urgency = 0, optimize = 0, recognized = 0, yaw = 0,
+         total = 0;
 };
 
 // Work counters of the last step (docs/performance.md "Tail latency"): what
@@ -332,6 +338,7 @@ struct StageTimes {
 // faster machine; every other field is deterministic.
 struct StepCounters {
   long window_shift_cells = 0;     // cells of one layer that came into the window (shift)
+  int filtered_frames = 0;         // depth frames the depth filter (M0) replaced by its median
   int guide_searches = 0;          // A* searches run (0: the previous path was reused)
   long guide_expansions = 0;       // A* nodes expanded, over those searches
   bool urgency_refreshed = false;  // the U_p map and its disk sums were recomputed

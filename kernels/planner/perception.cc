@@ -29,6 +29,7 @@ Perception::Perception(const PlannerParams& p, const GridGeometry& geometry)
     : params_(p),
       potential_(geometry, p.belief.prior),
       diffusion_(geometry.nx, geometry.ny, kMaxDiffusionSigmaCells, p.belief.truncation_sigmas),
+      depth_filter_(p.depth_filter),
       occupancy_(geometry, p.occupancy),
       tracker_(p.tracker),
       returns_(static_cast<std::size_t>(std::ceil(p.fov.hfov_deg))),
@@ -111,8 +112,18 @@ void Perception::clear_and_map(const SensorFrame& f, const CameraPose2D& cam, St
   times.occupancy += occupancy_s;
 }
 
-void Perception::integrate(const SensorFrame& f, StageTimes& times) {
-  predict(f.time, times);
+void Perception::integrate(const SensorFrame& frame, StageTimes& times, StepCounters& counters) {
+  predict(frame.time, times);
+  SensorFrame f = frame;
+  if (f.depth != nullptr) {
+    // (M0) the map and the returns read the median of a noisy image.
+    const auto t0 = Clock::now();
+    f.intrinsics.validate();
+    f.depth = depth_filter_.apply(frame.depth, frame.depth_stride, f.intrinsics.width,
+                                  f.intrinsics.height, &f.depth_stride);
+    counters.filtered_frames += depth_filter_.filtered() ? 1 : 0;
+    times.depth_filter += seconds_since(t0);
+  }
   const CameraPose2D cam{f.camera.x, f.camera.y, f.camera.yaw};
   if (f.depth == nullptr) {
     if (f.returns.empty()) {

@@ -17,10 +17,11 @@ class Perception {
   void shift(const WindowShift& s);
 
   // One frame, in time order: predicts M_p when belief.dt has passed since
-  // the last predict, then (one thread each) clears M_p in the frame's view
-  // and updates the occupancy map, then the tracker. Adds the stages' wall
-  // times to `times`. Throws spot::InvalidArgument for a bad frame.
-  void integrate(const SensorFrame& frame, StageTimes& times);
+  // the last predict, filters a noisy depth image (M0), then (one thread
+  // each) clears M_p in the frame's view and updates the occupancy map, then
+  // the tracker. Adds the stages' wall times to `times` and a filtered frame
+  // to counters.filtered_frames. Throws spot::InvalidArgument for a bad frame.
+  void integrate(const SensorFrame& frame, StageTimes& times, StepCounters& counters);
 
   Grid& potential() { return potential_; }
   const Grid& potential() const { return potential_; }
@@ -35,6 +36,7 @@ class Perception {
   PlannerParams params_;
   Grid potential_;
   GaussianDiffusion diffusion_;
+  DepthFilter depth_filter_;
   OccupancyMap occupancy_;
   Tracker tracker_;
   std::vector<float> returns_;  // one bin per degree of the FoV

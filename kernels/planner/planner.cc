@@ -223,6 +223,7 @@ void validate_nested(const PlannerParams& p) {
   p.keep.validate();
   p.pose_jump.validate();
   p.servo_watch.validate();
+  p.depth_filter.validate();
 }
 
 }  // namespace
@@ -959,7 +960,7 @@ const PlannerOutput& Planner::step(const PlannerInput& raw) {
   const auto t0 = Clock::now();
   m.shift_window(in.position);
   m.out.times.shift = seconds_since(t0);
-  for (const SensorFrame& f : in.frames) m.perception.integrate(f, m.out.times);
+  for (const SensorFrame& f : in.frames) m.perception.integrate(f, m.out.times, m.out.counters);
   if (m.force_replan || in.time - m.last_replan >= m.params.replan_period - kTimeEpsilon) {
     m.replan(in);
     m.servo_watch.commanded(m.out.camera_yaw_target);

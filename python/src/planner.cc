@@ -96,12 +96,20 @@ py::dict output_dict(const PlannerOutput& o) {
   d["candidate_failure_time"] = o.candidate_failure_time;
   const StageTimes& t = o.times;
   py::dict times;
-  const std::pair<const char*, double> stages[] = {
-      {"shift", t.shift},         {"predict", t.predict},       {"visibility", t.visibility},
-      {"occupancy", t.occupancy}, {"tracks", t.tracks},         {"raster", t.raster},
-      {"distance", t.distance},   {"guide", t.guide},           {"urgency", t.urgency},
-      {"optimize", t.optimize},   {"recognized", t.recognized}, {"yaw", t.yaw},
-      {"total", t.total}};
+  const std::pair<const char*, double> stages[] = {{"shift", t.shift},
+                                                   {"predict", t.predict},
+                                                   {"depth_filter", t.depth_filter},
+                                                   {"visibility", t.visibility},
+                                                   {"occupancy", t.occupancy},
+                                                   {"tracks", t.tracks},
+                                                   {"raster", t.raster},
+                                                   {"distance", t.distance},
+                                                   {"guide", t.guide},
+                                                   {"urgency", t.urgency},
+                                                   {"optimize", t.optimize},
+                                                   {"recognized", t.recognized},
+                                                   {"yaw", t.yaw},
+                                                   {"total", t.total}};
   for (const auto& [k, v] : stages) times[k] = v;
   d["times"] = times;
   d["obstacles"] = obstacles_array(o.obstacles);
@@ -130,6 +138,23 @@ void bind_planner(py::module_& m) {
                                "The region of the urgency term J_v (spot/optimizer.hpp).")
       .value("disk", ObservationRegion::disk)
       .value("visible", ObservationRegion::visible);
+
+  py::enum_<DepthFilterMode>(m, "DepthFilterMode",
+                             "When the depth filter (M0) replaces a frame by its median.")
+      .value("off", DepthFilterMode::off)
+      .value("automatic", DepthFilterMode::automatic)
+      .value("always", DepthFilterMode::always);
+  Params<DepthFilterParams>(m, "DepthFilterParams",
+                            "The depth pre-filter of noisy frames (spot/depth_filter.hpp).")
+      .rw("mode", &DepthFilterParams::mode, "DepthFilterMode")
+      .rw("noise_threshold", &DepthFilterParams::noise_threshold,
+          "relative depth σ above which `automatic` filters, in (0, 1)")
+      .rw("radius", &DepthFilterParams::radius, "window (2r+1)², r in [1, 3]")
+      .rw("min_sample_share", &DepthFilterParams::min_sample_share,
+          "fewest samples for a noisy verdict, share of the pixels, in (0, 1]")
+      .def("validate", &DepthFilterParams::validate,
+           "Raises spot.InvalidArgument naming a bad field.")
+      .done();
 
   Params<SensorModel>(m, "SensorModel",
                       "The depth camera's FoV, sensing range and height band, once "
@@ -266,6 +291,7 @@ void bind_planner(py::module_& m) {
       .rw("camera_policy", &PlannerParams::camera_policy, "CameraPolicy")
       .rw("belief", &PlannerParams::belief, "BeliefParams")
       .rw("fov", &PlannerParams::fov, "FovParams")
+      .rw("depth_filter", &PlannerParams::depth_filter, "DepthFilterParams")
       .rw("occupancy", &PlannerParams::occupancy, "OccupancyParams")
       .rw("urgency", &PlannerParams::urgency, "UrgencyParams")
       .rw("recognized_urgency", &PlannerParams::recognized_urgency, "RecognizedUrgencyParams")

@@ -53,10 +53,12 @@ struct Feature {
   double (*get)(const CycleRecord&);
 };
 
-inline const std::array<Feature, 18>& features() {
-  static const std::array<Feature, 18> f{{
+inline const std::array<Feature, 19>& features() {
+  static const std::array<Feature, 19> f{{
       {"window_shift_cells", true,
        [](const CycleRecord& r) { return double(r.counters.window_shift_cells); }},
+      {"filtered_frames", true,
+       [](const CycleRecord& r) { return double(r.counters.filtered_frames); }},
       {"guide_searches", true,
        [](const CycleRecord& r) { return double(r.counters.guide_searches); }},
       {"guide_expansions", true,
@@ -88,10 +90,19 @@ inline const std::array<Feature, 18>& features() {
 }
 
 inline nlohmann::json stage_json(const spot::StageTimes& t) {
-  return {{"shift", t.shift},         {"predict", t.predict},       {"visibility", t.visibility},
-          {"occupancy", t.occupancy}, {"tracks", t.tracks},         {"raster", t.raster},
-          {"distance", t.distance},   {"guide", t.guide},           {"urgency", t.urgency},
-          {"optimize", t.optimize},   {"recognized", t.recognized}, {"yaw", t.yaw},
+  return {{"shift", t.shift},
+          {"predict", t.predict},
+          {"depth_filter", t.depth_filter},
+          {"visibility", t.visibility},
+          {"occupancy", t.occupancy},
+          {"tracks", t.tracks},
+          {"raster", t.raster},
+          {"distance", t.distance},
+          {"guide", t.guide},
+          {"urgency", t.urgency},
+          {"optimize", t.optimize},
+          {"recognized", t.recognized},
+          {"yaw", t.yaw},
           {"total", t.total}};
 }
 
