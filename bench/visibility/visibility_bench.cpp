@@ -9,15 +9,22 @@
 //     range are touched, so it grows with n at a fixed cost).
 //   BM_DepthToReturns/{ref,simd}/160x90 — a 160×90 depth frame of a wall with
 //     obstacles into 128 bins. Counter: pixels/s.
+//   BM_DepthMedian/{ref,simd}/160x90 and /640x480 — the depth filter's 5×5
+//     median (M0) of that frame with 3 % depth noise (5 % holes). The
+//     640×480 frame runs on the team (2 threads). Counter: pixels/s.
+//   BM_DepthNoiseTest/{ref,simd}/160x90 — the filter's per-frame noise test
+//     of the same frame (what every frame pays in `automatic`).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "bench/common/bench_util.hpp"
+#include "spot/depth_filter.hpp"
 #include "spot/visibility.hpp"
 
 namespace {
@@ -104,6 +111,48 @@ void BM_DepthToReturns(benchmark::State& state) {
       static_cast<double>(k.width) * k.height * state.iterations(), benchmark::Counter::kIsRate);
 }
 
+// The frame of BM_DepthToReturns scaled to w×h, with relative noise σ = 3 %.
+std::vector<float> noisy_depth_frame(int w, int h) {
+  spot::DepthIntrinsics k;
+  k.width = w;
+  k.height = h;
+  std::vector<float> img = depth_frame(k);
+  std::mt19937 rng(3);
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  for (float& z : img) z *= 1.0f + 0.03f * n(rng);
+  return img;
+}
+
+template <bool kReference>
+void BM_DepthMedian(benchmark::State& state, int w, int h) {
+  const std::vector<float> img = noisy_depth_frame(w, h);
+  std::vector<float> out(img.size());
+  for (auto _ : state) {
+    if constexpr (kReference) {
+      spot::depth_median_reference(img.data(), w, w, h, 2, out.data(), w);
+    } else {
+      spot::depth_median(img.data(), w, w, h, 2, out.data(), w);
+    }
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["pixels/s"] = benchmark::Counter(static_cast<double>(w) * h * state.iterations(),
+                                                  benchmark::Counter::kIsRate);
+}
+
+template <bool kReference>
+void BM_DepthNoiseTest(benchmark::State& state) {
+  const std::vector<float> img = noisy_depth_frame(160, 90);
+  for (auto _ : state) {
+    const spot::DepthNoiseEstimate e =
+        kReference ? spot::depth_noise_test_reference(img.data(), 160, 160, 90)
+                   : spot::depth_noise_test(img.data(), 160, 160, 90);
+    benchmark::DoNotOptimize(e.above);
+  }
+  state.counters["pixels/s"] =
+      benchmark::Counter(160.0 * 90 * state.iterations(), benchmark::Counter::kIsRate);
+}
+
 int register_all() {
   for (int n : {200, 400, 1000}) {
     benchmark::RegisterBenchmark(spot::bench::name("VisibilityClear", "ref", n).c_str(),
@@ -130,6 +179,25 @@ int register_all() {
       ->UseRealTime();
   benchmark::RegisterBenchmark(spot::bench::name("DepthToReturns", "simd", "160x90").c_str(),
                                BM_DepthToReturns<false>)
+      ->Unit(benchmark::kMicrosecond)
+      ->UseRealTime();
+  for (const auto& [w, h, label] :
+       {std::tuple{160, 90, "160x90"}, std::tuple{640, 480, "640x480"}}) {
+    benchmark::RegisterBenchmark(spot::bench::name("DepthMedian", "ref", label).c_str(),
+                                 BM_DepthMedian<true>, w, h)
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(spot::bench::name("DepthMedian", "simd", label).c_str(),
+                                 BM_DepthMedian<false>, w, h)
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
+  }
+  benchmark::RegisterBenchmark(spot::bench::name("DepthNoiseTest", "ref", "160x90").c_str(),
+                               BM_DepthNoiseTest<true>)
+      ->Unit(benchmark::kMicrosecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark(spot::bench::name("DepthNoiseTest", "simd", "160x90").c_str(),
+                               BM_DepthNoiseTest<false>)
       ->Unit(benchmark::kMicrosecond)
       ->UseRealTime();
   return 0;

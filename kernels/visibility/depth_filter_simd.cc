@@ -7,19 +7,21 @@
 // shifted by −1, 0, +1 and the rows above and below), the validity of all
 // five and the two comparisons as masks, CountTrue per vector.
 // The median: a sorting network over the K = (2r+1)² window values, one
-// vector of K adjacent pixels at a time. The network is Batcher's odd-even
+// vector of N adjacent pixels at a time. The network is Batcher's odd-even
 // merge sort of the next power of two, with the comparators that only touch
 // the padding (+inf) left out and those that cannot reach rank ⌊K/2⌋ pruned
-// at compile time (3×3: 24 min/max pairs, 5×5: 113, 7×7: 319). A vector whose window holds a
-// pixel that is not a return (and the image border, r pixels wide) is
-// finished pixel by pixel by the definition (median_at). Rows run on the
-// team for large images; the result does not depend on the thread count.
+// at compile time. Pixels that are not returns enter as +inf and each lane
+// picks the rank of its own count of returns, so windows with holes and the
+// image border (padded with non-returns) take the same path. Rows run on
+// the team for large images; the result does not depend on the thread count.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "kernels/visibility/depth_filter_simd.cc"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstddef>
 #include <cstdint>
 
@@ -40,7 +42,8 @@ struct Exchange {
 
 // Batcher's odd-even merge sort of P = 2^m >= K values, restricted to the
 // first K (the rest are +inf and never move) and pruned to the comparators
-// that can reach output rank K/2.
+// that can reach the output ranks 0…K/2 (the lower median of n <= K values
+// has rank ⌊(n − 1)/2⌋ <= K/2).
 template <int K>
 struct MedianNetwork {
   static constexpr int kPow2 = K <= 16 ? 16 : K <= 32 ? 32 : 64;
@@ -62,7 +65,7 @@ struct MedianNetwork {
       }
     }
     std::array<bool, 64> live{};
-    live[K / 2] = true;
+    for (int rank = 0; rank <= K / 2; ++rank) live[rank] = true;
     std::array<bool, kCapacity> keep{};
     for (int c = all.size - 1; c >= 0; --c) {
       const Exchange e = all.at[c];
@@ -144,68 +147,84 @@ HWY_INLINE void RunNetwork(V* w, std::index_sequence<I...>) {
   (CompareExchange<Net::kList.at[I].lo, Net::kList.at[I].hi>(w), ...);
 }
 
-// Row v of the median for columns [u0, u1) (u0 >= R, u1 <= width − R,
-// R <= v < height − R); lanes whose window holds a non-return are left for
-// the caller, flagged in fix[u − u0] (1) — the others are 0.
+// Rows [v0, v1) of the median. Per row, the 2R + 1 source rows are copied
+// into `scratch` with R NaN (not a return) on the left and at least R + N on
+// the right, rows outside the image all NaN, so that every pixel (border
+// included) reads a full window: the non-returns become +inf (they sort
+// last), n counts the returns, and the lane takes sorted rank ⌊(n − 1)/2⌋.
 template <int R>
-void MedianRowInterior(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int v, int u0,
-                       int u1, float* HWY_RESTRICT out, std::uint8_t* HWY_RESTRICT fix) {
+void MedianRowsT(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int width, int height,
+                 int v0, int v1, float* HWY_RESTRICT out, std::ptrdiff_t out_stride,
+                 float* HWY_RESTRICT scratch) {
   constexpr int K = (2 * R + 1) * (2 * R + 1);
   constexpr int kCount = depth_filter_detail::MedianNetwork<K>::kList.size;
   const hn::ScalableTag<float> d;
   using V = hn::Vec<decltype(d)>;
   const int N = static_cast<int>(hn::Lanes(d));
-  const auto zero = hn::Zero(d), inf = hn::Inf(d);
-  int u = u0;
-  for (; u + N <= u1; u += N) {
-    V w[K];
-    auto invalid = hn::FirstN(d, 0);
-    int k = 0;
-    for (int dy = -R; dy <= R; ++dy) {
-      const float* HWY_RESTRICT row = depth + (v + dy) * stride + u;
-      for (int dx = -R; dx <= R; ++dx, ++k) {
-        w[k] = hn::LoadU(d, row + dx);
-        invalid = hn::Or(invalid, hn::Not(hn::And(hn::Gt(w[k], zero), hn::Lt(w[k], inf))));
+  const std::ptrdiff_t padded = width + 2 * R + N;
+  float* HWY_RESTRICT tail = scratch + (2 * R + 1) * padded;  // N floats
+  const auto zero = hn::Zero(d), inf = hn::Inf(d), one = hn::Set(d, 1.0f), half = hn::Set(d, 0.5f);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = v0; v < v1; ++v) {
+    for (int dy = 0; dy <= 2 * R; ++dy) {
+      float* row = scratch + dy * padded;
+      const int y = v + dy - R;
+      std::fill(row, row + padded, nan);
+      if (y >= 0 && y < height) std::copy(depth + y * stride, depth + y * stride + width, row + R);
+    }
+    float* HWY_RESTRICT out_row = out + v * out_stride;
+    for (int u = 0; u < width; u += N) {
+      V w[K];
+      auto count = zero;
+      int k = 0;
+      for (int dy = 0; dy <= 2 * R; ++dy) {
+        const float* HWY_RESTRICT row = scratch + dy * padded + u;
+        for (int dx = 0; dx <= 2 * R; ++dx, ++k) {
+          const auto z = hn::LoadU(d, row + dx);
+          const auto valid = hn::And(hn::Gt(z, zero), hn::Lt(z, inf));
+          w[k] = hn::IfThenElse(valid, z, inf);
+          count = hn::Add(count, hn::IfThenElseZero(valid, one));
+        }
+      }
+      const auto centre = hn::LoadU(d, scratch + R * padded + u + R);
+      RunNetwork<K>(w, std::make_index_sequence<kCount>());
+      const auto rank = hn::Floor(hn::Mul(hn::Sub(count, one), half));
+      auto median = w[0];
+      for (int i = 1; i <= K / 2; ++i) {
+        median = hn::IfThenElse(hn::Eq(rank, hn::Set(d, static_cast<float>(i))), w[i], median);
+      }
+      const auto result =
+          hn::IfThenElse(hn::And(hn::Gt(centre, zero), hn::Lt(centre, inf)), median, centre);
+      if (u + N <= width) {
+        hn::StoreU(result, d, out_row + u);
+      } else {
+        hn::StoreU(result, d, tail);
+        std::copy(tail, tail + (width - u), out_row + u);
       }
     }
-    RunNetwork<K>(w, std::make_index_sequence<kCount>());
-    hn::StoreU(w[K / 2], d, out + u);
-    if (hn::AllFalse(d, invalid)) {
-      for (int i = 0; i < N; ++i) fix[u - u0 + i] = 0;
-    } else {
-      alignas(64) std::uint8_t bits[(HWY_MAX_BYTES / 4 + 7) / 8] = {};
-      hn::StoreMaskBits(d, invalid, bits);
-      for (int i = 0; i < N; ++i) fix[u - u0 + i] = (bits[i / 8] >> (i % 8)) & 1;
-    }
   }
-  for (; u < u1; ++u) fix[u - u0] = 1;
 }
 #endif  // !HWY_HAVE_SCALABLE
 
-// Row v of the median over every column: interior vectors by the network,
-// the rest (border, windows with a non-return, scalable targets) by the
-// definition. fix: scratch of width bytes.
-void MedianRow(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int width, int height,
-               int radius, int v, float* HWY_RESTRICT out, std::uint8_t* HWY_RESTRICT fix) {
-  const int r = radius;
-  const bool interior_row = v >= r && v < height - r && width > 2 * r;
-  int u0 = 0, u1 = 0;  // [u0, u1): columns the network handled (flagged in fix)
+// Rows [v0, v1) of the median; scratch: ScratchFloats(width) floats. On a
+// scalable target (SVE, RVV: no arrays of vectors) pixel by pixel by the
+// definition.
+void MedianRows(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int width, int height,
+                int radius, int v0, int v1, float* HWY_RESTRICT out, std::ptrdiff_t out_stride,
+                float* HWY_RESTRICT scratch) {
 #if !HWY_HAVE_SCALABLE
-  if (interior_row) {
-    u0 = r;
-    u1 = width - r;
-    if (r == 1) MedianRowInterior<1>(depth, stride, v, u0, u1, out, fix);
-    if (r == 2) MedianRowInterior<2>(depth, stride, v, u0, u1, out, fix);
-    if (r == 3) MedianRowInterior<3>(depth, stride, v, u0, u1, out, fix);
-  }
+  if (radius == 1) MedianRowsT<1>(depth, stride, width, height, v0, v1, out, out_stride, scratch);
+  if (radius == 2) MedianRowsT<2>(depth, stride, width, height, v0, v1, out, out_stride, scratch);
+  if (radius == 3) MedianRowsT<3>(depth, stride, width, height, v0, v1, out, out_stride, scratch);
 #else
-  (void)interior_row;
-#endif
-  for (int u = 0; u < width; ++u) {
-    if (u >= u0 && u < u1 && fix[u - u0] == 0) continue;
-    out[u] =
-        depth_filter_detail::median_at(depth, static_cast<int>(stride), width, height, r, u, v);
+  (void)scratch;
+  for (int v = v0; v < v1; ++v) {
+    for (int u = 0; u < width; ++u) {
+      out[v * out_stride + u] = depth_filter_detail::median_at(depth, static_cast<int>(stride),
+                                                               width, height, radius, u, v);
+    }
   }
+#endif
 }
 
 }  // namespace HWY_NAMESPACE
@@ -224,7 +243,7 @@ HWY_AFTER_NAMESPACE();
 namespace spot {
 
 HWY_EXPORT(NoiseCounts);
-HWY_EXPORT(MedianRow);
+HWY_EXPORT(MedianRows);
 
 namespace depth_filter_detail {
 
@@ -232,8 +251,13 @@ namespace {
 // Pixels from which the median's rows run on the team (a 160×90 frame, ~15
 // µs, stays on the calling thread).
 constexpr std::int64_t kParallelMinPixels = 1 << 17;
-// The widest row whose per-row scratch lives on the stack.
-constexpr int kStackRow = 4096;
+// The widest row whose scratch lives on the stack (~70 KB); wider frames
+// allocate it per call.
+constexpr int kStackRow = 2048;
+// Upper bound of the float lanes of any target.
+constexpr int kMaxLanes = HWY_MAX_BYTES / sizeof(float);
+// Rows per claimed block on the team.
+constexpr int kRowChunk = 8;
 }  // namespace
 
 void noise_counts_fast(const float* depth, int row_stride, int width, int height, float slope,
@@ -248,34 +272,34 @@ void noise_counts_fast(const float* depth, int row_stride, int width, int height
 void median_fast(const float* depth, int row_stride, int width, int height, int radius, float* out,
                  int out_stride) {
   detail::apply_target_from_env();
-  // Per-thread scratch: the row's "finish by the definition" flags.
-  const auto with_scratch = [width](auto&& body) {
-    std::uint8_t stack_fix[kStackRow];
-    std::vector<std::uint8_t> heap_fix;
-    std::uint8_t* fix = stack_fix;
+  // Per thread: 2r + 1 padded rows and a tail (MedianRowsT), on the stack
+  // up to kStackRow columns.
+  const std::size_t floats = static_cast<std::size_t>(2 * radius + 2) *
+                             (static_cast<std::size_t>(width) + 2 * radius + kMaxLanes);
+  const auto with_scratch = [&](auto&& body) {
+    alignas(64) float stack_scratch[(2 * 3 + 2) * (kStackRow + 2 * 3 + kMaxLanes)];
+    std::vector<float> heap_scratch;
+    float* scratch = stack_scratch;
     if (width > kStackRow) {
-      heap_fix.resize(static_cast<std::size_t>(width));
-      fix = heap_fix.data();
+      heap_scratch.resize(floats);
+      scratch = heap_scratch.data();
     }
-    body(fix);
+    body(scratch);
   };
-  const auto row = [&](int v, std::uint8_t* fix) {
-    HWY_DYNAMIC_DISPATCH(MedianRow)
-    (depth, row_stride, width, height, radius, v, out + static_cast<std::ptrdiff_t>(v) * out_stride,
-     fix);
+  const auto rows = [&](int v0, int v1, float* scratch) {
+    HWY_DYNAMIC_DISPATCH(MedianRows)
+    (depth, row_stride, width, height, radius, v0, v1, out, out_stride, scratch);
   };
   const std::int64_t pixels = static_cast<std::int64_t>(width) * height;
   if (pixels >= kParallelMinPixels && detail::team_worthwhile()) {
-    // Rows claimed in chunks (a late thread holds back at most one chunk).
+    // Blocks of rows claimed one at a time (a late thread holds back one).
 #pragma omp parallel
-    with_scratch([&](std::uint8_t* fix) {
-#pragma omp for schedule(dynamic, 8)
-      for (int v = 0; v < height; ++v) row(v, fix);
+    with_scratch([&](float* scratch) {
+#pragma omp for schedule(dynamic, 1)
+      for (int v = 0; v < height; v += kRowChunk) rows(v, std::min(height, v + kRowChunk), scratch);
     });
   } else {
-    with_scratch([&](std::uint8_t* fix) {
-      for (int v = 0; v < height; ++v) row(v, fix);
-    });
+    with_scratch([&](float* scratch) { rows(0, height, scratch); });
   }
 }
 
