@@ -10,6 +10,16 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SPOT_WERROR "Treat warnings as errors" ON)
+# Compile through ccache when it is installed and no launcher was given
+# (tools/test.sh sets CCACHE_BASEDIR so that clones at other paths share the
+# cache; CI's three presets then rebuild only what changed).
+option(SPOT_CCACHE "Compile through ccache when it is found" ON)
+if(SPOT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(SPOT_CCACHE_PROGRAM ccache)
+  if(SPOT_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${SPOT_CCACHE_PROGRAM})
+  endif()
+endif()
 option(SPOT_BUILD_TESTS "Build the tests" ON)
 option(SPOT_BUILD_BENCH "Build spot_bench" ON)
 option(SPOT_BUILD_EXAMPLES "Build examples/cpp (and test them)" ON)

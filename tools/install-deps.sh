@@ -51,6 +51,7 @@ fi
 
 packages=(
   build-essential cmake ninja-build pkg-config git
+  ccache                 # compiler cache (CMakeLists.txt SPOT_CCACHE; CI rebuilds what changed)
   libeigen3-dev          # Eigen 3.4
   libembree-dev          # Embree 3 (ray casting: visibility, simulator)
   libsundials-dev        # SUNDIALS 6 (CVODES/ARKODE quadrature)

@@ -16,6 +16,12 @@ cd "$(dirname "$0")/.."
 
 bash tools/install-deps.sh
 
+# ccache (CMakeLists.txt, SPOT_CCACHE): paths relative to the clone and no
+# working directory in the hash, so that a fresh clone of the same sources
+# hits the objects an earlier clone compiled (the debug info then names the
+# earlier clone's paths). CCACHE_DISABLE=1 forces a cold build.
+export CCACHE_BASEDIR="${PWD}" CCACHE_NOHASHDIR=1
+
 presets=("$@")
 [ ${#presets[@]} -gt 0 ] || presets=(release asan fuzz)
 jobs=$(nproc)
