@@ -15,6 +15,7 @@
 
 #include "spot/distance_field.hpp"
 #include "spot/error.hpp"
+#include "tests/common/planner_params.hpp"
 #include "tests/common/allocation_counter.hpp"
 #include "tests/common/targets.hpp"
 #include "tools/common/flight.hpp"
@@ -28,21 +29,13 @@ tools::BoxWorld corner_world() {
   return w;
 }
 
-PlannerParams test_params() {
-  PlannerParams p;
-  p.window_size = 24.0;              // smaller window: faster tests, same behaviour here
-  p.optimizer.time_budget_s = 10.0;  // never binding: results must not depend on the clock
-  p.replan_budget = 100.0;
-  p.adapt_threads_to_load = false;  // two threads means two, whatever the machine's load
-  return p;
-}
-
 TEST(Planner, FliesDownTheCorridorToTheGoal) {
   tools::FlightConfig cfg;
   cfg.start = {0, 0, 1.2};
   cfg.goal = {4.5, 0, 1.2};
   cfg.duration = 10;
-  const tools::FlightResult r = tools::fly(corner_world(), test_params(), cfg);
+  const tools::FlightResult r =
+      tools::fly(corner_world(), test::deterministic_planner_params(), cfg);
   EXPECT_FALSE(r.collided) << "min clearance " << r.min_clearance;
   EXPECT_TRUE(r.reached_goal) << "stopped at " << r.samples.back().position.transpose();
   EXPECT_GT(r.replans, 10);
@@ -51,7 +44,7 @@ TEST(Planner, FliesDownTheCorridorToTheGoal) {
 // The start is held to the bound of every later position (the planner_step
 // fuzzer found a start at 1e300 m overflowing the window's cell index).
 TEST(Planner, StartBeyondMaxAbsPositionIsRejected) {
-  PlannerParams p = test_params();
+  PlannerParams p = test::deterministic_planner_params();
   EXPECT_THROW(Planner(p, Eigen::Vector3d(1e300, 0, 1)), InvalidArgument);
   EXPECT_THROW(Planner(p, Eigen::Vector3d(0, -2 * p.max_abs_position, 1)), InvalidArgument);
   EXPECT_NO_THROW(Planner(p, Eigen::Vector3d(0.5 * p.max_abs_position, 0, 1)));
@@ -64,9 +57,11 @@ TEST(Planner, SameFlightWithOneAndTwoThreads) {
   cfg.duration = 2;
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
-  const tools::FlightResult one = tools::fly(corner_world(), test_params(), cfg);
+  const tools::FlightResult one =
+      tools::fly(corner_world(), test::deterministic_planner_params(), cfg);
   omp_set_num_threads(2);
-  const tools::FlightResult two = tools::fly(corner_world(), test_params(), cfg);
+  const tools::FlightResult two =
+      tools::fly(corner_world(), test::deterministic_planner_params(), cfg);
   omp_set_num_threads(saved);
   ASSERT_EQ(one.samples.size(), two.samples.size());
   for (std::size_t k = 0; k < one.samples.size(); ++k) {
@@ -91,14 +86,14 @@ TEST(Planner, SameFlightWithAPedestrianInsideACallersParallelRegion) {
   };
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
-  const tools::FlightResult one = tools::fly(world, test_params(), cfg);
+  const tools::FlightResult one = tools::fly(world, test::deterministic_planner_params(), cfg);
   omp_set_num_threads(2);
-  const tools::FlightResult two = tools::fly(world, test_params(), cfg);
+  const tools::FlightResult two = tools::fly(world, test::deterministic_planner_params(), cfg);
   tools::FlightResult nested;
 #pragma omp parallel num_threads(2)
   {
 #pragma omp single
-    nested = tools::fly(world, test_params(), cfg);
+    nested = tools::fly(world, test::deterministic_planner_params(), cfg);
   }
   omp_set_num_threads(saved);
   ASSERT_EQ(one.samples.size(), two.samples.size());
@@ -133,7 +128,7 @@ TEST_P(PlannerRegion, NoHeapAllocationInSteadyState) {
   // A straight corridor, per-azimuth returns and depth frames from a fixed
   // pose: after warm-up, steps (replans included) must not allocate, with
   // J_v on either region.
-  PlannerParams params = test_params();
+  PlannerParams params = test::deterministic_planner_params();
   params.optimizer.observation_region = GetParam();
   const Eigen::Vector3d start(0, 0, 1.2), goal(5, 0, 1.2);
   Planner planner(params, start);
@@ -172,7 +167,7 @@ INSTANTIATE_TEST_SUITE_P(Planner, PlannerRegion,
 // (docs/performance.md "Tail latency"; they made the first replan the
 // slowest of its episode). Nothing is seen, so no BVH rebuild.
 TEST(Planner, FirstReplanAllocatesOnlySectorYawResult) {
-  const PlannerParams params = test_params();
+  const PlannerParams params = test::deterministic_planner_params();
   const Eigen::Vector3d start(0, 0, 1.2);
   Planner planner(params, start);
   std::vector<float> returns(static_cast<std::size_t>(std::ceil(params.sensor.hfov_deg)),
@@ -206,7 +201,7 @@ TEST(Planner, FirstReplanAllocatesOnlySectorYawResult) {
 // trajectory; with a generous one the same steps run their solves out.
 TEST(Planner, ReplanBudgetBoundsTheSolves) {
   for (const double budget : {1e-9, 100.0}) {
-    PlannerParams params = test_params();
+    PlannerParams params = test::deterministic_planner_params();
     params.replan_budget = budget;
     const Eigen::Vector3d start(0, 0, 1.2), goal(5, 0, 1.2);
     Planner planner(params, start);
@@ -245,7 +240,7 @@ TEST(Planner, ReplanBudgetBoundsTheSolves) {
 // whole map gives the whole map.
 TEST(Planner, DistanceFieldCoversTheDistanceWindowAroundTheUAV) {
   for (const double side : {16.0, 100.0}) {
-    PlannerParams params = test_params();  // 24 m window
+    PlannerParams params = test::deterministic_planner_params();  // 24 m window
     params.distance_window = side;
     const Eigen::Vector3d start(0.3, -0.2, 1.2);
     Planner planner(params, start);
@@ -272,7 +267,7 @@ TEST(Planner, DistanceFieldCoversTheDistanceWindowAroundTheUAV) {
       EXPECT_NEAR(planner.distance_field().distance(x, -1.2), whole.distance(x, -1.2), 1e-5) << x;
     }
   }
-  PlannerParams params = test_params();
+  PlannerParams params = test::deterministic_planner_params();
   params.distance_window = params.horizon_m;  // < 2·horizon_m
   try {
     Planner planner(params, {0, 0, 1});
@@ -284,11 +279,11 @@ TEST(Planner, DistanceFieldCoversTheDistanceWindowAroundTheUAV) {
 }
 
 TEST(Planner, BadInputIsRejected) {
-  PlannerParams params = test_params();
+  PlannerParams params = test::deterministic_planner_params();
   params.replan_period = -1;
   EXPECT_THROW(Planner(params, {0, 0, 1}), InvalidArgument);
   for (const double budget : {0.0, -1.0, std::nan("")}) {
-    params = test_params();
+    params = test::deterministic_planner_params();
     params.replan_budget = budget;
     try {
       Planner planner(params, {0, 0, 1});
@@ -298,7 +293,7 @@ TEST(Planner, BadInputIsRejected) {
           << e.what();
     }
   }
-  params = test_params();
+  params = test::deterministic_planner_params();
   params.optimizer.urgency_lattice = 0.01;  // below resolution/4
   try {
     Planner planner(params, {0, 0, 1});
@@ -306,7 +301,7 @@ TEST(Planner, BadInputIsRejected) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("urgency_lattice"), std::string::npos) << e.what();
   }
-  params = test_params();
+  params = test::deterministic_planner_params();
   params.optimizer.v_max = 0;
   try {
     Planner planner(params, {0, 0, 1});
@@ -314,7 +309,7 @@ TEST(Planner, BadInputIsRejected) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("OptimizerParams.v_max"), std::string::npos) << e.what();
   }
-  Planner planner(test_params(), {0, 0, 1});
+  Planner planner(test::deterministic_planner_params(), {0, 0, 1});
   PlannerInput in;
   in.position = {NAN, 0, 1};
   EXPECT_THROW(planner.step(in), InvalidArgument);
@@ -329,10 +324,10 @@ TEST(Planner, BadInputIsRejected) {
 // once and derived() copies them into every nested struct; a nested copy set
 // to another value is rejected, naming both fields.
 TEST(Planner, SensorModelMismatchNamesBothFields) {
-  EXPECT_NO_THROW(test_params().validate());
+  EXPECT_NO_THROW(test::deterministic_planner_params().validate());
   const auto rejects = [](void (*edit)(PlannerParams&), const std::string& field,
                           const std::string& owner) {
-    PlannerParams p = test_params();
+    PlannerParams p = test::deterministic_planner_params();
     edit(p);
     try {
       p.validate();
@@ -364,7 +359,7 @@ TEST(Planner, SensorModelMismatchNamesBothFields) {
           "occupancy.inflation_radius", "uav_radius");
   // The owner changed, the copies left alone: accepted. A copy set to the
   // owner's value is accepted too.
-  PlannerParams p = test_params();
+  PlannerParams p = test::deterministic_planner_params();
   p.sensor.range_max = 5.0;
   p.disk.radius = 5.0;
   EXPECT_NO_THROW(p.validate());
@@ -376,7 +371,7 @@ TEST(Planner, SensorModelMismatchNamesBothFields) {
 // derived() sets every copy of the sensor model and the UAV radius from the
 // one field, is idempotent, and is what the Planner runs on.
 TEST(Planner, DerivedCopiesTheSensorModelIntoEveryNestedStruct) {
-  PlannerParams p = test_params();
+  PlannerParams p = test::deterministic_planner_params();
   p.sensor.hfov_deg = 90.0;
   p.sensor.range_min = 0.25;
   p.sensor.range_max = 8.0;
@@ -423,13 +418,14 @@ TEST(Planner, VisibleRegionFliesTheBlindCornerTheSameOnAnyThreadCount) {
   cfg.start = {0, 0, 1.2};
   cfg.goal = {7.2, 5.0, 1.2};
   cfg.duration = 14;
-  PlannerParams visible = test_params();
+  PlannerParams visible = test::deterministic_planner_params();
   visible.optimizer.observation_region = ObservationRegion::visible;
   visible.optimizer.lambda_v = 1.0;
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
   const tools::FlightResult one = tools::fly(corner_world(), visible, cfg);
-  const tools::FlightResult disk = tools::fly(corner_world(), test_params(), cfg);
+  const tools::FlightResult disk =
+      tools::fly(corner_world(), test::deterministic_planner_params(), cfg);
   omp_set_num_threads(2);
   const tools::FlightResult two = tools::fly(corner_world(), visible, cfg);
   omp_set_num_threads(saved);
@@ -447,10 +443,10 @@ TEST(Planner, VisibleRegionFliesTheBlindCornerTheSameOnAnyThreadCount) {
 }
 
 TEST(Planner, VisibleLatticeSpacingIsValidated) {
-  PlannerParams p = test_params();
+  PlannerParams p = test::deterministic_planner_params();
   p.optimizer.visible_lattice = 0.5 * p.resolution;
   test::expect_throws_naming([&] { p.validate(); }, "optimizer.visible_lattice");
-  p = test_params();
+  p = test::deterministic_planner_params();
   p.visible.rays = 20;
   test::expect_throws_naming([&] { p.validate(); }, "VisibleRegionParams.rays");
 }

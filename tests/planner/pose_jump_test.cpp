@@ -14,6 +14,7 @@
 
 #include "spot/error.hpp"
 #include "spot/planner.hpp"
+#include "tests/common/planner_params.hpp"
 #include "tools/common/flight.hpp"
 
 namespace spot {
@@ -140,15 +141,6 @@ std::set<std::pair<int, int>> occupied_after_jump(const PlannerParams& params, d
   return cells;
 }
 
-PlannerParams hover_params() {
-  PlannerParams p;
-  p.window_size = 24.0;
-  p.optimizer.time_budget_s = 10.0;
-  p.replan_budget = 100.0;
-  p.adapt_threads_to_load = false;
-  return p;
-}
-
 // The cells in which two maps differ.
 int differing(const std::set<std::pair<int, int>>& a, const std::set<std::pair<int, int>>& b) {
   int n = 0;
@@ -158,7 +150,7 @@ int differing(const std::set<std::pair<int, int>>& a, const std::set<std::pair<i
 }
 
 TEST(Planner, PoseJumpKeepsOneMap) {
-  const PlannerParams p = hover_params();
+  const PlannerParams p = test::deterministic_planner_params();
   Eigen::Vector2d offset;
   const auto reference = occupied_after_jump(p, 0.0, &offset);
   ASSERT_TRUE(offset.isZero());
@@ -181,7 +173,7 @@ TEST(Planner, PoseJumpKeepsOneMap) {
 TEST(Planner, PoseJumpTrajectoryIsInTheCallersFrame) {
   // After the jump the returned trajectory starts where the caller's
   // (jumped) estimate is, so that a controller on that estimate holds still.
-  const PlannerParams p = hover_params();
+  const PlannerParams p = test::deterministic_planner_params();
   tools::BoxWorld w;
   w.boxes = {{-4, -2.0, 9.5, -1.5}, {-4, 1.5, 6.0, 2.0}};
   const Eigen::Vector3d start(0, 0, 1.2);

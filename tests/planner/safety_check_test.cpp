@@ -19,6 +19,7 @@
 
 #include "spot/distance_field.hpp"
 #include "spot/planner.hpp"
+#include "tests/common/planner_params.hpp"
 #include "tools/common/flight.hpp"
 
 namespace spot {
@@ -26,14 +27,6 @@ namespace {
 
 // The check's sampling (kernels/planner/planner.cc, Impl::check).
 constexpr double kSampleStep = 0.05;
-
-PlannerParams test_params() {
-  PlannerParams p;
-  p.window_size = 24.0;
-  p.optimizer.time_budget_s = 10.0;  // never binding: results must not depend on the clock
-  p.replan_budget = 100.0;
-  return p;
-}
 
 // A box beside the straight way from (0, 0) to the goal (6, 0): the
 // trajectory passes it at a few tenths of a metre from the inflated map.
@@ -144,7 +137,7 @@ void expect_same_trajectory(const UniformBSpline& a, const UniformBSpline& b) {
 // with the status and failure time that follow.
 TEST(SafetyCheck, StaticMarginBelowAtAndAboveTheTrajectorysDistance) {
   const Eigen::Vector3d start(0, 0, 1.2), goal(6, 0, 1.2);
-  PlannerParams base = test_params();
+  PlannerParams base = test::deterministic_planner_params();
   base.safety_margin = 0.0;
   FirstReplan baseline(base, box_world(), start, goal);
   const PlannerOutput& b = baseline.step();
@@ -213,7 +206,7 @@ TEST(SafetyCheck, StaticMarginBelowAtAndAboveTheTrajectorysDistance) {
 // the start, before min_safe_horizon: braking.
 TEST(SafetyCheck, StaticMarginIsClampedAtTheStartsDistance) {
   const Eigen::Vector3d start(0, 0, 1.2), goal(6, 0, 1.2);
-  PlannerParams base = test_params();
+  PlannerParams base = test::deterministic_planner_params();
   base.safety_margin = 0.0;
   FirstReplan baseline(base, box_world(), start, goal);
   const PlannerOutput& b = baseline.step();
@@ -243,7 +236,7 @@ TEST(SafetyCheck, StaticMarginKeepsThePreviousTrajectory) {
   const Eigen::Vector3d start(0, 0, 1.2);
   for (const double margin : {0.45, 0.25}) {
     SCOPED_TRACE("safety_margin " + std::to_string(margin));
-    PlannerParams p = test_params();
+    PlannerParams p = test::deterministic_planner_params();
     p.safety_margin = margin;
     FirstReplan r(p, box_world(), start, {6, 0, 1.2});
     const PlannerOutput& first = r.step();
@@ -282,7 +275,7 @@ TEST(SafetyCheck, DynamicMarginBelowAtAndAboveTheTrajectorysGap) {
   pedestrian[0].x = 4.0;
   pedestrian[0].y = 0.1;
   const Eigen::Vector2d walk(-1.0, 0.0);
-  PlannerParams base = test_params();
+  PlannerParams base = test::deterministic_planner_params();
   base.dodge_clearance = -10.0;
   base.dynamic_margin = 0.0;
   FirstReplan baseline(base, tools::BoxWorld{}, start, goal, 8, pedestrian, walk);
@@ -345,7 +338,7 @@ TEST(SafetyCheck, DynamicMarginEvasive) {
   double gap = 0.0;
   for (const double margin : {0.0, 0.5}) {
     SCOPED_TRACE("dynamic_margin " + std::to_string(margin));
-    PlannerParams p = test_params();
+    PlannerParams p = test::deterministic_planner_params();
     p.dodge_clearance = -10.0;
     p.min_safe_horizon = 100.0;
     p.dynamic_margin = margin;
@@ -364,7 +357,7 @@ TEST(SafetyCheck, DynamicMarginEvasive) {
   // The same pedestrian, and the candidate also fails the static check (the
   // box beside the way, safety_margin clamped at the start's distance): a
   // trajectory too close to the map is never flown to evade: braking.
-  PlannerParams p = test_params();
+  PlannerParams p = test::deterministic_planner_params();
   p.dodge_clearance = -10.0;
   p.min_safe_horizon = 100.0;
   p.safety_margin = 5.0;
@@ -384,7 +377,7 @@ TEST(SafetyCheck, DynamicMarginKeepsThePreviousTrajectory) {
   const Eigen::Vector3d start(0, 0, 1.2);
   for (const double margin : {0.6, 0.1}) {
     SCOPED_TRACE("dynamic_margin " + std::to_string(margin));
-    PlannerParams p = test_params();
+    PlannerParams p = test::deterministic_planner_params();
     p.dodge_clearance = -10.0;
     p.dynamic_margin = margin;
     FirstReplan r(p, tools::BoxWorld{}, start, {6, 0, 1.2});

@@ -17,6 +17,7 @@
 #include "spot/angle.hpp"
 #include "spot/error.hpp"
 #include "spot/planner.hpp"
+#include "tests/common/planner_params.hpp"
 #include "tools/common/flight.hpp"
 
 namespace spot {
@@ -118,15 +119,6 @@ TEST(FirstUnobservedTime, FindsTheFirstSampleNotSeenRecently) {
             -1.0);
 }
 
-PlannerParams test_params() {
-  PlannerParams p;
-  p.window_size = 24.0;
-  p.optimizer.time_budget_s = 10.0;
-  p.replan_budget = 100.0;
-  p.adapt_threads_to_load = false;
-  return p;
-}
-
 // The camera stuck looking along +y (yaw π/2) whatever the planner
 // commands, the goal 8 m along +x in an open room: the planner's last
 // trajectory and the first time before 0.95 s (inside observed_horizon) it
@@ -166,9 +158,9 @@ double stuck_camera_flight(const PlannerParams& params, bool* degraded) {
 
 TEST(Planner, StuckServoKeepsTheUAVInObservedSpace) {
   bool degraded = false;
-  EXPECT_EQ(stuck_camera_flight(test_params(), &degraded), -1.0);
+  EXPECT_EQ(stuck_camera_flight(test::deterministic_planner_params(), &degraded), -1.0);
   EXPECT_TRUE(degraded);
-  PlannerParams off = test_params();
+  PlannerParams off = test::deterministic_planner_params();
   off.servo_watch.tolerance = 0.0;
   const double t = stuck_camera_flight(off, &degraded);
   EXPECT_FALSE(degraded);
