@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -208,6 +209,17 @@ TEST_P(BlindCorner, VisibleRegionKeepsClearanceAndSeesTheHiddenLegEarlier) {
   const double t_without = first_sight(without_jv, scene.knot_span, scene.world, pedestrian, range);
   EXPECT_LT(t_with, t_without - 0.05)
       << "first sight at t = " << t_with << " s with J_v, " << t_without << " s without";
+  // The measured values, for docs/results/vantage.md (`ctest -R BlindCorner
+  // -V`, or the XML report's properties).
+  RecordProperty("corner_m_with_jv", testing::PrintToString(with_c.corner));
+  RecordProperty("corner_m_without_jv", testing::PrintToString(without_c.corner));
+  RecordProperty("first_sight_s_with_jv", testing::PrintToString(t_with));
+  RecordProperty("first_sight_s_without_jv", testing::PrintToString(t_without));
+  std::printf(
+      "blind corner (%s): %.3f m from the corner with J_v, %.3f m without; first sight "
+      "%.2f s with, %.2f s without\n",
+      GetParam() ? "solid blocks" : "thin walls", with_c.corner, without_c.corner, t_with,
+      t_without);
 }
 INSTANTIATE_TEST_SUITE_P(Walls, BlindCorner, ::testing::Bool(),
                          [](const ::testing::TestParamInfo<bool>& info) {
