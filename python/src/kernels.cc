@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "python/src/common.hpp"
+#include "spot/depth_filter.hpp"
 #include "spot/belief.hpp"
 #include "spot/camera_yaw.hpp"
 #include "spot/distance_field.hpp"
@@ -508,6 +509,58 @@ void bind_kernels(py::module_& m) {
         "width), z-depth in m). "
         "Give the number of bins or out= (1-D float32, written in place).");
   }
+  // (M0) the depth pre-filter: noise test and window median.
+  py::class_<DepthNoiseEstimate>(m, "DepthNoiseEstimate",
+                                 "The depth filter's noise test (spot/depth_filter.hpp, M0).")
+      .def_readonly("samples", &DepthNoiseEstimate::samples)
+      .def_readonly("above", &DepthNoiseEstimate::above)
+      .def_readonly("noisy", &DepthNoiseEstimate::noisy)
+      .def("__repr__", [](const DepthNoiseEstimate& e) {
+        return "DepthNoiseEstimate(samples=" + std::to_string(e.samples) +
+               ", above=" + std::to_string(e.above) + ", noisy=" + (e.noisy ? "True" : "False") +
+               ")";
+      });
+  for (const bool reference : {false, true}) {
+    m.def(
+        reference ? "depth_noise_test_reference" : "depth_noise_test",
+        [reference](py::object depth, py::object params_arg) {
+          // (DepthFilterParams is bound after the kernels: no typed default.)
+          const DepthFilterParams params =
+              params_arg.is_none() ? DepthFilterParams{} : params_arg.cast<DepthFilterParams>();
+          F32Array d = f32_array(depth, "depth", 2, false);
+          py::gil_scoped_release release;
+          const int h = static_cast<int>(d.shape[0]), w = static_cast<int>(d.shape[1]);
+          return reference ? depth_noise_test_reference(d.data, static_cast<int>(d.row_stride), w,
+                                                        h, params)
+                           : depth_noise_test(d.data, static_cast<int>(d.row_stride), w, h, params);
+        },
+        py::arg("depth"), py::arg("params") = py::none(),
+        "(M0) Whether a depth image (float32 (height, width), z-depth in m) is noisy: the counts "
+        "of samples whose two second differences both exceed the threshold's slope.");
+    m.def(
+        reference ? "depth_median_reference" : "depth_median",
+        [reference](py::object depth, int radius) {
+          F32Array d = f32_array(depth, "depth", 2, false);
+          const auto h = d.shape[0], w = d.shape[1];
+          py::array_t<float> out({h, w});
+          float* o = out.mutable_data();
+          {
+            py::gil_scoped_release release;
+            if (reference)
+              depth_median_reference(d.data, static_cast<int>(d.row_stride), static_cast<int>(w),
+                                     static_cast<int>(h), radius, o, static_cast<int>(w));
+            else
+              depth_median(d.data, static_cast<int>(d.row_stride), static_cast<int>(w),
+                           static_cast<int>(h), radius, o, static_cast<int>(w));
+          }
+          return out;
+        },
+        py::arg("depth"), py::arg("radius") = 2,
+        "(M0) The lower median of the returns in each (2r+1)² window of a depth image "
+        "(float32 (height, width)); non-returns (0, negative, NaN, ±inf) pass unchanged. "
+        "Returns a new array.");
+  }
+
   using VisFn = void (*)(GridView, const CameraPose2D&, const FovParams&, AzimuthReturns);
   const struct {
     const char* name;

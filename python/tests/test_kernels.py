@@ -154,6 +154,41 @@ def test_depth_to_returns():
     assert spot.depth_to_azimuth_returns(depth, intr, pose, 0.3, 2.5, fov, out=out) is out
 
 
+def test_depth_filter_median_and_noise_test():
+    rng = np.random.default_rng(4)
+    clean = (1.0 + 6.0 * np.add.outer(np.linspace(0, 0.4, 90), np.linspace(0, 0.6, 160))).astype(np.float32)
+    noisy = (clean * (1.0 + 0.03 * rng.standard_normal(clean.shape))).astype(np.float32)
+    noisy[rng.random(noisy.shape) < 0.05] = 0.0  # holes pass through
+    noisy[3, 4] = np.nan
+    for r in (1, 2, 3):
+        out = spot.depth_median(noisy, r)
+        ref = spot.depth_median_reference(noisy, r)
+        assert out.dtype == np.float32 and out.shape == noisy.shape
+        assert np.array_equal(out, ref, equal_nan=True)
+    out = spot.depth_median(noisy)
+    assert np.isnan(out[3, 4]) and np.all(out[noisy == 0.0] == 0.0)
+    inner = (noisy[3:-3, 3:-3] > 0) & ~np.isnan(noisy[3:-3, 3:-3])
+    err = lambda a: np.sqrt(np.mean((a[3:-3, 3:-3][inner] / clean[3:-3, 3:-3][inner] - 1.0) ** 2))
+    assert err(out) < err(noisy) / 3.0
+    e = spot.depth_noise_test(noisy)
+    assert e.noisy and e.samples > 0 and 2 * e.above > e.samples
+    ref = spot.depth_noise_test_reference(noisy)
+    assert (e.samples, e.above, e.noisy) == (ref.samples, ref.above, ref.noisy)
+    assert not spot.depth_noise_test(clean).noisy
+    params = spot.DepthFilterParams()
+    params.noise_threshold = 0.5  # σ 3 % is below this one
+    assert not spot.depth_noise_test(noisy, params).noisy
+    with pytest.raises(spot.InvalidArgument, match="radius"):
+        spot.depth_median(noisy, 4)
+    with pytest.raises(TypeError, match="depth"):
+        spot.depth_median(noisy.astype(np.float64))
+    p = spot.PlannerParams()
+    assert p.depth_filter.mode == spot.DepthFilterMode.automatic
+    p.depth_filter.noise_threshold = 0.0
+    with pytest.raises(spot.InvalidArgument, match="noise_threshold"):
+        p.validate()
+
+
 def test_distance_transform_fast_equals_reference():
     occ = np.zeros((60, 70), np.float32)
     occ[10:20, 30:35] = 1.0
