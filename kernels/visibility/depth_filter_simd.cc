@@ -141,10 +141,22 @@ HWY_INLINE void CompareExchange(V* w) {
   w[A] = lo;
 }
 
-template <int K, class V, std::size_t... I>
-HWY_INLINE void RunNetwork(V* w, std::index_sequence<I...>) {
+template <int K, int kStart, class V, std::size_t... I>
+HWY_INLINE void RunChunk(V* w, std::index_sequence<I...>) {
   using Net = depth_filter_detail::MedianNetwork<K>;
-  (CompareExchange<Net::kList.at[I].lo, Net::kList.at[I].hi>(w), ...);
+  (CompareExchange<Net::kList.at[kStart + I].lo, Net::kList.at[kStart + I].hi>(w), ...);
+}
+
+// The network's comparators in order, unrolled, in folds of at most 128
+// (clang limits a fold expression's nesting to 256; 7×7 has 352).
+template <int K, int kStart = 0, class V>
+HWY_INLINE void RunNetwork(V* w) {
+  constexpr int kCount = depth_filter_detail::MedianNetwork<K>::kList.size;
+  if constexpr (kStart < kCount) {
+    constexpr int kChunk = kCount - kStart < 128 ? kCount - kStart : 128;
+    RunChunk<K, kStart>(w, std::make_index_sequence<kChunk>());
+    RunNetwork<K, kStart + kChunk>(w);
+  }
 }
 
 // Rows [v0, v1) of the median. Per row, the 2R + 1 source rows are copied
@@ -157,7 +169,6 @@ void MedianRowsT(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int wid
                  int v0, int v1, float* HWY_RESTRICT out, std::ptrdiff_t out_stride,
                  float* HWY_RESTRICT scratch) {
   constexpr int K = (2 * R + 1) * (2 * R + 1);
-  constexpr int kCount = depth_filter_detail::MedianNetwork<K>::kList.size;
   const hn::ScalableTag<float> d;
   using V = hn::Vec<decltype(d)>;
   const int N = static_cast<int>(hn::Lanes(d));
@@ -187,7 +198,7 @@ void MedianRowsT(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int wid
         }
       }
       const auto centre = hn::LoadU(d, scratch + R * padded + u + R);
-      RunNetwork<K>(w, std::make_index_sequence<kCount>());
+      RunNetwork<K>(w);
       const auto rank = hn::Floor(hn::Mul(hn::Sub(count, one), half));
       auto median = w[0];
       for (int i = 1; i <= K / 2; ++i) {
