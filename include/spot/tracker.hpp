@@ -1,8 +1,10 @@
 // spot/tracker.hpp — tracker of recognized dynamic obstacles (SPEC 3.1 Tracks,
-// docs/model.md K1–K7): a constant-velocity Kalman filter per obstacle fed
+// docs/model.md K1–K8): a constant-velocity Kalman filter per obstacle fed
 // with detected centroids, gated greedy global-nearest-neighbour association,
 // the paper's replace rule (a track predicted inside the visible region but
-// not detected for 2 frames is removed) and age-based dropping. Its output,
+// not detected for 2 frames is removed), age-based dropping, and a
+// measurement noise R scaled up per track when its detections scatter more
+// than R says (K8). Its output,
 // RecognizedObstacle (spot/belief.hpp), feeds M_r (B4) and U_r.
 #pragma once
 
@@ -61,6 +63,33 @@ struct TrackerParams {
   // accumulated since the last detection (K7), because M_r adds ½σ_a t_o² I
   // for that (B4); true: the full Kalman prediction.
   bool report_process_noise = false;
+  // Measurement-noise adaptation (K8). Per track, r̂ (initially 1) is an
+  // exponentially weighted mean, weight noise_adaptation_rate per detection,
+  // of min(c/2, 5 r̂), where c = dᵀ C⁻¹ d is the normalised residual of each
+  // detection between the two around it: d = z₁ − a z₀ − b z₂,
+  // a = (t₂−t₁)/(t₂−t₀), b = 1 − a, C = R₁ + a² R₀ + b² R₂. r̂ estimates the
+  // ratio of the detections' actual variance to their reported R (1 when R
+  // is right: c ~ χ²₂), blind to constant-velocity motion and to manoeuvres
+  // (a 2.4 m/s velocity step at 30 Hz adds 0.04 m to d, once). When
+  // r̂ > noise_scale_threshold the track's gate (K3) and update (K4) use s·R
+  // with s = r̂ (r̂ <= noise_max_scale), else s = 1 exactly.
+  // 1/detection: the EWMA weight α (time constant ≈ 1/α detections: 0.05 →
+  // 20 frames, 0.7 s at 30 Hz). 0: off, the filter of K1–K7 bit for bit.
+  // In [0, 1).
+  double noise_adaptation_rate = 0.05;
+  // Ratio r̂ (actual / reported variance) above which R is scaled. Well
+  // above r̂'s spread when R is right (mean 1, std ≈ 0.2 at α = 0.05 for
+  // Gaussian noise; ≤ 3.1 in the simulator's nominal runs, whose centroids
+  // jitter in bursts), so such tracks keep s = 1; the detection_noise
+  // fault's σ 0.15 m on top of 0.05 m gives r̂ ≈ 10. Finite in [1, 1e6].
+  double noise_scale_threshold = 5.0;
+  // Largest r̂, so the largest scale s on R. Finite in
+  // [noise_scale_threshold, 1e6].
+  double noise_max_scale = 100.0;
+  // s: a triplet of detections spanning t₂ − t₀ longer than this is not
+  // used (an acceleration a adds a·(t₁−t₀)(t₂−t₁)/2 to d: 0.016 m at
+  // 2 m/s² over 0.25 s). Finite in (0, 1e3].
+  double noise_max_span = 0.25;
   void validate() const;
 };
 
@@ -83,6 +112,13 @@ struct TrackState {
   double radius = 0.3;               // m, radius of the last associated detection
   int missed_frames = 0;             // consecutive visible-but-undetected frames
   int detections = 0;                // detections associated so far
+  // K8: the last two associated detections (oldest first) and their times
+  // (s); the first `previous_count` entries are valid.
+  std::array<Detection, 2> previous{};
+  std::array<double, 2> previous_time{};
+  int previous_count = 0;
+  double noise_ratio = 1.0;  // r̂: estimated actual / reported variance of R
+  double noise_scale = 1.0;  // s >= 1: the factor on R at the next update
 };
 
 // Returns true when world point (x, y) is in the visible region of the current

@@ -1,7 +1,8 @@
 // Tracker of recognized dynamic obstacles (include/spot/tracker.hpp,
 // docs/model.md K1–K7): constant-velocity Kalman filter per track, gated
 // greedy global-nearest-neighbour association, the replace rule with a
-// visibility margin, track creation and age-based dropping.
+// visibility margin, track creation, age-based dropping and the adaptation
+// of the measurement noise to what the detections show (K8).
 #include "spot/tracker.hpp"
 
 #include <Eigen/Core>
@@ -102,14 +103,16 @@ void predict_track(const TrackState& track, double time, double q, std::array<do
 
 // K3: whether detection d may be associated with the prediction (state,
 // cov): within gate_distance (gate2 = its square), or within gate_sigmas
-// (sigmas2 = its square) in the innovation's Mahalanobis distance.
-// *d2: the squared Euclidean distance.
+// (sigmas2 = its square) in the innovation's Mahalanobis distance under the
+// track's scaled measurement noise noise_scale·R (K8). *d2: the squared
+// Euclidean distance.
 bool gated(const Detection& d, const std::array<double, 4>& state,
-           const std::array<double, 16>& cov, double gate2, double sigmas2, double* d2) {
+           const std::array<double, 16>& cov, double noise_scale, double gate2, double sigmas2,
+           double* d2) {
   const double ex = d.x - state[0], ey = d.y - state[1];
   *d2 = ex * ex + ey * ey;
   if (*d2 <= gate2) return true;
-  const Mat2 s = as_mat(cov).topLeftCorner<2, 2>() + measurement_cov(d);
+  const Mat2 s = as_mat(cov).topLeftCorner<2, 2>() + measurement_cov(d) * noise_scale;
   const Eigen::Vector2d e(ex, ey);
   return e.dot(s.inverse() * e) <= sigmas2;
 }
@@ -146,10 +149,11 @@ void remove_flagged(const std::vector<std::uint8_t>& remove, std::vector<TrackSt
 }
 
 // K4: the Kalman update (Joseph form) of `track` from its prediction
-// (state, cov) with detection d at `time`.
+// (state, cov) with detection d at `time`, under R scaled by the track's
+// noise_scale (K8; 1 exactly: the unscaled filter bit for bit).
 void kalman_update(const std::array<double, 4>& state, const std::array<double, 16>& cov,
                    const Detection& d, double time, TrackState& track) {
-  const Mat2 r = measurement_cov(d);
+  const Mat2 r = measurement_cov(d) * track.noise_scale;
   const Mat4 pm = as_mat(cov);
   const Mat2 s = pm.topLeftCorner<2, 2>() + r;
   const Mat42 k = pm.leftCols<2>() * s.inverse();
@@ -163,6 +167,61 @@ void kalman_update(const std::array<double, 4>& state, const std::array<double, 
   track.radius = d.radius;
   track.missed_frames = 0;
   ++track.detections;
+}
+
+// K8: a normalised residual c/2 larger than this many times the current r̂
+// counts as this much: one association error (a swap, a false positive
+// taken) moves r̂ by at most α·(kOutlierClip − 1)·r̂, so only a sustained
+// excess crosses noise_scale_threshold. For the Exp(1) law of c/2 with R
+// right, 0.7 % of samples are clipped (e⁻⁵) and r̂'s mean drops by 0.7 %.
+constexpr double kOutlierClip = 5.0;
+
+// K8: appends detection d at `time` to the track's last two detections.
+void remember_detection(const Detection& d, double time, TrackState& track) {
+  if (track.previous_count == 2) {
+    track.previous[0] = track.previous[1];
+    track.previous_time[0] = track.previous_time[1];
+    track.previous_count = 1;
+  }
+  track.previous[static_cast<std::size_t>(track.previous_count)] = d;
+  track.previous_time[static_cast<std::size_t>(track.previous_count)] = time;
+  ++track.previous_count;
+}
+
+// K8: the normalised residual c/2 = ½ dᵀ C⁻¹ d of the middle one of the
+// detections z₀, z₁ (the track's last two) and z₂ = d at `time`:
+// d = z₁ − a z₀ − b z₂, a = (t₂−t₁)/(t₂−t₀), b = (t₁−t₀)/(t₂−t₀),
+// C = R₁ + a² R₀ + b² R₂. Motion at constant velocity cancels exactly; the
+// mean of c/2 is the ratio of the actual to the reported variance. A
+// negative result: no triplet (fewer than two earlier detections, or a span
+// t₂ − t₀ not in (0, max_span]).
+double triplet_residual(const TrackState& track, const Detection& d, double time, double max_span) {
+  if (track.previous_count < 2) return -1.0;
+  const double t0 = track.previous_time[0], t1 = track.previous_time[1];
+  const double span = time - t0;
+  if (!(span > 0.0) || span > max_span) return -1.0;
+  const double a = (time - t1) / span, b = (t1 - t0) / span;
+  const Detection &z0 = track.previous[0], &z1 = track.previous[1];
+  const Eigen::Vector2d e(z1.x - a * z0.x - b * d.x, z1.y - a * z0.y - b * d.y);
+  const Mat2 c = measurement_cov(z1) + a * a * measurement_cov(z0) + b * b * measurement_cov(d);
+  return 0.5 * e.dot(c.inverse() * e);
+}
+
+// K8: r̂ ← r̂ + α (min(c/2, kOutlierClip·r̂) − r̂), clamped to noise_max_scale;
+// s = r̂ when r̂ > noise_scale_threshold, else 1. Runs after the update with
+// detection d, so the gate and the update of a frame use one s. α = 0: off.
+void adapt_measurement_noise(const Detection& d, double time, const TrackerParams& params,
+                             TrackState& track) {
+  const double alpha = params.noise_adaptation_rate;
+  if (alpha == 0.0) return;
+  const double residual = triplet_residual(track, d, time, params.noise_max_span);
+  if (residual >= 0.0) {
+    const double sample = std::min(residual, kOutlierClip * track.noise_ratio);
+    const double ratio = track.noise_ratio + alpha * (sample - track.noise_ratio);
+    track.noise_ratio = std::min(ratio, params.noise_max_scale);
+    track.noise_scale = track.noise_ratio > params.noise_scale_threshold ? track.noise_ratio : 1.0;
+  }
+  remember_detection(d, time, track);
 }
 
 // K5: whether the predicted disk is visible: its centre and the eight
@@ -202,6 +261,7 @@ TrackState new_track(const Detection& det, std::uint32_t id, double time,
   track.last_detection_time = time;
   track.radius = det.radius;
   track.detections = 1;
+  if (params.noise_adaptation_rate != 0.0) remember_detection(det, time, track);
   return track;
 }
 
@@ -221,6 +281,25 @@ void TrackerParams::validate() const {
   detail::require_non_negative("TrackerParams", "visibility_margin_sigmas",
                                visibility_margin_sigmas);
   detail::require_non_negative("TrackerParams", "max_visibility_margin", max_visibility_margin);
+  if (!(noise_adaptation_rate >= 0.0 && noise_adaptation_rate < 1.0)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "TrackerParams.noise_adaptation_rate: must be in [0, 1) (got %g)",
+                  noise_adaptation_rate);
+    throw InvalidArgument(buf);
+  }
+  detail::require_range("TrackerParams", "noise_scale_threshold", noise_scale_threshold, 1.0, 1e6);
+  detail::require_range("TrackerParams", "noise_max_scale", noise_max_scale, 1.0, 1e6);
+  if (noise_max_scale < noise_scale_threshold) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "TrackerParams.noise_max_scale: must be >= TrackerParams.noise_scale_threshold "
+                  "%g (got %g)",
+                  noise_scale_threshold, noise_max_scale);
+    throw InvalidArgument(buf);
+  }
+  detail::require_range("TrackerParams", "noise_max_span", noise_max_span, 0.0, 1e3);
+  detail::require_positive("TrackerParams", "noise_max_span", noise_max_span);
 }
 
 Tracker::Tracker(const TrackerParams& params, std::size_t capacity)
@@ -282,18 +361,20 @@ void Tracker::update(double time, std::span<const Detection> detections,
     const Prediction& p = predictions_[t];
     for (std::size_t d = 0; d < n_det; ++d) {
       double d2 = 0.0;
-      if (gated(detections[d], p.state, p.cov, gate2, sigmas2, &d2)) {
+      if (gated(detections[d], p.state, p.cov, tracks_[t].noise_scale, gate2, sigmas2, &d2)) {
         pairs_.push_back({d2, static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(d)});
       }
     }
   }
   associate_greedy(pairs_, n_tracks, n_det, track_taken_, detection_taken_);
 
-  // K4: Kalman update (Joseph form) of the associated tracks.
+  // K4: Kalman update (Joseph form) of the associated tracks; K8: their
+  // measurement-noise scale from the new detection.
   for (std::size_t d = 0; d < n_det; ++d) {
     if (detection_taken_[d] < 0) continue;
     const std::size_t t = static_cast<std::size_t>(detection_taken_[d]);
     kalman_update(predictions_[t].state, predictions_[t].cov, detections[d], time, tracks_[t]);
+    adapt_measurement_noise(detections[d], time, params_, tracks_[t]);
   }
 
   // K5: replace rule for the tracks no detection updated.

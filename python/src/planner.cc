@@ -206,6 +206,10 @@ void bind_planner(py::module_& m) {
       .rw("visibility_margin_sigmas", &TrackerParams::visibility_margin_sigmas, "")
       .rw("max_visibility_margin", &TrackerParams::max_visibility_margin, "m")
       .rw("report_process_noise", &TrackerParams::report_process_noise, "")
+      .rw("noise_adaptation_rate", &TrackerParams::noise_adaptation_rate, "1/detection")
+      .rw("noise_scale_threshold", &TrackerParams::noise_scale_threshold, "")
+      .rw("noise_max_scale", &TrackerParams::noise_max_scale, "")
+      .rw("noise_max_span", &TrackerParams::noise_max_span, "s")
       .def("validate", &TrackerParams::validate, "Raises spot.InvalidArgument naming a bad field.")
       .done();
   Params<Detection>(

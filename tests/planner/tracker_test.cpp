@@ -1,14 +1,17 @@
 // Tests for the recognized-obstacle tracker (K1–K7) on synthetic detection
 // streams at 30 Hz with σ 0.05 m centroid noise (SPEC 4): convergence,
 // crossing identities, occlusion gaps, the replace rule and its FoV margin,
-// age dropping, bad inputs, determinism, allocation-free steady state.
+// age dropping, the measurement-noise adaptation (K8), bad inputs,
+// determinism, allocation-free steady state.
 #include "spot/tracker.hpp"
 
 #include <gtest/gtest.h>
 
 #include "tests/common/targets.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -352,6 +355,108 @@ TEST(Tracker, ReversingPedestrianKeepsIdAndFollows) {
   EXPECT_NEAR(tracker.obstacles(6.0)[0].vx, -1.2, 0.2);
 }
 
+// K8: a walker whose detections have σ = √(0.05² + 0.15²) m (the
+// simulator's detection_noise:moderate) but report R = 0.05² I. Returns the
+// RMS velocity error over [2 s, 6 s] across `seeds` walks; *ratio: the mean
+// r̂ at 6 s.
+double misreported_walker_velocity_rms(const TrackerParams& params, int seeds, double* ratio) {
+  const double sigma = std::hypot(0.05, 0.15);
+  const Walker w{-1.0, 2.0, 1.2 * std::cos(0.3), 1.2 * std::sin(0.3)};
+  double sum_err2 = 0.0, sum_ratio = 0.0;
+  int n = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    std::mt19937 rng(100 + seed);
+    std::normal_distribution<double> noise(0.0, sigma);
+    Tracker tracker(params);
+    for (int k = 0; k <= 180; ++k) {
+      const double t = k * kFrame;
+      Detection d;
+      d.x = w.x(t) + noise(rng);
+      d.y = w.y(t) + noise(rng);
+      d.cov_xx = d.cov_yy = kSigma * kSigma;
+      tracker.update(t, std::span<const Detection>(&d, 1), kAllVisible);
+      if (t < 2.0) continue;
+      const auto obs = tracker.obstacles(t);
+      EXPECT_EQ(obs.size(), 1u);
+      if (obs.empty()) return INFINITY;
+      sum_err2 += std::pow(obs[0].vx - w.vx, 2) + std::pow(obs[0].vy - w.vy, 2);
+      ++n;
+    }
+    sum_ratio += tracker.tracks()[0].noise_ratio;
+  }
+  *ratio = sum_ratio / seeds;
+  return std::sqrt(sum_err2 / n);
+}
+
+TEST(Tracker, NoiseAdaptationLowersVelocityErrorUnderMisreportedNoise) {
+  TrackerParams off;
+  off.noise_adaptation_rate = 0.0;
+  double ratio_off = 0.0, ratio_on = 0.0;
+  const double rms_off = misreported_walker_velocity_rms(off, 20, &ratio_off);
+  const double rms_on = misreported_walker_velocity_rms(TrackerParams{}, 20, &ratio_on);
+  EXPECT_EQ(ratio_off, 1.0);  // off: r̂ stays at its initial value
+  // The actual variance is (0.05² + 0.15²) / 0.05² = 10 times R; r̂ finds
+  // it to within its spread (std ≈ 0.2·10 per track).
+  EXPECT_GT(ratio_on, 8.0);
+  EXPECT_LT(ratio_on, 12.0);
+  // Filter gains for the right R: the velocity error falls by more than a
+  // third (measured: 0.20 → 0.09 m/s RMS).
+  EXPECT_LT(rms_on, 0.65 * rms_off) << rms_on << " vs " << rms_off;
+}
+
+// K8: streams whose noise is what their covariance says: r̂ stays below the
+// threshold, so s = 1 exactly and every state is the unadapted filter's.
+void expect_bit_identical_to_unadapted(const std::function<std::vector<Detection>(int)>& frame,
+                                       int frames, const VisibilityPredicate& visible) {
+  TrackerParams off;
+  off.noise_adaptation_rate = 0.0;
+  Tracker on_tracker, off_tracker(off);
+  double max_ratio = 0.0;
+  for (int k = 0; k < frames; ++k) {
+    const double t = k * kFrame;
+    const std::vector<Detection> d = frame(k);
+    on_tracker.update(t, d, visible);
+    off_tracker.update(t, d, visible);
+    ASSERT_EQ(on_tracker.size(), off_tracker.size()) << t;
+    for (std::size_t i = 0; i < on_tracker.size(); ++i) {
+      const TrackState &a = on_tracker.tracks()[i], &b = off_tracker.tracks()[i];
+      ASSERT_EQ(a.noise_scale, 1.0) << t;
+      ASSERT_EQ(a.id, b.id);
+      ASSERT_EQ(a.state, b.state) << t;  // bit for bit
+      ASSERT_EQ(a.cov, b.cov) << t;
+      max_ratio = std::max(max_ratio, a.noise_ratio);
+    }
+  }
+  EXPECT_GT(max_ratio, 1.0);  // the estimate moved, below the threshold
+  EXPECT_LT(max_ratio, TrackerParams{}.noise_scale_threshold);
+}
+
+TEST(Tracker, NoiseAdaptationKeepsScaleOneWhenCovarianceIsRight) {
+  for (int seed = 0; seed < 20; ++seed) {
+    std::mt19937 rng(seed);
+    // A reversing walker (the manoeuvre does not count as noise) …
+    expect_bit_identical_to_unadapted(
+        [&](int k) {
+          const double t = k * kFrame;
+          const double x = t < 3.0 ? 1.2 * t : 3.6 - 1.2 * (t - 3.0);
+          return std::vector<Detection>{detect(x, 0.0, rng)};
+        },
+        180, kAllVisible);
+    // … and five walkers with gaps in a field of view.
+    expect_bit_identical_to_unadapted(
+        [&](int k) {
+          const double t = k * kFrame;
+          std::vector<Detection> d;
+          for (int p = 0; p < 5; ++p) {
+            if ((k + p) % 7 == 0) continue;
+            d.push_back(detect(p * 1.5 + 0.8 * t, std::sin(p + t), rng));
+          }
+          return d;
+        },
+        120, in_fov);
+  }
+}
+
 TEST(Tracker, DeterministicOnTheSameStream) {
   auto run = [] {
     std::mt19937 rng(9);
@@ -454,6 +559,26 @@ TEST(Tracker, BadInputsThrowNamingTheField) {
   p = {};
   p.max_visibility_margin = -0.5;
   expect_throws_naming([&] { p.validate(); }, "TrackerParams.max_visibility_margin");
+  p = {};
+  p.noise_adaptation_rate = 1.0;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.noise_adaptation_rate");
+  p.noise_adaptation_rate = -0.1;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.noise_adaptation_rate");
+  p.noise_adaptation_rate = std::nan("");
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.noise_adaptation_rate");
+  p = {};
+  p.noise_scale_threshold = 0.5;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.noise_scale_threshold");
+  p = {};
+  p.noise_max_scale = INFINITY;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.noise_max_scale");
+  p = {};
+  p.noise_max_scale = 0.5 * p.noise_scale_threshold;  // below the threshold: names both
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.noise_max_scale");
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.noise_scale_threshold");
+  p = {};
+  p.noise_max_span = 0.0;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.noise_max_span");
 }
 
 }  // namespace

@@ -608,6 +608,10 @@ class TrackerParams:
     max_visibility_margin: typing.Any
     min_separation: typing.Any
     missed_frames_to_remove: typing.Any
+    noise_adaptation_rate: typing.Any
+    noise_max_scale: typing.Any
+    noise_max_span: typing.Any
+    noise_scale_threshold: typing.Any
     report_process_noise: typing.Any
     def to_dict(self: object) -> dict:
         """The fields as a dict (nested parameter structs as dicts)."""
