@@ -72,7 +72,12 @@ struct TrackerParams {
   // is right: c ~ χ²₂), blind to constant-velocity motion and to manoeuvres
   // (a 2.4 m/s velocity step at 30 Hz adds 0.04 m to d, once). When
   // r̂ > noise_scale_threshold the track's gate (K3) and update (K4) use s·R
-  // with s = r̂ (r̂ <= noise_max_scale), else s = 1 exactly.
+  // with s = r̂ (r̂ <= noise_max_scale), else s = 1 exactly. The noise is
+  // the detector's, not the body's: a tracker-wide r̂ runs the same
+  // recursion over every track's triplets, and while it is above the
+  // threshold a new track starts from it (r̂₀ = s₀ = it, initial position
+  // covariance s₀·R; else r̂₀ = s₀ = 1), so a track born under a noisy
+  // detector is adapted from its first detection.
   // 1/detection: the EWMA weight α (time constant ≈ 1/α detections: 0.05 →
   // 20 frames, 0.7 s at 30 Hz). 0: off, the filter of K1–K7 bit for bit.
   // In [0, 1).
@@ -164,11 +169,15 @@ class Tracker {
   std::span<const std::uint32_t> detection_track_ids() const { return detection_ids_; }
 
   std::span<const TrackState> tracks() const { return tracks_; }
+  // K8: the tracker-wide r̂ that new tracks start from (1 before any
+  // triplet and after reset()).
+  double shared_noise_ratio() const { return shared_noise_ratio_; }
   std::size_t size() const { return tracks_.size(); }
   // The clock: the latest time given to predict_to() / update() (−inf before).
   double time() const { return time_; }
   const TrackerParams& params() const { return params_; }
-  // Removes every track and resets the clock; ids keep increasing.
+  // Removes every track, resets the clock and the tracker-wide r̂ (K8); ids
+  // keep increasing.
   void reset();
 
  private:
@@ -185,6 +194,7 @@ class Tracker {
   TrackerParams params_;
   double time_;
   std::uint32_t next_id_ = 0;
+  double shared_noise_ratio_ = 1.0;  // K8: r̂ over every track's triplets
   std::vector<TrackState> tracks_;
   std::vector<Prediction> predictions_;
   std::vector<Pair> pairs_;

@@ -207,19 +207,30 @@ double triplet_residual(const TrackState& track, const Detection& d, double time
   return 0.5 * e.dot(c.inverse() * e);
 }
 
-// K8: r̂ ← r̂ + α (min(c/2, kOutlierClip·r̂) − r̂), clamped to noise_max_scale;
-// s = r̂ when r̂ > noise_scale_threshold, else 1. Runs after the update with
-// detection d, so the gate and the update of a frame use one s. α = 0: off.
+// K8: one step of r̂ ← r̂ + α (min(c/2, kOutlierClip·r̂) − r̂), clamped to
+// noise_max_scale.
+double ratio_step(double ratio, double residual, const TrackerParams& params) {
+  const double sample = std::min(residual, kOutlierClip * ratio);
+  return std::min(ratio + params.noise_adaptation_rate * (sample - ratio), params.noise_max_scale);
+}
+
+// K8: s = r̂ when r̂ > noise_scale_threshold, else 1 exactly.
+double noise_scale_of(double ratio, const TrackerParams& params) {
+  return ratio > params.noise_scale_threshold ? ratio : 1.0;
+}
+
+// K8: the track's r̂ and s, and the tracker-wide r̂ that new tracks start
+// from (*shared_ratio), from the triplet ending at detection d. Runs after
+// the update with d, so the gate and the update of a frame use one s.
+// α = 0: off.
 void adapt_measurement_noise(const Detection& d, double time, const TrackerParams& params,
-                             TrackState& track) {
-  const double alpha = params.noise_adaptation_rate;
-  if (alpha == 0.0) return;
+                             TrackState& track, double* shared_ratio) {
+  if (params.noise_adaptation_rate == 0.0) return;
   const double residual = triplet_residual(track, d, time, params.noise_max_span);
   if (residual >= 0.0) {
-    const double sample = std::min(residual, kOutlierClip * track.noise_ratio);
-    const double ratio = track.noise_ratio + alpha * (sample - track.noise_ratio);
-    track.noise_ratio = std::min(ratio, params.noise_max_scale);
-    track.noise_scale = track.noise_ratio > params.noise_scale_threshold ? track.noise_ratio : 1.0;
+    track.noise_ratio = ratio_step(track.noise_ratio, residual, params);
+    track.noise_scale = noise_scale_of(track.noise_ratio, params);
+    *shared_ratio = ratio_step(*shared_ratio, residual, params);
   }
   remember_detection(d, time, track);
 }
@@ -246,17 +257,24 @@ bool predicted_visible(const std::array<double, 4>& state, const std::array<doub
 }
 
 // K6: a new track at detection `det`, at rest, with the detection's
-// position covariance and initial_velocity_sigma² on the velocity.
-TrackState new_track(const Detection& det, std::uint32_t id, double time,
+// position covariance and initial_velocity_sigma² on the velocity. K8: when
+// the tracker-wide r̂ (shared_ratio) is above noise_scale_threshold, the
+// track starts from it (r̂₀ = s₀ = shared_ratio, position covariance s₀·R);
+// else from r̂₀ = 1, s₀ = 1.
+TrackState new_track(const Detection& det, std::uint32_t id, double time, double shared_ratio,
                      const TrackerParams& params) {
   TrackState track;
   track.id = id;
   track.state = {det.x, det.y, 0.0, 0.0};
   track.cov.fill(0.0);
   const double v2 = params.initial_velocity_sigma * params.initial_velocity_sigma;
-  track.cov[0] = det.cov_xx;
-  track.cov[1] = track.cov[4] = det.cov_xy;
-  track.cov[5] = det.cov_yy;
+  if (params.noise_adaptation_rate != 0.0 && shared_ratio > params.noise_scale_threshold) {
+    track.noise_ratio = shared_ratio;
+    track.noise_scale = shared_ratio;
+  }
+  track.cov[0] = det.cov_xx * track.noise_scale;
+  track.cov[1] = track.cov[4] = det.cov_xy * track.noise_scale;
+  track.cov[5] = det.cov_yy * track.noise_scale;
   track.cov[10] = track.cov[15] = v2;
   track.last_detection_time = time;
   track.radius = det.radius;
@@ -322,6 +340,7 @@ void Tracker::reset() {
   obstacles_.clear();
   obstacle_ids_.clear();
   detection_ids_.clear();
+  shared_noise_ratio_ = 1.0;
   time_ = -std::numeric_limits<double>::infinity();
 }
 
@@ -374,7 +393,7 @@ void Tracker::update(double time, std::span<const Detection> detections,
     if (detection_taken_[d] < 0) continue;
     const std::size_t t = static_cast<std::size_t>(detection_taken_[d]);
     kalman_update(predictions_[t].state, predictions_[t].cov, detections[d], time, tracks_[t]);
-    adapt_measurement_noise(detections[d], time, params_, tracks_[t]);
+    adapt_measurement_noise(detections[d], time, params_, tracks_[t], &shared_noise_ratio_);
   }
 
   // K5: replace rule for the tracks no detection updated.
@@ -413,7 +432,7 @@ void Tracker::update(double time, std::span<const Detection> detections,
       near = (det.x - tx) * (det.x - tx) + (det.y - ty) * (det.y - ty) <= sep2;
     }
     if (near) continue;
-    tracks_.push_back(new_track(det, next_id_++, time, params_));
+    tracks_.push_back(new_track(det, next_id_++, time, shared_noise_ratio_, params_));
     remove_.push_back(0);
     detection_ids_[d] = tracks_.back().id;
   }

@@ -404,6 +404,48 @@ TEST(Tracker, NoiseAdaptationLowersVelocityErrorUnderMisreportedNoise) {
   EXPECT_LT(rms_on, 0.65 * rms_off) << rms_on << " vs " << rms_off;
 }
 
+TEST(Tracker, NoiseAdaptationCarriesOverToNewTracks) {
+  // A walker under the misreported noise for 3 s, then a second one is born:
+  // it starts from the tracker-wide r̂, with s·R as its position covariance.
+  const double sigma = std::hypot(0.05, 0.15);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, sigma);
+  auto noisy = [&](double x, double y) {
+    Detection d;
+    d.x = x + noise(rng);
+    d.y = y + noise(rng);
+    d.cov_xx = d.cov_yy = kSigma * kSigma;
+    return d;
+  };
+  Tracker tracker;
+  EXPECT_EQ(tracker.shared_noise_ratio(), 1.0);
+  for (int k = 0; k <= 90; ++k) {
+    const Detection d = noisy(1.2 * k * kFrame, 0.0);
+    tracker.update(k * kFrame, std::span<const Detection>(&d, 1), kAllVisible);
+  }
+  const double shared = tracker.shared_noise_ratio();
+  EXPECT_GT(shared, TrackerParams{}.noise_scale_threshold);
+  const Detection d[2] = {noisy(1.2 * 91 * kFrame, 0.0), noisy(2.0, 4.0)};
+  tracker.update(91 * kFrame, d, kAllVisible);
+  ASSERT_EQ(tracker.size(), 2u);
+  const TrackState& born = tracker.tracks()[1];
+  EXPECT_GT(born.noise_scale, TrackerParams{}.noise_scale_threshold);
+  EXPECT_EQ(born.noise_ratio, born.noise_scale);
+  EXPECT_EQ(born.cov[0], kSigma * kSigma * born.noise_scale);
+  tracker.reset();
+  EXPECT_EQ(tracker.shared_noise_ratio(), 1.0);
+  // Off: no shared estimate, new tracks take R as it is.
+  TrackerParams off;
+  off.noise_adaptation_rate = 0.0;
+  Tracker unadapted(off);
+  for (int k = 0; k <= 90; ++k) {
+    const Detection e = noisy(1.2 * k * kFrame, 0.0);
+    unadapted.update(k * kFrame, std::span<const Detection>(&e, 1), kAllVisible);
+  }
+  EXPECT_EQ(unadapted.shared_noise_ratio(), 1.0);
+  EXPECT_EQ(unadapted.tracks()[0].noise_scale, 1.0);
+}
+
 // K8: streams whose noise is what their covariance says: r̂ stays below the
 // threshold, so s = 1 exactly and every state is the unadapted filter's.
 void expect_bit_identical_to_unadapted(const std::function<std::vector<Detection>(int)>& frame,
@@ -429,6 +471,7 @@ void expect_bit_identical_to_unadapted(const std::function<std::vector<Detection
   }
   EXPECT_GT(max_ratio, 1.0);  // the estimate moved, below the threshold
   EXPECT_LT(max_ratio, TrackerParams{}.noise_scale_threshold);
+  EXPECT_LT(on_tracker.shared_noise_ratio(), TrackerParams{}.noise_scale_threshold);
 }
 
 TEST(Tracker, NoiseAdaptationKeepsScaleOneWhenCovarianceIsRight) {
