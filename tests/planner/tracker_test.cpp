@@ -446,6 +446,49 @@ TEST(Tracker, NoiseAdaptationCarriesOverToNewTracks) {
   EXPECT_EQ(unadapted.tracks()[0].noise_scale, 1.0);
 }
 
+// K8: RMS velocity error over the first second of a walker born at 3 s
+// under the misreported noise, in a tracker that saw (`warm`) or did not
+// see another such walker during those 3 s.
+double newborn_velocity_rms(bool warm, int seeds) {
+  const double sigma = std::hypot(0.05, 0.15);
+  const Walker w{2.0, 4.0, -1.2, 0.3};
+  double sum_err2 = 0.0;
+  int n = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    std::mt19937 rng(500 + seed);
+    std::normal_distribution<double> noise(0.0, sigma);
+    auto noisy = [&](double x, double y) {
+      Detection d;
+      d.x = x + noise(rng);
+      d.y = y + noise(rng);
+      d.cov_xx = d.cov_yy = kSigma * kSigma;
+      return d;
+    };
+    Tracker tracker;
+    for (int k = 0; k <= 120; ++k) {
+      const double t = k * kFrame;
+      std::vector<Detection> d;
+      if (warm) d.push_back(noisy(1.2 * t - 6.0, -3.0));
+      if (k >= 90) d.push_back(noisy(w.x(t - 3.0), w.y(t - 3.0)));
+      tracker.update(t, d, kAllVisible);
+      if (k < 92) continue;  // from the third detection of the newborn
+      const auto obs = tracker.obstacles(t);
+      const auto& o = obs.back();
+      sum_err2 += std::pow(o.vx - w.vx, 2) + std::pow(o.vy - w.vy, 2);
+      ++n;
+    }
+  }
+  return std::sqrt(sum_err2 / n);
+}
+
+TEST(Tracker, NoiseAdaptationHelpsTracksBornUnderANoisyDetector) {
+  const double cold = newborn_velocity_rms(false, 40), warm = newborn_velocity_rms(true, 40);
+  // Started from the tracker-wide r̂ (K8), the newborn weighs its first
+  // detections right (measured: 0.57 against 0.96 m/s RMS, the latter
+  // mostly velocity swings from trusting 0.16 m noise as 0.05 m).
+  EXPECT_LT(warm, 0.8 * cold) << warm << " vs " << cold;
+}
+
 // K8: streams whose noise is what their covariance says: r̂ stays below the
 // threshold, so s = 1 exactly and every state is the unadapted filter's.
 void expect_bit_identical_to_unadapted(const std::function<std::vector<Detection>(int)>& frame,
