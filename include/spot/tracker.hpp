@@ -146,14 +146,13 @@ class Tracker {
   // `time` is not finite or is earlier than time().
   void predict_to(double time);
 
-  // One frame at `time` (K1–K6): predict_to(time); predict every track;
+  // One frame at `time` (K1–K6, K8): predict_to(time); predict every track;
   // gate; associate greedily by increasing distance (ties: lower track id,
-  // then lower detection index); Kalman update of the associated tracks;
-  // replace rule for the others (is_visible is called only for them, at 9
-  // points each); new tracks for the remaining detections. Throws
-  // spot::InvalidArgument naming detections[k].field for a bad detection
-  // (before any change of state). Cost O(T·D log(T·D)) for T tracks and D
-  // detections.
+  // then lower detection index); Kalman update of the associated tracks,
+  // then their measurement-noise scale (in detection order); replace rule for the others
+  // (is_visible is called only for them, at 9 points each); new tracks for the remaining
+  // detections. Throws spot::InvalidArgument naming detections[k].field for a bad detection (before
+  // any change of state). Cost O(T·D log(T·D)) for T tracks and D detections.
   void update(double time, std::span<const Detection> detections,
               const VisibilityPredicate& is_visible);
 

@@ -1,5 +1,5 @@
 // Tracker of recognized dynamic obstacles (include/spot/tracker.hpp,
-// docs/model.md K1–K7): constant-velocity Kalman filter per track, gated
+// docs/model.md K1–K8): constant-velocity Kalman filter per track, gated
 // greedy global-nearest-neighbour association, the replace rule with a
 // visibility margin, track creation, age-based dropping and the adaptation
 // of the measurement noise to what the detections show (K8).
