@@ -33,6 +33,10 @@
 //     adapt_threads_to_load = false (two threads whatever the load).
 //   BM_PlannerCycle/spot_visible/400 — J_v on the visible region (R4, R5)
 //     with the weight and lateral setting of docs/results/vantage.md.
+//   BM_PlannerCycle/{spot_star,ego}/400 — the same flight with λ_v = 0
+//     (SPOT*), and with λ_v = 0 and the camera along the trajectory (the EGO
+//     method of `spot eval`, tools/sim/trial.cc method_params): the cost of
+//     J_v, and of sensing altogether, as ratios to the spot row of one run.
 // The loop allocates nothing besides what the library does (buffers are
 // sized during warm-up; BoxWorld::render reuses its vectors).
 #include <benchmark/benchmark.h>
@@ -42,6 +46,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "bench/common/bench_util.hpp"
@@ -187,16 +192,22 @@ class Flight {
   const spot::PlannerOutput* output_ = nullptr;
 };
 
-void BM_PlannerCycle(benchmark::State& state, int cells, int threads, bool adapt, bool visible) {
+// The planner configurations of the cycle rows.
+enum class CycleMethod { spot, spot_visible, spot_star, ego };
+
+void BM_PlannerCycle(benchmark::State& state, int cells, int threads, bool adapt,
+                     CycleMethod method) {
   omp_set_num_threads(threads);
   spot::PlannerParams params;
   params.window_size = cells * params.resolution;
   params.adapt_threads_to_load = adapt;
-  if (visible) {  // J_v on the visible region, as `spot eval --jv-region visible` flies it
+  if (method == CycleMethod::spot_visible) {  // as `spot eval --jv-region visible` flies it
     params.optimizer.observation_region = spot::ObservationRegion::visible;
     params.optimizer.lambda_v = kVisibleLambdaV;
     params.optimizer.urgency_lateral = kVisibleLateral;
   }
+  if (method == CycleMethod::spot_star || method == CycleMethod::ego) params.optimizer.lambda_v = 0;
+  if (method == CycleMethod::ego) params.camera_policy = spot::CameraPolicy::trajectory_ahead;
   Flight flight(params);
   while (flight.time() < kWarmup) flight.cycle();
   std::vector<double> wall(static_cast<std::size_t>(state.max_iterations), 0.0);
@@ -264,7 +275,7 @@ int register_all() {
     for (const int threads : {1, 2}) {
       benchmark::RegisterBenchmark(
           spot::bench::name("PlannerCycle", "spot", cells, threads).c_str(), BM_PlannerCycle, cells,
-          threads, true, false)
+          threads, true, CycleMethod::spot)
           ->Unit(benchmark::kMicrosecond)
           ->Iterations(kCycles)
           ->UseManualTime();
@@ -274,7 +285,7 @@ int register_all() {
   // (adapt_threads_to_load = false: every region waits for its second
   // thread, as before issue #18).
   benchmark::RegisterBenchmark(spot::bench::name("PlannerCycle", "spot_fixed", 400, 2).c_str(),
-                               BM_PlannerCycle, 400, 2, false, false)
+                               BM_PlannerCycle, 400, 2, false, CycleMethod::spot)
       ->Unit(benchmark::kMicrosecond)
       ->Iterations(kCycles)
       ->UseManualTime();
@@ -282,10 +293,21 @@ int register_all() {
   for (const int threads : {1, 2}) {
     benchmark::RegisterBenchmark(
         spot::bench::name("PlannerCycle", "spot_visible", 400, threads).c_str(), BM_PlannerCycle,
-        400, threads, true, true)
+        400, threads, true, CycleMethod::spot_visible)
         ->Unit(benchmark::kMicrosecond)
         ->Iterations(kCycles)
         ->UseManualTime();
+  }
+  // λ_v = 0 (SPOT*), and the EGO method, at 400².
+  for (const auto& [label, method] :
+       {std::pair{"spot_star", CycleMethod::spot_star}, std::pair{"ego", CycleMethod::ego}}) {
+    for (const int threads : {1, 2}) {
+      benchmark::RegisterBenchmark(spot::bench::name("PlannerCycle", label, 400, threads).c_str(),
+                                   BM_PlannerCycle, 400, threads, true, method)
+          ->Unit(benchmark::kMicrosecond)
+          ->Iterations(kCycles)
+          ->UseManualTime();
+    }
   }
   return 0;
 }
