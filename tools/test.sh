@@ -6,8 +6,8 @@
 # label fuzz, a fixed seed and number of inputs per target) and ThreadSanitizer (`tsan`
 # preset: the parallel kernels' and the planner's tests and a one-trial
 # `spot eval`, ctest label tsan) only when asked: `tools/test.sh tsan` (not
-# in CI: it adds a third full library build, and its one-trial eval still has
-# an open report, docs/testing.md "ThreadSanitizer").
+# in CI: it adds a third full library build; it passes clean,
+# docs/testing.md "ThreadSanitizer").
 # docs/testing.md has each preset's time.
 #   tools/test.sh           release + asan + fuzz (what CI runs)
 #   tools/test.sh release   one preset only (release | debug | asan | fuzz | tsan)
