@@ -89,6 +89,39 @@ class CameraPose3D:
     yaw: typing.Any
     z: typing.Any
 
+class DepthFilterMode:
+    """When the depth filter (M0) replaces a frame by its median.
+
+Members:
+
+  off
+
+  automatic
+
+  always"""
+    def __init__(self: DepthFilterMode, value: int) -> None: ...
+    always: DepthFilterMode
+    automatic: DepthFilterMode
+    name: typing.Any
+    off: DepthFilterMode
+    value: typing.Any
+
+class DepthFilterParams:
+    """The depth pre-filter of noisy frames (spot/depth_filter.hpp)."""
+    def __init__(self: DepthFilterParams, **kwargs) -> None:
+        """Keyword constructor: DepthFilterParams(field=value, ...); unset fields keep the C++ defaults."""
+        ...
+    min_sample_share: typing.Any
+    mode: typing.Any
+    noise_threshold: typing.Any
+    radius: typing.Any
+    def to_dict(self: object) -> dict:
+        """The fields as a dict (nested parameter structs as dicts)."""
+        ...
+    def validate(self: DepthFilterParams) -> None:
+        """Raises spot.InvalidArgument naming a bad field."""
+        ...
+
 class DepthIntrinsics:
     """Pinhole intrinsics of a depth image (pixels)."""
     def __init__(self: DepthIntrinsics, **kwargs) -> None:
@@ -106,6 +139,12 @@ class DepthIntrinsics:
         """Raises spot.InvalidArgument naming a bad field."""
         ...
     width: typing.Any
+
+class DepthNoiseEstimate:
+    """The depth filter's noise test (spot/depth_filter.hpp, M0)."""
+    above: typing.Any
+    noisy: typing.Any
+    samples: typing.Any
 
 class Detection:
     """A detection of a dynamic obstacle. Array row: x, y, cov_xx, cov_xy, cov_yy, radius."""
@@ -408,6 +447,7 @@ class PlannerParams:
     brake_control_points: typing.Any
     camera_height: typing.Any
     camera_policy: typing.Any
+    depth_filter: typing.Any
     def derived(self: PlannerParams) -> PlannerParams:
         """A copy with the nested structs' copies of sensor and uav_radius set from them (what the Planner runs on)."""
         ...
@@ -711,6 +751,22 @@ def contour_gradient_reference(urgency: object, cx: float, cy: float, params: Di
 
 def current_target() -> str:
     """The SIMD target the next vectorized kernel call uses."""
+    ...
+
+def depth_median(depth: object, radius: int = 2) -> numpy.ndarray:
+    """(M0) The lower median of the returns in each (2r+1)² window of a depth image (float32 (height, width)); non-returns (0, negative, NaN, ±inf) pass unchanged. Returns a new array."""
+    ...
+
+def depth_median_reference(depth: object, radius: int = 2) -> numpy.ndarray:
+    """(M0) The lower median of the returns in each (2r+1)² window of a depth image (float32 (height, width)); non-returns (0, negative, NaN, ±inf) pass unchanged. Returns a new array."""
+    ...
+
+def depth_noise_test(depth: object, params: object = None) -> DepthNoiseEstimate:
+    """(M0) Whether a depth image (float32 (height, width), z-depth in m) is noisy: the counts of samples whose two second differences both exceed the threshold's slope."""
+    ...
+
+def depth_noise_test_reference(depth: object, params: object = None) -> DepthNoiseEstimate:
+    """(M0) Whether a depth image (float32 (height, width), z-depth in m) is noisy: the counts of samples whose two second differences both exceed the threshold's slope."""
     ...
 
 def depth_to_azimuth_returns(depth: object, intrinsics: DepthIntrinsics, pose: CameraPose3D, z_min: float, z_max: float, fov: FovParams, *, bins: object = None, out: object = None) -> numpy.ndarray:
