@@ -217,7 +217,7 @@ void MedianRowsT(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int wid
 }
 #endif  // !HWY_HAVE_SCALABLE
 
-// Rows [v0, v1) of the median; scratch: ScratchFloats(width) floats. On a
+// Rows [v0, v1) of the median; scratch: (2r + 2)·(width + 2r + N) floats. On a
 // scalable target (SVE, RVV: no arrays of vectors) pixel by pixel by the
 // definition.
 void MedianRows(const float* HWY_RESTRICT depth, std::ptrdiff_t stride, int width, int height,
