@@ -319,7 +319,8 @@ struct PlannerInput {
 };
 
 // Wall time of each stage of the last step, seconds (0 when skipped).
-// distance: occupied mask, clearing M_p on it, inflation, signed distance
+// depth_filter: the noise test of each depth frame and the median of a noisy
+// one (M0; `spot profile` counts it under "other"). distance: occupied mask, clearing M_p on it, inflation, signed distance
 // field; guide: the A* guide path and, on the second thread at the same time,
 // the occlusion scene's BVH; optimize: every solve of the replan (the
 // independent ones two at a time). visibility and occupancy run at the same
