@@ -320,12 +320,11 @@ struct PlannerInput {
 
 // Wall time of each stage of the last step, seconds (0 when skipped).
 // depth_filter: the noise test of each depth frame and the median of a noisy
-// one (M0; `spot profile` counts it under "other"). distance: occupied mask, clearing M_p on it, inflation, signed distance
-// field; guide: the A* guide path and, on the second thread at the same time,
-// the occlusion scene's BVH; optimize: every solve of the replan (the
-// independent ones two at a time). visibility and occupancy run at the same
-// time, one thread each, so with two threads their sum exceeds the wall time
-// they take.
+// one (M0; `spot profile` counts it under "other"). distance: occupied mask, clearing M_p on it,
+// inflation, signed distance field; guide: the A* guide path and, on the second thread at the same
+// time, the occlusion scene's BVH; optimize: every solve of the replan (the independent ones two at
+// a time). visibility and occupancy run at the same time, one thread each, so with two threads
+// their sum exceeds the wall time they take.
 struct StageTimes {
   double shift = 0, predict = 0, depth_filter = 0, visibility = 0, occupancy = 0, tracks = 0,
          raster = 0, distance = 0, guide = 0, urgency = 0, optimize = 0, recognized = 0, yaw = 0,
