@@ -409,9 +409,11 @@ struct Planner::Impl {
                                 urgency.view(), urgency_workspace);
       urgency.fill(0.0f);
     }
-    disks.set_field(urgency.view(), params.disk);
-    if (params.optimizer.urgency_lattice > 0.0) {
-      pool.reset_lattices(disks, params.optimizer.urgency_lattice);
+    if (disk_jv()) {
+      disks.set_field(urgency.view(), params.disk);
+      if (params.optimizer.urgency_lattice > 0.0) {
+        pool.reset_lattices(disks, params.optimizer.urgency_lattice);
+      }
     }
     bind_visible();  // the blocks and both lattices' node arrays
   }
@@ -419,6 +421,13 @@ struct Planner::Impl {
   // Whether U_p is computed: J_v or the camera policy reads it.
   bool needs_urgency() const {
     return params.optimizer.lambda_v > 0.0 || params.camera_policy == CameraPolicy::sector_urgency;
+  }
+
+  // Whether J_v reads the disk sums (R1, R2): only the optimizer does, so
+  // with λ_v = 0 (SPOT*) their prefix tables and lattices are not built.
+  bool disk_jv() const {
+    return params.optimizer.lambda_v > 0.0 &&
+           params.optimizer.observation_region == ObservationRegion::disk;
   }
 
   // (F1) A jump of the estimate detected at this step: c += d, and the
@@ -664,7 +673,7 @@ struct Planner::Impl {
     if (needs_urgency() && now - last_urgency >= params.urgency_update_period) {
       ::spot::potential_urgency(perception.potential().view(), candidate, params.urgency,
                                 urgency.view(), urgency_workspace);
-      if (params.optimizer.observation_region == ObservationRegion::disk) {
+      if (disk_jv()) {
         disks.set_field(urgency.view(), params.disk);
         if (params.optimizer.urgency_lattice > 0.0) {
           pool.reset_lattices(disks, params.optimizer.urgency_lattice);
@@ -746,7 +755,7 @@ struct Planner::Impl {
     const auto t0 = Clock::now();
     planner::SolveProblem problem{n, {}, s.p, s.v, s.a, ts0, &map.distance(), budget};
     problem.context.distance = &map.distance();
-    problem.context.urgency = params.optimizer.lambda_v > 0.0 ? &disks : nullptr;
+    problem.context.urgency = disk_jv() ? &disks : nullptr;
     problem.context.obstacles = obstacles;
     problem.context.time_offset = 0.0;
     std::copy(qs.begin(), qs.end(), q_init.begin());
