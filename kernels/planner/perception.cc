@@ -33,7 +33,20 @@ Perception::Perception(const PlannerParams& p, const GridGeometry& geometry)
       occupancy_(geometry, p.occupancy),
       tracker_(p.tracker),
       returns_(static_cast<std::size_t>(std::ceil(p.fov.hfov_deg))),
-      last_predict_(-std::numeric_limits<double>::infinity()) {}
+      last_predict_(-std::numeric_limits<double>::infinity()) {
+  warm_up();
+}
+
+// The first predict_potential_belief sized and first touched the
+// diffusion's scratch in the second frame (194 minor page faults on the VM
+// of docs/performance.md "Tail latency"). One predict here, on a copy of
+// the prior belief that is then dropped, moves that to construction; the
+// diffusion's result depends only on its inputs, so every later frame is
+// what it was.
+void Perception::warm_up() {
+  Grid scratch(potential_.geometry(), params_.belief.prior);
+  predict_potential_belief(scratch.view(), params_.belief, params_.belief.dt, diffusion_);
+}
 
 void Perception::shift(const WindowShift& s) {
   potential_.shift(s, params_.belief.prior);

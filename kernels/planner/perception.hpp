@@ -30,6 +30,7 @@ class Perception {
   Tracker& tracker() { return tracker_; }
 
  private:
+  void warm_up();
   void predict(double time, StageTimes& times);
   void clear_and_map(const SensorFrame& frame, const CameraPose2D& cam, StageTimes& times);
 
