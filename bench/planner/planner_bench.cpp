@@ -221,19 +221,7 @@ void BM_PlannerCycle(benchmark::State& state, int cells, int threads, bool adapt
     if (k < wall.size()) wall[k++] = w;
     const spot::PlannerOutput& out = flight.output();
     const spot::StageTimes& t = out.times;
-    sum.shift += t.shift;
-    sum.predict += t.predict;
-    sum.visibility += t.visibility;
-    sum.occupancy += t.occupancy;
-    sum.tracks += t.tracks;
-    sum.raster += t.raster;
-    sum.distance += t.distance;
-    sum.guide += t.guide;
-    sum.urgency += t.urgency;
-    sum.optimize += t.optimize;
-    sum.recognized += t.recognized;
-    sum.yaw += t.yaw;
-    sum.total += t.total;
+    for (const auto& [name, field] : spot::kStageFields) sum.*field += t.*field;
     replanned += out.status == spot::PlanStatus::replanned;
     opt_iterations += out.optimizer.iterations;
     step_threads += out.threads;
@@ -242,19 +230,9 @@ void BM_PlannerCycle(benchmark::State& state, int cells, int threads, bool adapt
   }
   const double n = static_cast<double>(state.iterations());
   const auto mean_us = [&](double s) { return 1e6 * s / n; };
-  state.counters["shift_us"] = mean_us(sum.shift);
-  state.counters["predict_us"] = mean_us(sum.predict);
-  state.counters["visibility_us"] = mean_us(sum.visibility);
-  state.counters["occupancy_us"] = mean_us(sum.occupancy);
-  state.counters["tracks_us"] = mean_us(sum.tracks);
-  state.counters["raster_us"] = mean_us(sum.raster);
-  state.counters["distance_us"] = mean_us(sum.distance);
-  state.counters["guide_us"] = mean_us(sum.guide);
-  state.counters["urgency_us"] = mean_us(sum.urgency);
-  state.counters["optimize_us"] = mean_us(sum.optimize);
-  state.counters["recognized_us"] = mean_us(sum.recognized);
-  state.counters["yaw_us"] = mean_us(sum.yaw);
-  state.counters["total_us"] = mean_us(sum.total);
+  for (const auto& [name, field] : spot::kStageFields) {
+    state.counters[std::string(name) + "_us"] = mean_us(sum.*field);
+  }
   if (k > 0) {
     state.counters["p99_us"] = 1e6 * spot::bench::quantile(wall, k, 0.99);
     // The median (the SPEC 6.2 target is on it; the reported time is the mean).

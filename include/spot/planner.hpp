@@ -320,7 +320,7 @@ struct PlannerInput {
 
 // Wall time of each stage of the last step, seconds (0 when skipped).
 // depth_filter: the noise test of each depth frame and the median of a noisy
-// one (M0; `spot profile` counts it under "other"). distance: occupied mask, clearing M_p on it,
+// one (M0). distance: occupied mask, clearing M_p on it,
 // inflation, signed distance field; guide: the A* guide path and, on the second thread at the same
 // time, the occlusion scene's BVH; optimize: every solve of the replan (the independent ones two at
 // a time). visibility and occupancy run at the same time, one thread each, so with two threads
@@ -330,6 +330,32 @@ struct StageTimes {
          raster = 0, distance = 0, guide = 0, urgency = 0, optimize = 0, recognized = 0, yaw = 0,
          total = 0;
 };
+
+// StageTimes' fields by name, in the struct's order (the order the stages
+// run in, `total` last): the one list that reports, bindings and benchmarks
+// iterate, e.g. `for (const auto& [name, field] : kStageFields) j[name] = t.*field;`.
+struct StageField {
+  const char* name;
+  double StageTimes::*field;
+};
+inline constexpr std::array<StageField, 14> kStageFields = {{
+    {"shift", &StageTimes::shift},
+    {"predict", &StageTimes::predict},
+    {"depth_filter", &StageTimes::depth_filter},
+    {"visibility", &StageTimes::visibility},
+    {"occupancy", &StageTimes::occupancy},
+    {"tracks", &StageTimes::tracks},
+    {"raster", &StageTimes::raster},
+    {"distance", &StageTimes::distance},
+    {"guide", &StageTimes::guide},
+    {"urgency", &StageTimes::urgency},
+    {"optimize", &StageTimes::optimize},
+    {"recognized", &StageTimes::recognized},
+    {"yaw", &StageTimes::yaw},
+    {"total", &StageTimes::total},
+}};
+static_assert(sizeof(StageTimes) == kStageFields.size() * sizeof(double),
+              "a StageTimes field is missing from kStageFields");
 
 // Work counters of the last step (docs/performance.md "Tail latency"): what
 // a step's cost is made of, 0 when the stage did not run. Unlike StageTimes

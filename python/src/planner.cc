@@ -96,21 +96,7 @@ py::dict output_dict(const PlannerOutput& o) {
   d["candidate_failure_time"] = o.candidate_failure_time;
   const StageTimes& t = o.times;
   py::dict times;
-  const std::pair<const char*, double> stages[] = {{"shift", t.shift},
-                                                   {"predict", t.predict},
-                                                   {"depth_filter", t.depth_filter},
-                                                   {"visibility", t.visibility},
-                                                   {"occupancy", t.occupancy},
-                                                   {"tracks", t.tracks},
-                                                   {"raster", t.raster},
-                                                   {"distance", t.distance},
-                                                   {"guide", t.guide},
-                                                   {"urgency", t.urgency},
-                                                   {"optimize", t.optimize},
-                                                   {"recognized", t.recognized},
-                                                   {"yaw", t.yaw},
-                                                   {"total", t.total}};
-  for (const auto& [k, v] : stages) times[k] = v;
+  for (const auto& [name, field] : kStageFields) times[name] = t.*field;
   d["times"] = times;
   d["obstacles"] = obstacles_array(o.obstacles);
   d["obstacle_urgency"] = py::array_t<double>(o.obstacle_urgency.size(), o.obstacle_urgency.data());

@@ -58,46 +58,22 @@ std::string first_line_value(const std::string& path, const std::string& key) {
 }  // namespace
 
 const std::array<const char*, kProfileStages>& profile_stage_names() {
-  static const std::array<const char*, kProfileStages> names = {
-      "shift", "predict", "visibility", "occupancy",  "tracks", "raster", "distance",
-      "guide", "urgency", "optimize",   "recognized", "yaw",    "other"};
+  static const std::array<const char*, kProfileStages> names = [] {
+    std::array<const char*, kProfileStages> n{};
+    for (int i = 0; i + 1 < kProfileStages; ++i)
+      n[static_cast<std::size_t>(i)] = kStageFields[static_cast<std::size_t>(i)].name;
+    n[kProfileStages - 1] = "other";
+    return n;
+  }();
   return names;
 }
 
 double stage_seconds(const StageTimes& t, int index) {
-  switch (index) {
-    case 0:
-      return t.shift;
-    case 1:
-      return t.predict;
-    case 2:
-      return t.visibility;
-    case 3:
-      return t.occupancy;
-    case 4:
-      return t.tracks;
-    case 5:
-      return t.raster;
-    case 6:
-      return t.distance;
-    case 7:
-      return t.guide;
-    case 8:
-      return t.urgency;
-    case 9:
-      return t.optimize;
-    case 10:
-      return t.recognized;
-    case 11:
-      return t.yaw;
-    case 12: {
-      double timed = 0.0;
-      for (int i = 0; i < 12; ++i) timed += stage_seconds(t, i);
-      return std::max(0.0, t.total - timed);
-    }
-    default:
-      return 0.0;
-  }
+  if (index < 0 || index >= kProfileStages) return 0.0;
+  if (index + 1 < kProfileStages) return t.*kStageFields[static_cast<std::size_t>(index)].field;
+  double timed = 0.0;
+  for (int i = 0; i + 1 < kProfileStages; ++i) timed += stage_seconds(t, i);
+  return std::max(0.0, t.total - timed);
 }
 
 std::string ProfileRun::label() const {

@@ -18,10 +18,11 @@
 
 namespace spot::sim {
 
-// The timed stages in execution order (the order of StageTimes, which is
-// also the order trace.json lays them out in), then "other": the part of the
-// step no stage timer covers (safety checks, output assembly).
-inline constexpr int kProfileStages = 13;
+// The timed stages in execution order (kStageFields without its last,
+// `total`; also the order trace.json lays them out in), then "other": the
+// part of the step no stage timer covers (safety checks, output assembly).
+static_assert(kStageFields.back().field == &StageTimes::total, "total is the last field");
+inline constexpr int kProfileStages = static_cast<int>(kStageFields.size());
 const std::array<const char*, kProfileStages>& profile_stage_names();
 // Seconds of stage `index` (0 ≤ index < kProfileStages) in `times`.
 double stage_seconds(const StageTimes& times, int index);

@@ -25,7 +25,7 @@ constexpr double kBudgetMs = 10.0;
 constexpr double kTargetMedian400Ms = 2.0;
 constexpr double kTargetP99400Ms = 4.0;
 constexpr double kTargetMedian1000Ms = 12.0;
-constexpr int kFrameStages = 5;  // shift … tracks: what a frame-only step runs (then "other")
+constexpr int kFrameStages = 6;  // shift … tracks: what a frame-only step runs (then "other")
 
 std::string format(const char* fmt, double v) {
   char buf[64];

@@ -90,20 +90,9 @@ inline const std::array<Feature, 19>& features() {
 }
 
 inline nlohmann::json stage_json(const spot::StageTimes& t) {
-  return {{"shift", t.shift},
-          {"predict", t.predict},
-          {"depth_filter", t.depth_filter},
-          {"visibility", t.visibility},
-          {"occupancy", t.occupancy},
-          {"tracks", t.tracks},
-          {"raster", t.raster},
-          {"distance", t.distance},
-          {"guide", t.guide},
-          {"urgency", t.urgency},
-          {"optimize", t.optimize},
-          {"recognized", t.recognized},
-          {"yaw", t.yaw},
-          {"total", t.total}};
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, field] : spot::kStageFields) j[name] = t.*field;
+  return j;
 }
 
 inline nlohmann::json record_json(const CycleRecord& r, long cycle, const std::string& world) {
