@@ -83,11 +83,11 @@ struct CostTerms {
 
 // What a solve sees besides the control points.
 struct OptimizationContext {
-  double knot_span = 0.24;                  // ts, s
-  const DistanceField* distance = nullptr;  // static map; null: no static J_c
-  const DiskIntegrator* urgency = nullptr;  // U_p disk sums; null or λ_v = 0: no J_v
-  DiskLattice* urgency_lattice = nullptr;   // if bound: J_v on this lattice of `urgency`'s
-                                            // sums (R3) instead of (R1)/(R2) directly
+  double knot_span = 0.24;                       // ts, s
+  const DistanceField* distance = nullptr;       // static map; null: no static J_c
+  const DiskIntegrator* urgency = nullptr;       // U_p disk sums; null or λ_v = 0: no J_v
+  const DiskLattice* urgency_lattice = nullptr;  // if bound: J_v on this lattice of `urgency`'s
+                                                 // sums (R3) instead of (R1)/(R2) directly
   // observation_region = visible: J_v = −Σ_i V^lat(Q_i) on this lattice
   // (R5); null or unbound: no J_v. Ignored for the disk region.
   const VisibleLattice* visible = nullptr;

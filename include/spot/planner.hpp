@@ -379,8 +379,9 @@ struct StepCounters {
   long evaluations = 0;
   int iteration_limited = 0;  // solves whose last run stopped at max_iterations
   int time_limited = 0;       // solves whose last run stopped at the wall-time budget
-  long lattice_nodes =
-      0;  // (R3) DiskLattice / (R5) VisibleLattice nodes computed by the solves, both slots
+  // Lattice nodes the solves computed: the (R3) DiskLattice the slots share
+  // and both slots' (R5) VisibleLattice.
+  long lattice_nodes = 0;
 };
 
 enum class PlanStatus {

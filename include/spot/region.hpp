@@ -173,8 +173,11 @@ class DiskIntegrator {
 // multiply-adds each, and every solve of a replan shares the nodes computed.
 // Outside the lattice (beyond the window) query() evaluates (R1)/(R2) directly.
 // A node's value depends only on its position, never on the order of the
-// queries, so results are deterministic. Not thread-safe: one lattice per
-// thread (queries write the cache).
+// queries, so results are deterministic. Queries may run on several threads
+// at once (the planner's two solves share one lattice): a thread that needs a
+// missing node computes it and stores it unless another thread is storing it
+// at that moment, in which case it uses its own copy of the same values; no
+// query waits for another thread. reset() must not run during queries.
 class DiskLattice {
  public:
   DiskLattice() = default;
@@ -192,15 +195,20 @@ class DiskLattice {
   // Throws InvalidArgument for a non-finite point or before reset().
   double query(double x, double y, double* gx, double* gy) const;
 
-  // Nodes computed since reset() (each costs one (R1) + (R2) evaluation).
-  long nodes_computed() const { return computed_; }
+  // Nodes stored since reset(): the distinct nodes the queries needed, each
+  // one (R1) + (R2) evaluation; a deterministic count whatever the threads
+  // (an evaluation a thread made while another stored the node is not in it).
+  long nodes_computed() const;
 
  private:
   struct Node {
     double f = 0.0, gx = 0.0, gy = 0.0;
-    std::uint32_t generation = 0;  // valid iff == generation_
+    // Valid iff == generation_ (read with acquire, stored with release after
+    // f, gx, gy); kStoring while one thread writes them.
+    std::uint32_t generation = 0;
   };
-  const Node& node(int k, int l) const;
+  static constexpr std::uint32_t kStoring = 0xFFFFFFFFu;  // never a generation
+  Node node(int k, int l) const;
 
   const DiskIntegrator* integrator_ = nullptr;
   double h_ = 0.0, ox_ = 0.0, oy_ = 0.0;

@@ -17,7 +17,12 @@ SolvePool::SolvePool(const PlannerParams& params, std::span<const Eigen::Vector3
 }
 
 void SolvePool::reset_lattices(const DiskIntegrator& disks, double spacing) {
-  for (SolveSlot& slot : slots_) slot.lattice.reset(disks, spacing);
+  lattice_.reset(disks, spacing);
+}
+
+long SolvePool::lattice_nodes(int k) const {
+  return (k == 0 ? lattice_.nodes_computed() : 0) +
+         slots_[static_cast<std::size_t>(k)].visible.nodes_computed();
 }
 
 void SolvePool::reset_visible(const VisibleRegion& region, double spacing) {
@@ -29,7 +34,7 @@ void SolvePool::reset_visible(const VisibleRegion& region, double spacing) {
 // safety check. Thread-safe for different slots: it writes only the slot.
 void SolvePool::run_one(SolveSlot& slot, const SolveProblem& problem) const {
   OptimizationContext ctx = problem.context;
-  ctx.urgency_lattice = ctx.urgency != nullptr && slot.lattice.bound() ? &slot.lattice : nullptr;
+  ctx.urgency_lattice = ctx.urgency != nullptr && lattice_.bound() ? &lattice_ : nullptr;
   ctx.visible = slot.visible.bound() ? &slot.visible : nullptr;
   ctx.knot_span = problem.knot_span;
   std::span<Eigen::Vector3d> qs(slot.q.data(), problem.n);

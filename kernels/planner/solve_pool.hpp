@@ -4,9 +4,9 @@
 //
 // Independent solves — the first and the warm-started one (O9), the two
 // dodge sides (O8) — run in two slots. Each slot has its own optimizer and
-// (R3) lattice (the lattice's cache is not shared between threads); a
-// lattice node's value depends only on its position, so the results are
-// those of running the solves one by one.
+// (R5) visible lattice; the slots share one (R3) disk lattice, whose nodes
+// either solve may compute first (a node's value depends only on its
+// position), so the results are those of running the solves one by one.
 #pragma once
 
 #include <array>
@@ -24,7 +24,6 @@ namespace spot::planner {
 
 struct SolveSlot {
   TrajectoryOptimizer optimizer;
-  DiskLattice lattice;
   VisibleLattice visible;          // (R5) when J_v's region is the visible one
   std::vector<Eigen::Vector3d> q;  // the seed in, the solution out (first n)
   UniformBSpline spline;           // the solution
@@ -53,8 +52,10 @@ class SolvePool {
   SolveSlot& slot(int k) { return slots_[static_cast<std::size_t>(k)]; }
   const SolveSlot& slot(int k) const { return slots_[static_cast<std::size_t>(k)]; }
 
-  // (R3) Re-binds both slots' lattices to `disks` at `spacing` m.
+  // (R3) Re-binds the slots' shared lattice to `disks` at `spacing` m.
   void reset_lattices(const DiskIntegrator& disks, double spacing);
+  // Nodes the shared (R3) lattice and slot k's (R5) lattice have computed.
+  long lattice_nodes(int k) const;
   // (R5) Re-binds both slots' visible lattices to `region` at `spacing` m.
   void reset_visible(const VisibleRegion& region, double spacing);
 
@@ -68,6 +69,7 @@ class SolvePool {
   PlannerParams params_;
   SafetyParams safety_;
   std::array<SolveSlot, 2> slots_;
+  DiskLattice lattice_;  // (R3), shared by the slots
 };
 
 }  // namespace spot::planner

@@ -3,6 +3,7 @@
 // come from DiskIntegrator (R1, R2); this file is the cache and the bicubic
 // Hermite interpolation.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
 
@@ -31,26 +32,42 @@ void DiskLattice::reset(const DiskIntegrator& integrator, double spacing) {
   ky_ = std::max(2, static_cast<int>(std::ceil(g.ny * g.resolution / h_ - 1e-9)) + 1);
   const std::size_t count = static_cast<std::size_t>(kx_) * static_cast<std::size_t>(ky_);
   if (nodes_.size() < count) nodes_.resize(count);
-  if (++generation_ == 0) {  // wrapped: invalidate every node explicitly
+  if (++generation_ == kStoring) {  // wrapped: invalidate every node explicitly
     for (Node& n : nodes_) n.generation = 0;
     generation_ = 1;
   }
   computed_ = 0;
 }
 
-const DiskLattice::Node& DiskLattice::node(int k, int l) const {
+long DiskLattice::nodes_computed() const {
+  return std::atomic_ref<long>(computed_).load(std::memory_order_relaxed);
+}
+
+// Lock-free lazy fill: a ready node is read after an acquire load of its
+// generation; a missing one is computed here, then stored by the thread
+// that moves its generation to kStoring first (the others keep their copy).
+DiskLattice::Node DiskLattice::node(int k, int l) const {
   Node& n = nodes_[static_cast<std::size_t>(l) * static_cast<std::size_t>(kx_) +
                    static_cast<std::size_t>(k)];
-  if (n.generation != generation_) {
-    const std::array<double, 2> c{ox_ + k * h_, oy_ + l * h_};
-    std::array<double, 2> gradient{0.0, 0.0};
-    integrator_->evaluate({&c, 1}, {&n.f, 1}, {&gradient, 1});
-    n.gx = gradient[0];
-    n.gy = gradient[1];
-    n.generation = generation_;
-    ++computed_;
+  std::atomic_ref<std::uint32_t> generation(n.generation);
+  std::uint32_t seen = generation.load(std::memory_order_acquire);
+  if (seen == generation_) return n;
+  Node fresh;
+  const std::array<double, 2> c{ox_ + k * h_, oy_ + l * h_};
+  std::array<double, 2> gradient{0.0, 0.0};
+  integrator_->evaluate({&c, 1}, {&fresh.f, 1}, {&gradient, 1});
+  fresh.gx = gradient[0];
+  fresh.gy = gradient[1];
+  fresh.generation = generation_;
+  if (seen != kStoring &&
+      generation.compare_exchange_strong(seen, kStoring, std::memory_order_acquire)) {
+    n.f = fresh.f;
+    n.gx = fresh.gx;
+    n.gy = fresh.gy;
+    generation.store(generation_, std::memory_order_release);
+    std::atomic_ref<long>(computed_).fetch_add(1, std::memory_order_relaxed);
   }
-  return n;
+  return fresh;
 }
 
 double DiskLattice::query(double x, double y, double* gx, double* gy) const {
@@ -88,7 +105,7 @@ double DiskLattice::query(double x, double y, double* gx, double* gy) const {
   double f = 0.0, fu = 0.0, fv = 0.0;  // fu, fv: derivatives in t and s
   for (int b = 0; b < 2; ++b) {
     for (int a = 0; a < 2; ++a) {
-      const Node& n = node(i + a, j + b);
+      const Node n = node(i + a, j + b);
       const double nx = h_ * n.gx, ny = h_ * n.gy;
       f += n.f * Ht[a] * Hs[b] + nx * Gt[a] * Hs[b] + ny * Ht[a] * Gs[b];
       fu += n.f * dHt[a] * Hs[b] + nx * dGt[a] * Hs[b] + ny * dHt[a] * Gs[b];

@@ -14,6 +14,7 @@
 #include <functional>
 #include <numbers>
 #include <random>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -901,6 +902,42 @@ TEST(DiskLattice, ResetForgetsNodesAndAllocatesOnce) {
   EXPECT_EQ(spot::test::allocation_count(), before);
   EXPECT_NEAR(fb, integ.disk_value(0.31, -0.17), 1e-4 * std::abs(fb));
   EXPECT_GT(std::abs(fb - fa), 0.1 * std::abs(fa));
+}
+
+// Two threads querying one lattice at once (the planner's two solves share
+// one) get bit for bit what a lattice queried on one thread gives, and the
+// lattice counts each distinct node once, as the one-thread lattice does.
+TEST(DiskLattice, SharedBetweenTwoThreadsIsTheOneThreadLattice) {
+  LatticeScene shared(smooth_field(), 0.2), alone(smooth_field(), 0.2);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(-6.0, 6.0);
+  // Both threads walk the same points (so that they race for the same
+  // nodes), the second in reverse order.
+  std::vector<std::array<double, 2>> points(4000);
+  for (auto& p : points) p = {pos(rng), pos(rng)};
+  std::array<std::vector<std::array<double, 3>>, 2> got;
+  const auto walk = [&](int t) {
+    auto& out = got[static_cast<std::size_t>(t)];
+    out.resize(points.size());
+    for (std::size_t n = 0; n < points.size(); ++n) {
+      const std::size_t i = t == 0 ? n : points.size() - 1 - n;
+      double gx = 0.0, gy = 0.0;
+      const double f = shared.lattice.query(points[i][0], points[i][1], &gx, &gy);
+      out[i] = {f, gx, gy};
+    }
+  };
+  std::thread other(walk, 1);
+  walk(0);
+  other.join();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    double gx = 0.0, gy = 0.0;
+    const double f = alone.lattice.query(points[i][0], points[i][1], &gx, &gy);
+    const std::array<double, 3> want{f, gx, gy};
+    ASSERT_EQ(got[0][i], want) << i;
+    ASSERT_EQ(got[1][i], want) << i;
+  }
+  EXPECT_GT(alone.lattice.nodes_computed(), 100);
+  EXPECT_EQ(shared.lattice.nodes_computed(), alone.lattice.nodes_computed());
 }
 
 TEST(DiskLattice, BadInputsThrow) {
