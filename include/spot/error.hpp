@@ -8,6 +8,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "spot/export.hpp"
 
@@ -25,6 +26,10 @@ void require_finite(const char* owner, const char* field, double value);
 void require_range(const char* owner, const char* field, double value, double lo, double hi);
 void require_positive(const char* owner, const char* field, double value);
 void require_non_negative(const char* owner, const char* field, double value);
+// Throws InvalidArgument("<owner>.<field>: <rule> (got <value>)"), the
+// message the helpers above and every kernel's own checks use.
+[[noreturn]] void fail(std::string_view owner, std::string_view field, std::string_view rule,
+                       double value);
 }  // namespace detail
 
 }  // namespace SPOT_API

@@ -5,13 +5,12 @@
 #include <sstream>
 
 namespace spot::detail {
-namespace {
-[[noreturn]] void fail(const char* owner, const char* field, const char* rule, double value) {
+
+void fail(std::string_view owner, std::string_view field, std::string_view rule, double value) {
   std::ostringstream os;
   os << owner << "." << field << ": " << rule << " (got " << value << ")";
   throw InvalidArgument(os.str());
 }
-}  // namespace
 
 void require_finite(const char* owner, const char* field, double value) {
   if (!std::isfinite(value)) fail(owner, field, "must be finite", value);
@@ -21,7 +20,7 @@ void require_range(const char* owner, const char* field, double value, double lo
   if (!std::isfinite(value) || value < lo || value > hi) {
     std::ostringstream rule;
     rule << "must be finite and in [" << lo << ", " << hi << "]";
-    fail(owner, field, rule.str().c_str(), value);
+    fail(owner, field, rule.str(), value);
   }
 }
 

@@ -2,7 +2,6 @@
 // (include/spot/distance_field.hpp, docs/model.md (D3)).
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "spot/distance_field.hpp"
 #include "spot/error.hpp"
@@ -11,9 +10,7 @@ namespace spot {
 namespace {
 
 [[noreturn]] void fail(const char* field, const char* rule, double value) {
-  std::ostringstream os;
-  os << "DistanceField." << field << ": " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
+  detail::fail("DistanceField", field, rule, value);
 }
 
 // One axis of (D3): the clamped cell-centre coordinate split into the lower

@@ -7,7 +7,6 @@
 #include <omp.h>
 
 #include <cstddef>
-#include <sstream>
 
 #include "kernels/mapping/distance_transform_internal.hpp"
 #include "spot/distance_field.hpp"
@@ -17,11 +16,7 @@ namespace spot {
 
 namespace {
 
-[[noreturn]] void fail(const char* function, const char* field, const char* rule, double value) {
-  std::ostringstream os;
-  os << function << "." << field << ": " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
-}
+using detail::fail;
 
 template <typename T>
 void validate_view(const char* function, const char* name, const BasicGridView<T>& view) {

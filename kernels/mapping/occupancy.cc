@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <sstream>
 
 #include "kernels/common/parallel.hpp"
 #include "kernels/mapping/occupancy_internal.hpp"
@@ -25,11 +24,7 @@ using occupancy_detail::inflation_r2;
 using occupancy_detail::kParallelMinCells;
 using occupancy_detail::validate_output;
 
-[[noreturn]] void fail(const char* owner, const char* field, const char* rule, double value) {
-  std::ostringstream os;
-  os << owner << "." << field << ": " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
-}
+using detail::fail;
 
 double logit(double p) { return std::log(p / (1.0 - p)); }
 

@@ -2,7 +2,6 @@
 // parameters, the validation of the public entries (each failure naming its
 // field), the entries calling the fast kernels (depth_filter_simd.cc), and
 // the planner's DepthFilter. The definitions: depth_filter_reference.cc.
-#include <sstream>
 
 #include "kernels/visibility/depth_filter_internal.hpp"
 #include "spot/depth_filter.hpp"
@@ -12,11 +11,7 @@ namespace spot {
 
 namespace {
 
-[[noreturn]] void fail(const char* owner, const char* field, const char* rule, double value) {
-  std::ostringstream os;
-  os << owner << "." << field << ": " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
-}
+using detail::fail;
 
 // Largest image side accepted (as DepthIntrinsics).
 constexpr int kMaxSide = 65536;

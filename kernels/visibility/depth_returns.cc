@@ -13,11 +13,7 @@
 namespace spot {
 namespace {
 
-[[noreturn]] void fail(const char* owner, const char* field, const char* rule, double value) {
-  std::ostringstream os;
-  os << owner << "." << field << ": " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
-}
+using detail::fail;
 
 }  // namespace
 

@@ -49,12 +49,7 @@ using visibility_internal::Sector;
 constexpr double kParallelSectorCells = 16384.0;
 constexpr int kRowWords = (kMaxGridSide + 63) / 64;
 
-[[noreturn]] void fail(const std::string& owner, const std::string& field, const char* rule,
-                       double value) {
-  std::ostringstream os;
-  os << owner << "." << field << ": " << rule << " (got " << value << ")";
-  throw InvalidArgument(os.str());
-}
+using detail::fail;
 
 void validate_camera(const CameraPose2D& camera) {
   detail::require_finite("CameraPose2D", "x", camera.x);
