@@ -355,25 +355,36 @@ TEST(Tracker, ReversingPedestrianKeepsIdAndFollows) {
   EXPECT_NEAR(tracker.obstacles(6.0)[0].vx, -1.2, 0.2);
 }
 
-// K8: a walker whose detections have σ = √(0.05² + 0.15²) m (the
-// simulator's detection_noise:moderate) but report R = 0.05² I. Returns the
-// RMS velocity error over [2 s, 6 s] across `seeds` walks; *ratio: the mean
-// r̂ at 6 s.
+// K8's misreported detector: detections with σ = √(0.05² + 0.15²) m (the
+// simulator's detection_noise:moderate) that report R = kSigma² I = 0.05² I.
+class MisreportedDetector {
+ public:
+  explicit MisreportedDetector(unsigned seed) : rng_(seed) {}
+  Detection operator()(double x, double y) {
+    Detection d;
+    d.x = x + noise_(rng_);
+    d.y = y + noise_(rng_);
+    d.cov_xx = d.cov_yy = kSigma * kSigma;
+    return d;
+  }
+
+ private:
+  std::mt19937 rng_;
+  std::normal_distribution<double> noise_{0.0, std::hypot(0.05, 0.15)};
+};
+
+// K8: a walker seen by the misreported detector. Returns the RMS velocity
+// error over [2 s, 6 s] across `seeds` walks; *ratio: the mean r̂ at 6 s.
 double misreported_walker_velocity_rms(const TrackerParams& params, int seeds, double* ratio) {
-  const double sigma = std::hypot(0.05, 0.15);
   const Walker w{-1.0, 2.0, 1.2 * std::cos(0.3), 1.2 * std::sin(0.3)};
   double sum_err2 = 0.0, sum_ratio = 0.0;
   int n = 0;
   for (int seed = 0; seed < seeds; ++seed) {
-    std::mt19937 rng(100 + seed);
-    std::normal_distribution<double> noise(0.0, sigma);
+    MisreportedDetector noisy(100 + seed);
     Tracker tracker(params);
     for (int k = 0; k <= 180; ++k) {
       const double t = k * kFrame;
-      Detection d;
-      d.x = w.x(t) + noise(rng);
-      d.y = w.y(t) + noise(rng);
-      d.cov_xx = d.cov_yy = kSigma * kSigma;
+      const Detection d = noisy(w.x(t), w.y(t));
       tracker.update(t, std::span<const Detection>(&d, 1), kAllVisible);
       if (t < 2.0) continue;
       const auto obs = tracker.obstacles(t);
@@ -407,16 +418,7 @@ TEST(Tracker, NoiseAdaptationLowersVelocityErrorUnderMisreportedNoise) {
 TEST(Tracker, NoiseAdaptationCarriesOverToNewTracks) {
   // A walker under the misreported noise for 3 s, then a second one is born:
   // it starts from the tracker-wide r̂, with s·R as its position covariance.
-  const double sigma = std::hypot(0.05, 0.15);
-  std::mt19937 rng(7);
-  std::normal_distribution<double> noise(0.0, sigma);
-  auto noisy = [&](double x, double y) {
-    Detection d;
-    d.x = x + noise(rng);
-    d.y = y + noise(rng);
-    d.cov_xx = d.cov_yy = kSigma * kSigma;
-    return d;
-  };
+  MisreportedDetector noisy(7);
   Tracker tracker;
   EXPECT_EQ(tracker.shared_noise_ratio(), 1.0);
   for (int k = 0; k <= 90; ++k) {
@@ -450,20 +452,11 @@ TEST(Tracker, NoiseAdaptationCarriesOverToNewTracks) {
 // under the misreported noise, in a tracker that saw (`warm`) or did not
 // see another such walker during those 3 s.
 double newborn_velocity_rms(bool warm, int seeds) {
-  const double sigma = std::hypot(0.05, 0.15);
   const Walker w{2.0, 4.0, -1.2, 0.3};
   double sum_err2 = 0.0;
   int n = 0;
   for (int seed = 0; seed < seeds; ++seed) {
-    std::mt19937 rng(500 + seed);
-    std::normal_distribution<double> noise(0.0, sigma);
-    auto noisy = [&](double x, double y) {
-      Detection d;
-      d.x = x + noise(rng);
-      d.y = y + noise(rng);
-      d.cov_xx = d.cov_yy = kSigma * kSigma;
-      return d;
-    };
+    MisreportedDetector noisy(500 + seed);
     Tracker tracker;
     for (int k = 0; k <= 120; ++k) {
       const double t = k * kFrame;
