@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# End-to-end checks of `spot eval --camera-keep` (docs/model.md Y9): a short
-# run with the variant records it in results.json's config; bad modes and
-# bad --keep-* values give exit status 2 and a reason naming the field.
+# End-to-end checks of `spot eval --camera-keep` (docs/model.md Y9) and of the
+# variant options `spot run` shares with it: a short run with the variant
+# records it in results.json's config; bad modes and bad --keep-* values
+# give exit status 2 and a reason naming the field.
 #   keep_cli_test.sh path/to/spot
 set -u
 spot="$1"
@@ -20,6 +21,18 @@ check keep_bad_horizon 2 "PlannerParams.keep.horizon" -- \
 check keep_run 0 "1 trials" -- "$spot" eval --family forest --worlds 1 --methods spot --camera-keep near \
   --no-pictures --quiet --out "$work/e"
 check keep_recorded 0 '"mode": "near"' -- grep -A6 '"camera_keep"' "$work/e/results.json"
+
+# spot run takes the same variant options as spot eval: SPOT with λ_v = 0
+# flies SPOT*'s trial (with the default λ_v it does not: a different path).
+check run_bad_region 2 "--jv-region: must be disk or visible \(got bogus\)" -- \
+  "$spot" run --scenario corner --jv-region bogus --out "$work/r"
+check run_bad_keep 2 "--camera-keep: must be off, approach or near" -- \
+  "$spot" run --scenario corner --camera-keep bogus --out "$work/r"
+"$spot" run --scenario corner --method spot --jv-weight 0 --out "$work/r0" | head -1 | sed 's/^corner spot //; s/, planner.*//' >"$work/spot0"
+"$spot" run --scenario corner --method spot_star --out "$work/r1" | head -1 | sed 's/^corner spot_star //; s/, planner.*//' >"$work/star"
+"$spot" run --scenario corner --method spot --out "$work/r2" | head -1 | sed 's/^corner spot //; s/, planner.*//' >"$work/spot"
+check run_jv_weight_zero_is_spot_star 0 "" -- cmp "$work/spot0" "$work/star"
+check run_default_differs 1 "" -- cmp -s "$work/spot" "$work/star"
 
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -141,6 +141,70 @@ nlohmann::json build_json() {
           {"build_type", b.build_type}};
 }
 
+// The options of SPOT's sensing variants that spot eval and spot run share
+// (docs/model.md Y8, Y9, O1, R4, R5).
+struct MethodOptions {
+  double recognized_weight = std::numeric_limits<double>::quiet_NaN();
+  std::string camera_keep = "off";  // --camera-keep: off | approach | near (docs/model.md Y9)
+  CameraKeepParams keep;            // --keep-weight, --keep-distance, --keep-horizon
+  std::string jv_region = "disk";   // --jv-region: disk | visible (docs/model.md O1)
+  double jv_weight = std::numeric_limits<double>::quiet_NaN();  // --jv-weight: SPOT's λ_v
+  bool jv_lateral = false;                                      // --jv-lateral
+};
+
+// Into the simulator's configuration; throws InvalidArgument naming the
+// option for a value that is not one of its choices.
+void apply_method_options(const MethodOptions& a, sim::SimConfig& c) {
+  c.recognized_weight = a.recognized_weight;
+  c.camera_keep = a.keep;
+  if (a.camera_keep == "approach") {
+    c.camera_keep.mode = CameraKeep::approach;
+  } else if (a.camera_keep == "near") {
+    c.camera_keep.mode = CameraKeep::near;
+  } else if (a.camera_keep != "off") {
+    throw InvalidArgument("--camera-keep: must be off, approach or near (got " + a.camera_keep +
+                          ")");
+  }
+  if (a.jv_region == "visible") {
+    c.jv_region = ObservationRegion::visible;
+  } else if (a.jv_region != "disk") {
+    throw InvalidArgument("--jv-region: must be disk or visible (got " + a.jv_region + ")");
+  }
+  c.jv_weight = a.jv_weight;
+  c.jv_lateral = a.jv_lateral;
+}
+
+void add_method_options(CLI::App* e, MethodOptions* a) {
+  e->add_option(
+      "--recognized-weight", a->recognized_weight,
+      "SPOT/SPOT*: weight of the tracks' U_r in the camera's sector score (docs/model.md Y8)");
+  e->add_option("--camera-keep", a->camera_keep,
+                "SPOT/SPOT*: off (today's camera); approach: a track closing in to within "
+                "--keep-distance of the planned path inside --keep-horizon weighs --keep-weight "
+                "in the sector score instead of --recognized-weight; near: the same, closing or "
+                "not (docs/model.md Y9)")
+      ->capture_default_str();
+  e->add_option("--jv-region", a->jv_region,
+                "SPOT: the region of the urgency term J_v: disk (the paper's: all U_p within the "
+                "range) or visible (the U_p in line of sight through the known occupancy; "
+                "docs/model.md O1, R4, R5)")
+      ->capture_default_str();
+  e->add_option("--jv-weight", a->jv_weight,
+                "SPOT: the weight lambda_v of J_v (default: the planner's 0.25)");
+  e->add_flag("--jv-lateral", a->jv_lateral,
+              "SPOT: J_v sees only each control point's sideways displacement from the solve's "
+              "initial path (where the UAV looks from, not how fast it flies; docs/model.md O1)");
+  e->add_option("--keep-weight", a->keep.weight,
+                "--camera-keep approach|near: weight w_k of a kept track's U_r")
+      ->capture_default_str();
+  e->add_option("--keep-distance", a->keep.distance,
+                "--camera-keep approach|near: closest approach d_k that keeps a track, m")
+      ->capture_default_str();
+  e->add_option("--keep-horizon", a->keep.horizon,
+                "--camera-keep approach|near: look-ahead T_k along the planned path, s")
+      ->capture_default_str();
+}
+
 struct EvalArgs {
   std::vector<std::string> scenarios;
   std::string families;    // --family; empty: none
@@ -154,13 +218,8 @@ struct EvalArgs {
   int jobs = 0;
   double d_f = 3.0;
   double range = 6.0;
-  double recognized_weight = std::numeric_limits<double>::quiet_NaN();
-  std::string camera_keep = "off";  // --camera-keep: off | approach (docs/model.md Y9)
-  CameraKeepParams keep;            // --keep-weight, --keep-distance, --keep-horizon
-  std::string jv_region = "disk";   // --jv-region: disk | visible (docs/model.md O1)
-  double jv_weight = std::numeric_limits<double>::quiet_NaN();  // --jv-weight: SPOT's λ_v
-  bool jv_lateral = false;                                      // --jv-lateral
-  std::string faults;                                           // --faults; empty: none
+  MethodOptions variant;  // --recognized-weight, --camera-keep, --keep-*, --jv-*
+  std::string faults;     // --faults; empty: none
   bool pictures = true;
   bool bound = true;
   bool quiet = false;
@@ -234,23 +293,7 @@ int run_eval(const EvalArgs& a) {
   o.sim.d_f = a.d_f;
   o.sim.camera_range = a.range;
   o.sim.opportunity_bound = a.bound;
-  o.sim.recognized_weight = a.recognized_weight;
-  o.sim.camera_keep = a.keep;
-  if (a.camera_keep == "approach") {
-    o.sim.camera_keep.mode = CameraKeep::approach;
-  } else if (a.camera_keep == "near") {
-    o.sim.camera_keep.mode = CameraKeep::near;
-  } else if (a.camera_keep != "off") {
-    throw InvalidArgument("--camera-keep: must be off, approach or near (got " + a.camera_keep +
-                          ")");
-  }
-  if (a.jv_region == "visible") {
-    o.sim.jv_region = ObservationRegion::visible;
-  } else if (a.jv_region != "disk") {
-    throw InvalidArgument("--jv-region: must be disk or visible (got " + a.jv_region + ")");
-  }
-  o.sim.jv_weight = a.jv_weight;
-  o.sim.jv_lateral = a.jv_lateral;
+  apply_method_options(a.variant, o.sim);
   if (!a.faults.empty()) o.sim.faults = sim::parse_faults(a.faults, "--faults");
   if (!a.shard.empty()) parse_shard(a.shard, o.shard_index, o.shard_count);
   o.keep_logs = a.pictures;
@@ -367,7 +410,8 @@ struct RunArgs {
   std::string trace;
   double d_f = 3.0;
   double range = 6.0;
-  std::string faults;  // as spot eval --faults (empty: none)
+  std::string faults;     // as spot eval --faults (empty: none)
+  MethodOptions variant;  // as spot eval's
 };
 
 int run_one(const RunArgs& a) {
@@ -377,6 +421,7 @@ int run_one(const RunArgs& a) {
   cfg.d_f = a.d_f;
   cfg.camera_range = a.range;
   if (!a.faults.empty()) cfg.faults = sim::parse_faults(a.faults, "--faults");
+  apply_method_options(a.variant, cfg);
   std::unique_ptr<sim::Animation> animation;
   if (!a.animate.empty()) {
     const std::filesystem::path parent = std::filesystem::path(a.animate).parent_path();
@@ -562,34 +607,7 @@ void register_eval(CLI::App& app, Action& action) {
                 "the opportunity "
                 "bound, for every method")
       ->capture_default_str();
-  e->add_option(
-      "--recognized-weight", a->recognized_weight,
-      "SPOT/SPOT*: weight of the tracks' U_r in the camera's sector score (docs/model.md Y8)");
-  e->add_option("--camera-keep", a->camera_keep,
-                "SPOT/SPOT*: off (today's camera); approach: a track closing in to within "
-                "--keep-distance of the planned path inside --keep-horizon weighs --keep-weight "
-                "in the sector score instead of --recognized-weight; near: the same, closing or "
-                "not (docs/model.md Y9)")
-      ->capture_default_str();
-  e->add_option("--jv-region", a->jv_region,
-                "SPOT: the region of the urgency term J_v: disk (the paper's: all U_p within the "
-                "range) or visible (the U_p in line of sight through the known occupancy; "
-                "docs/model.md O1, R4, R5)")
-      ->capture_default_str();
-  e->add_option("--jv-weight", a->jv_weight,
-                "SPOT: the weight lambda_v of J_v (default: the planner's 0.25)");
-  e->add_flag("--jv-lateral", a->jv_lateral,
-              "SPOT: J_v sees only each control point's sideways displacement from the solve's "
-              "initial path (where the UAV looks from, not how fast it flies; docs/model.md O1)");
-  e->add_option("--keep-weight", a->keep.weight,
-                "--camera-keep approach|near: weight w_k of a kept track's U_r")
-      ->capture_default_str();
-  e->add_option("--keep-distance", a->keep.distance,
-                "--camera-keep approach|near: closest approach d_k that keeps a track, m")
-      ->capture_default_str();
-  e->add_option("--keep-horizon", a->keep.horizon,
-                "--camera-keep approach|near: look-ahead T_k along the planned path, s")
-      ->capture_default_str();
+  add_method_options(e, &a->variant);
   e->add_option(
       "--faults", a->faults,
       "faults in the planner's inputs, alike for every method: nominal, NAME:LEVEL[,NAME:LEVEL...] "
@@ -622,6 +640,7 @@ void register_eval(CLI::App& app, Action& action) {
       ->capture_default_str();
   run->add_option("--faults", r->faults,
                   "faults in the planner's inputs, as spot eval --faults (one trial: its seed)");
+  add_method_options(run, &r->variant);
   run->callback([&action, r]() { action = [r]() { return run_one(*r); }; });
 
   auto inputs = std::make_shared<std::vector<std::string>>();
