@@ -17,10 +17,14 @@ namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 namespace rr = spot::recognized_raster;
 
-// Per-obstacle constants of one row span, as float vectors.
+// Held<D>, Hold(), Use(): broadcast values kept in a struct (scalars on the
+// scalable targets, vectors elsewhere).
+#include "kernels/common/held-inl.h"
+
+// Per-obstacle constants of one row span, broadcast to float vectors by Use().
 template <class D>
 struct SpanConstants {
-  hn::Vec<D> res, u_centre, inv_cond_var, dy_term, norm, k2, band, neg_half;
+  Held<D> res, u_centre, inv_cond_var, dy_term, norm, k2, band, neg_half;
 };
 
 // Mahalanobis distance² of the N cells starting at column i. u = x_cell − x̄
@@ -30,13 +34,13 @@ struct SpanConstants {
 template <class D>
 HWY_INLINE hn::Vec<D> MahalanobisSq(D d, const SpanConstants<D>& c, int i, int i_centre) {
   const auto index = hn::Iota(d, static_cast<float>(i - i_centre));
-  const auto u = hn::MulAdd(index, c.res, c.u_centre);
-  return hn::MulAdd(hn::Mul(u, u), c.inv_cond_var, c.dy_term);
+  const auto u = hn::MulAdd(index, Use(d, c.res), Use(d, c.u_centre));
+  return hn::MulAdd(hn::Mul(u, u), Use(d, c.inv_cond_var), Use(d, c.dy_term));
 }
 
 template <class D>
 HWY_INLINE hn::Vec<D> DensityOf(D d, const SpanConstants<D>& c, hn::Vec<D> q) {
-  return hn::Mul(c.norm, hn::Exp(d, hn::Mul(q, c.neg_half)));
+  return hn::Mul(Use(d, c.norm), hn::Exp(d, hn::Mul(q, Use(d, c.neg_half))));
 }
 
 // Density of Gaussian g at the N cells starting at column i, zero beyond the
@@ -47,8 +51,8 @@ HWY_INLINE hn::Vec<D> TruncatedDensity(D d, const SpanConstants<D>& c, int i, in
                                        const GridGeometry& geometry) {
   const auto q = MahalanobisSq(d, c, i, i_centre);
   const auto value = DensityOf(d, c, q);
-  const auto keep = hn::Le(q, c.k2);
-  const auto ambiguous = hn::Lt(hn::Abs(hn::Sub(q, c.k2)), c.band);
+  const auto keep = hn::Le(q, Use(d, c.k2));
+  const auto ambiguous = hn::Lt(hn::Abs(hn::Sub(q, Use(d, c.k2))), Use(d, c.band));
   if (HWY_LIKELY(hn::AllFalse(d, ambiguous))) return hn::IfThenElseZero(keep, value);
 
   // Rare: a cell within float error of the cut. Decide it exactly as the
@@ -58,8 +62,8 @@ HWY_INLINE hn::Vec<D> TruncatedDensity(D d, const SpanConstants<D>& c, int i, in
   alignas(HWY_MAX_BYTES) float qs[kMaxLanes];
   hn::Store(value, d, values);
   hn::Store(q, d, qs);
-  const float k2 = hn::GetLane(c.k2);
-  const float band = hn::GetLane(c.band);
+  const float k2 = hn::GetLane(Use(d, c.k2));
+  const float band = hn::GetLane(Use(d, c.band));
   const std::size_t lanes = hn::Lanes(d);
   for (std::size_t l = 0; l < lanes; ++l) {
     bool inside = qs[l] <= k2;
@@ -86,14 +90,14 @@ HWY_INLINE void AccumulateSpan(float* HWY_RESTRICT row, const RowSpan& span, con
                                const rr::RowTerms& row_terms, const GridGeometry& geometry) {
   const hn::ScalableTag<float> d;
   const SpanConstants<hn::ScalableTag<float>> c{
-      hn::Set(d, static_cast<float>(geometry.resolution)),
-      hn::Set(d, static_cast<float>(span.u_centre)),
-      hn::Set(d, static_cast<float>(g.inv_cond_var)),
-      hn::Set(d, static_cast<float>(row_terms.dy_term)),
-      hn::Set(d, static_cast<float>(g.norm)),
-      hn::Set(d, static_cast<float>(g.k2)),
-      hn::Set(d, static_cast<float>(g.k2) * rr::kAmbiguousBand),
-      hn::Set(d, -0.5f)};
+      Hold(d, static_cast<float>(geometry.resolution)),
+      Hold(d, static_cast<float>(span.u_centre)),
+      Hold(d, static_cast<float>(g.inv_cond_var)),
+      Hold(d, static_cast<float>(row_terms.dy_term)),
+      Hold(d, static_cast<float>(g.norm)),
+      Hold(d, static_cast<float>(g.k2)),
+      Hold(d, static_cast<float>(g.k2) * rr::kAmbiguousBand),
+      Hold(d, -0.5f)};
   const int lanes = static_cast<int>(hn::Lanes(d));
   int i = span.lo;
   // Masked vectors until the inner range, two unmasked vectors at a time

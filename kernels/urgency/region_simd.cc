@@ -142,33 +142,9 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<D>> SmallIntToInt64(D d, V v) {
   return hn::Sub(hn::BitCast(di, hn::Add(v, two52)), hn::BitCast(di, two52));
 }
 
-// A broadcast value kept in a struct. SVE vectors are sizeless and cannot be
-// struct members, so on the scalable targets the struct keeps the scalar and
-// Use() broadcasts it where it is read; elsewhere it keeps the vector. The
-// same values either way.
-#if HWY_HAVE_SCALABLE
-template <class D>
-using Held = hn::TFromD<D>;
-template <class D>
-HWY_INLINE Held<D> Hold(D, hn::TFromD<D> x) {
-  return x;
-}
-template <class D>
-HWY_INLINE hn::Vec<D> Use(D d, Held<D> x) {
-  return hn::Set(d, x);
-}
-#else
-template <class D>
-using Held = hn::Vec<D>;
-template <class D>
-HWY_INLINE Held<D> Hold(D d, hn::TFromD<D> x) {
-  return hn::Set(d, x);
-}
-template <class D>
-HWY_INLINE hn::Vec<D> Use(D, Held<D> v) {
-  return v;
-}
-#endif
+// Held<D>, Hold(), Use(): broadcast values kept in a struct (scalars on the
+// scalable targets, vectors elsewhere).
+#include "kernels/common/held-inl.h"
 
 // Geometry shared by the band computations of one centre (read by Use()).
 template <class D>

@@ -28,7 +28,9 @@ void OccupancyBitsImpl(const float* HWY_RESTRICT data, std::ptrdiff_t stride, in
     std::memset(w, 0, sizeof(std::uint64_t) * static_cast<std::size_t>(words));
     int i = 0;
     for (; i + lanes <= nx; i += lanes) {
-      const auto occupied = hn::LoadU(d, row + i) >= thr;
+      // hn::Ge, not operator>=: SVE vectors are sizeless built-ins without
+      // operators (on the other targets Ge is operator>=).
+      const auto occupied = hn::Ge(hn::LoadU(d, row + i), thr);
       std::uint64_t b = 0;
       hn::StoreMaskBits(d, occupied, reinterpret_cast<std::uint8_t*>(&b));
       w[i >> 6] |= b << (i & 63);
