@@ -115,6 +115,9 @@ void VerticalRow(const float* const* HWY_RESTRICT rows, float* HWY_RESTRICT out,
   for (; i < nx; ++i) out[i - i0] = VerticalTap(rows, w, r, i);
 }
 
+// The register-blocked kernels (VerticalBlock, VerticalBlockFixed) hold
+// arrays of vectors: fixed-width targets only (SVE vectors are sizeless).
+#if !HWY_HAVE_SCALABLE
 // kBlock consecutive output rows of the vertical pass. src[s], s = 0 ..
 // 2R + kBlock − 1, are the source rows j0 − R .. j0 + kBlock − 1 + R; out[k]
 // is output row j0 + k. For each column vector the taps slide over two
@@ -159,8 +162,6 @@ void VerticalBlock(const float* const* HWY_RESTRICT src, float* const* HWY_RESTR
   }
 }
 
-// (Re-evaluated for every target that foreach_target.h compiles.)
-#undef SPOT_DIFFUSION_TRANSPOSED_HORIZONTAL
 // VerticalBlock with the kernel radius known at compile time: the tap loop
 // unrolls completely, so the sliding windows become plain register renaming
 // (no moves). Same pairing and order of operations as VerticalBlock.
@@ -192,17 +193,27 @@ void VerticalBlockFixed(const float* const* HWY_RESTRICT src, float* const* HWY_
   }
 }
 
+#endif  // !HWY_HAVE_SCALABLE
+
+// (Re-evaluated for every target that foreach_target.h compiles.)
+#undef SPOT_DIFFUSION_TRANSPOSED_HORIZONTAL
 // Picks the unrolled instantiation for the default radius (R = 18: σ = 4.47
 // cells cut at 4σ), the generic loop otherwise.
 // Only the default radius is unrolled (each instantiation is large; under
 // the sanitizers none is, to keep the asan build's compile time sane).
+// On the scalable targets the kBlock rows are done one by one by VerticalRow
+// (the same pairing and order of operations, so the same values).
 template <int kBlock>
 void VerticalBlockAny(const float* const* src, float* const* out, int nx, int vec_end,
                       const float* w, int r, int i0 = 0) {
+#if HWY_HAVE_SCALABLE
+  for (int k = 0; k < kBlock; ++k) VerticalRow(src + k, out[k], nx, vec_end, w, r, i0);
+#else
 #if !defined(__SANITIZE_ADDRESS__)
   if (r == 18) return VerticalBlockFixed<kBlock, 18>(src, out, nx, vec_end, w, i0);
 #endif
   VerticalBlock<kBlock>(src, out, nx, vec_end, w, r, i0);
+#endif
 }
 
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
