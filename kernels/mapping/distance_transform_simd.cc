@@ -40,6 +40,10 @@ namespace spot {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// VecArray, MaskArray: runtime-indexed sets of vectors on the scalable
+// targets (ColumnEnvelopes).
+#include "kernels/common/held-inl.h"
+
 // ---------------------------------------------------------------------------
 // Schedule B helpers.
 
@@ -304,6 +308,12 @@ enum class FillMode {
 // block). The caller ensures ((nx − 1)² + (ny − 1)²) << shift < 2³¹ with
 // 2^shift > ny, which keeps F, the products and d² in int32; link arrays hold
 // 2^shift·N entries.
+// Two versions: the fixed-width targets keep the per-block state in arrays of
+// vectors (registers once the loops over k unroll); the scalable targets
+// (SVE), whose sizeless vectors cannot form arrays, the same algorithm with
+// the state in VecArray / MaskArray stack buffers. A change to one is a
+// change to both; the target tests check each against the reference.
+#if !HWY_HAVE_SCALABLE
 template <int K, bool kTrackZero>
 void ColumnEnvelopes(const std::int16_t* HWY_RESTRICT h, std::ptrdiff_t hs, int c0, const int* cols,
                      int ny, int shift, std::int32_t* const* link, const FillMode* mode, float* out,
@@ -426,6 +436,146 @@ void ColumnEnvelopes(const std::int16_t* HWY_RESTRICT h, std::ptrdiff_t hs, int 
     for (int k = 0; k < K; ++k) any_zero_out[k] = !hn::AllFalse(di, any_zero[k]);
   }
 }
+#else   // HWY_HAVE_SCALABLE
+template <int K, bool kTrackZero>
+void ColumnEnvelopes(const std::int16_t* HWY_RESTRICT h, std::ptrdiff_t hs, int c0, const int* cols,
+                     int ny, int shift, std::int32_t* const* link, const FillMode* mode, float* out,
+                     std::ptrdiff_t os, float res, float cap, bool* any_zero_out) {
+  const hn::ScalableTag<std::int32_t> di;
+  const hn::Rebind<float, decltype(di)> df;
+  using V = hn::Vec<decltype(di)>;
+  using M = hn::Mask<decltype(di)>;
+  const int N = static_cast<int>(hn::Lanes(di));
+  const V lane = hn::Iota(di, 0);
+  const V vN = hn::Set(di, N);
+  const V zero = hn::Zero(di);
+  const hn::Rebind<std::int16_t, decltype(di)> d16;
+  const V none = hn::Set(di, detail::kNoSite16);
+  const V no_entry = hn::Set(di, (1 << shift) - 1);  // also the index mask
+  // Per block k, in VecArray / MaskArray (held-inl.h: stack buffers).
+  using Vs = VecArray<std::int32_t, K>;
+  using Ms = MaskArray<std::int32_t, K>;
+  Ms col_valid;
+  // Stack: top (t, f_t) and second (s, f_s).
+  Vs t, f_t, s, f_s;
+  Ms any_zero;
+  for (int k = 0; k < K; ++k) {
+    SetAt(di, col_valid, k, hn::Lt(lane, hn::Set(di, cols[k])));
+    SetAt(di, t, k, no_entry);
+    SetAt(di, s, k, no_entry);
+    SetAt(di, f_t, k, zero);
+    SetAt(di, f_s, k, zero);
+    SetAt(di, any_zero, k, hn::Lt(zero, zero));  // all false
+  }
+  // One step down the stack of block k where `where` (a pop, or a step of
+  // the fill): (t, f_t) = (s, f_s), (s, f_s) = the entry below s.
+  const auto down = [&](int k, M where) {
+    const V sk = GetAt(di, s, k), f_sk = GetAt(di, f_s, k);
+    const V below = hn::GatherIndex(di, link[k], hn::Add(hn::Mul(sk, vN), lane));
+    SetAt(di, t, k, hn::IfThenElse(where, sk, GetAt(di, t, k)));
+    SetAt(di, f_t, k, hn::IfThenElse(where, f_sk, GetAt(di, f_t, k)));
+    SetAt(di, s, k, hn::IfThenElse(where, hn::And(below, no_entry), sk));
+    SetAt(di, f_s, k, hn::IfThenElse(where, hn::ShiftRightSame(below, shift), f_sk));
+  };
+  for (int q = 0; q < ny; ++q) {
+    const V vq = hn::Set(di, q);
+    const std::int16_t* HWY_RESTRICT hrow = h + q * hs + c0;
+    Ms valid;
+    Vs fq;
+    for (int k = 0; k < K; ++k) {
+      // Columns past nx read the row's padding (kNoSite) or, for an empty
+      // block, the block before it; col_valid drops them.
+      const V hq = hn::PromoteTo(di, hn::LoadU(d16, hrow + (cols[k] > 0 ? k * N : 0)));
+      const M valid_k = hn::And(GetAt(di, col_valid, k), hn::Lt(hq, none));
+      SetAt(di, valid, k, valid_k);
+      if (kTrackZero) {
+        SetAt(di, any_zero, k, hn::Or(GetAt(di, any_zero, k), hn::And(valid_k, hn::Eq(hq, zero))));
+      }
+      const V h_safe = hn::IfThenElseZero(valid_k, hq);
+      SetAt(di, fq, k, hn::Add(hn::Mul(h_safe, h_safe), hn::Set(di, q * q)));
+    }
+    for (;;) {
+      Ms pop;
+      bool any = false;
+      for (int k = 0; k < K; ++k) {
+        const V tk = GetAt(di, t, k), sk = GetAt(di, s, k), f_tk = GetAt(di, f_t, k);
+        const M active = hn::And(GetAt(di, valid, k), hn::Lt(sk, no_entry));
+        // Pop the top t (second s) when (F(q) − F(t))·(t − s) <= (F(t) − F(s))·(q − t).
+        const V lhs = hn::Mul(hn::Sub(GetAt(di, fq, k), f_tk), hn::Sub(tk, sk));
+        const V rhs = hn::Mul(hn::Sub(f_tk, GetAt(di, f_s, k)), hn::Sub(vq, tk));
+        const M pop_k = hn::AndNot(hn::Gt(lhs, rhs), active);
+        SetAt(di, pop, k, pop_k);
+        any |= !hn::AllFalse(di, pop_k);
+      }
+      if (!any) break;
+      for (int k = 0; k < K; ++k) down(k, GetAt(di, pop, k));
+    }
+    for (int k = 0; k < K; ++k) {
+      const V tk = GetAt(di, t, k), f_tk = GetAt(di, f_t, k);
+      const M valid_k = GetAt(di, valid, k);
+      hn::StoreU(hn::Or(hn::ShiftLeftSame(f_tk, shift), tk), di, link[k] + q * N);
+      SetAt(di, s, k, hn::IfThenElse(valid_k, tk, GetAt(di, s, k)));
+      SetAt(di, f_s, k, hn::IfThenElse(valid_k, f_tk, GetAt(di, f_s, k)));
+      SetAt(di, t, k, hn::IfThenElse(valid_k, vq, tk));
+      SetAt(di, f_t, k, hn::IfThenElse(valid_k, GetAt(di, fq, k), f_tk));
+    }
+  }
+  const auto inf = hn::Set(df, std::numeric_limits<float>::infinity());
+  const auto vres = hn::Set(df, res), vcap = hn::Set(df, cap), fone = hn::Set(df, 1.0f);
+  const auto fzero = hn::Zero(df);
+  MaskArray<float, K> has_site;
+  for (int k = 0; k < K; ++k) {
+    SetAt(df, has_site, k, hn::RebindMask(df, hn::Lt(GetAt(di, t, k), no_entry)));
+  }
+  // Fill: (t, f_t) is the current entry, (s, f_s) the one below it.
+  for (int x = ny - 1; x >= 0; --x) {
+    const V two_x = hn::Set(di, 2 * x);
+    for (;;) {
+      Ms step;
+      bool any = false;
+      for (int k = 0; k < K; ++k) {
+        // Step down while the entry below is at least as low at x:
+        // F(s) − 2x·s <= F(t) − 2x·t.
+        const V sk = GetAt(di, s, k);
+        const M step_k =
+            hn::AndNot(hn::Gt(hn::Sub(GetAt(di, f_s, k), hn::Mul(two_x, sk)),
+                              hn::Sub(GetAt(di, f_t, k), hn::Mul(two_x, GetAt(di, t, k)))),
+                       hn::Lt(sk, no_entry));
+        SetAt(di, step, k, step_k);
+        any |= !hn::AllFalse(di, step_k);
+      }
+      if (!any) break;
+      for (int k = 0; k < K; ++k) down(k, GetAt(di, step, k));
+    }
+    float* HWY_RESTRICT orow = out + x * os + c0;
+    for (int k = 0; k < K; ++k) {
+      if (cols[k] <= 0) continue;
+      // d² = F(t) − 2x·t + x².
+      const V d2i =
+          hn::Add(hn::Sub(GetAt(di, f_t, k), hn::Mul(two_x, GetAt(di, t, k))), hn::Set(di, x * x));
+      const auto d2 = hn::IfThenElse(GetAt(df, has_site, k), hn::ConvertTo(df, d2i), inf);
+      float* HWY_RESTRICT dst = orow + k * N;
+      if (mode[k] == FillMode::kSquared) {
+        StoreFirst(df, d2, cols[k], dst);
+      } else if (mode[k] == FillMode::kDistance) {
+        StoreFirst(df, hn::Min(vcap, hn::Mul(vres, hn::Sqrt(d2))), cols[k], dst);
+      } else {
+        const auto d2_occupied = LoadFirst(df, cols[k], dst);
+        const auto outside = hn::Min(vcap, hn::Mul(vres, hn::Sqrt(d2_occupied)));
+        if (mode[k] == FillMode::kFinish) {
+          StoreFirst(df, outside, cols[k], dst);
+        } else {
+          const auto inside = hn::Neg(hn::Min(vcap, hn::Mul(vres, hn::Sub(hn::Sqrt(d2), fone))));
+          StoreFirst(df, hn::IfThenElse(hn::Eq(d2_occupied, fzero), inside, outside), cols[k], dst);
+        }
+      }
+    }
+  }
+  if (kTrackZero) {
+    for (int k = 0; k < K; ++k) any_zero_out[k] = !hn::AllFalse(di, GetAt(di, any_zero, k));
+  }
+}
+#endif  // HWY_HAVE_SCALABLE
 
 // The fast (D1) / (D2) over a whole grid. `columns` holds 2·gs·ny int32 (the
 // second half for the free-cell distances when `signed_field`); per thread,
