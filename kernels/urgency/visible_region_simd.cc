@@ -31,6 +31,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 // core for every node).
 constexpr std::int64_t kVisibleParallelMinPoints = 64;
 
+#if !HWY_HAVE_SCALABLE
 // One group of rays (one vector), stepping in lockstep with the others.
 template <class DI>
 struct RayGroup {
@@ -87,6 +88,55 @@ HWY_INLINE float RayPair(DI di, DF df, const detail::VisibleKernelArgs& a, int k
   }
   return hn::GetLane(hn::SumOfLanes(df, hn::Add(acc0, acc1)));
 }
+#else   // HWY_HAVE_SCALABLE
+// The scalable targets (SVE): the same groups and samples with a group's
+// vectors as named locals (sizeless vectors cannot be struct members), and
+// Sample on references to them. The same operations in the same order as
+// above, so the same values.
+template <class DI, class DF>
+HWY_INLINE hn::Vec<DF> Sample(DI di, DF df, const detail::VisibleKernelArgs& a, hn::Vec<DI>& u,
+                              hn::Vec<DI>& v, hn::Vec<DI> step_u, hn::Vec<DI> step_v,
+                              hn::Mask<DI>& alive) {
+  const auto i = hn::ShiftRight<detail::kVisibleFixedBits>(u);
+  const auto j = hn::ShiftRight<detail::kVisibleFixedBits>(v);
+  const auto minus_one = hn::Set(di, -1);
+  const auto inside = hn::And(hn::And(hn::Gt(i, minus_one), hn::Lt(i, hn::Set(di, a.geometry.nx))),
+                              hn::And(hn::Gt(j, minus_one), hn::Lt(j, hn::Set(di, a.geometry.ny))));
+  alive = hn::And(alive, inside);
+  // Stopped lanes read block (0, 0): always inside the grid.
+  const auto index = hn::IfThenElseZero(alive, hn::Add(hn::Mul(j, hn::Set(di, a.geometry.nx)), i));
+  const auto value = hn::GatherIndex(df, a.blocks, index);
+  alive = hn::And(alive, hn::RebindMask(di, hn::Ge(value, hn::Zero(df))));  // a wall stops
+  u = hn::Add(u, step_u);
+  v = hn::Add(v, step_v);
+  return hn::IfThenElseZero(hn::RebindMask(df, alive), value);
+}
+
+template <class DI, class DF>
+HWY_INLINE float RayPair(DI di, DF df, const detail::VisibleKernelArgs& a, int k, bool two,
+                         std::int32_t u0, std::int32_t v0) {
+  const int lanes = static_cast<int>(hn::Lanes(di));
+  const int k_rays = a.rays;
+  const int k1 = two ? k + lanes : k;
+  // Group 0: rays [k, k + lanes); group 1: [k1, k1 + lanes).
+  auto u_0 = hn::Add(hn::Set(di, u0), hn::LoadU(di, a.du + 2 * k_rays + k));
+  auto v_0 = hn::Add(hn::Set(di, v0), hn::LoadU(di, a.du + 3 * k_rays + k));
+  const auto step_u0 = hn::LoadU(di, a.du + k), step_v0 = hn::LoadU(di, a.du + k_rays + k);
+  auto alive0 = hn::FirstN(di, hn::Lanes(di));
+  auto u_1 = hn::Add(hn::Set(di, u0), hn::LoadU(di, a.du + 2 * k_rays + k1));
+  auto v_1 = hn::Add(hn::Set(di, v0), hn::LoadU(di, a.du + 3 * k_rays + k1));
+  const auto step_u1 = hn::LoadU(di, a.du + k1), step_v1 = hn::LoadU(di, a.du + k_rays + k1);
+  auto alive1 = two ? hn::FirstN(di, hn::Lanes(di)) : hn::FirstN(di, 0);
+  auto acc0 = hn::Zero(df), acc1 = hn::Zero(df);
+  for (int m = 0; m < a.samples; ++m) {
+    const auto w = hn::Set(df, a.weight[m]);
+    acc0 = hn::MulAdd(Sample(di, df, a, u_0, v_0, step_u0, step_v0, alive0), w, acc0);
+    acc1 = hn::MulAdd(Sample(di, df, a, u_1, v_1, step_u1, step_v1, alive1), w, acc1);
+    if (hn::AllFalse(di, hn::Or(alive0, alive1))) break;
+  }
+  return hn::GetLane(hn::SumOfLanes(df, hn::Add(acc0, acc1)));
+}
+#endif  // HWY_HAVE_SCALABLE
 
 double VisibleOne(const detail::VisibleKernelArgs& a, double x, double y) {
   std::int32_t u0 = 0, v0 = 0;
