@@ -170,6 +170,25 @@ TEST(Visibility, FastEqualsReferenceOnRandomCases) {
   EXPECT_GT(visible_total, 10000);  // the cases are not trivially empty
 }
 
+// The centre of cell i as the kernel computes it, origin + (i + ½)·res,
+// rounded as there: without FMA contraction (visibility.cc), which GCC would
+// otherwise apply here where the target has FMA (aarch64: a fused
+// multiply-add rounds once and moves a centre on a FoV boundary across it).
+// Not inlined, so that the caller's contraction cannot reach it.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+#endif
+[[gnu::noinline]] double cell_centre_unfused(double origin, int i, double resolution) {
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#endif
+  return origin + (i + 0.5) * resolution;
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC pop_options
+#endif
+
 // The one FoV test at points (kernels/visibility/point_visibility.hpp, the
 // planner's tracker uses it): at a cell centre it answers what mark_visible
 // marks there, exactly, boundaries included.
@@ -184,8 +203,8 @@ TEST(Visibility, PointVisibilityEqualsMarkVisibleAtCellCentres) {
     for (int j = 0; j < c.g.ny; ++j)
       for (int i = 0; i < c.g.nx; ++i) {
         // The centre as the kernel computes it (origin + (i + ½)·res).
-        const double x = c.g.origin_x + (i + 0.5) * c.g.resolution;
-        const double y = c.g.origin_y + (j + 0.5) * c.g.resolution;
+        const double x = cell_centre_unfused(c.g.origin_x, i, c.g.resolution);
+        const double y = cell_centre_unfused(c.g.origin_y, j, c.g.resolution);
         ASSERT_EQ(fov.visible(x, y), ref(i, j) == 1.0f) << "cell " << i << ", " << j;
         visible_total += ref(i, j) == 1.0f;
       }
