@@ -193,7 +193,45 @@ void VerticalBlockFixed(const float* const* HWY_RESTRICT src, float* const* HWY_
   }
 }
 
-#endif  // !HWY_HAVE_SCALABLE
+#else  // HWY_HAVE_SCALABLE
+// The scalable targets' VerticalBlockFixed: four consecutive output rows,
+// src[s], s = 0 .. 2R + 3, and out[k] as in VerticalBlock, with four named
+// accumulators (sizeless vectors cannot form an array). With the tap loop
+// unrolled, the rows' shared source vectors are loaded once per column
+// vector. Same pairing and order of operations as VerticalRow, hence the
+// same values.
+template <int R>
+void VerticalQuadFixed(const float* const* HWY_RESTRICT src, float* const* HWY_RESTRICT out, int nx,
+                       int vec_end, const float* HWY_RESTRICT w, int i0) {
+  const hn::ScalableTag<float> d;
+  const int N = static_cast<int>(hn::Lanes(d));
+  const auto wc = hn::Set(d, w[R]);
+  for (int i = i0; i < vec_end; i += N) {
+    auto a0 = hn::Mul(wc, hn::Load(d, src[R] + i));
+    auto a1 = hn::Mul(wc, hn::Load(d, src[R + 1] + i));
+    auto a2 = hn::Mul(wc, hn::Load(d, src[R + 2] + i));
+    auto a3 = hn::Mul(wc, hn::Load(d, src[R + 3] + i));
+#pragma GCC unroll 64
+    for (int m = 0; m < R; ++m) {
+      const auto wm = hn::Set(d, w[m]);
+      const auto tap = [&](int k) {
+        return hn::Add(hn::Load(d, src[k + m] + i), hn::Load(d, src[k + 2 * R - m] + i));
+      };
+      a0 = hn::MulAdd(wm, tap(0), a0);
+      a1 = hn::MulAdd(wm, tap(1), a1);
+      a2 = hn::MulAdd(wm, tap(2), a2);
+      a3 = hn::MulAdd(wm, tap(3), a3);
+    }
+    hn::StoreU(a0, d, out[0] + (i - i0));
+    hn::StoreU(a1, d, out[1] + (i - i0));
+    hn::StoreU(a2, d, out[2] + (i - i0));
+    hn::StoreU(a3, d, out[3] + (i - i0));
+  }
+  for (int k = 0; k < 4; ++k) {
+    for (int i = vec_end; i < nx; ++i) out[k][i - i0] = VerticalTap(src + k, w, R, i);
+  }
+}
+#endif  // HWY_HAVE_SCALABLE
 
 // (Re-evaluated for every target that foreach_target.h compiles.)
 #undef SPOT_DIFFUSION_TRANSPOSED_HORIZONTAL
@@ -201,12 +239,19 @@ void VerticalBlockFixed(const float* const* HWY_RESTRICT src, float* const* HWY_
 // cells cut at 4σ), the generic loop otherwise.
 // Only the default radius is unrolled (each instantiation is large; under
 // the sanitizers none is, to keep the asan build's compile time sane).
-// On the scalable targets the kBlock rows are done one by one by VerticalRow
-// (the same pairing and order of operations, so the same values).
+// On the scalable targets: four rows at a time by VerticalQuadFixed at the
+// default radius, the rows one by one by VerticalRow otherwise (the same
+// pairing and order of operations, so the same values).
 template <int kBlock>
 void VerticalBlockAny(const float* const* src, float* const* out, int nx, int vec_end,
                       const float* w, int r, int i0 = 0) {
 #if HWY_HAVE_SCALABLE
+#if !defined(__SANITIZE_ADDRESS__)
+  if (r == 18 && kBlock % 4 == 0) {
+    for (int k = 0; k < kBlock; k += 4) VerticalQuadFixed<18>(src + k, out + k, nx, vec_end, w, i0);
+    return;
+  }
+#endif
   for (int k = 0; k < kBlock; ++k) VerticalRow(src + k, out[k], nx, vec_end, w, r, i0);
 #else
 #if !defined(__SANITIZE_ADDRESS__)
