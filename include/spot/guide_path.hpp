@@ -101,8 +101,9 @@ class GuidePlanner {
   // same goal) still ends at the goal cell plan() would aim at (goal inside
   // the window, possibly snapped), the start cell is free, and the start
   // lies within reuse_max_deviation of the path, the path is re-anchored
-  // (start cell centre, then the closest point on the path, then the rest)
-  // and kept when path_still_valid(); status ok (or goal_blocked) and
+  // (start cell centre, then the path from the first vertex ahead of the
+  // start: docs/model.md P5 says which are behind) and kept when
+  // path_still_valid(); status ok (or goal_blocked) and
   // last_info().reused. Otherwise it calls plan(). Same preconditions, and
   // the points of path_inout must be finite.
   Status plan_reusing(ConstGridView inflated, PathPoint start, PathPoint goal,

@@ -564,6 +564,25 @@ GuidePlanner::Status GuidePlanner::plan_reusing(ConstGridView inflated, PathPoin
           if ((v[0] - s0[0]) * (v[0] - u[0]) + (v[1] - s0[1]) * (v[1] - u[1]) > 0.0) break;
           ++first;
         }
+        // The same for a vertex the start is past along the segment after
+        // it: the step to it turns back by more than 90° from that segment
+        // and the start lies within reuse_max_deviation of it (a UAV that
+        // cut inside a sharp corner). Once re-anchored, such a path starts
+        // at the UAV, so the incoming test above no longer sees the turn,
+        // and every reuse kept flying back to the vertex: the UAV stalled
+        // (GuidePath.PlanReusingDropsAPassedSharpCorner). The shortcut must
+        // be free, else A* plans afresh.
+        while (first + 1 < path_inout.size()) {
+          const PathPoint& v = path_inout[first];
+          const PathPoint& w = path_inout[first + 1];
+          const bool turns_back =
+              (v[0] - s0[0]) * (w[0] - v[0]) + (v[1] - s0[1]) * (w[1] - v[1]) < 0.0;
+          if (!turns_back ||
+              segment_distance(path_inout, first, s0) > params_.reuse_max_deviation) {
+            break;
+          }
+          ++first;
+        }
         for (std::size_t k = first; k < path_inout.size(); ++k) {
           if (differs(path_inout[k], scratch_.back())) scratch_.push_back(path_inout[k]);
         }

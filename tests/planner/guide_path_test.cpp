@@ -479,6 +479,42 @@ TEST(GuidePath, PlanReusingNeverStartsByTurningBack) {
   }
 }
 
+// Regression (closed loop, a generated corner world with the visible lateral
+// J_v): the UAV cut inside a corner of more than 90°, so the re-anchored path
+// [UAV, corner, goal] started by turning back to the corner. The incoming
+// segment is gone once the path starts at the UAV, and every reuse kept it:
+// the UAV hovered between the corner and the turn for 30 s (a timeout).
+TEST(GuidePath, PlanReusingDropsAPassedSharpCorner) {
+  Grid grid(test::geometry().with_cells(100, 60), 0.0f);
+  GuidePlanner planner;
+  const PathPoint goal = centre(grid, 30, 50), corner = centre(grid, 60, 10);
+  // Inside the corner, past it along the second leg and 0.44 m beside that
+  // leg (farther than progress_segment's slack of 2 cells, within 1 m).
+  const PathPoint uav = centre(grid, 53, 12);
+  std::vector<PathPoint> path = {uav, corner, goal};
+  ASSERT_EQ(planner.plan_reusing(grid.cview(), uav, goal, path), GuidePathStatus::ok);
+  EXPECT_TRUE(planner.last_info().reused);
+  ASSERT_EQ(path.size(), 2u);  // the corner is dropped: straight on to the goal
+  EXPECT_EQ(path.back(), goal);
+  // The shortcut blocked: A* plans afresh instead of flying back.
+  for (int j = 20; j < 45; ++j) grid(45, j) = 1.0f;
+  for (int i = 35; i < 56; ++i) grid(i, 30) = 1.0f;
+  path = {uav, corner, goal};
+  ASSERT_EQ(planner.plan_reusing(grid.cview(), uav, goal, path), GuidePathStatus::ok);
+  EXPECT_FALSE(planner.last_info().reused);
+  EXPECT_TRUE(path_still_valid(path, grid.cview()));
+  // A corner still ahead, the UAV on the first leg farther than
+  // reuse_max_deviation (1 m) from the second, is kept (closer, it is cut
+  // when the shortcut is free, as above).
+  grid = Grid(test::geometry().with_cells(100, 60), 0.0f);
+  const PathPoint before = centre(grid, 44, 10);  // 1.28 m from the second leg
+  path = {centre(grid, 40, 10), corner, goal};
+  ASSERT_EQ(planner.plan_reusing(grid.cview(), before, goal, path), GuidePathStatus::ok);
+  EXPECT_TRUE(planner.last_info().reused);
+  ASSERT_EQ(path.size(), 3u);
+  EXPECT_EQ(path[1], corner);
+}
+
 TEST(GuidePath, LocalGoalAtArcLength) {
   const std::vector<PathPoint> path = {{0.0, 0.0}, {3.0, 0.0}, {3.0, 4.0}, {3.0, 4.0}, {6.0, 8.0}};
   auto p = local_goal(path, 0.0);
