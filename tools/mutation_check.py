@@ -154,8 +154,8 @@ MUTANTS = [
            "const V area = hn::MulAdd(Use(d, c.r2), dphi, hn::MulAdd(t1, h1, hn::Mul(t0, h0)));",
            r"^(DiskIntegrator|DiskLattice|DiskParams|DiskRegion)\.", T_REG),
     Mutant("urgency.lattice_generation", "kernels/urgency/disk_lattice.cc",
-           "if (n.generation != generation_) {",
-           "if (n.generation == 0) {",
+           "if (seen == generation_) return n;",
+           "if (seen != 0) return n;",
            r"^(DiskIntegrator|DiskLattice|DiskParams|DiskRegion)\.", T_REG),
     # --- mapping: occupancy (M1–M3), distance transforms (D1–D3)
     Mutant("mapping.log_odds_miss", "kernels/mapping/occupancy.cc",
