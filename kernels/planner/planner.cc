@@ -543,11 +543,10 @@ struct Planner::Impl {
 
   // Solves [0, count) of the pool, their work into out.counters.
   void run_solves(int count, const planner::SolveProblem& problem) {
-    std::array<long, 2> nodes{};
-    for (int k = 0; k < 2; ++k) nodes[k] = pool.lattice_nodes(k);
+    const long nodes = pool.lattice_nodes();
     pool.run(count, problem);
     StepCounters& c = out.counters;
-    for (int k = 0; k < 2; ++k) c.lattice_nodes += pool.lattice_nodes(k) - nodes[k];
+    c.lattice_nodes += pool.lattice_nodes() - nodes;
     for (int k = 0; k < count; ++k) {
       const planner::SolveSlot& slot = pool.slot(k);
       ++c.solves;

@@ -20,9 +20,10 @@ void SolvePool::reset_lattices(const DiskIntegrator& disks, double spacing) {
   lattice_.reset(disks, spacing);
 }
 
-long SolvePool::lattice_nodes(int k) const {
-  return (k == 0 ? lattice_.nodes_computed() : 0) +
-         slots_[static_cast<std::size_t>(k)].visible.nodes_computed();
+long SolvePool::lattice_nodes() const {
+  long n = lattice_.nodes_computed();
+  for (const SolveSlot& slot : slots_) n += slot.visible.nodes_computed();
+  return n;
 }
 
 void SolvePool::reset_visible(const VisibleRegion& region, double spacing) {

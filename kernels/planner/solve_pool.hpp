@@ -54,8 +54,9 @@ class SolvePool {
 
   // (R3) Re-binds the slots' shared lattice to `disks` at `spacing` m.
   void reset_lattices(const DiskIntegrator& disks, double spacing);
-  // Nodes the shared (R3) lattice and slot k's (R5) lattice have computed.
-  long lattice_nodes(int k) const;
+  // Lattice nodes computed since their resets: the shared (R3) lattice's
+  // and both slots' (R5) lattices'.
+  long lattice_nodes() const;
   // (R5) Re-binds both slots' visible lattices to `region` at `spacing` m.
   void reset_visible(const VisibleRegion& region, double spacing);
 
