@@ -11,7 +11,7 @@ set(SPOT_TSAN_TESTS
     planner/acceptance_test planner/blind_corner_test planner/guide_path_test planner/optimizer_test
     planner/planner_test planner/pose_jump_test planner/safety_check_test
     planner/safety_property_test planner/safety_test planner/servo_watch_test planner/tracker_test
-    planner/trajectory_test
+    planner/solve_pool_test planner/trajectory_test
     urgency/potential_urgency_test urgency/potential_urgency_team_test urgency/recognized_urgency_test
     urgency/region_test urgency/visible_region_test
     visibility/depth_filter_test visibility/sector_yaw_test visibility/visibility_test)

@@ -226,6 +226,16 @@ struct PlannerParams {
   // max_reallocation_rounds times per solve.
   double feasibility_tolerance = 1.05;
   int max_reallocation_rounds = 2;
+  // (O5) Rebound: a solve whose result fails the check on the static map
+  // (static clearance below safety_margin) is optimized again from that
+  // result with λ_c multiplied by rebound_weight_factor (>= 1), at most
+  // max_rebound_rounds times (the factor compounds); a round's result is
+  // kept only when it is safer (passes, or fails later). The spline between
+  // control points cuts a tight corner that J_c, read at the control points,
+  // does not see; without the rebound such a corner is a deadlock (every
+  // candidate fails there, the UAV holds). 0 rounds: off.
+  double rebound_weight_factor = 10.0;
+  int max_rebound_rounds = 1;
   // (O5) s: sampling step of the dense safety check; m: the check's margin
   // never asks for more than the start's distance less safety_start_slack.
   double safety_dt = 0.05;
@@ -372,13 +382,16 @@ struct StepCounters {
   long urgency_cells = 0;          // cells evaluated (M_p above the skip threshold, in reach)
   long urgency_evaluations = 0;    // integrand evaluations (cell_node_evaluations)
   int solves = 0;                  // optimizer solves (guide seed, warm seed, dodge sides)
-  int optimizations = 0;           // L-BFGS runs: a solve's first and one per time reallocation
-  // Over the last L-BFGS run of each solve (the slot's report; earlier
-  // reallocation rounds are not kept): iterations and cost evaluations.
+  int optimizations = 0;           // L-BFGS runs: a solve's first, one per time reallocation
+                                   // and one per rebound
+  // Over the last kept L-BFGS run of each solve (the slot's report; earlier
+  // reallocation rounds and undone rebounds are not kept): iterations and
+  // cost evaluations.
   long iterations = 0;
   long evaluations = 0;
   int iteration_limited = 0;  // solves whose last run stopped at max_iterations
   int time_limited = 0;       // solves whose last run stopped at the wall-time budget
+  int rebounds = 0;           // (O5) rebound rounds run, over the solves (kept or not)
   // Lattice nodes the solves computed: the (R3) DiskLattice the slots share
   // and both slots' (R5) VisibleLattice.
   long lattice_nodes = 0;

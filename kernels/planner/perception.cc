@@ -17,8 +17,10 @@
 namespace spot::planner {
 
 namespace {
-// Cells: the largest σ the diffusion's kernels are built for.
-constexpr double kMaxDiffusionSigmaCells = 16.0;
+// Cells: the largest σ the diffusion's buffers are reserved for at
+// construction (a larger one grows them once; spot::kMaxDiffusionSigmaCells
+// is the limit, checked by PlannerParams::validate for one belief step).
+constexpr double kReservedSigmaCells = 16.0;
 // s: frame times are sums of 1/30 s, so three frames after a predict the
 // elapsed time can round to just under Δt = 0.1 s; without it the predicts
 // fell every 4th frame, at Δt = 0.133 s (docs/performance.md, history).
@@ -28,7 +30,7 @@ constexpr double kTimeEpsilon = 1e-9;
 Perception::Perception(const PlannerParams& p, const GridGeometry& geometry)
     : params_(p),
       potential_(geometry, p.belief.prior),
-      diffusion_(geometry.nx, geometry.ny, kMaxDiffusionSigmaCells, p.belief.truncation_sigmas),
+      diffusion_(geometry.nx, geometry.ny, kReservedSigmaCells, p.belief.truncation_sigmas),
       depth_filter_(p.depth_filter),
       occupancy_(geometry, p.occupancy),
       tracker_(p.tracker),

@@ -134,6 +134,8 @@ void validate_thresholds(const PlannerParams& p) {
   detail::require_range(o, "warm_min_length", p.warm_min_length, 0.0, 1e6);
   detail::require_range(o, "feasibility_tolerance", p.feasibility_tolerance, 1.0, 10.0);
   detail::require_range(o, "max_reallocation_rounds", p.max_reallocation_rounds, 0, 100);
+  detail::require_range(o, "rebound_weight_factor", p.rebound_weight_factor, 1.0, 1e6);
+  detail::require_range(o, "max_rebound_rounds", p.max_rebound_rounds, 0, 8);
   detail::require_range(o, "safety_dt", p.safety_dt, 1e-3, 10.0);
   detail::require_range(o, "safety_start_slack", p.safety_start_slack, 0.0, 10.0);
   detail::require_range(o, "safety_max_samples", p.safety_max_samples, 1, 1 << 24);
@@ -217,6 +219,17 @@ void validate_nested(const PlannerParams& p) {
         "sensor.range_max] = [" +
         std::to_string(0.25 * res) + ", " + std::to_string(p.sensor.range_max) + "] m (got " +
         std::to_string(lattice) + ")");
+  }
+  // One belief step's diffusion (B1, B2) at the window's resolution; the
+  // kernel's own message would not name the fields.
+  const double sigma = diffusion_sigma_cells(p.belief, p.belief.dt, p.resolution);
+  if (!(sigma <= kMaxDiffusionSigmaCells)) {
+    throw InvalidArgument(
+        "PlannerParams.belief.sigma_v: one step's diffusion sqrt(sigma_v*dt)/"
+        "resolution must be at most " +
+        std::to_string(kMaxDiffusionSigmaCells) + " cells (got " + std::to_string(sigma) +
+        " with dt " + std::to_string(p.belief.dt) + " s, resolution " +
+        std::to_string(p.resolution) + " m)");
   }
   p.guide.validate();
   p.tracker.validate();
@@ -550,11 +563,12 @@ struct Planner::Impl {
     for (int k = 0; k < count; ++k) {
       const planner::SolveSlot& slot = pool.slot(k);
       ++c.solves;
-      c.optimizations += 1 + slot.rounds;
+      c.optimizations += 1 + slot.rounds + slot.rebounds;
       c.iterations += slot.report.iterations;
       c.evaluations += slot.report.evaluations;
       c.iteration_limited += slot.report.status == OptimizerStatus::iteration_limit ? 1 : 0;
       c.time_limited += slot.report.status == OptimizerStatus::time_budget ? 1 : 0;
+      c.rebounds += slot.rebounds;
     }
   }
 

@@ -3,15 +3,23 @@
 
 #include <omp.h>
 
+#include <algorithm>
+
 #include "kernels/planner/seeds.hpp"
 
 namespace spot::planner {
 
 SolvePool::SolvePool(const PlannerParams& params, std::span<const Eigen::Vector3d> hover)
     : params_(params), safety_(safety_params(params)) {
+  OptimizerParams heavier = params.optimizer;
+  for (int k = 0; k < params.max_rebound_rounds; ++k) {
+    heavier.lambda_c *= params.rebound_weight_factor;
+    rebound_params_.push_back(heavier);
+  }
   for (SolveSlot& slot : slots_) {
     slot.optimizer = TrajectoryOptimizer(params.optimizer, kMaxControlPoints);
     slot.q.assign(hover.begin(), hover.end());
+    slot.held.assign(hover.begin(), hover.end());
     slot.spline.set_control_points(slot.q, params.optimizer.knot_span());
   }
 }
@@ -30,9 +38,47 @@ void SolvePool::reset_visible(const VisibleRegion& region, double spacing) {
   for (SolveSlot& slot : slots_) slot.visible.reset(region, spacing);
 }
 
+namespace {
+
+// A rebound's result replaces the one it started from only when it is safer.
+bool safer(const Safety& a, const Safety& b) {
+  return (a.ok() && !b.ok()) || (!a.ok() && !b.ok() && a.failure > b.failure);
+}
+
+}  // namespace
+
+// (O5) Rebound rounds while the slot's solution fails the check on the
+// static map: optimize again from it with the heavier λ_c of the round; a
+// round that is not safer is undone and ends the rebound.
+void SolvePool::rebound(SolveSlot& slot, const SolveProblem& problem,
+                        OptimizationContext& ctx) const {
+  std::span<Eigen::Vector3d> qs(slot.q.data(), problem.n);
+  for (const OptimizerParams& heavier : rebound_params_) {
+    if (slot.safety.ok() || slot.safety.static_clearance >= safety_.margin) return;
+    std::copy(qs.begin(), qs.end(), slot.held.begin());
+    const OptimizerReport report = slot.report;
+    const Safety safety = slot.safety;
+    slot.optimizer.set_params(heavier);
+    ctx.time_budget_s = problem.budget.left();
+    slot.report = slot.optimizer.optimize(qs, ctx);
+    slot.optimizer.set_params(params_.optimizer);
+    ++slot.rebounds;
+    slot.spline.set_control_points(qs, ctx.knot_span);
+    slot.safety = check_safety(slot.spline, 0.0, *problem.distance, ctx.obstacles, safety_);
+    if (!safer(slot.safety, safety)) {
+      std::copy(slot.held.begin(), slot.held.begin() + problem.n, qs.begin());
+      slot.report = report;
+      slot.safety = safety;
+      slot.spline.set_control_points(qs, ctx.knot_span);
+      return;
+    }
+  }
+}
+
 // One solve from the slot's control points q[0, n) with time reallocation
 // while the limits are exceeded by more than feasibility_tolerance, then its
-// safety check. Thread-safe for different slots: it writes only the slot.
+// safety check and the rebound. Thread-safe for different slots: it writes
+// only the slot.
 void SolvePool::run_one(SolveSlot& slot, const SolveProblem& problem) const {
   OptimizationContext ctx = problem.context;
   ctx.urgency_lattice = ctx.urgency != nullptr && lattice_.bound() ? &lattice_ : nullptr;
@@ -54,6 +100,8 @@ void SolvePool::run_one(SolveSlot& slot, const SolveProblem& problem) const {
   slot.knot_span = ctx.knot_span;
   slot.spline.set_control_points(qs, ctx.knot_span);
   slot.safety = check_safety(slot.spline, 0.0, *problem.distance, ctx.obstacles, safety_);
+  slot.rebounds = 0;
+  rebound(slot, problem, ctx);
 }
 
 void SolvePool::run(int count, const SolveProblem& problem) {

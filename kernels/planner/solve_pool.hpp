@@ -2,6 +2,9 @@
 // O5: optimize, time reallocation, safety check), two at once on the
 // planner's two threads. Internal to the planner (not installed).
 //
+// A solve that fails the check on the static map is optimized again with a
+// heavier collision weight (the rebound, O5) before it is reported.
+//
 // Independent solves — the first and the warm-started one (O9), the two
 // dodge sides (O8) — run in two slots. Each slot has its own optimizer and
 // (R5) visible lattice; the slots share one (R3) disk lattice, whose nodes
@@ -29,7 +32,9 @@ struct SolveSlot {
   UniformBSpline spline;           // the solution
   double knot_span = 0.0;          // s, after time reallocation
   OptimizerReport report;
-  int rounds = 0;  // time reallocations
+  int rounds = 0;                     // time reallocations
+  int rebounds = 0;                   // (O5) rebound rounds run (kept or not)
+  std::vector<Eigen::Vector3d> held;  // a rebound's starting point, restored when it is not safer
   Safety safety{0.0, 0.0, -1.0};
   std::exception_ptr error;
 };
@@ -67,7 +72,9 @@ class SolvePool {
 
  private:
   void run_one(SolveSlot& slot, const SolveProblem& problem) const;
+  void rebound(SolveSlot& slot, const SolveProblem& problem, OptimizationContext& ctx) const;
   PlannerParams params_;
+  std::vector<OptimizerParams> rebound_params_;  // round k: λ_c · factor^(k+1)
   SafetyParams safety_;
   std::array<SolveSlot, 2> slots_;
   DiskLattice lattice_;  // (R3), shared by the slots

@@ -265,6 +265,8 @@ void bind_planner(py::module_& m) {
       .rw("warm_min_length", &PlannerParams::warm_min_length, "m")
       .rw("feasibility_tolerance", &PlannerParams::feasibility_tolerance, "ratio >= 1")
       .rw("max_reallocation_rounds", &PlannerParams::max_reallocation_rounds, "")
+      .rw("rebound_weight_factor", &PlannerParams::rebound_weight_factor, "ratio >= 1")
+      .rw("max_rebound_rounds", &PlannerParams::max_rebound_rounds, "")
       .rw("safety_dt", &PlannerParams::safety_dt, "s")
       .rw("safety_start_slack", &PlannerParams::safety_start_slack, "m")
       .rw("safety_max_samples", &PlannerParams::safety_max_samples, "")

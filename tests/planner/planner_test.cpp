@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "spot/distance_field.hpp"
@@ -300,6 +301,29 @@ TEST(Planner, BadInputIsRejected) {
     ADD_FAILURE() << "urgency_lattice 0.01 accepted";
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("urgency_lattice"), std::string::npos) << e.what();
+  }
+  params = test::deterministic_planner_params();
+  params.belief.sigma_v = 1e5;  // one step's σ: 1000 cells at 0.1 s and 0.1 m
+  try {
+    Planner planner(params, {0, 0, 1});
+    ADD_FAILURE() << "sigma_v 1e5 accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("PlannerParams.belief.sigma_v"), std::string::npos)
+        << e.what();
+  }
+  for (const auto& [field, factor, rounds] :
+       {std::tuple{"rebound_weight_factor", 0.5, 1}, std::tuple{"max_rebound_rounds", 10.0, -1}}) {
+    params = test::deterministic_planner_params();
+    params.rebound_weight_factor = factor;
+    params.max_rebound_rounds = rounds;
+    try {
+      Planner planner(params, {0, 0, 1});
+      ADD_FAILURE() << field << " accepted";
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("PlannerParams.") + field),
+                std::string::npos)
+          << e.what();
+    }
   }
   params = test::deterministic_planner_params();
   params.optimizer.v_max = 0;

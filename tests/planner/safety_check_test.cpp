@@ -361,6 +361,7 @@ TEST(SafetyCheck, DynamicMarginEvasive) {
   p.dodge_clearance = -10.0;
   p.min_safe_horizon = 100.0;
   p.safety_margin = 5.0;
+  p.max_rebound_rounds = 0;  // the rebound (O5) would push it clear of the pedestrian too
   FirstReplan r(p, box_world(), start, goal, 8, pedestrian, {-1.5, 0.0});
   const PlannerOutput& out = r.step();
   EXPECT_LT(out.candidate_static_clearance, 0.0);

@@ -2,7 +2,8 @@
 // shipped scenarios × spot, spot_star, ego, aasa) must reproduce, to the last
 // bit, every trial's deterministic metrics recorded in
 // tests/sim/golden/default_trial0.json (taken at a28c66e; re-pinned for the
-// guide path's passed-corner fix, GuidePath.PlanReusingDropsAPassedSharpCorner). A change of
+// guide path's passed-corner fix, GuidePath.PlanReusingDropsAPassedSharpCorner,
+// and for the solves' rebound, SolvePool.ReboundClearsATightCornerTheFirstSolveCuts). A change of
 // behaviour anywhere in the planner, the kernels or the simulator shows up
 // here; when it is deliberate, regenerate the file (its "what" says how)
 // and say why in the commit.

@@ -53,8 +53,8 @@ struct Feature {
   double (*get)(const CycleRecord&);
 };
 
-inline const std::array<Feature, 19>& features() {
-  static const std::array<Feature, 19> f{{
+inline const std::array<Feature, 20>& features() {
+  static const std::array<Feature, 20> f{{
       {"window_shift_cells", true,
        [](const CycleRecord& r) { return double(r.counters.window_shift_cells); }},
       {"filtered_frames", true,
@@ -79,6 +79,7 @@ inline const std::array<Feature, 19>& features() {
       {"iteration_limited", true,
        [](const CycleRecord& r) { return double(r.counters.iteration_limited); }},
       {"time_limited", false, [](const CycleRecord& r) { return double(r.counters.time_limited); }},
+      {"rebounds", true, [](const CycleRecord& r) { return double(r.counters.rebounds); }},
       {"lattice_nodes", true,
        [](const CycleRecord& r) { return double(r.counters.lattice_nodes); }},
       {"dodge_attempts", true, [](const CycleRecord& r) { return double(r.dodge_attempts); }},

@@ -467,11 +467,13 @@ class PlannerParams:
     load_window: typing.Any
     max_abs_position: typing.Any
     max_reallocation_rounds: typing.Any
+    max_rebound_rounds: typing.Any
     max_speed_ratio: typing.Any
     min_safe_horizon: typing.Any
     occupancy: typing.Any
     optimizer: typing.Any
     previous_progress_min: typing.Any
+    rebound_weight_factor: typing.Any
     recognized_urgency: typing.Any
     recognized_weight: typing.Any
     replan_budget: typing.Any

@@ -1,0 +1,116 @@
+// The replan's solves (kernels/planner/solve_pool.hpp, docs/model.md O5):
+// the rebound. J_c reads the distance field at the control points only, so
+// the spline between them cuts a tight corner; a solve whose result fails
+// the check on the static map is optimized again with a heavier λ_c.
+//
+// Scene (the inflated map itself, so signed distance 0 is its surface): a
+// corridor 0.8 m wide along +x (y ∈ [−0.4, 0.4]) turning left into a second
+// leg x ∈ [1.2, 2] that is 0.8 m wide too; the inner corner is at (1.2, 0.4).
+// The guide path follows the corridors' centre lines, so the fitted seed
+// cuts the inner corner. The same scene without the turn (straight on)
+// passes the check at once.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "kernels/planner/seeds.hpp"
+#include "kernels/planner/solve_pool.hpp"
+#include "spot/distance_field.hpp"
+#include "spot/optimizer.hpp"
+#include "spot/planner.hpp"
+#include "tests/common/planner_params.hpp"
+
+namespace spot::planner {
+namespace {
+
+struct TightCorner {
+  GridGeometry g;
+  Grid inflated;  // 1: inside the inflated map
+  DistanceField distance{160, 160};
+
+  explicit TightCorner(bool turn) {
+    g.nx = g.ny = 160;
+    g.resolution = 0.05;
+    g.origin_x = -2.0;
+    g.origin_y = -3.0;
+    std::vector<std::array<double, 4>> boxes;  // x0, y0, x1, y1
+    if (turn) {
+      boxes = {{-6, -6, 2.0, -0.4},  // outer wall, first leg
+               {-6, 0.4, 1.2, 16},   // inner block
+               {2.0, -6, 16, 16}};   // outer wall, second leg
+    } else {
+      boxes = {{-6, -6, 16, -0.4}, {-6, 0.4, 16, 16}};
+    }
+    inflated = Grid(g, 0.0f);
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) {
+        const double x = g.origin_x + (i + 0.5) * g.resolution;
+        const double y = g.origin_y + (j + 0.5) * g.resolution;
+        for (const auto& b : boxes) {
+          if (x >= b[0] && x < b[2] && y >= b[1] && y < b[3]) inflated(i, j) = 1.0f;
+        }
+      }
+    }
+    distance.compute(inflated.view(), true);
+  }
+};
+
+struct Outcome {
+  Safety safety;
+  int rebounds = 0;
+  std::vector<Eigen::Vector3d> q;
+};
+
+// One solve from the guide seed along `path`, starting at (0, 0) at 1 m/s
+// along +x, with `rounds` rebound rounds.
+Outcome solve(const TightCorner& scene, std::span<const PathPoint> path, int rounds) {
+  PlannerParams params = test::deterministic_planner_params();  // no wall-time limits
+  params.max_rebound_rounds = rounds;
+  const Eigen::Vector3d p(0.0, 0.0, 1.2), v(1.0, 0.0, 0.0), a = Eigen::Vector3d::Zero();
+  const std::vector<Eigen::Vector3d> hover(kMaxControlPoints, p);
+  SolvePool pool(params, hover);
+  std::vector<PathPoint> local;
+  const double length = local_path(path, {0.0, 0.0}, params.horizon_m, local);
+  const int n = control_point_count(length, params.optimizer.ctrl_pt_dist);
+  const double ts = params.optimizer.knot_span();
+  fit_control_points(local, p, v, a, ts, std::span(pool.slot(0).q.data(), n));
+  SolveProblem problem{n, {}, p, v, a, ts, &scene.distance, {Clock::now(), params.replan_budget}};
+  problem.context.distance = &scene.distance;
+  pool.run(1, problem);
+  const SolveSlot& slot = pool.slot(0);
+  return {slot.safety, slot.rebounds, {slot.q.begin(), slot.q.begin() + n}};
+}
+
+const std::array<PathPoint, 3> kTurn{{{0.0, 0.0}, {1.6, 0.0}, {1.6, 4.0}}};
+const std::array<PathPoint, 2> kStraight{{{0.0, 0.0}, {6.0, 0.0}}};
+
+TEST(SolvePool, ReboundClearsATightCornerTheFirstSolveCuts) {
+  const TightCorner scene(true);
+  const Outcome off = solve(scene, kTurn, 0);
+  // Without the rebound the solve cuts the inner corner: the check fails on
+  // the static map.
+  ASSERT_FALSE(off.safety.ok());
+  EXPECT_LT(off.safety.static_clearance, 0.0);
+  EXPECT_EQ(off.rebounds, 0);
+
+  const Outcome on = solve(scene, kTurn, 1);
+  EXPECT_EQ(on.rebounds, 1);
+  EXPECT_TRUE(on.safety.ok()) << "static clearance " << on.safety.static_clearance
+                              << " m, failure at " << on.safety.failure << " s";
+}
+
+TEST(SolvePool, NoReboundWhenTheFirstSolvePasses) {
+  const TightCorner scene(false);
+  const Outcome off = solve(scene, kStraight, 0);
+  const Outcome on = solve(scene, kStraight, 1);
+  ASSERT_TRUE(off.safety.ok());
+  EXPECT_EQ(on.rebounds, 0);
+  ASSERT_EQ(on.q.size(), off.q.size());
+  for (std::size_t i = 0; i < on.q.size(); ++i) EXPECT_EQ(on.q[i], off.q[i]) << "point " << i;
+}
+
+}  // namespace
+}  // namespace spot::planner
