@@ -227,7 +227,8 @@ struct PlannerParams {
   double feasibility_tolerance = 1.05;
   int max_reallocation_rounds = 2;
   // (O5) Rebound: a solve whose result fails the check on the static map
-  // (static clearance below safety_margin) is optimized again from that
+  // (closer to the inflated map than the check's margin, whatever its
+  // dynamic clearance) is optimized again from that
   // result with λ_c multiplied by rebound_weight_factor (>= 1), at most
   // max_rebound_rounds times (the factor compounds); a round's result is
   // kept only when it is safer (passes, or fails later). The spline between

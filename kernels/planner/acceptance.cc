@@ -62,6 +62,11 @@ bool take_warm(const SolveOutcome& cold, const SolveOutcome& warm) {
   return (warm.safe && !cold.safe) || (warm.safe == cold.safe && warm.cost < cold.cost);
 }
 
+bool take_rebound(double first_failure, double rebound_failure) {
+  if (first_failure < 0.0) return false;
+  return rebound_failure < 0.0 || rebound_failure > first_failure;
+}
+
 int choose_dodge(std::span<const SolveOutcome> sides, double first_clearance) {
   int best = -1;
   bool best_safe = false;

@@ -1,6 +1,7 @@
 // kernels/planner/acceptance.hpp — the planner's decisions as pure functions:
 // which trajectory to fly after a replan (the five-way choice of PlanStatus),
-// which of the cold and warm solves to take (O9) and which dodge side (O8).
+// which of the cold and warm solves to take (O9), whether a rebound's
+// result replaces its start (O5) and which dodge side (O8).
 // No flight, no map: the tables in tests/planner/acceptance_test.cpp pin
 // them. Internal to the planner (not installed).
 #pragma once
@@ -73,6 +74,11 @@ struct SolveOutcome {
 // (O9) Take the warm-started solve when it is safe and the cold one is not,
 // or when both are equally safe and it costs less.
 bool take_warm(const SolveOutcome& cold, const SolveOutcome& warm);
+
+// (O5) Keep a rebound's result (failure times in s from the solution's
+// start, −1: passed the check): when it passes and the first did not, or
+// both fail and it fails later.
+bool take_rebound(double first_failure, double rebound_failure);
 
 // (O8) The dodge side to adopt (−1: none): the safe one with the lower
 // cost; with none safe, the cheaper of those clear of the map that keep more

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "kernels/planner/acceptance.hpp"
 #include "kernels/planner/seeds.hpp"
 
 namespace spot::planner {
@@ -38,15 +39,6 @@ void SolvePool::reset_visible(const VisibleRegion& region, double spacing) {
   for (SolveSlot& slot : slots_) slot.visible.reset(region, spacing);
 }
 
-namespace {
-
-// A rebound's result replaces the one it started from only when it is safer.
-bool safer(const Safety& a, const Safety& b) {
-  return (a.ok() && !b.ok()) || (!a.ok() && !b.ok() && a.failure > b.failure);
-}
-
-}  // namespace
-
 // (O5) Rebound rounds while the slot's solution fails the check on the
 // static map: optimize again from it with the heavier λ_c of the round; a
 // round that is not safer is undone and ends the rebound.
@@ -54,7 +46,7 @@ void SolvePool::rebound(SolveSlot& slot, const SolveProblem& problem,
                         OptimizationContext& ctx) const {
   std::span<Eigen::Vector3d> qs(slot.q.data(), problem.n);
   for (const OptimizerParams& heavier : rebound_params_) {
-    if (slot.safety.ok() || slot.safety.static_clearance >= safety_.margin) return;
+    if (slot.safety.ok() || slot.safety.static_clearance >= 0.0) return;
     std::copy(qs.begin(), qs.end(), slot.held.begin());
     const OptimizerReport report = slot.report;
     const Safety safety = slot.safety;
@@ -65,7 +57,7 @@ void SolvePool::rebound(SolveSlot& slot, const SolveProblem& problem,
     ++slot.rebounds;
     slot.spline.set_control_points(qs, ctx.knot_span);
     slot.safety = check_safety(slot.spline, 0.0, *problem.distance, ctx.obstacles, safety_);
-    if (!safer(slot.safety, safety)) {
+    if (!take_rebound(safety.failure, slot.safety.failure)) {
       std::copy(slot.held.begin(), slot.held.begin() + problem.n, qs.begin());
       slot.report = report;
       slot.safety = safety;

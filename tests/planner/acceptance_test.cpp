@@ -125,6 +125,19 @@ TEST(Acceptance, WarmOrColdTable) {
   EXPECT_TRUE(take_warm(unsafe_dear, unsafe_cheap));
 }
 
+// (O5) A rebound's result replaces its start only when it is safer:
+// failure times in s, −1 = passed.
+TEST(Acceptance, ReboundTable) {
+  EXPECT_TRUE(take_rebound(0.8, -1.0));  // now passes
+  EXPECT_TRUE(take_rebound(0.8, 1.2));   // fails later
+  EXPECT_FALSE(take_rebound(0.8, 0.8));  // a tie keeps the first
+  EXPECT_FALSE(take_rebound(0.8, 0.3));  // fails earlier
+  EXPECT_FALSE(take_rebound(0.0, 0.0));  // fails at once, both
+  EXPECT_TRUE(take_rebound(0.0, 0.05));
+  EXPECT_FALSE(take_rebound(-1.0, -1.0));  // the first passed: nothing to replace
+  EXPECT_FALSE(take_rebound(-1.0, 0.5));
+}
+
 // (P2) The previous trajectory's point at now against the UAV's, as signed
 // distances to the inflated map (> 0 outside): unusable only when it is
 // inside (<= 0, NaN counts as inside) and the UAV is outside.
