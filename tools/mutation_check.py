@@ -246,7 +246,7 @@ MUTANTS = [
            r"^SolvePool\.", ("test_planner_solve_pool_test",)),
     Mutant("planner.rebound_kept_when_safer", "kernels/planner/acceptance.cc",
            "return rebound_failure < 0.0 || rebound_failure > first_failure;",
-           "return true;",
+           "return rebound_failure < 0.0 || rebound_failure >= 0.0;",
            r"^(SolvePool|Acceptance)\.", T_ACCEPT + ("test_planner_solve_pool_test",)),
     # --- simulator metrics (tools/sim/trial_log.cc)
     Mutant("metrics.lead_time_at_entry", "tools/sim/trial_log.cc",
