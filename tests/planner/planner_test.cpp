@@ -11,7 +11,6 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "spot/distance_field.hpp"
@@ -280,59 +279,26 @@ TEST(Planner, DistanceFieldCoversTheDistanceWindowAroundTheUAV) {
 }
 
 TEST(Planner, BadInputIsRejected) {
-  PlannerParams params = test::deterministic_planner_params();
-  params.replan_period = -1;
-  EXPECT_THROW(Planner(params, {0, 0, 1}), InvalidArgument);
+  // A parameter set from the defaults by `set` is rejected at construction
+  // with a message naming `field`.
+  const auto rejected = [](auto set, const std::string& field) {
+    PlannerParams params = test::deterministic_planner_params();
+    set(params);
+    SCOPED_TRACE(field);
+    test::expect_throws_naming([&] { Planner planner(params, {0, 0, 1}); }, field);
+  };
+  rejected([](PlannerParams& p) { p.replan_period = -1; }, "PlannerParams.replan_period");
   for (const double budget : {0.0, -1.0, std::nan("")}) {
-    params = test::deterministic_planner_params();
-    params.replan_budget = budget;
-    try {
-      Planner planner(params, {0, 0, 1});
-      ADD_FAILURE() << "replan_budget " << budget << " accepted";
-    } catch (const InvalidArgument& e) {
-      EXPECT_NE(std::string(e.what()).find("PlannerParams.replan_budget"), std::string::npos)
-          << e.what();
-    }
+    rejected([&](PlannerParams& p) { p.replan_budget = budget; }, "PlannerParams.replan_budget");
   }
-  params = test::deterministic_planner_params();
-  params.optimizer.urgency_lattice = 0.01;  // below resolution/4
-  try {
-    Planner planner(params, {0, 0, 1});
-    ADD_FAILURE() << "urgency_lattice 0.01 accepted";
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("urgency_lattice"), std::string::npos) << e.what();
-  }
-  params = test::deterministic_planner_params();
-  params.belief.sigma_v = 1e5;  // one step's σ: 1000 cells at 0.1 s and 0.1 m
-  try {
-    Planner planner(params, {0, 0, 1});
-    ADD_FAILURE() << "sigma_v 1e5 accepted";
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("PlannerParams.belief.sigma_v"), std::string::npos)
-        << e.what();
-  }
-  for (const auto& [field, factor, rounds] :
-       {std::tuple{"rebound_weight_factor", 0.5, 1}, std::tuple{"max_rebound_rounds", 10.0, -1}}) {
-    params = test::deterministic_planner_params();
-    params.rebound_weight_factor = factor;
-    params.max_rebound_rounds = rounds;
-    try {
-      Planner planner(params, {0, 0, 1});
-      ADD_FAILURE() << field << " accepted";
-    } catch (const InvalidArgument& e) {
-      EXPECT_NE(std::string(e.what()).find(std::string("PlannerParams.") + field),
-                std::string::npos)
-          << e.what();
-    }
-  }
-  params = test::deterministic_planner_params();
-  params.optimizer.v_max = 0;
-  try {
-    Planner planner(params, {0, 0, 1});
-    FAIL();
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("OptimizerParams.v_max"), std::string::npos) << e.what();
-  }
+  // below resolution/4
+  rejected([](PlannerParams& p) { p.optimizer.urgency_lattice = 0.01; }, "urgency_lattice");
+  // one step's σ: 1000 cells at 0.1 s and 0.1 m
+  rejected([](PlannerParams& p) { p.belief.sigma_v = 1e5; }, "PlannerParams.belief.sigma_v");
+  rejected([](PlannerParams& p) { p.rebound_weight_factor = 0.5; },
+           "PlannerParams.rebound_weight_factor");
+  rejected([](PlannerParams& p) { p.max_rebound_rounds = -1; }, "PlannerParams.max_rebound_rounds");
+  rejected([](PlannerParams& p) { p.optimizer.v_max = 0; }, "OptimizerParams.v_max");
   Planner planner(test::deterministic_planner_params(), {0, 0, 1});
   PlannerInput in;
   in.position = {NAN, 0, 1};
