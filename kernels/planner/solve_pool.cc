@@ -40,8 +40,10 @@ void SolvePool::reset_visible(const VisibleRegion& region, double spacing) {
 }
 
 // (O5) Rebound rounds while the slot's solution fails the check on the
-// static map: optimize again from it with the heavier λ_c of the round; a
-// round that is not safer is undone and ends the rebound.
+// static map: optimize_feasible again from it with the heavier λ_c of the
+// round (the heavier λ_c stretches the control polygon, so the time
+// reallocation runs again); a round that is not safer is undone and ends
+// the rebound.
 void SolvePool::rebound(SolveSlot& slot, const SolveProblem& problem,
                         OptimizationContext& ctx) const {
   std::span<Eigen::Vector3d> qs(slot.q.data(), problem.n);
@@ -50,9 +52,9 @@ void SolvePool::rebound(SolveSlot& slot, const SolveProblem& problem,
     std::copy(qs.begin(), qs.end(), slot.held.begin());
     const OptimizerReport report = slot.report;
     const Safety safety = slot.safety;
+    const double knot_span = ctx.knot_span;
     slot.optimizer.set_params(heavier);
-    ctx.time_budget_s = problem.budget.left();
-    slot.report = slot.optimizer.optimize(qs, ctx);
+    optimize_feasible(slot, problem, ctx);
     slot.optimizer.set_params(params_.optimizer);
     ++slot.rebounds;
     slot.spline.set_control_points(qs, ctx.knot_span);
@@ -61,25 +63,22 @@ void SolvePool::rebound(SolveSlot& slot, const SolveProblem& problem,
       std::copy(slot.held.begin(), slot.held.begin() + problem.n, qs.begin());
       slot.report = report;
       slot.safety = safety;
+      ctx.knot_span = knot_span;
       slot.spline.set_control_points(qs, ctx.knot_span);
       return;
     }
+    slot.knot_span = ctx.knot_span;
   }
 }
 
-// One solve from the slot's control points q[0, n) with time reallocation
-// while the limits are exceeded by more than feasibility_tolerance, then its
-// safety check and the rebound. Thread-safe for different slots: it writes
-// only the slot.
-void SolvePool::run_one(SolveSlot& slot, const SolveProblem& problem) const {
-  OptimizationContext ctx = problem.context;
-  ctx.urgency_lattice = ctx.urgency != nullptr && lattice_.bound() ? &lattice_ : nullptr;
-  ctx.visible = slot.visible.bound() ? &slot.visible : nullptr;
-  ctx.knot_span = problem.knot_span;
+// (O5) The slot's optimizer from its q[0, n) at ctx.knot_span, then time
+// reallocation (ctx.knot_span grows) while the control polygon exceeds the
+// limits by more than feasibility_tolerance; counts the rounds in the slot.
+void SolvePool::optimize_feasible(SolveSlot& slot, const SolveProblem& problem,
+                                  OptimizationContext& ctx) const {
   std::span<Eigen::Vector3d> qs(slot.q.data(), problem.n);
   ctx.time_budget_s = problem.budget.left();
   slot.report = slot.optimizer.optimize(qs, ctx);
-  slot.rounds = 0;
   for (int round = 0; round < params_.max_reallocation_rounds; ++round) {
     const double ratio = feasibility_ratio(qs, ctx.knot_span, params_.optimizer);
     if (ratio <= params_.feasibility_tolerance) break;
@@ -89,6 +88,19 @@ void SolvePool::run_one(SolveSlot& slot, const SolveProblem& problem) const {
     slot.report = slot.optimizer.optimize(qs, ctx);
     ++slot.rounds;
   }
+}
+
+// One solve from the slot's control points q[0, n): optimize_feasible, the
+// safety check, then the rebound. Thread-safe for different slots: it
+// writes only the slot.
+void SolvePool::run_one(SolveSlot& slot, const SolveProblem& problem) const {
+  OptimizationContext ctx = problem.context;
+  ctx.urgency_lattice = ctx.urgency != nullptr && lattice_.bound() ? &lattice_ : nullptr;
+  ctx.visible = slot.visible.bound() ? &slot.visible : nullptr;
+  ctx.knot_span = problem.knot_span;
+  std::span<Eigen::Vector3d> qs(slot.q.data(), problem.n);
+  slot.rounds = 0;
+  optimize_feasible(slot, problem, ctx);
   slot.knot_span = ctx.knot_span;
   slot.spline.set_control_points(qs, ctx.knot_span);
   slot.safety = check_safety(slot.spline, 0.0, *problem.distance, ctx.obstacles, safety_);

@@ -32,7 +32,7 @@ struct SolveSlot {
   UniformBSpline spline;           // the solution
   double knot_span = 0.0;          // s, after time reallocation
   OptimizerReport report;
-  int rounds = 0;                     // time reallocations
+  int rounds = 0;                     // time reallocations (the rebound's too)
   int rebounds = 0;                   // (O5) rebound rounds run (kept or not)
   std::vector<Eigen::Vector3d> held;  // a rebound's starting point, restored when it is not safer
   Safety safety{0.0, 0.0, -1.0};
@@ -72,6 +72,8 @@ class SolvePool {
 
  private:
   void run_one(SolveSlot& slot, const SolveProblem& problem) const;
+  void optimize_feasible(SolveSlot& slot, const SolveProblem& problem,
+                         OptimizationContext& ctx) const;
   void rebound(SolveSlot& slot, const SolveProblem& problem, OptimizationContext& ctx) const;
   PlannerParams params_;
   std::vector<OptimizerParams> rebound_params_;  // round k: λ_c · factor^(k+1)

@@ -62,6 +62,7 @@ struct Outcome {
   Safety safety;
   int rebounds = 0;
   std::vector<Eigen::Vector3d> q;
+  double knot_span = 0.0;  // s, after the time reallocation
 };
 
 // One solve from the guide seed along `path`, starting at (0, 0) at 1 m/s
@@ -81,7 +82,7 @@ Outcome solve(const TightCorner& scene, std::span<const PathPoint> path, int rou
   problem.context.distance = &scene.distance;
   pool.run(1, problem);
   const SolveSlot& slot = pool.slot(0);
-  return {slot.safety, slot.rebounds, {slot.q.begin(), slot.q.begin() + n}};
+  return {slot.safety, slot.rebounds, {slot.q.begin(), slot.q.begin() + n}, slot.knot_span};
 }
 
 const std::array<PathPoint, 3> kTurn{{{0.0, 0.0}, {1.6, 0.0}, {1.6, 4.0}}};
@@ -100,6 +101,10 @@ TEST(SolvePool, ReboundClearsATightCornerTheFirstSolveCuts) {
   EXPECT_EQ(on.rebounds, 1);
   EXPECT_TRUE(on.safety.ok()) << "static clearance " << on.safety.static_clearance
                               << " m, failure at " << on.safety.failure << " s";
+  // The heavier λ_c stretches the control polygon; the rebound's own time
+  // reallocation keeps it within the limits' tolerance.
+  const PlannerParams params;
+  EXPECT_LE(feasibility_ratio(on.q, on.knot_span, params.optimizer), params.feasibility_tolerance);
 }
 
 TEST(SolvePool, NoReboundWhenTheFirstSolvePasses) {

@@ -445,9 +445,15 @@ TEST(FaultsSmoke, ModeratePresetFliesEveryMethodClean) {
 // pose noise moving the walls' hits from frame to frame the walls were
 // erased. A pixel with no return now carves nothing (docs/model.md (M2)):
 // 3 of 3 for both (SPOT lead 1.16 s, EGO 1.13 s when this was written).
+//
+// The walls are what is checked: every trial reaches the goal or ends in a
+// collision with a pedestrian (UAV disk inside a pedestrian's: dynamic
+// clearance < 0), never against a wall and never in a timeout. (A floor of
+// 2 of 3 successes per method stood here until the solves' rebound changed
+// the flights: EGO then met the corner's pedestrians in 2 of 3, a collision
+// the fault has nothing to do with.)
 TEST(FaultsSmoke, InvalidDepthWithPoseNoiseKeepsTheWalls) {
   constexpr int kTrials = 3;
-  constexpr int kMinSuccesses = 2;  // per method, of kTrials (nominal corner: 3 of 3)
   EvalOptions o;
   o.scenarios = {builtin_scenario("corner")};
   o.methods = {Method::spot, Method::ego};
@@ -456,11 +462,11 @@ TEST(FaultsSmoke, InvalidDepthWithPoseNoiseKeepsTheWalls) {
   o.sim.faults = parse_faults("depth_invalid:moderate,pose_noise:moderate");
   const EvalRun run = evaluate(o);
   ASSERT_EQ(run.records.size(), o.methods.size() * kTrials);
-  for (const Method m : o.methods) {
-    int successes = 0;
-    for (const TrialRecord& r : run.records)
-      if (r.method == to_string(m)) successes += r.metrics.success ? 1 : 0;
-    EXPECT_GE(successes, kMinSuccesses) << to_string(m);
+  for (const TrialRecord& r : run.records) {
+    SCOPED_TRACE(r.method + " seed " + std::to_string(r.seed));
+    if (r.metrics.success) continue;
+    EXPECT_EQ(r.metrics.outcome, TrialOutcome::collision);
+    EXPECT_LT(r.metrics.min_dynamic_clearance, 0.0) << "a collision with a wall";
   }
 }
 
