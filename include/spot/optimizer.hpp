@@ -43,9 +43,15 @@ struct OptimizerParams {
   double lambda_d = 0.03;      // weight of the feasibility term J_d (O4)
   double safe_distance = 0.5;  // m: d_safe of h(·) (O2), clearance beyond the inflated map
   double uav_radius = 0.25;    // m: added to a dynamic obstacle's radius (O2)
-  double v_max = 2.0;          // m/s (O4)
-  double a_max = 3.0;          // m/s² (O4)
-  double j_max = 6.0;          // m/s³ (O4)
+  // m/s: a predicted dynamic obstacle's reach grows by this per second of
+  // extrapolation — its age (time since last detected) plus the prediction
+  // time — in J_c (O2) and in the planner's safety check (O10): a walker
+  // may turn, stop or reverse, and the constant-velocity prediction knows it
+  // less the longer it extrapolates. 0 = a constant reach. Finite in [0, 10].
+  double obstacle_growth = 0.0;
+  double v_max = 2.0;                                     // m/s (O4)
+  double a_max = 3.0;                                     // m/s² (O4)
+  double j_max = 6.0;                                     // m/s³ (O4)
   double weight_v = 1.0, weight_a = 1.0, weight_j = 1.0;  // ω_v, ω_a, ω_j of (O4)
   double ctrl_pt_dist = 0.4;     // m: spacing of the initial control points; ts = 1.2·dist/v_max
   int max_iterations = 100;      // L-BFGS iterations per solve

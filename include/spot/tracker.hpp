@@ -95,6 +95,15 @@ struct TrackerParams {
   // used (an acceleration a adds a·(t₁−t₀)(t₂−t₁)/2 to d: 0.016 m at
   // 2 m/s² over 0.25 s). Finite in (0, 1e3].
   double noise_max_span = 0.25;
+  // (K9) Velocity significance, k: obstacles() extrapolates and reports
+  // the velocity v⁺ scaled by s = |v⁺|² / (|v⁺|² + k²σ²), σ² the variance
+  // of v⁺ along itself (from P⁺). A track of two or three detections
+  // (σ ≈ 1.2 m/s) is then predicted near where it was seen instead of
+  // walking off at its noise-made velocity for up to max_age; a walker
+  // tracked for 1 s (σ ≈ 0.1 m/s) keeps ~98 % of its speed. The filter
+  // itself (K1–K8) is unchanged; 0 reports v⁺ bit for bit (K7). Finite in
+  // [0, 1e3].
+  double velocity_shrinkage_sigmas = 0.0;
   void validate() const;
 };
 

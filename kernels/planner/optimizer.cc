@@ -71,6 +71,7 @@ void OptimizerParams::validate() const {
   detail::require_range(o, "lambda_d", lambda_d, 0.0, 1e6);
   detail::require_positive(o, "safe_distance", safe_distance);
   detail::require_non_negative(o, "uav_radius", uav_radius);
+  detail::require_range(o, "obstacle_growth", obstacle_growth, 0.0, 10.0);
   detail::require_positive(o, "v_max", v_max);
   detail::require_positive(o, "a_max", a_max);
   detail::require_positive(o, "j_max", j_max);
@@ -478,7 +479,8 @@ inline void collision_term(std::span<const Eigen::Vector3d> q, int first, int la
     for (const RecognizedObstacle& o : ctx.obstacles) {
       const double dx = q[i].x() - (o.x + o.vx * time), dy = q[i].y() - (o.y + o.vy * time);
       const double dist = std::sqrt(dx * dx + dy * dy);
-      const double reach = o.radius + p.uav_radius + p.safe_distance;
+      const double reach =
+          o.radius + p.uav_radius + p.safe_distance + p.obstacle_growth * (o.age_s + time);
       t.collision += penalty(reach - dist, p.safe_distance, &slope);
       if (slope > 0.0 && dist > 1e-9) {
         const double s = p.lambda_c * slope / dist;

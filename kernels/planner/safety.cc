@@ -20,6 +20,7 @@ SafetyParams safety_params(const PlannerParams& p) {
   s.start_slack = p.safety_start_slack;
   s.dynamic_margin = p.dynamic_margin;
   s.uav_radius = p.optimizer.uav_radius;
+  s.growth = p.optimizer.obstacle_growth;
   s.dt = p.safety_dt;
   s.max_samples = p.safety_max_samples;
   return s;
@@ -39,11 +40,11 @@ Safety check_safety(const UniformBSpline& traj, double t_from, const DistanceFie
     const double d = distance.distance(p.x(), p.y()) - margin;
     r.static_clearance = std::min(r.static_clearance, d);
     const double dt = t - t_from;  // obstacles are predicted from now
+    const double reach = params.uav_radius + params.dynamic_margin;
     for (const RecognizedObstacle& o : obstacles) {
       const double dx = p.x() - (o.x + o.vx * dt), dy = p.y() - (o.y + o.vy * dt);
-      r.dynamic_clearance =
-          std::min(r.dynamic_clearance,
-                   std::hypot(dx, dy) - o.radius - params.uav_radius - params.dynamic_margin);
+      const double grown = reach + params.growth * (o.age_s + dt);
+      r.dynamic_clearance = std::min(r.dynamic_clearance, std::hypot(dx, dy) - o.radius - grown);
     }
     if (r.failure < 0.0 && (r.static_clearance < 0.0 || r.dynamic_clearance < 0.0)) r.failure = t;
   }

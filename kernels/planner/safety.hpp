@@ -26,6 +26,7 @@ struct SafetyParams {
   double start_slack = 0.02;    // safety_start_slack, m
   double dynamic_margin = 0.2;  // dynamic_margin, m
   double uav_radius = 0.25;     // optimizer.uav_radius, m
+  double growth = 0.0;          // optimizer.obstacle_growth, m/s
   double dt = 0.05;             // safety_dt, s
   int max_samples = 4096;       // safety_max_samples
 };

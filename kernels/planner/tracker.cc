@@ -316,6 +316,8 @@ void TrackerParams::validate() const {
                   noise_scale_threshold, noise_max_scale);
     throw InvalidArgument(buf);
   }
+  detail::require_range("TrackerParams", "velocity_shrinkage_sigmas", velocity_shrinkage_sigmas,
+                        0.0, 1e3);
   detail::require_range("TrackerParams", "noise_max_span", noise_max_span, 0.0, 1e3);
   detail::require_positive("TrackerParams", "noise_max_span", noise_max_span);
 }
@@ -440,6 +442,20 @@ void Tracker::update(double time, std::span<const Detection> detections,
   remove_flagged(remove_, tracks_);
 }
 
+namespace {
+
+// (K9) s = |v|² / (|v|² + k² σ²), σ² = vᵀ P_vv v / |v|² (the variance of
+// the velocity estimate along itself); 1 when k = 0 or v = 0.
+double velocity_shrinkage(const Vec4& x, const Mat4& cov, double k) {
+  const double vx = x(2), vy = x(3);
+  const double v2 = vx * vx + vy * vy;
+  if (k == 0.0 || v2 == 0.0) return 1.0;
+  const double along = (vx * vx * cov(2, 2) + 2.0 * vx * vy * cov(2, 3) + vy * vy * cov(3, 3)) / v2;
+  return v2 / (v2 + k * k * std::max(0.0, along));
+}
+
+}  // namespace
+
 std::span<const RecognizedObstacle> Tracker::obstacles(double now) {
   if (!std::isfinite(now) || now < time_) {
     char buf[160];
@@ -453,10 +469,16 @@ std::span<const RecognizedObstacle> Tracker::obstacles(double now) {
   for (const TrackState& track : tracks_) {
     const double age = now - track.last_detection_time;
     if (age > params_.max_age) continue;
-    // K7: p̂ = F(t_o)·x⁺, P_o = [F(t_o) P⁺ F(t_o)ᵀ (+ Q(t_o))]_pos.
+    // K7: p̂ = F(t_o)·x⁺, P_o = [F(t_o) P⁺ F(t_o)ᵀ (+ Q(t_o))]_pos; K9: the
+    // velocity shrunk by its significance before it is extrapolated.
     const Mat4 f = transition(age);
-    const Vec4 x = f * as_vec(track.state);
-    Mat4 p = f * as_mat(track.cov) * f.transpose();
+    Vec4 posterior = as_vec(track.state);
+    const Mat4 cov = as_mat(track.cov);
+    const double shrink = velocity_shrinkage(posterior, cov, params_.velocity_shrinkage_sigmas);
+    posterior(2) *= shrink;
+    posterior(3) *= shrink;
+    const Vec4 x = f * posterior;
+    Mat4 p = f * cov * f.transpose();
     if (params_.report_process_noise) p += process_noise(q, age);
     RecognizedObstacle o;
     o.x = x(0);

@@ -175,6 +175,7 @@ void bind_planner(py::module_& m) {
       .rw("lambda_d", &OptimizerParams::lambda_d, "")
       .rw("safe_distance", &OptimizerParams::safe_distance, "m")
       .rw("uav_radius", &OptimizerParams::uav_radius, "m")
+      .rw("obstacle_growth", &OptimizerParams::obstacle_growth, "m/s (O2, O10)")
       .rw("v_max", &OptimizerParams::v_max, "m/s")
       .rw("a_max", &OptimizerParams::a_max, "m/s²")
       .rw("j_max", &OptimizerParams::j_max, "m/s³")
@@ -221,6 +222,7 @@ void bind_planner(py::module_& m) {
       .rw("noise_scale_threshold", &TrackerParams::noise_scale_threshold, "")
       .rw("noise_max_scale", &TrackerParams::noise_max_scale, "")
       .rw("noise_max_span", &TrackerParams::noise_max_span, "s")
+      .rw("velocity_shrinkage_sigmas", &TrackerParams::velocity_shrinkage_sigmas, "k (K9)")
       .def("validate", &TrackerParams::validate, "Raises spot.InvalidArgument naming a bad field.")
       .done();
   Params<Detection>(

@@ -5,8 +5,9 @@
 // does not depend on safety_margin or dynamic_margin (they enter the check
 // only). The check is re-derived here from its definition — the minimum
 // over the densely sampled trajectory of the distance field less the
-// margin, of the predicted obstacles' gaps less dynamic_margin, and the
-// first failing sample — and the reported clearances, failure time and
+// margin, of the predicted obstacles' gaps less dynamic_margin (and less
+// optimizer.obstacle_growth per second of prediction), and the first
+// failing sample — and the reported clearances, failure time and
 // status must follow it as the margins cross the trajectory's distances.
 #include <gtest/gtest.h>
 
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "spot/distance_field.hpp"
+#include "spot/error.hpp"
 #include "spot/planner.hpp"
 #include "tests/common/planner_params.hpp"
 #include "tools/common/flight.hpp"
@@ -60,7 +62,9 @@ Expected expected_check(const PlannerParams& params, const DistanceField& distan
       const double gap = std::hypot(p.x() - (o.x + o.vx * t), p.y() - (o.y + o.vy * t)) - o.radius -
                          params.optimizer.uav_radius;
       e.min_gap = std::min(e.min_gap, gap);
-      e.dynamic_clearance = std::min(e.dynamic_clearance, gap - params.dynamic_margin);
+      e.dynamic_clearance =
+          std::min(e.dynamic_clearance,
+                   gap - params.dynamic_margin - params.optimizer.obstacle_growth * (o.age_s + t));
     }
     if (e.failure < 0.0 && (e.static_clearance < 0.0 || e.dynamic_clearance < 0.0)) e.failure = t;
   }
@@ -278,6 +282,7 @@ TEST(SafetyCheck, DynamicMarginBelowAtAndAboveTheTrajectorysGap) {
   PlannerParams base = test::deterministic_planner_params();
   base.dodge_clearance = -10.0;
   base.dynamic_margin = 0.0;
+  base.optimizer.obstacle_growth = 0.0;  // the margin alone (growth: below)
   FirstReplan baseline(base, tools::BoxWorld{}, start, goal, 8, pedestrian, walk);
   const PlannerOutput& b = baseline.step();
   ASSERT_EQ(b.obstacles.size(), 1u);
@@ -326,6 +331,33 @@ TEST(SafetyCheck, DynamicMarginBelowAtAndAboveTheTrajectorysGap) {
   }
 }
 
+// optimizer.obstacle_growth: the check asks for growth·t more gap at
+// prediction time t (and J_c for the same, so the candidate changes too):
+// the reported check follows the definition, and the same trajectory
+// checked without the growth has the larger clearance.
+TEST(SafetyCheck, ObstacleGrowthWidensTheGapWithPredictionTime) {
+  const Eigen::Vector3d start(0, 0, 1.2), goal(6, 0, 1.2);
+  std::vector<Detection> pedestrian(1);
+  pedestrian[0].x = 4.0;
+  pedestrian[0].y = 0.1;
+  const Eigen::Vector2d walk(-1.0, 0.0);
+  PlannerParams p = test::deterministic_planner_params();
+  p.dodge_clearance = -10.0;
+  p.optimizer.obstacle_growth = 0.3;
+  FirstReplan r(p, tools::BoxWorld{}, start, goal, 8, pedestrian, walk);
+  const PlannerOutput& out = r.step();
+  ASSERT_EQ(out.obstacles.size(), 1u);
+  expect_reported_check(p, r.planner, out);
+  PlannerParams still = p;
+  still.optimizer.obstacle_growth = 0.0;
+  const Expected e0 =
+      expected_check(still, r.planner.distance_field(), *out.trajectory, out.obstacles);
+  EXPECT_GT(e0.dynamic_clearance, out.candidate_dynamic_clearance + 1e-3);
+  PlannerParams bad = p;
+  bad.optimizer.obstacle_growth = -0.1;
+  EXPECT_THROW(bad.validate(), InvalidArgument);
+}
+
 // A fast pedestrian close ahead: no candidate clears it, and standing still
 // is the worse collision, so the candidate is flown (evasive) for any
 // dynamic_margin, its reported gap being the trajectory's less the margin —
@@ -342,6 +374,7 @@ TEST(SafetyCheck, DynamicMarginEvasive) {
     p.dodge_clearance = -10.0;
     p.min_safe_horizon = 100.0;
     p.dynamic_margin = margin;
+    p.optimizer.obstacle_growth = 0.0;  // the margin alone
     FirstReplan r(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.5, 0.0});
     const PlannerOutput& out = r.step();
     EXPECT_EQ(out.status, PlanStatus::evasive);
@@ -381,6 +414,7 @@ TEST(SafetyCheck, DynamicMarginKeepsThePreviousTrajectory) {
     PlannerParams p = test::deterministic_planner_params();
     p.dodge_clearance = -10.0;
     p.dynamic_margin = margin;
+    p.optimizer.obstacle_growth = 0.0;  // the margin alone
     FirstReplan r(p, tools::BoxWorld{}, start, {6, 0, 1.2});
     const PlannerOutput& first = r.step();
     ASSERT_EQ(first.status, PlanStatus::replanned);

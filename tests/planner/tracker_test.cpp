@@ -658,6 +658,72 @@ TEST(Tracker, BadInputsThrowNamingTheField) {
   p = {};
   p.noise_max_span = 0.0;
   expect_throws_naming([&] { p.validate(); }, "TrackerParams.noise_max_span");
+  p = {};
+  p.velocity_shrinkage_sigmas = -1.0;
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.velocity_shrinkage_sigmas");
+  p.velocity_shrinkage_sigmas = std::nan("");
+  expect_throws_naming([&] { p.validate(); }, "TrackerParams.velocity_shrinkage_sigmas");
+}
+
+// (K9) A track of two detections has a velocity made of their noise
+// (σ ≈ 1.2 m/s per axis); extrapolated for 3 s it puts a standing person
+// metres from where the camera saw them. With the shrinkage the report
+// stays near the last detection.
+TEST(Tracker, VelocityShrinkageHoldsAYoungTrackNearWhereItWasSeen) {
+  TrackerParams off, on;
+  off.velocity_shrinkage_sigmas = 0.0;
+  on.velocity_shrinkage_sigmas = 2.0;
+  const int seeds = 40;
+  double err_off = 0.0, err_on = 0.0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    std::mt19937 rng(seed);
+    Tracker a(off), b(on);
+    for (int k = 0; k < 2; ++k) {
+      const Detection d = detect(2.0, 1.0, rng);
+      a.update(k * kFrame, std::span<const Detection>(&d, 1), kNothingVisible);
+      b.update(k * kFrame, std::span<const Detection>(&d, 1), kNothingVisible);
+    }
+    const double t = kFrame + 3.0;
+    const auto oa = a.obstacles(t)[0], ob = b.obstacles(t)[0];
+    err_off += std::hypot(oa.x - 2.0, oa.y - 1.0) / seeds;
+    err_on += std::hypot(ob.x - 2.0, ob.y - 1.0) / seeds;
+    // The filter is the same; only the report differs, and not its covariance.
+    EXPECT_EQ(a.tracks()[0].state, b.tracks()[0].state);
+    EXPECT_EQ(oa.cov_xx, ob.cov_xx);
+    // The reported position is the extrapolation of the reported velocity.
+    EXPECT_NEAR(ob.x, b.tracks()[0].state[0] + ob.vx * 3.0, 1e-12);
+    EXPECT_NEAR(ob.y, b.tracks()[0].state[1] + ob.vy * 3.0, 1e-12);
+    EXPECT_LE(std::hypot(ob.vx, ob.vy), std::hypot(oa.vx, oa.vy));
+  }
+  EXPECT_GT(err_off, 2.0);  // metres off after 3 s without the shrinkage
+  EXPECT_LT(err_on, 0.35 * err_off);
+}
+
+// (K9) A walker tracked for 1 s (σ ≈ 0.1 m/s) keeps its velocity: the
+// shrinkage s = |v|²/(|v|² + k²σ²) is above 0.97; k = 0 reports the
+// filter's velocity bit for bit.
+TEST(Tracker, VelocityShrinkageKeepsAWellTrackedWalker) {
+  const Walker w{-1.0, 2.0, 1.2 * std::cos(0.3), 1.2 * std::sin(0.3)};
+  TrackerParams off, on;
+  off.velocity_shrinkage_sigmas = 0.0;
+  on.velocity_shrinkage_sigmas = 2.0;
+  for (int seed = 0; seed < 20; ++seed) {
+    std::mt19937 rng(seed);
+    Tracker a(off), b(on);
+    for (int k = 0; k <= 30; ++k) {
+      const double t = k * kFrame;
+      const Detection d = detect(w.x(t), w.y(t), rng);
+      a.update(t, std::span<const Detection>(&d, 1), kAllVisible);
+      b.update(t, std::span<const Detection>(&d, 1), kAllVisible);
+    }
+    const auto oa = a.obstacles(1.5)[0], ob = b.obstacles(1.5)[0];
+    EXPECT_EQ(oa.vx, a.tracks()[0].state[2]);
+    EXPECT_EQ(oa.vy, a.tracks()[0].state[3]);
+    const double ratio = std::hypot(ob.vx, ob.vy) / std::hypot(oa.vx, oa.vy);
+    EXPECT_GT(ratio, 0.97) << "seed " << seed;
+    EXPECT_LE(ratio, 1.0) << "seed " << seed;
+    EXPECT_NEAR(std::atan2(ob.vy, ob.vx), std::atan2(oa.vy, oa.vx), 1e-12);
+  }
 }
 
 }  // namespace

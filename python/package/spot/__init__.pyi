@@ -392,6 +392,7 @@ class OptimizerParams:
     max_iterations: typing.Any
     memory: typing.Any
     observation_region: typing.Any
+    obstacle_growth: typing.Any
     safe_distance: typing.Any
     time_budget_s: typing.Any
     def to_dict(self: object) -> dict:
@@ -661,6 +662,7 @@ class TrackerParams:
     def validate(self: TrackerParams) -> None:
         """Raises spot.InvalidArgument naming a bad field."""
         ...
+    velocity_shrinkage_sigmas: typing.Any
     visibility_margin_sigmas: typing.Any
 
 class UniformBSpline:
