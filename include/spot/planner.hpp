@@ -226,6 +226,11 @@ struct PlannerParams {
   // max_reallocation_rounds times per solve.
   double feasibility_tolerance = 1.05;
   int max_reallocation_rounds = 2;
+  // (O5) L-BFGS iterations of a time-reallocation round, which starts from
+  // the solve's own result (0: optimizer.max_iterations, as the first run).
+  // The planner's slowest replans are these rounds (docs/performance.md,
+  // "Tail latency"). In [0, 100000].
+  int reallocation_max_iterations = 0;
   // (O5) Rebound: a solve whose result fails the check on the static map
   // (closer to the inflated map than the check's margin, whatever its
   // dynamic clearance) is optimized again from that

@@ -134,6 +134,7 @@ void validate_thresholds(const PlannerParams& p) {
   detail::require_range(o, "warm_min_length", p.warm_min_length, 0.0, 1e6);
   detail::require_range(o, "feasibility_tolerance", p.feasibility_tolerance, 1.0, 10.0);
   detail::require_range(o, "max_reallocation_rounds", p.max_reallocation_rounds, 0, 100);
+  detail::require_range(o, "reallocation_max_iterations", p.reallocation_max_iterations, 0, 100000);
   detail::require_range(o, "rebound_weight_factor", p.rebound_weight_factor, 1.0, 1e6);
   detail::require_range(o, "max_rebound_rounds", p.max_rebound_rounds, 0, 8);
   detail::require_range(o, "safety_dt", p.safety_dt, 1e-3, 10.0);

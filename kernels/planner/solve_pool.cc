@@ -85,7 +85,17 @@ void SolvePool::optimize_feasible(SolveSlot& slot, const SolveProblem& problem,
     ctx.knot_span *= ratio;
     start_control_points(problem.p, problem.v, problem.a, ctx.knot_span, qs.data());
     ctx.time_budget_s = problem.budget.left();
-    slot.report = slot.optimizer.optimize(qs, ctx);
+    const int cap = params_.reallocation_max_iterations;
+    const OptimizerParams full = slot.optimizer.params();  // the solve's (or the rebound's)
+    if (cap > 0 && cap < full.max_iterations) {
+      OptimizerParams round = full;
+      round.max_iterations = cap;
+      slot.optimizer.set_params(round);
+      slot.report = slot.optimizer.optimize(qs, ctx);
+      slot.optimizer.set_params(full);
+    } else {
+      slot.report = slot.optimizer.optimize(qs, ctx);
+    }
     ++slot.rounds;
   }
 }

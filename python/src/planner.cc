@@ -267,6 +267,8 @@ void bind_planner(py::module_& m) {
       .rw("warm_min_length", &PlannerParams::warm_min_length, "m")
       .rw("feasibility_tolerance", &PlannerParams::feasibility_tolerance, "ratio >= 1")
       .rw("max_reallocation_rounds", &PlannerParams::max_reallocation_rounds, "")
+      .rw("reallocation_max_iterations", &PlannerParams::reallocation_max_iterations,
+          "0: optimizer.max_iterations")
       .rw("rebound_weight_factor", &PlannerParams::rebound_weight_factor, "ratio >= 1")
       .rw("max_rebound_rounds", &PlannerParams::max_rebound_rounds, "")
       .rw("safety_dt", &PlannerParams::safety_dt, "s")

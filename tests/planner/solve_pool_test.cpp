@@ -19,6 +19,7 @@
 #include "kernels/planner/seeds.hpp"
 #include "kernels/planner/solve_pool.hpp"
 #include "spot/distance_field.hpp"
+#include "spot/error.hpp"
 #include "spot/optimizer.hpp"
 #include "spot/planner.hpp"
 #include "tests/common/planner_params.hpp"
@@ -65,12 +66,17 @@ struct Outcome {
   double knot_span = 0.0;  // s, after the time reallocation
 };
 
-// One solve from the guide seed along `path`, starting at (0, 0) at 1 m/s
-// along +x, with `rounds` rebound rounds.
-Outcome solve(const TightCorner& scene, std::span<const PathPoint> path, int rounds) {
-  PlannerParams params = test::deterministic_planner_params();  // no wall-time limits
-  params.max_rebound_rounds = rounds;
-  const Eigen::Vector3d p(0.0, 0.0, 1.2), v(1.0, 0.0, 0.0), a = Eigen::Vector3d::Zero();
+struct SlotRun {
+  Outcome outcome;
+  int rounds = 0;  // time reallocations
+  OptimizerReport report;
+};
+
+// One solve with `params` from the guide seed along `path`, starting at
+// (0, 0) at `speed` m/s along +x.
+SlotRun solve_with(const PlannerParams& params, const TightCorner& scene,
+                   std::span<const PathPoint> path, double speed) {
+  const Eigen::Vector3d p(0.0, 0.0, 1.2), v(speed, 0.0, 0.0), a = Eigen::Vector3d::Zero();
   const std::vector<Eigen::Vector3d> hover(kMaxControlPoints, p);
   SolvePool pool(params, hover);
   std::vector<PathPoint> local;
@@ -82,7 +88,17 @@ Outcome solve(const TightCorner& scene, std::span<const PathPoint> path, int rou
   problem.context.distance = &scene.distance;
   pool.run(1, problem);
   const SolveSlot& slot = pool.slot(0);
-  return {slot.safety, slot.rebounds, {slot.q.begin(), slot.q.begin() + n}, slot.knot_span};
+  return {{slot.safety, slot.rebounds, {slot.q.begin(), slot.q.begin() + n}, slot.knot_span},
+          slot.rounds,
+          slot.report};
+}
+
+// One solve from the guide seed along `path`, starting at (0, 0) at 1 m/s
+// along +x, with `rounds` rebound rounds.
+Outcome solve(const TightCorner& scene, std::span<const PathPoint> path, int rounds) {
+  PlannerParams params = test::deterministic_planner_params();  // no wall-time limits
+  params.max_rebound_rounds = rounds;
+  return solve_with(params, scene, path, 1.0).outcome;
 }
 
 const std::array<PathPoint, 3> kTurn{{{0.0, 0.0}, {1.6, 0.0}, {1.6, 4.0}}};
@@ -115,6 +131,31 @@ TEST(SolvePool, NoReboundWhenTheFirstSolvePasses) {
   EXPECT_EQ(on.rebounds, 0);
   ASSERT_EQ(on.q.size(), off.q.size());
   for (std::size_t i = 0; i < on.q.size(); ++i) EXPECT_EQ(on.q[i], off.q[i]) << "point " << i;
+}
+
+// reallocation_max_iterations caps the L-BFGS iterations of each time
+// reallocation round (the report kept is the last round's). A start at
+// 3 m/s, beyond v_max = 2 m/s, makes the control polygon exceed the limit,
+// so the solve is re-timed.
+TEST(SolvePool, ReallocationRoundsAreCappedWhenAsked) {
+  const TightCorner scene(false);
+  PlannerParams params = test::deterministic_planner_params();
+  const SlotRun full = solve_with(params, scene, kStraight, 3.0);
+  ASSERT_GT(full.rounds, 0);
+  const int cap = 2;
+  ASSERT_GT(full.report.iterations, cap);  // else the cap below could not show
+  params.reallocation_max_iterations = cap;
+  const SlotRun capped = solve_with(params, scene, kStraight, 3.0);
+  ASSERT_GT(capped.rounds, 0);
+  EXPECT_LE(capped.report.iterations, cap);
+  // 0 is the optimizer's own limit: the same solve bit for bit.
+  params.reallocation_max_iterations = 0;
+  const SlotRun zero = solve_with(params, scene, kStraight, 3.0);
+  ASSERT_EQ(zero.outcome.q.size(), full.outcome.q.size());
+  for (std::size_t i = 0; i < zero.outcome.q.size(); ++i)
+    EXPECT_EQ(zero.outcome.q[i], full.outcome.q[i]);
+  params.reallocation_max_iterations = -1;
+  EXPECT_THROW(params.validate(), InvalidArgument);
 }
 
 }  // namespace

@@ -474,6 +474,7 @@ class PlannerParams:
     occupancy: typing.Any
     optimizer: typing.Any
     previous_progress_min: typing.Any
+    reallocation_max_iterations: typing.Any
     rebound_weight_factor: typing.Any
     recognized_urgency: typing.Any
     recognized_weight: typing.Any
