@@ -45,7 +45,7 @@ struct OptimizerParams {
   double uav_radius = 0.25;    // m: added to a dynamic obstacle's radius (O2)
   // m/s: a predicted dynamic obstacle's reach grows by this per second of
   // extrapolation — its age (time since last detected) plus the prediction
-  // time — in J_c (O2) and in the planner's safety check (O10): a walker
+  // time — in J_c (O2) and in the planner's safety check (O5): a walker
   // may turn, stop or reverse, and the constant-velocity prediction knows it
   // less the longer it extrapolates. 0 = a constant reach. Finite in [0, 10].
   double obstacle_growth = 0.0;

@@ -175,7 +175,7 @@ void bind_planner(py::module_& m) {
       .rw("lambda_d", &OptimizerParams::lambda_d, "")
       .rw("safe_distance", &OptimizerParams::safe_distance, "m")
       .rw("uav_radius", &OptimizerParams::uav_radius, "m")
-      .rw("obstacle_growth", &OptimizerParams::obstacle_growth, "m/s (O2, O10)")
+      .rw("obstacle_growth", &OptimizerParams::obstacle_growth, "m/s (O2, O5)")
       .rw("v_max", &OptimizerParams::v_max, "m/s")
       .rw("a_max", &OptimizerParams::a_max, "m/s²")
       .rw("j_max", &OptimizerParams::j_max, "m/s³")
