@@ -6,7 +6,7 @@
 // only). The check is re-derived here from its definition — the minimum
 // over the densely sampled trajectory of the distance field less the
 // margin, of the predicted obstacles' gaps less dynamic_margin (and less
-// optimizer.obstacle_growth per second of prediction), and the first
+// optimizer.obstacle_growth per second of age and prediction), and the first
 // failing sample — and the reported clearances, failure time and
 // status must follow it as the margins cross the trajectory's distances.
 #include <gtest/gtest.h>
@@ -36,6 +36,14 @@ tools::BoxWorld box_world() {
   tools::BoxWorld w;
   w.boxes = {{2.0, 0.75, 3.5, 1.6}};
   return w;
+}
+
+// One detected pedestrian at (x, y) (the detection's defaults otherwise).
+std::vector<Detection> one_pedestrian(double x, double y) {
+  std::vector<Detection> d(1);
+  d[0].x = x;
+  d[0].y = y;
+  return d;
 }
 
 struct Expected {
@@ -275,14 +283,11 @@ TEST(SafetyCheck, StaticMarginKeepsThePreviousTrajectory) {
 // which the first replan has not.
 TEST(SafetyCheck, DynamicMarginBelowAtAndAboveTheTrajectorysGap) {
   const Eigen::Vector3d start(0, 0, 1.2), goal(6, 0, 1.2);
-  std::vector<Detection> pedestrian(1);
-  pedestrian[0].x = 4.0;
-  pedestrian[0].y = 0.1;
+  const std::vector<Detection> pedestrian = one_pedestrian(4.0, 0.1);
   const Eigen::Vector2d walk(-1.0, 0.0);
   PlannerParams base = test::deterministic_planner_params();
   base.dodge_clearance = -10.0;
   base.dynamic_margin = 0.0;
-  base.optimizer.obstacle_growth = 0.0;  // the margin alone (growth: below)
   FirstReplan baseline(base, tools::BoxWorld{}, start, goal, 8, pedestrian, walk);
   const PlannerOutput& b = baseline.step();
   ASSERT_EQ(b.obstacles.size(), 1u);
@@ -331,15 +336,13 @@ TEST(SafetyCheck, DynamicMarginBelowAtAndAboveTheTrajectorysGap) {
   }
 }
 
-// optimizer.obstacle_growth: the check asks for growth·t more gap at
-// prediction time t (and J_c for the same, so the candidate changes too):
+// optimizer.obstacle_growth: the check asks for growth·(age + t) more gap
+// at prediction time t (and J_c for the same, so the candidate changes too):
 // the reported check follows the definition, and the same trajectory
 // checked without the growth has the larger clearance.
 TEST(SafetyCheck, ObstacleGrowthWidensTheGapWithPredictionTime) {
   const Eigen::Vector3d start(0, 0, 1.2), goal(6, 0, 1.2);
-  std::vector<Detection> pedestrian(1);
-  pedestrian[0].x = 4.0;
-  pedestrian[0].y = 0.1;
+  const std::vector<Detection> pedestrian = one_pedestrian(4.0, 0.1);
   const Eigen::Vector2d walk(-1.0, 0.0);
   PlannerParams p = test::deterministic_planner_params();
   p.dodge_clearance = -10.0;
@@ -364,9 +367,7 @@ TEST(SafetyCheck, ObstacleGrowthWidensTheGapWithPredictionTime) {
 // unless the candidate fails the static check too.
 TEST(SafetyCheck, DynamicMarginEvasive) {
   const Eigen::Vector3d start(0, 0, 1.2), goal(6, 0, 1.2);
-  std::vector<Detection> pedestrian(1);
-  pedestrian[0].x = 2.5;
-  pedestrian[0].y = 0.1;
+  const std::vector<Detection> pedestrian = one_pedestrian(2.5, 0.1);
   double gap = 0.0;
   for (const double margin : {0.0, 0.5}) {
     SCOPED_TRACE("dynamic_margin " + std::to_string(margin));
@@ -374,7 +375,6 @@ TEST(SafetyCheck, DynamicMarginEvasive) {
     p.dodge_clearance = -10.0;
     p.min_safe_horizon = 100.0;
     p.dynamic_margin = margin;
-    p.optimizer.obstacle_growth = 0.0;  // the margin alone
     FirstReplan r(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.5, 0.0});
     const PlannerOutput& out = r.step();
     EXPECT_EQ(out.status, PlanStatus::evasive);
@@ -414,15 +414,12 @@ TEST(SafetyCheck, DynamicMarginKeepsThePreviousTrajectory) {
     PlannerParams p = test::deterministic_planner_params();
     p.dodge_clearance = -10.0;
     p.dynamic_margin = margin;
-    p.optimizer.obstacle_growth = 0.0;  // the margin alone
     FirstReplan r(p, tools::BoxWorld{}, start, {6, 0, 1.2});
     const PlannerOutput& first = r.step();
     ASSERT_EQ(first.status, PlanStatus::replanned);
     const double first_start = first.trajectory_start;
     const UniformBSpline previous = *first.trajectory;
-    std::vector<Detection> pedestrian(1);
-    pedestrian[0].x = 2.0;
-    pedestrian[0].y = 1.25;
+    const std::vector<Detection> pedestrian = one_pedestrian(2.0, 1.25);
     r.detections[0] = pedestrian;
     r.frames[0].detections = r.detections[0];
     r.frames[0].time = r.input.time + 0.01;

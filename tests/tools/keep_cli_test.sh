@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# End-to-end checks of `spot eval --camera-keep` (docs/model.md Y9) and of the
-# variant options `spot run` shares with it: a short run with the variant
+# End-to-end checks of `spot eval --camera-keep` (docs/model.md Y9), of the
+# variant options `spot run` shares with it and of the planner options
+# (--velocity-shrinkage, --obstacle-growth, --reallocation-iterations): a short run with the variant
 # records it in results.json's config; bad modes and bad --keep-* values
 # give exit status 2 and a reason naming the field.
 #   keep_cli_test.sh path/to/spot
@@ -33,6 +34,26 @@ check run_bad_keep 2 "--camera-keep: must be off, approach or near" -- \
 "$spot" run --scenario corner --method spot --out "$work/r2" | head -1 | sed 's/^corner spot //; s/, planner.*//' >"$work/spot"
 check run_jv_weight_zero_is_spot_star 0 "" -- cmp "$work/spot0" "$work/star"
 check run_default_differs 1 "" -- cmp -s "$work/spot" "$work/star"
+
+# The planner options of every method (docs/model.md K9, O2, O5): bad
+# values name the option; a run records them in results.json's config;
+# --obstacle-growth changes the flight that the default flies (and 0, the
+# default, does not).
+check bad_shrinkage 2 "--velocity-shrinkage \(SimConfig.velocity_shrinkage\)" -- \
+  "$spot" eval --velocity-shrinkage -1 --quiet --out "$work/x"
+check bad_growth 2 "--obstacle-growth \(SimConfig.obstacle_growth\)" -- \
+  "$spot" eval --obstacle-growth 11 --quiet --out "$work/x"
+check bad_reallocation 2 "--reallocation-iterations \(SimConfig.reallocation_iterations\)" -- \
+  "$spot" run --scenario corner --reallocation-iterations -2 --out "$work/r"
+check options_run 0 "1 trials" -- "$spot" eval --family forest --worlds 1 --methods ego \
+  --velocity-shrinkage 2 --obstacle-growth 0.3 --reallocation-iterations 15 --no-pictures --quiet \
+  --out "$work/o"
+check options_recorded 0 '"obstacle_growth": 0.3' -- grep '"obstacle_growth"' "$work/o/results.json"
+"$spot" run --scenario corner --method ego --obstacle-growth 0.5 --out "$work/g1" | head -1 | sed 's/, planner.*//' >"$work/grown"
+"$spot" run --scenario corner --method ego --obstacle-growth 0 --out "$work/g0" | head -1 | sed 's/, planner.*//' >"$work/zero"
+"$spot" run --scenario corner --method ego --out "$work/g2" | head -1 | sed 's/, planner.*//' >"$work/default"
+check growth_zero_is_default 0 "" -- cmp "$work/zero" "$work/default"
+check growth_changes_the_flight 1 "" -- cmp -s "$work/grown" "$work/default"
 
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -148,8 +148,11 @@ struct MethodOptions {
   std::string camera_keep = "off";  // --camera-keep: off | approach | near (docs/model.md Y9)
   CameraKeepParams keep;            // --keep-weight, --keep-distance, --keep-horizon
   std::string jv_region = "disk";   // --jv-region: disk | visible (docs/model.md O1)
-  double jv_weight = std::numeric_limits<double>::quiet_NaN();  // --jv-weight: SPOT's λ_v
-  bool jv_lateral = false;                                      // --jv-lateral
+  double jv_weight = std::numeric_limits<double>::quiet_NaN();           // --jv-weight: SPOT's λ_v
+  bool jv_lateral = false;                                               // --jv-lateral
+  double velocity_shrinkage = std::numeric_limits<double>::quiet_NaN();  // --velocity-shrinkage
+  double obstacle_growth = std::numeric_limits<double>::quiet_NaN();     // --obstacle-growth
+  int reallocation_iterations = -1;  // --reallocation-iterations
 };
 
 // Into the simulator's configuration; throws InvalidArgument naming the
@@ -172,6 +175,9 @@ void apply_method_options(const MethodOptions& a, sim::SimConfig& c) {
   }
   c.jv_weight = a.jv_weight;
   c.jv_lateral = a.jv_lateral;
+  c.velocity_shrinkage = a.velocity_shrinkage;
+  c.obstacle_growth = a.obstacle_growth;
+  c.reallocation_iterations = a.reallocation_iterations;
 }
 
 void add_method_options(CLI::App* e, MethodOptions* a) {
@@ -194,6 +200,15 @@ void add_method_options(CLI::App* e, MethodOptions* a) {
   e->add_flag("--jv-lateral", a->jv_lateral,
               "SPOT: J_v sees only each control point's sideways displacement from the solve's "
               "initial path (where the UAV looks from, not how fast it flies; docs/model.md O1)");
+  e->add_option("--velocity-shrinkage", a->velocity_shrinkage,
+                "every method: TrackerParams::velocity_shrinkage_sigmas k (docs/model.md K9; "
+                "default the planner's 0, off)");
+  e->add_option("--obstacle-growth", a->obstacle_growth,
+                "every method: OptimizerParams::obstacle_growth, m/s (docs/model.md O2; default "
+                "the planner's 0, off)");
+  e->add_option("--reallocation-iterations", a->reallocation_iterations,
+                "every method: PlannerParams::reallocation_max_iterations (docs/model.md O5; "
+                "default the planner's 0: the optimizer's own limit)");
   e->add_option("--keep-weight", a->keep.weight,
                 "--camera-keep approach|near: weight w_k of a kept track's U_r")
       ->capture_default_str();

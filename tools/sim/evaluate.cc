@@ -128,6 +128,12 @@ nlohmann::json evaluation_config(const EvalOptions& o, const nlohmann::json& ext
   config["camera_range"] = o.sim.camera_range;
   if (!o.sim.opportunity_bound) config["opportunity_bound"] = false;
   if (!std::isnan(o.sim.recognized_weight)) config["recognized_weight"] = o.sim.recognized_weight;
+  // The planner options below: absent when not set (results.json as before them).
+  if (!std::isnan(o.sim.velocity_shrinkage))
+    config["velocity_shrinkage"] = o.sim.velocity_shrinkage;
+  if (!std::isnan(o.sim.obstacle_growth)) config["obstacle_growth"] = o.sim.obstacle_growth;
+  if (o.sim.reallocation_iterations >= 0)
+    config["reallocation_iterations"] = o.sim.reallocation_iterations;
   if (o.sim.camera_keep.mode != CameraKeep::off) {  // absent when off: results.json as before
     const CameraKeepParams& k = o.sim.camera_keep;
     config["camera_keep"] = {{"mode", to_string(k.mode)},

@@ -125,6 +125,16 @@ void SimConfig::validate() const {
         "--recognized-weight (SimConfig.recognized_weight): must be finite and >= 0");
   if (!std::isnan(jv_weight) && !(std::isfinite(jv_weight) && jv_weight >= 0.0 && jv_weight <= 1e6))
     throw InvalidArgument("--jv-weight (SimConfig.jv_weight): must be finite in [0, 1e6]");
+  if (!std::isnan(velocity_shrinkage) && !(std::isfinite(velocity_shrinkage) &&
+                                           velocity_shrinkage >= 0.0 && velocity_shrinkage <= 1e3))
+    throw InvalidArgument(
+        "--velocity-shrinkage (SimConfig.velocity_shrinkage): must be finite in [0, 1000]");
+  if (!std::isnan(obstacle_growth) &&
+      !(std::isfinite(obstacle_growth) && obstacle_growth >= 0.0 && obstacle_growth <= 10.0))
+    throw InvalidArgument("--obstacle-growth (SimConfig.obstacle_growth): must be in [0, 10] m/s");
+  if (reallocation_iterations < -1 || reallocation_iterations > 100000)
+    throw InvalidArgument(
+        "--reallocation-iterations (SimConfig.reallocation_iterations): must be in [0, 100000]");
   if (jv_region != ObservationRegion::disk && jv_region != ObservationRegion::visible)
     throw InvalidArgument("--jv-region (SimConfig.jv_region): must be disk or visible");
   try {
@@ -154,6 +164,11 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   if (!std::isnan(config.recognized_weight)) p.recognized_weight = config.recognized_weight;
   p.sensor.range_max = config.camera_range;  // --range: once (PlannerParams::derived())
   p.keep = config.camera_keep;
+  if (!std::isnan(config.velocity_shrinkage))
+    p.tracker.velocity_shrinkage_sigmas = config.velocity_shrinkage;
+  if (!std::isnan(config.obstacle_growth)) p.optimizer.obstacle_growth = config.obstacle_growth;
+  if (config.reallocation_iterations >= 0)
+    p.reallocation_max_iterations = config.reallocation_iterations;
   switch (method) {
     case Method::spot:
       p.optimizer.observation_region = config.jv_region;

@@ -75,6 +75,13 @@ struct SimConfig {
   ObservationRegion jv_region = ObservationRegion::disk;
   double jv_weight = std::numeric_limits<double>::quiet_NaN();
   bool jv_lateral = false;  // --jv-lateral: OptimizerParams::urgency_lateral
+  // Every method: options for uncertain pedestrian predictions and the
+  // time-reallocation cap (spot eval --velocity-shrinkage,
+  // --obstacle-growth, --reallocation-iterations; docs/model.md K9, O2,
+  // O5). NaN / -1 keep the planner's defaults (off).
+  double velocity_shrinkage = std::numeric_limits<double>::quiet_NaN();  // TrackerParams
+  double obstacle_growth = std::numeric_limits<double>::quiet_NaN();     // OptimizerParams, m/s
+  int reallocation_iterations = -1;                                      // PlannerParams
   // What the planner's inputs suffer (spot eval --faults; none by default).
   FaultConfig faults;
   void validate() const;  // InvalidArgument naming the field

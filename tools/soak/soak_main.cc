@@ -343,8 +343,9 @@ struct Options {
   int warmup = 60;
   int rss_every = 100;
   int threads = 1;
-  double episode_time = 20.0;  // s of simulated time per episode at most
-  int slowest = 20;            // replans listed with their breakdown in `tail`
+  double episode_time = 20.0;        // s of simulated time per episode at most
+  int slowest = 20;                  // replans listed with their breakdown in `tail`
+  int reallocation_iterations = -1;  // PlannerParams::reallocation_max_iterations; -1: default
   std::string out;
   std::string records;  // CSV of the replans (empty: none)
 };
@@ -494,6 +495,7 @@ int run(const Options& o) {
   g_real_throw = reinterpret_cast<ThrowFn>(dlsym(RTLD_NEXT, "__cxa_throw"));
   spot::sim::SimConfig config;
   config.planner_threads = o.threads;
+  config.reallocation_iterations = o.reallocation_iterations;
   config.validate();
   omp_set_num_threads(o.threads);
   const spot::PlannerParams params = spot::sim::method_params(spot::sim::Method::spot, config);
@@ -696,6 +698,8 @@ int run(const Options& o) {
                   {"warmup", o.warmup},         {"rss_every", o.rss_every},
                   {"threads", o.threads},       {"episode_time", o.episode_time},
                   {"slowest", o.slowest}};
+  if (o.reallocation_iterations >= 0)
+    j["options"]["reallocation_iterations"] = o.reallocation_iterations;
   j["cycles"] = cycle;
   j["episodes"] = episodes.size();
   j["definitions"] = {
@@ -798,6 +802,9 @@ int main(int argc, char** argv) {
                  "replans listed with their stage times and counters in the report's `tail` "
                  "(default 20)");
   app.add_option("--records", o.records, "CSV file: one line per replan (stages, counters)");
+  app.add_option("--reallocation-iterations", o.reallocation_iterations,
+                 "PlannerParams::reallocation_max_iterations (docs/model.md O5; default the "
+                 "planner's 0: the optimizer's own limit)");
   app.add_option("--out", o.out, "the JSON report (required)");
   try {
     app.parse(argc, argv);
