@@ -258,6 +258,16 @@ struct PlannerParams {
   PoseJumpParams pose_jump;
   // (O8) m: the dodge seeds' bump spans at least this (along the path).
   double dodge_min_width = 1.0;
+  // (O11) Escape manoeuvres: when decide() leaves braking or the evasive
+  // candidate and that would hit a predicted obstacle, 2·escape_directions
+  // manoeuvres (toward v_max and v_max/2 in escape_directions directions for
+  // escape_time s, then braking, at a_max; brake_control_points long) are
+  // checked, and the one clear of the map that keeps the most distance from
+  // the obstacles (counted up to escape_enough m, then progress toward the
+  // goal) is flown when it keeps more than that alternative. 0: off.
+  int escape_directions = 0;
+  double escape_time = 1.0;
+  double escape_enough = 0.3;
   // Control points of the braking trajectory and of the hover (at_goal) one.
   int brake_control_points = 12;
   int hold_control_points = 8;
@@ -410,6 +420,8 @@ enum class PlanStatus {
   braking,            // neither is safe: a braking trajectory
   evasive,            // neither is safe, nor is braking in front of a moving obstacle: the
                       // candidate, which keeps more distance from it than braking would
+  escaping,           // (O11) braking or evasive would hit a predicted obstacle: an escape
+                      // manoeuvre that keeps more distance from it (escape_directions > 0)
   no_replan,          // not a replan step (frames only)
   at_goal,            // within goal_tolerance: hold position
 };

@@ -19,6 +19,7 @@
 #include "kernels/common/load_governor.hpp"
 #include "kernels/common/parallel.hpp"
 #include "kernels/planner/acceptance.hpp"
+#include "kernels/planner/escape.hpp"
 #include "kernels/planner/camera_policy.hpp"
 #include "kernels/planner/local_map.hpp"
 #include "kernels/planner/perception.hpp"
@@ -108,6 +109,8 @@ const char* to_string(PlanStatus status) {
       return "braking";
     case PlanStatus::evasive:
       return "evasive";
+    case PlanStatus::escaping:
+      return "escaping";
     case PlanStatus::replanned_partial:
       return "replanned_partial";
     case PlanStatus::no_replan:
@@ -143,6 +146,9 @@ void validate_thresholds(const PlannerParams& p) {
   detail::require_range(o, "max_abs_position", p.max_abs_position, 1.0, 1e9);
   detail::require_range(o, "max_speed_ratio", p.max_speed_ratio, 1.0, 1e3);
   detail::require_range(o, "dodge_min_width", p.dodge_min_width, 0.0, 1e3);
+  detail::require_range(o, "escape_directions", p.escape_directions, 0, 64);
+  detail::require_range(o, "escape_time", p.escape_time, 0.0, 10.0);
+  detail::require_range(o, "escape_enough", p.escape_enough, 0.0, 100.0);
   detail::require_range(o, "brake_control_points", p.brake_control_points,
                         planner::kMinControlPoints, planner::kMaxControlPoints);
   detail::require_range(o, "hold_control_points", p.hold_control_points, planner::kMinControlPoints,
@@ -338,7 +344,7 @@ struct Planner::Impl {
   PotentialUrgency urgency_workspace;
   DiskIntegrator disks;
   VisibleRegion visible;  // (R4) on urgency and map.occupied(), bound every replan
-  UniformBSpline trajectory, candidate, alternative;
+  UniformBSpline trajectory, candidate, alternative, escape;
   double trajectory_start = 0.0;
   bool has_trajectory = false;
   std::vector<Eigen::Vector3d> q, q_init;
@@ -394,6 +400,7 @@ struct Planner::Impl {
     trajectory.set_control_points(q, ts);
     candidate.set_control_points(q, ts);
     alternative.set_control_points(q, ts);
+    escape.set_control_points(q, ts);
     trajectory.set_control_points(std::span(q.data(), p.hold_control_points), ts);
     output_trajectory.set_control_points(q, ts);
     output_points.reserve(planner::kMaxControlPoints);
@@ -640,6 +647,45 @@ struct Planner::Impl {
     out_traj.set_control_points(std::span(q.data(), n), ts);
   }
 
+  // (O11) The escape fan from the measured state: when the alternative that
+  // decide() left would hit a predicted obstacle (its dynamic clearance
+  // `reference` < 0), the best manoeuvre (planner::escape_better) goes into
+  // `escape` and the status becomes escaping if it keeps more distance.
+  void escape_if_better(const PlannerInput& in, double reference) {
+    const int directions = params.escape_directions;
+    if (directions <= 0 || obstacles.empty() || !(reference < 0.0)) return;
+    const double ts = params.optimizer.knot_span();
+    const int n = params.brake_control_points;
+    const std::span<Eigen::Vector3d> qs(q.data(), n);
+    const Eigen::Vector2d to_goal = (in.goal - in.position).head<2>();
+    const double goal_distance = to_goal.norm();
+    int best = -1;
+    planner::EscapeScore best_score;
+    for (int k = 0; k < 2 * directions; ++k) {
+      const Eigen::Vector2d target = planner::escape_target(k, directions, params.optimizer.v_max);
+      planner::escape_control_points(in.position, in.velocity, target, params.escape_time,
+                                     params.optimizer.a_max, ts, qs);
+      alternative.set_control_points(qs, ts);
+      const planner::Safety s = check(alternative, 0.0);
+      planner::EscapeScore score{s.static_clearance, s.dynamic_clearance,
+                                 goal_distance - (in.goal.head<2>() - qs[n - 1].head<2>()).norm()};
+      if (best < 0 || planner::escape_better(score, best_score, params.escape_enough)) {
+        best = k;
+        best_score = score;
+      }
+    }
+    if (best < 0 || best_score.static_clearance < 0.0 ||
+        !(best_score.dynamic_clearance > reference)) {
+      if (out.status == PlanStatus::braking) brake_into(alternative, in.position, in.velocity);
+      return;
+    }
+    planner::escape_control_points(in.position, in.velocity,
+                                   planner::escape_target(best, directions, params.optimizer.v_max),
+                                   params.escape_time, params.optimizer.a_max, ts, qs);
+    escape.set_control_points(qs, ts);
+    out.status = PlanStatus::escaping;
+  }
+
   // The tracks at `now`, M_r rasterized, and the local maps.
   void refresh_maps(const PlannerInput& in) {
     auto t0 = Clock::now();
@@ -852,7 +898,14 @@ struct Planner::Impl {
       alt.braking_dynamic_clearance = check(alternative, 0.0).dynamic_clearance;
     }
     out.status = planner::decide(alt, ap);
+    if (out.status == PlanStatus::braking || out.status == PlanStatus::evasive) {
+      escape_if_better(in, out.status == PlanStatus::evasive ? c.dynamic_clearance
+                                                             : alt.braking_dynamic_clearance);
+    }
     switch (out.status) {
+      case PlanStatus::escaping:
+        std::swap(trajectory, escape);
+        break;
       case PlanStatus::replanned:
       case PlanStatus::replanned_partial:
       case PlanStatus::evasive:

@@ -277,6 +277,11 @@ void bind_planner(py::module_& m) {
       .rw("max_abs_position", &PlannerParams::max_abs_position, "m")
       .rw("max_speed_ratio", &PlannerParams::max_speed_ratio, "ratio of optimizer.v_max")
       .rw("dodge_min_width", &PlannerParams::dodge_min_width, "m")
+      .rw("escape_directions", &PlannerParams::escape_directions,
+          "(O11) directions of the escape manoeuvres; 0: off")
+      .rw("escape_time", &PlannerParams::escape_time, "s, toward the escape velocity")
+      .rw("escape_enough", &PlannerParams::escape_enough,
+          "m, dynamic clearance beyond which progress decides")
       .rw("brake_control_points", &PlannerParams::brake_control_points, "")
       .rw("hold_control_points", &PlannerParams::hold_control_points, "")
       .rw("window_recentre_cells", &PlannerParams::window_recentre_cells, "cells")

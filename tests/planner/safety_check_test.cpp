@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "kernels/planner/escape.hpp"
 #include "spot/distance_field.hpp"
 #include "spot/error.hpp"
 #include "spot/planner.hpp"
@@ -400,6 +401,83 @@ TEST(SafetyCheck, DynamicMarginEvasive) {
   EXPECT_LT(out.candidate_static_clearance, 0.0);
   EXPECT_LT(out.candidate_dynamic_clearance, 0.0);
   EXPECT_EQ(out.status, PlanStatus::braking);
+}
+
+// (O11) Escape: the fast pedestrian of DynamicMarginEvasive, with
+// escape_directions 12: the evasive candidate would hit it, so the fan is
+// checked and one of its manoeuvres flown (escaping) — clear of the map,
+// keeping more distance from the pedestrian (the check's definition on the
+// flown trajectory) than the evasive candidate did, and at least escape_enough
+// or as much as any manoeuvre of the fan (each re-derived here).
+TEST(SafetyCheck, EscapeKeepsMoreDistanceThanTheEvasiveCandidate) {
+  const Eigen::Vector3d start(0, 0, 1.2), goal(6, 0, 1.2);
+  const std::vector<Detection> pedestrian = one_pedestrian(2.5, 0.1);
+  PlannerParams p = test::deterministic_planner_params();
+  p.dodge_clearance = -10.0;
+  p.min_safe_horizon = 100.0;
+  FirstReplan evasive(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.5, 0.0});
+  const PlannerOutput& e = evasive.step();
+  ASSERT_EQ(e.status, PlanStatus::evasive);
+  const double evasive_clearance = e.candidate_dynamic_clearance;
+  ASSERT_LT(evasive_clearance, 0.0);
+  p.escape_directions = 12;
+  FirstReplan r(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.5, 0.0});
+  const PlannerOutput& out = r.step();
+  EXPECT_EQ(out.status, PlanStatus::escaping);
+  EXPECT_STREQ(to_string(out.status), "escaping");
+  const Expected flown =
+      expected_check(p, r.planner.distance_field(), *out.trajectory, out.obstacles);
+  EXPECT_GE(flown.static_clearance, 0.0);
+  EXPECT_GT(flown.dynamic_clearance, evasive_clearance + 0.1);
+  // The flown manoeuvre is the fan's best by escape_better's order.
+  double best = -std::numeric_limits<double>::infinity();
+  const double ts = p.optimizer.knot_span();
+  std::vector<Eigen::Vector3d> q(p.brake_control_points);
+  for (int k = 0; k < 2 * p.escape_directions; ++k) {
+    planner::escape_control_points(start, Eigen::Vector3d::Zero(),
+                                   planner::escape_target(k, 12, p.optimizer.v_max), p.escape_time,
+                                   p.optimizer.a_max, ts, q);
+    UniformBSpline s;
+    s.set_control_points(q, ts);
+    const Expected c = expected_check(p, r.planner.distance_field(), s, out.obstacles);
+    if (c.static_clearance >= 0.0)
+      best = std::max(best, std::min(c.dynamic_clearance, p.escape_enough));
+  }
+  EXPECT_NEAR(std::min(flown.dynamic_clearance, p.escape_enough), best, 1e-12);
+  // escape_time 0 from rest: every manoeuvre is standing still, which keeps
+  // less distance than the evasive candidate: that is flown, as without the fan.
+  p.escape_time = 0.0;
+  FirstReplan still(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.5, 0.0});
+  EXPECT_EQ(still.step().status, PlanStatus::evasive);
+  // Off (the default) it is the evasive candidate again.
+  EXPECT_EQ(PlannerParams{}.escape_directions, 0);
+}
+
+// Where the alternative does not hit the pedestrian (the slow one of
+// DynamicMarginBelowAtAndAboveTheTrajectorysGap: braking keeps clear of it),
+// the fan is not flown: braking, as without it.
+TEST(SafetyCheck, EscapeOnlyWhenTheAlternativeWouldHit) {
+  const Eigen::Vector3d start(0, 0, 1.2), goal(6, 0, 1.2);
+  const std::vector<Detection> pedestrian = one_pedestrian(4.0, 0.1);
+  PlannerParams p = test::deterministic_planner_params();
+  p.dodge_clearance = -10.0;
+  p.min_safe_horizon = 100.0;
+  p.dynamic_margin = 1.2;  // the candidate fails, standing still does not
+  p.escape_directions = 12;
+  FirstReplan r(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.0, 0.0});
+  const PlannerOutput& out = r.step();
+  ASSERT_LT(out.candidate_dynamic_clearance, 0.0);
+  EXPECT_EQ(out.status, PlanStatus::braking);
+  EXPECT_LT((out.trajectory->position(out.trajectory->duration()) - start).norm(), 1e-9);
+  const Expected braking =
+      expected_check(p, r.planner.distance_field(), *out.trajectory, out.obstacles);
+  EXPECT_GE(braking.dynamic_clearance, 0.0);
+  // Even where a manoeuvre of the fan would keep more distance (escape_enough
+  // 100: the largest clearance wins, and flying away from the pedestrian
+  // beats standing still).
+  p.escape_enough = 100.0;
+  FirstReplan far(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.0, 0.0});
+  EXPECT_EQ(far.step().status, PlanStatus::braking);
 }
 
 // The second replan heads for a goal past a pedestrian standing on the way

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end checks of `spot eval --camera-keep` (docs/model.md Y9), of the
 # variant options `spot run` shares with it and of the planner options
-# (--velocity-shrinkage, --obstacle-growth, --reallocation-iterations): a short run with the variant
+# (--velocity-shrinkage, --obstacle-growth, --reallocation-iterations,
+# --escape, --escape-time, --escape-enough): a short run with the variant
 # records it in results.json's config; bad modes and bad --keep-* values
 # give exit status 2 and a reason naming the field.
 #   keep_cli_test.sh path/to/spot
@@ -54,6 +55,27 @@ check options_recorded 0 '"obstacle_growth": 0.3' -- grep '"obstacle_growth"' "$
 "$spot" run --scenario corner --method ego --out "$work/g2" | head -1 | sed 's/, planner.*//' >"$work/default"
 check growth_zero_is_default 0 "" -- cmp "$work/zero" "$work/default"
 check growth_changes_the_flight 1 "" -- cmp -s "$work/grown" "$work/default"
+
+# The escape manoeuvres (docs/model.md O11): bad values name the option;
+# a run records them; the street_008 trial of world seed 1001 (a pedestrian
+# crossing the path from behind a box) collides without them and not with
+# them, and --escape 0 is the default.
+check bad_escape 2 "--escape \(SimConfig.escape_directions\)" -- \
+  "$spot" eval --escape 65 --quiet --out "$work/x"
+check bad_escape_time 2 "--escape-time \(SimConfig.escape_time\)" -- \
+  "$spot" run --scenario corner --escape 8 --escape-time -1 --out "$work/r"
+check bad_escape_enough 2 "--escape-enough \(SimConfig.escape_enough\)" -- \
+  "$spot" run --scenario corner --escape 8 --escape-enough -1 --out "$work/r"
+check escape_recorded 0 '"escape_directions": 12' -- sh -c \
+  "'$spot' eval --family forest --worlds 1 --methods ego --escape 12 --escape-time 0.8 --no-pictures --quiet --out '$work/esc' >/dev/null && grep '\"escape_directions\"' '$work/esc/results.json'"
+"$spot" generate --family street --world 8 --world-seed 1001 --out "$work/street8.yaml" >/dev/null
+check escape_off_collides 0 "collision" -- \
+  "$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --escape 0 --out "$work/s0"
+check escape_on_arrives 0 "success" -- \
+  "$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --escape 12 --out "$work/s1"
+"$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --out "$work/s2" | head -1 | sed 's/, planner.*//' >"$work/esc_default"
+"$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --escape 0 --out "$work/s3" | head -1 | sed 's/, planner.*//' >"$work/esc_zero"
+check escape_zero_is_default 0 "" -- cmp "$work/esc_zero" "$work/esc_default"
 
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]

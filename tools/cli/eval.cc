@@ -152,7 +152,10 @@ struct MethodOptions {
   bool jv_lateral = false;                                               // --jv-lateral
   double velocity_shrinkage = std::numeric_limits<double>::quiet_NaN();  // --velocity-shrinkage
   double obstacle_growth = std::numeric_limits<double>::quiet_NaN();     // --obstacle-growth
-  int reallocation_iterations = -1;  // --reallocation-iterations
+  int reallocation_iterations = -1;                                 // --reallocation-iterations
+  int escape_directions = -1;                                       // --escape
+  double escape_time = std::numeric_limits<double>::quiet_NaN();    // --escape-time
+  double escape_enough = std::numeric_limits<double>::quiet_NaN();  // --escape-enough
 };
 
 // Into the simulator's configuration; throws InvalidArgument naming the
@@ -178,6 +181,9 @@ void apply_method_options(const MethodOptions& a, sim::SimConfig& c) {
   c.velocity_shrinkage = a.velocity_shrinkage;
   c.obstacle_growth = a.obstacle_growth;
   c.reallocation_iterations = a.reallocation_iterations;
+  c.escape_directions = a.escape_directions;
+  c.escape_time = a.escape_time;
+  c.escape_enough = a.escape_enough;
 }
 
 void add_method_options(CLI::App* e, MethodOptions* a) {
@@ -209,6 +215,16 @@ void add_method_options(CLI::App* e, MethodOptions* a) {
   e->add_option("--reallocation-iterations", a->reallocation_iterations,
                 "every method: PlannerParams::reallocation_max_iterations (docs/model.md O5; "
                 "default the planner's 0: the optimizer's own limit)");
+  e->add_option("--escape", a->escape_directions,
+                "every method: PlannerParams::escape_directions, the directions of the escape "
+                "manoeuvres flown when braking or the evasive candidate would hit a predicted "
+                "pedestrian (docs/model.md O11; default the planner's 0, off)");
+  e->add_option("--escape-time", a->escape_time,
+                "with --escape: PlannerParams::escape_time, s toward the escape velocity before "
+                "braking (default the planner's 1)");
+  e->add_option("--escape-enough", a->escape_enough,
+                "with --escape: PlannerParams::escape_enough, the dynamic clearance (m) beyond "
+                "which progress toward the goal chooses (default the planner's 0.3)");
   e->add_option("--keep-weight", a->keep.weight,
                 "--camera-keep approach|near: weight w_k of a kept track's U_r")
       ->capture_default_str();

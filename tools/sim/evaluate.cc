@@ -134,6 +134,9 @@ nlohmann::json evaluation_config(const EvalOptions& o, const nlohmann::json& ext
   if (!std::isnan(o.sim.obstacle_growth)) config["obstacle_growth"] = o.sim.obstacle_growth;
   if (o.sim.reallocation_iterations >= 0)
     config["reallocation_iterations"] = o.sim.reallocation_iterations;
+  if (o.sim.escape_directions >= 0) config["escape_directions"] = o.sim.escape_directions;
+  if (!std::isnan(o.sim.escape_time)) config["escape_time"] = o.sim.escape_time;
+  if (!std::isnan(o.sim.escape_enough)) config["escape_enough"] = o.sim.escape_enough;
   if (o.sim.camera_keep.mode != CameraKeep::off) {  // absent when off: results.json as before
     const CameraKeepParams& k = o.sim.camera_keep;
     config["camera_keep"] = {{"mode", to_string(k.mode)},

@@ -135,6 +135,12 @@ void SimConfig::validate() const {
   if (reallocation_iterations < -1 || reallocation_iterations > 100000)
     throw InvalidArgument(
         "--reallocation-iterations (SimConfig.reallocation_iterations): must be in [0, 100000]");
+  if (escape_directions < -1 || escape_directions > 64)
+    throw InvalidArgument("--escape (SimConfig.escape_directions): must be in [0, 64]");
+  if (!std::isnan(escape_time) && !(escape_time >= 0.0 && escape_time <= 10.0))
+    throw InvalidArgument("--escape-time (SimConfig.escape_time): must be in [0, 10] s");
+  if (!std::isnan(escape_enough) && !(escape_enough >= 0.0 && escape_enough <= 100.0))
+    throw InvalidArgument("--escape-enough (SimConfig.escape_enough): must be in [0, 100] m");
   if (jv_region != ObservationRegion::disk && jv_region != ObservationRegion::visible)
     throw InvalidArgument("--jv-region (SimConfig.jv_region): must be disk or visible");
   try {
@@ -169,6 +175,9 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   if (!std::isnan(config.obstacle_growth)) p.optimizer.obstacle_growth = config.obstacle_growth;
   if (config.reallocation_iterations >= 0)
     p.reallocation_max_iterations = config.reallocation_iterations;
+  if (config.escape_directions >= 0) p.escape_directions = config.escape_directions;
+  if (!std::isnan(config.escape_time)) p.escape_time = config.escape_time;
+  if (!std::isnan(config.escape_enough)) p.escape_enough = config.escape_enough;
   switch (method) {
     case Method::spot:
       p.optimizer.observation_region = config.jv_region;

@@ -457,6 +457,9 @@ class PlannerParams:
     dodge_clearance: typing.Any
     dodge_min_width: typing.Any
     dynamic_margin: typing.Any
+    escape_directions: typing.Any
+    escape_enough: typing.Any
+    escape_time: typing.Any
     feasibility_tolerance: typing.Any
     fov: typing.Any
     goal_tolerance: typing.Any
