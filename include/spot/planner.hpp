@@ -264,10 +264,17 @@ struct PlannerParams {
   // escape_time s, then braking, at a_max; brake_control_points long) are
   // checked, and the one clear of the map that keeps the most distance from
   // the obstacles (counted up to escape_enough m, then progress toward the
-  // goal) is flown when it keeps more than that alternative. 0: off.
-  int escape_directions = 0;
+  // goal) is flown when it keeps more than that alternative. 0: off. The
+  // defaults were chosen on held-out worlds and seeds (docs/results/escape.md).
+  int escape_directions = 12;
   double escape_time = 1.0;
-  double escape_enough = 0.3;
+  double escape_enough = 0.6;
+  // m: the fan is checked only when that alternative's dynamic clearance is
+  // below this (<= 0; 0: any shortfall of dynamic_margin; the default
+  // −0.2 = −dynamic_margin: only when the predicted disks touch. At 0 an
+  // oncoming pedestrian in a corridor pushed the UAV back down it, where it
+  // stalled: 20 timeouts in 40 trials of the corner scene on held-out seeds).
+  double escape_trigger = -0.2;
   // Control points of the braking trajectory and of the hover (at_goal) one.
   int brake_control_points = 12;
   int hold_control_points = 8;

@@ -15,15 +15,15 @@ namespace {
 
 // One phase: the velocity moves from v0 toward v1 at rate a_max for at most
 // `span` s. Returns the displacement after t (<= span) and the velocity then.
-Eigen::Vector2d phase(const Eigen::Vector2d& v0, const Eigen::Vector2d& v1, double a_max,
-                      double t, Eigen::Vector2d* v_end) {
+Eigen::Vector2d phase(const Eigen::Vector2d& v0, const Eigen::Vector2d& v1, double a_max, double t,
+                      Eigen::Vector2d* v_end) {
   const Eigen::Vector2d dv = v1 - v0;
   const double change = dv.norm();
   const double reach = a_max > 0.0 ? change / a_max : 0.0;  // s to reach v1
   if (change <= 0.0 || t >= reach) {
     const double ta = std::min(t, reach);
-    const Eigen::Vector2d a = change > 0.0 ? Eigen::Vector2d(dv * (a_max / change))
-                                           : Eigen::Vector2d::Zero();
+    const Eigen::Vector2d a =
+        change > 0.0 ? Eigen::Vector2d(dv * (a_max / change)) : Eigen::Vector2d::Zero();
     if (v_end) *v_end = v1;
     return v0 * ta + 0.5 * a * ta * ta + v1 * (t - ta);
   }
@@ -46,8 +46,8 @@ Eigen::Vector3d escape_position(const Eigen::Vector3d& p, const Eigen::Vector3d&
 }
 
 void escape_control_points(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
-                           const Eigen::Vector2d& v_target, double go_time, double a_max,
-                           double ts, std::span<Eigen::Vector3d> out) {
+                           const Eigen::Vector2d& v_target, double go_time, double a_max, double ts,
+                           std::span<Eigen::Vector3d> out) {
   if (static_cast<int>(out.size()) < kMinControlPoints) {
     throw InvalidArgument("escape_control_points.out: need at least 7 control points");
   }

@@ -27,8 +27,8 @@ Eigen::Vector3d escape_position(const Eigen::Vector3d& p, const Eigen::Vector3d&
 // kMinControlPoints): the first three from the start state (p, v, zero
 // acceleration), the others at the positions of the local times (i − 1)·ts.
 void escape_control_points(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
-                           const Eigen::Vector2d& v_target, double go_time, double a_max,
-                           double ts, std::span<Eigen::Vector3d> out);
+                           const Eigen::Vector2d& v_target, double go_time, double a_max, double ts,
+                           std::span<Eigen::Vector3d> out);
 
 // The k-th of `directions` target velocities (k in [0, 2·directions)):
 // speed v_max for k < directions, v_max / 2 beyond, at the angle

@@ -149,6 +149,7 @@ void validate_thresholds(const PlannerParams& p) {
   detail::require_range(o, "escape_directions", p.escape_directions, 0, 64);
   detail::require_range(o, "escape_time", p.escape_time, 0.0, 10.0);
   detail::require_range(o, "escape_enough", p.escape_enough, 0.0, 100.0);
+  detail::require_range(o, "escape_trigger", p.escape_trigger, -100.0, 0.0);
   detail::require_range(o, "brake_control_points", p.brake_control_points,
                         planner::kMinControlPoints, planner::kMaxControlPoints);
   detail::require_range(o, "hold_control_points", p.hold_control_points, planner::kMinControlPoints,
@@ -649,11 +650,11 @@ struct Planner::Impl {
 
   // (O11) The escape fan from the measured state: when the alternative that
   // decide() left would hit a predicted obstacle (its dynamic clearance
-  // `reference` < 0), the best manoeuvre (planner::escape_better) goes into
+  // `reference` < escape_trigger), the best manoeuvre (planner::escape_better) goes into
   // `escape` and the status becomes escaping if it keeps more distance.
   void escape_if_better(const PlannerInput& in, double reference) {
     const int directions = params.escape_directions;
-    if (directions <= 0 || obstacles.empty() || !(reference < 0.0)) return;
+    if (directions <= 0 || obstacles.empty() || !(reference < params.escape_trigger)) return;
     const double ts = params.optimizer.knot_span();
     const int n = params.brake_control_points;
     const std::span<Eigen::Vector3d> qs(q.data(), n);

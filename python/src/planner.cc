@@ -282,6 +282,8 @@ void bind_planner(py::module_& m) {
       .rw("escape_time", &PlannerParams::escape_time, "s, toward the escape velocity")
       .rw("escape_enough", &PlannerParams::escape_enough,
           "m, dynamic clearance beyond which progress decides")
+      .rw("escape_trigger", &PlannerParams::escape_trigger,
+          "m <= 0: the fan runs when the alternative's dynamic clearance is below it")
       .rw("brake_control_points", &PlannerParams::brake_control_points, "")
       .rw("hold_control_points", &PlannerParams::hold_control_points, "")
       .rw("window_recentre_cells", &PlannerParams::window_recentre_cells, "cells")

@@ -85,7 +85,7 @@ TEST(Escape, ShortGoTimeBrakesFromWhereTheTurnStopped) {
   // Rest where the velocity 0.5 m/s along +x brakes to zero: its stopping distance.
   const Eigen::Vector3d end = escape_position(kStart, v0, target, go, a_max, 10.0);
   const double along_turn = 2.0 * go - 0.5 * a_max * go * go;  // 0.625 m
-  const double v_go = 2.0 - a_max * go;                         // 0.5 m/s
+  const double v_go = 2.0 - a_max * go;                        // 0.5 m/s
   EXPECT_NEAR(end.x() - kStart.x(), along_turn + 0.5 * v_go * v_go / a_max, 1e-12);
   EXPECT_NEAR(end.y(), kStart.y(), 1e-12);
 }

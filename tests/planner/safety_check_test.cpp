@@ -376,6 +376,7 @@ TEST(SafetyCheck, DynamicMarginEvasive) {
     p.dodge_clearance = -10.0;
     p.min_safe_horizon = 100.0;
     p.dynamic_margin = margin;
+    p.escape_directions = 0;  // O10 alone (O11's fan would fly away: SafetyCheck.Escape*)
     FirstReplan r(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.5, 0.0});
     const PlannerOutput& out = r.step();
     EXPECT_EQ(out.status, PlanStatus::evasive);
@@ -396,6 +397,7 @@ TEST(SafetyCheck, DynamicMarginEvasive) {
   p.min_safe_horizon = 100.0;
   p.safety_margin = 5.0;
   p.max_rebound_rounds = 0;  // the rebound (O5) would push it clear of the pedestrian too
+  p.escape_directions = 0;   // O10 alone (O11's fan would fly clear of both)
   FirstReplan r(p, box_world(), start, goal, 8, pedestrian, {-1.5, 0.0});
   const PlannerOutput& out = r.step();
   EXPECT_LT(out.candidate_static_clearance, 0.0);
@@ -415,12 +417,14 @@ TEST(SafetyCheck, EscapeKeepsMoreDistanceThanTheEvasiveCandidate) {
   PlannerParams p = test::deterministic_planner_params();
   p.dodge_clearance = -10.0;
   p.min_safe_horizon = 100.0;
+  p.escape_directions = 0;  // off: O10's evasive candidate
   FirstReplan evasive(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.5, 0.0});
   const PlannerOutput& e = evasive.step();
   ASSERT_EQ(e.status, PlanStatus::evasive);
   const double evasive_clearance = e.candidate_dynamic_clearance;
   ASSERT_LT(evasive_clearance, 0.0);
   p.escape_directions = 12;
+  p.escape_trigger = 0.0;  // any shortfall of dynamic_margin
   FirstReplan r(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.5, 0.0});
   const PlannerOutput& out = r.step();
   EXPECT_EQ(out.status, PlanStatus::escaping);
@@ -444,13 +448,22 @@ TEST(SafetyCheck, EscapeKeepsMoreDistanceThanTheEvasiveCandidate) {
       best = std::max(best, std::min(c.dynamic_clearance, p.escape_enough));
   }
   EXPECT_NEAR(std::min(flown.dynamic_clearance, p.escape_enough), best, 1e-12);
+  // escape_trigger just below the evasive candidate's clearance: the fan is
+  // not checked, the candidate is flown; just above it: the fan again.
+  for (const double above : {-0.01, 0.01}) {
+    PlannerParams t = p;
+    t.escape_trigger = std::min(0.0, evasive_clearance + above);
+    FirstReplan tr(t, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.5, 0.0});
+    EXPECT_EQ(tr.step().status, above < 0.0 ? PlanStatus::evasive : PlanStatus::escaping)
+        << "escape_trigger " << t.escape_trigger;
+  }
   // escape_time 0 from rest: every manoeuvre is standing still, which keeps
   // less distance than the evasive candidate: that is flown, as without the fan.
   p.escape_time = 0.0;
   FirstReplan still(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.5, 0.0});
   EXPECT_EQ(still.step().status, PlanStatus::evasive);
-  // Off (the default) it is the evasive candidate again.
-  EXPECT_EQ(PlannerParams{}.escape_directions, 0);
+  // The default fan is this one (12 directions).
+  EXPECT_EQ(PlannerParams{}.escape_directions, 12);
 }
 
 // Where the alternative does not hit the pedestrian (the slow one of
@@ -464,6 +477,7 @@ TEST(SafetyCheck, EscapeOnlyWhenTheAlternativeWouldHit) {
   p.min_safe_horizon = 100.0;
   p.dynamic_margin = 1.2;  // the candidate fails, standing still does not
   p.escape_directions = 12;
+  p.escape_trigger = 0.0;
   FirstReplan r(p, tools::BoxWorld{}, start, goal, 8, pedestrian, {-1.0, 0.0});
   const PlannerOutput& out = r.step();
   ASSERT_LT(out.candidate_dynamic_clearance, 0.0);

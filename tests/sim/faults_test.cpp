@@ -447,8 +447,10 @@ TEST(FaultsSmoke, ModeratePresetFliesEveryMethodClean) {
 // 3 of 3 for both (SPOT lead 1.16 s, EGO 1.13 s when this was written).
 //
 // The walls are what is checked: every trial reaches the goal or ends in a
-// collision with a pedestrian (UAV disk inside a pedestrian's: dynamic
-// clearance < 0), never against a wall and never in a timeout. (A floor of
+// collision with a pedestrian (the simulator's collision_with "dynamic i";
+// the sampled min_dynamic_clearance can miss the touch between samples:
+// +0.003 m in EGO's seed-1 collision once the escape fan, O11, was on),
+// never against a wall and never in a timeout. (A floor of
 // 2 of 3 successes per method stood here until the solves' rebound changed
 // the flights: EGO then met the corner's pedestrians in 2 of 3, a collision
 // the fault has nothing to do with.)
@@ -458,15 +460,19 @@ TEST(FaultsSmoke, InvalidDepthWithPoseNoiseKeepsTheWalls) {
   o.scenarios = {builtin_scenario("corner")};
   o.methods = {Method::spot, Method::ego};
   o.trials = kTrials;
-  o.keep_logs = false;
+  o.keep_logs = true;
   o.sim.faults = parse_faults("depth_invalid:moderate,pose_noise:moderate");
   const EvalRun run = evaluate(o);
   ASSERT_EQ(run.records.size(), o.methods.size() * kTrials);
-  for (const TrialRecord& r : run.records) {
+  ASSERT_EQ(run.logs.size(), run.records.size());
+  for (std::size_t k = 0; k < run.records.size(); ++k) {
+    const TrialRecord& r = run.records[k];
     SCOPED_TRACE(r.method + " seed " + std::to_string(r.seed));
     if (r.metrics.success) continue;
     EXPECT_EQ(r.metrics.outcome, TrialOutcome::collision);
-    EXPECT_LT(r.metrics.min_dynamic_clearance, 0.0) << "a collision with a wall";
+    // The simulator names what the swept disk hit (tools/sim/trial.cc).
+    EXPECT_EQ(run.logs[k].collision_with.rfind("dynamic ", 0), 0u)
+        << "a collision with " << run.logs[k].collision_with;
   }
 }
 

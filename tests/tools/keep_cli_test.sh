@@ -58,24 +58,25 @@ check growth_changes_the_flight 1 "" -- cmp -s "$work/grown" "$work/default"
 
 # The escape manoeuvres (docs/model.md O11): bad values name the option;
 # a run records them; the street_008 trial of world seed 1001 (a pedestrian
-# crossing the path from behind a box) collides without them and not with
-# them, and --escape 0 is the default.
+# crossing the path from behind a box) collides without them (--escape 0)
+# and not with them, and the default is --escape 12 --escape-time 1
+# --escape-enough 0.6.
 check bad_escape 2 "--escape \(SimConfig.escape_directions\)" -- \
   "$spot" eval --escape 65 --quiet --out "$work/x"
 check bad_escape_time 2 "--escape-time \(SimConfig.escape_time\)" -- \
   "$spot" run --scenario corner --escape 8 --escape-time -1 --out "$work/r"
 check bad_escape_enough 2 "--escape-enough \(SimConfig.escape_enough\)" -- \
   "$spot" run --scenario corner --escape 8 --escape-enough -1 --out "$work/r"
-check escape_recorded 0 '"escape_directions": 12' -- sh -c \
-  "'$spot' eval --family forest --worlds 1 --methods ego --escape 12 --escape-time 0.8 --no-pictures --quiet --out '$work/esc' >/dev/null && grep '\"escape_directions\"' '$work/esc/results.json'"
+check escape_recorded 0 '"escape_directions": 8' -- sh -c \
+  "'$spot' eval --family forest --worlds 1 --methods ego --escape 8 --escape-time 0.8 --no-pictures --quiet --out '$work/esc' >/dev/null && grep '\"escape_directions\"' '$work/esc/results.json'"
 "$spot" generate --family street --world 8 --world-seed 1001 --out "$work/street8.yaml" >/dev/null
 check escape_off_collides 0 "collision" -- \
   "$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --escape 0 --out "$work/s0"
-check escape_on_arrives 0 "success" -- \
-  "$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --escape 12 --out "$work/s1"
 "$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --out "$work/s2" | head -1 | sed 's/, planner.*//' >"$work/esc_default"
-"$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --escape 0 --out "$work/s3" | head -1 | sed 's/, planner.*//' >"$work/esc_zero"
-check escape_zero_is_default 0 "" -- cmp "$work/esc_zero" "$work/esc_default"
+check escape_default_arrives 0 "success" -- cat "$work/esc_default"
+"$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --escape 12 --escape-time 1 \
+  --escape-enough 0.6 --out "$work/s3" | head -1 | sed 's/, planner.*//' >"$work/esc_explicit"
+check escape_default_is_12 0 "" -- cmp "$work/esc_explicit" "$work/esc_default"
 
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -152,10 +152,11 @@ struct MethodOptions {
   bool jv_lateral = false;                                               // --jv-lateral
   double velocity_shrinkage = std::numeric_limits<double>::quiet_NaN();  // --velocity-shrinkage
   double obstacle_growth = std::numeric_limits<double>::quiet_NaN();     // --obstacle-growth
-  int reallocation_iterations = -1;                                 // --reallocation-iterations
-  int escape_directions = -1;                                       // --escape
-  double escape_time = std::numeric_limits<double>::quiet_NaN();    // --escape-time
-  double escape_enough = std::numeric_limits<double>::quiet_NaN();  // --escape-enough
+  int reallocation_iterations = -1;                                  // --reallocation-iterations
+  int escape_directions = -1;                                        // --escape
+  double escape_time = std::numeric_limits<double>::quiet_NaN();     // --escape-time
+  double escape_enough = std::numeric_limits<double>::quiet_NaN();   // --escape-enough
+  double escape_trigger = std::numeric_limits<double>::quiet_NaN();  // --escape-trigger
 };
 
 // Into the simulator's configuration; throws InvalidArgument naming the
@@ -184,6 +185,7 @@ void apply_method_options(const MethodOptions& a, sim::SimConfig& c) {
   c.escape_directions = a.escape_directions;
   c.escape_time = a.escape_time;
   c.escape_enough = a.escape_enough;
+  c.escape_trigger = a.escape_trigger;
 }
 
 void add_method_options(CLI::App* e, MethodOptions* a) {
@@ -218,13 +220,16 @@ void add_method_options(CLI::App* e, MethodOptions* a) {
   e->add_option("--escape", a->escape_directions,
                 "every method: PlannerParams::escape_directions, the directions of the escape "
                 "manoeuvres flown when braking or the evasive candidate would hit a predicted "
-                "pedestrian (docs/model.md O11; default the planner's 0, off)");
+                "pedestrian (docs/model.md O11; default the planner's 12; 0: off)");
   e->add_option("--escape-time", a->escape_time,
                 "with --escape: PlannerParams::escape_time, s toward the escape velocity before "
                 "braking (default the planner's 1)");
   e->add_option("--escape-enough", a->escape_enough,
                 "with --escape: PlannerParams::escape_enough, the dynamic clearance (m) beyond "
-                "which progress toward the goal chooses (default the planner's 0.3)");
+                "which progress toward the goal chooses (default the planner's 0.6)");
+  e->add_option("--escape-trigger", a->escape_trigger,
+                "with --escape: PlannerParams::escape_trigger, m (<= 0): the fan is checked when "
+                "the alternative's dynamic clearance is below it (default the planner's -0.2)");
   e->add_option("--keep-weight", a->keep.weight,
                 "--camera-keep approach|near: weight w_k of a kept track's U_r")
       ->capture_default_str();

@@ -137,6 +137,7 @@ nlohmann::json evaluation_config(const EvalOptions& o, const nlohmann::json& ext
   if (o.sim.escape_directions >= 0) config["escape_directions"] = o.sim.escape_directions;
   if (!std::isnan(o.sim.escape_time)) config["escape_time"] = o.sim.escape_time;
   if (!std::isnan(o.sim.escape_enough)) config["escape_enough"] = o.sim.escape_enough;
+  if (!std::isnan(o.sim.escape_trigger)) config["escape_trigger"] = o.sim.escape_trigger;
   if (o.sim.camera_keep.mode != CameraKeep::off) {  // absent when off: results.json as before
     const CameraKeepParams& k = o.sim.camera_keep;
     config["camera_keep"] = {{"mode", to_string(k.mode)},

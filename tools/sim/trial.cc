@@ -141,6 +141,8 @@ void SimConfig::validate() const {
     throw InvalidArgument("--escape-time (SimConfig.escape_time): must be in [0, 10] s");
   if (!std::isnan(escape_enough) && !(escape_enough >= 0.0 && escape_enough <= 100.0))
     throw InvalidArgument("--escape-enough (SimConfig.escape_enough): must be in [0, 100] m");
+  if (!std::isnan(escape_trigger) && !(escape_trigger >= -100.0 && escape_trigger <= 0.0))
+    throw InvalidArgument("--escape-trigger (SimConfig.escape_trigger): must be in [-100, 0] m");
   if (jv_region != ObservationRegion::disk && jv_region != ObservationRegion::visible)
     throw InvalidArgument("--jv-region (SimConfig.jv_region): must be disk or visible");
   try {
@@ -178,6 +180,7 @@ PlannerParams method_params(Method method, const SimConfig& config) {
   if (config.escape_directions >= 0) p.escape_directions = config.escape_directions;
   if (!std::isnan(config.escape_time)) p.escape_time = config.escape_time;
   if (!std::isnan(config.escape_enough)) p.escape_enough = config.escape_enough;
+  if (!std::isnan(config.escape_trigger)) p.escape_trigger = config.escape_trigger;
   switch (method) {
     case Method::spot:
       p.optimizer.observation_region = config.jv_region;

@@ -82,12 +82,13 @@ struct SimConfig {
   double velocity_shrinkage = std::numeric_limits<double>::quiet_NaN();  // TrackerParams
   double obstacle_growth = std::numeric_limits<double>::quiet_NaN();     // OptimizerParams, m/s
   int reallocation_iterations = -1;                                      // PlannerParams
-  // --escape: PlannerParams::escape_directions (docs/model.md O11); -1 default (off).
+  // --escape: PlannerParams::escape_directions (docs/model.md O11); -1: the default (12).
   int escape_directions = -1;
   // --escape-time, --escape-enough: PlannerParams::escape_time (s) and
   // escape_enough (m); NaN: the planner's defaults.
   double escape_time = std::numeric_limits<double>::quiet_NaN();
   double escape_enough = std::numeric_limits<double>::quiet_NaN();
+  double escape_trigger = std::numeric_limits<double>::quiet_NaN();  // --escape-trigger, m
   // What the planner's inputs suffer (spot eval --faults; none by default).
   FaultConfig faults;
   void validate() const;  // InvalidArgument naming the field

@@ -460,6 +460,7 @@ class PlannerParams:
     escape_directions: typing.Any
     escape_enough: typing.Any
     escape_time: typing.Any
+    escape_trigger: typing.Any
     feasibility_tolerance: typing.Any
     fov: typing.Any
     goal_tolerance: typing.Any
