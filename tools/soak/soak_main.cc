@@ -346,6 +346,7 @@ struct Options {
   double episode_time = 20.0;        // s of simulated time per episode at most
   int slowest = 20;                  // replans listed with their breakdown in `tail`
   int reallocation_iterations = -1;  // PlannerParams::reallocation_max_iterations; -1: default
+  int escape_directions = -1;        // PlannerParams::escape_directions; -1: default (12)
   std::string out;
   std::string records;  // CSV of the replans (empty: none)
 };
@@ -496,6 +497,7 @@ int run(const Options& o) {
   spot::sim::SimConfig config;
   config.planner_threads = o.threads;
   config.reallocation_iterations = o.reallocation_iterations;
+  config.escape_directions = o.escape_directions;
   config.validate();
   omp_set_num_threads(o.threads);
   const spot::PlannerParams params = spot::sim::method_params(spot::sim::Method::spot, config);
@@ -700,6 +702,7 @@ int run(const Options& o) {
                   {"slowest", o.slowest}};
   if (o.reallocation_iterations >= 0)
     j["options"]["reallocation_iterations"] = o.reallocation_iterations;
+  if (o.escape_directions >= 0) j["options"]["escape_directions"] = o.escape_directions;
   j["cycles"] = cycle;
   j["episodes"] = episodes.size();
   j["definitions"] = {
@@ -805,6 +808,9 @@ int main(int argc, char** argv) {
   app.add_option("--reallocation-iterations", o.reallocation_iterations,
                  "PlannerParams::reallocation_max_iterations (docs/model.md O5; default the "
                  "planner's 0: the optimizer's own limit)");
+  app.add_option("--escape", o.escape_directions,
+                 "PlannerParams::escape_directions (docs/model.md O11; default the planner's 12; "
+                 "0: off)");
   app.add_option("--out", o.out, "the JSON report (required)");
   try {
     app.parse(argc, argv);
