@@ -649,9 +649,12 @@ struct Planner::Impl {
   }
 
   // (O11) The escape fan from the measured state: when the alternative that
-  // decide() left would hit a predicted obstacle (its dynamic clearance
-  // `reference` < escape_trigger), the best manoeuvre (planner::escape_better) goes into
-  // `escape` and the status becomes escaping if it keeps more distance.
+  // decide() left comes too close to a predicted obstacle (its dynamic
+  // clearance `reference` < escape_trigger; the default: the disks touch),
+  // the best manoeuvre (planner::escape_better) goes into `escape` and the
+  // status becomes escaping if it keeps more distance. The manoeuvres are not
+  // checked against space not seen recently (F2's first_unobserved_time),
+  // even when the servo is degraded.
   void escape_if_better(const PlannerInput& in, double reference) {
     const int directions = params.escape_directions;
     if (directions <= 0 || obstacles.empty() || !(reference < params.escape_trigger)) return;
