@@ -57,10 +57,11 @@ check growth_zero_is_default 0 "" -- cmp "$work/zero" "$work/default"
 check growth_changes_the_flight 1 "" -- cmp -s "$work/grown" "$work/default"
 
 # The escape manoeuvres (docs/model.md O11): bad values name the option;
-# a run records them; the street_008 trial of world seed 1001 (a pedestrian
-# crossing the path from behind a box) collides without them (--escape 0)
-# and not with them, and the default is --escape 12 --escape-time 1
-# --escape-enough 0.6.
+# a run records them; EGO's trial in the corridors_020 world of world seed
+# 1001 (seed 1021) collides with a pedestrian without them (--escape 0) and
+# arrives with them, and the default is --escape 12 --escape-time 1
+# --escape-enough 0.6 --escape-trigger -0.2. (EGO, not SPOT: SPOT's flights
+# differ between the release and the sanitizer builds, see golden_test.cpp.)
 check bad_escape 2 "--escape \(SimConfig.escape_directions\)" -- \
   "$spot" eval --escape 65 --quiet --out "$work/x"
 check bad_escape_time 2 "--escape-time \(SimConfig.escape_time\)" -- \
@@ -69,13 +70,13 @@ check bad_escape_enough 2 "--escape-enough \(SimConfig.escape_enough\)" -- \
   "$spot" run --scenario corner --escape 8 --escape-enough -1 --out "$work/r"
 check escape_recorded 0 '"escape_directions": 8' -- sh -c \
   "'$spot' eval --family forest --worlds 1 --methods ego --escape 8 --escape-time 0.8 --no-pictures --quiet --out '$work/esc' >/dev/null && grep '\"escape_directions\"' '$work/esc/results.json'"
-"$spot" generate --family street --world 8 --world-seed 1001 --out "$work/street8.yaml" >/dev/null
+"$spot" generate --family corridors --world 20 --world-seed 1001 --out "$work/c20.yaml" >/dev/null
 check escape_off_collides 0 "collision" -- \
-  "$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --escape 0 --out "$work/s0"
-"$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --out "$work/s2" | head -1 | sed 's/, planner.*//' >"$work/esc_default"
+  "$spot" run --scenario "$work/c20.yaml" --method ego --seed 1021 --escape 0 --out "$work/s0"
+"$spot" run --scenario "$work/c20.yaml" --method ego --seed 1021 --out "$work/s2" | head -1 | sed 's/, planner.*//' >"$work/esc_default"
 check escape_default_arrives 0 "success" -- cat "$work/esc_default"
-"$spot" run --scenario "$work/street8.yaml" --method spot --seed 1009 --escape 12 --escape-time 1 \
-  --escape-enough 0.6 --out "$work/s3" | head -1 | sed 's/, planner.*//' >"$work/esc_explicit"
+"$spot" run --scenario "$work/c20.yaml" --method ego --seed 1021 --escape 12 --escape-time 1 \
+  --escape-enough 0.6 --escape-trigger -0.2 --out "$work/s3" | head -1 | sed 's/, planner.*//' >"$work/esc_explicit"
 check escape_default_is_12 0 "" -- cmp "$work/esc_explicit" "$work/esc_default"
 
 echo "$pass passed, $fails failed"
