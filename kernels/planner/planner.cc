@@ -661,16 +661,15 @@ struct Planner::Impl {
     const double ts = params.optimizer.knot_span();
     const int n = params.brake_control_points;
     const std::span<Eigen::Vector3d> qs(q.data(), n);
-    const Eigen::Vector2d to_goal = (in.goal - in.position).head<2>();
-    const double goal_distance = to_goal.norm();
+    const double goal_distance = (in.goal - in.position).head<2>().norm();
     int best = -1;
     planner::EscapeScore best_score;
     for (int k = 0; k < 2 * directions; ++k) {
       const Eigen::Vector2d target = planner::escape_target(k, directions, params.optimizer.v_max);
       planner::escape_control_points(in.position, in.velocity, target, params.escape_time,
                                      params.optimizer.a_max, ts, qs);
-      alternative.set_control_points(qs, ts);
-      const planner::Safety s = check(alternative, 0.0);
+      escape.set_control_points(qs, ts);  // scratch: braking's `alternative` stays as it is
+      const planner::Safety s = check(escape, 0.0);
       planner::EscapeScore score{s.static_clearance, s.dynamic_clearance,
                                  goal_distance - (in.goal.head<2>() - qs[n - 1].head<2>()).norm()};
       if (best < 0 || planner::escape_better(score, best_score, params.escape_enough)) {
@@ -680,7 +679,6 @@ struct Planner::Impl {
     }
     if (best < 0 || best_score.static_clearance < 0.0 ||
         !(best_score.dynamic_clearance > reference)) {
-      if (out.status == PlanStatus::braking) brake_into(alternative, in.position, in.velocity);
       return;
     }
     planner::escape_control_points(in.position, in.velocity,
